@@ -43,7 +43,12 @@ pub fn default_scene() -> Scene {
     let green = Vec3::new(0.12, 0.65, 0.15);
     let blue = Vec3::new(0.20, 0.30, 0.75);
     let objects = vec![
-        object("floor", primitives::plane(14.0, 14.0), Mat4::IDENTITY, white),
+        object(
+            "floor",
+            primitives::plane(14.0, 14.0),
+            Mat4::IDENTITY,
+            white,
+        ),
         object(
             "back wall",
             primitives::cuboid(Vec3::new(7.0, 3.0, 0.2)),
@@ -68,7 +73,12 @@ pub fn default_scene() -> Scene {
             at(-1.9, 0.45, -1.7) * Mat4::from_rotation_y(-0.3),
             white,
         ),
-        object("sphere", primitives::sphere(0.55, 64), at(-0.4, 0.55, 0.2), blue),
+        object(
+            "sphere",
+            primitives::sphere(0.55, 64),
+            at(-0.4, 0.55, 0.2),
+            blue,
+        ),
         object(
             "step 1",
             primitives::cuboid(Vec3::new(1.2, 0.3, 0.9)),
@@ -120,14 +130,49 @@ pub fn cornell_box() -> Scene {
     let white = Vec3::splat(0.73);
     let red = Vec3::new(0.63, 0.065, 0.05);
     let green = Vec3::new(0.14, 0.45, 0.091);
-    let wall = |size: Vec3, pos: Vec3| primitives::cuboid(size).transformed(Mat4::from_translation(pos));
+    let wall =
+        |size: Vec3, pos: Vec3| primitives::cuboid(size).transformed(Mat4::from_translation(pos));
     let t = 0.1;
     let objects = vec![
-        object("floor", wall(Vec3::new(2.0 + 2.0 * t, t, 2.0), Vec3::new(0.0, -t / 2.0, 0.0)), Mat4::IDENTITY, white),
-        object("ceiling", wall(Vec3::new(2.0 + 2.0 * t, t, 2.0), Vec3::new(0.0, 2.0 + t / 2.0, 0.0)), Mat4::IDENTITY, white),
-        object("back", wall(Vec3::new(2.0 + 2.0 * t, 2.0 + 2.0 * t, t), Vec3::new(0.0, 1.0, -1.0 - t / 2.0)), Mat4::IDENTITY, white),
-        object("left", wall(Vec3::new(t, 2.0, 2.0), Vec3::new(-1.0 - t / 2.0, 1.0, 0.0)), Mat4::IDENTITY, red),
-        object("right", wall(Vec3::new(t, 2.0, 2.0), Vec3::new(1.0 + t / 2.0, 1.0, 0.0)), Mat4::IDENTITY, green),
+        object(
+            "floor",
+            wall(
+                Vec3::new(2.0 + 2.0 * t, t, 2.0),
+                Vec3::new(0.0, -t / 2.0, 0.0),
+            ),
+            Mat4::IDENTITY,
+            white,
+        ),
+        object(
+            "ceiling",
+            wall(
+                Vec3::new(2.0 + 2.0 * t, t, 2.0),
+                Vec3::new(0.0, 2.0 + t / 2.0, 0.0),
+            ),
+            Mat4::IDENTITY,
+            white,
+        ),
+        object(
+            "back",
+            wall(
+                Vec3::new(2.0 + 2.0 * t, 2.0 + 2.0 * t, t),
+                Vec3::new(0.0, 1.0, -1.0 - t / 2.0),
+            ),
+            Mat4::IDENTITY,
+            white,
+        ),
+        object(
+            "left",
+            wall(Vec3::new(t, 2.0, 2.0), Vec3::new(-1.0 - t / 2.0, 1.0, 0.0)),
+            Mat4::IDENTITY,
+            red,
+        ),
+        object(
+            "right",
+            wall(Vec3::new(t, 2.0, 2.0), Vec3::new(1.0 + t / 2.0, 1.0, 0.0)),
+            Mat4::IDENTITY,
+            green,
+        ),
         object(
             "tall box",
             primitives::cuboid(Vec3::new(0.6, 1.2, 0.6)),
@@ -186,7 +231,8 @@ pub fn framed(name: String, mut objects: Vec<Object>) -> Scene {
     let camera = Camera {
         look_at: Vec3::new(0.0, height * 0.45, 0.0),
         position: Vec3::new(0.0, height * 0.45, 0.0)
-            + Vec3::new(0.45, 0.35, 1.0).normalize() * (radius * 1.25 / (22.5f32.to_radians().tan())),
+            + Vec3::new(0.45, 0.35, 1.0).normalize()
+                * (radius * 1.25 / (22.5f32.to_radians().tan())),
         up: Vec3::Y,
         fov_y_deg: 45.0,
         near: 0.02,
@@ -223,7 +269,8 @@ mod tests {
 
     #[test]
     fn framing_puts_the_mesh_on_the_floor_inside_a_2_unit_cube() {
-        let m = primitives::sphere(10.0, 16).transformed(Mat4::from_translation(Vec3::new(5.0, 5.0, 5.0)));
+        let m = primitives::sphere(10.0, 16)
+            .transformed(Mat4::from_translation(Vec3::new(5.0, 5.0, 5.0)));
         let s = framed(
             "ball".into(),
             vec![Object {

@@ -53,7 +53,12 @@ impl Camera {
     /// View to world space.
     pub fn camera_to_world(&self) -> Mat4 {
         let (r, u, b) = self.basis();
-        Mat4::from_cols(r.extend(0.0), u.extend(0.0), b.extend(0.0), self.position.extend(1.0))
+        Mat4::from_cols(
+            r.extend(0.0),
+            u.extend(0.0),
+            b.extend(0.0),
+            self.position.extend(1.0),
+        )
     }
 
     /// Reversed-Z infinite perspective for wgpu's [0, 1] depth range: depth 1
@@ -99,7 +104,7 @@ impl Camera {
                 self.fov_y_deg
             ));
         }
-        if !(self.near > 0.0) {
+        if self.near.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             return Err(format!("camera near = {} must be > 0", self.near));
         }
         Ok(())

@@ -15,7 +15,7 @@ pub mod scene_file;
 use std::path::Path;
 
 pub use camera::Camera;
-pub use environment::{Environment, EnvironmentSource, HdrImage, SkyParams};
+pub use environment::{Environment, EnvironmentSource, HdrImage, IrradianceSh, SkyParams};
 pub use error::SceneError;
 pub use glam::{Mat4, Vec2, Vec3, Vec4};
 pub use mesh::{Aabb, Material, Mesh, Object, Texture};

@@ -177,13 +177,15 @@ impl Mesh {
             }
             let [a, b, c] = [t[0], t[1], t[2]].map(|i| self.positions[i as usize]);
             let area2 = (b - a).cross(c - a).length_squared();
-            if !(a.is_finite() && b.is_finite() && c.is_finite()) || !(area2 > 0.0) || !area2.is_finite() {
+            let usable =
+                a.is_finite() && b.is_finite() && c.is_finite() && area2 > 0.0 && area2.is_finite();
+            if !usable {
                 report.dropped_triangles += 1;
                 continue;
             }
             kept.extend_from_slice(t);
         }
-        if self.indices.len() % 3 != 0 {
+        if !self.indices.len().is_multiple_of(3) {
             // A trailing partial triangle.
             report.dropped_triangles += 1;
         }
@@ -202,7 +204,8 @@ impl Mesh {
             self.normals = smooth_normals(&self.positions, &self.indices);
             report.recomputed_normals = true;
         }
-        if !self.uvs.is_empty() && (self.uvs.len() != n || !self.uvs.iter().all(|v| v.is_finite())) {
+        if !self.uvs.is_empty() && (self.uvs.len() != n || !self.uvs.iter().all(|v| v.is_finite()))
+        {
             self.uvs.clear();
             report.dropped_uvs = true;
         }
@@ -222,7 +225,11 @@ impl Mesh {
             }
         }
         Mesh {
-            positions: self.positions.iter().map(|&p| m.transform_point3(p)).collect(),
+            positions: self
+                .positions
+                .iter()
+                .map(|&p| m.transform_point3(p))
+                .collect(),
             normals: self
                 .normals
                 .iter()

@@ -63,11 +63,17 @@ pub fn sphere(radius: f32, segments: u32) -> Mesh {
         let theta = j as f32 / stacks as f32 * PI;
         for i in 0..=slices {
             let phi = i as f32 / slices as f32 * TAU;
-            let n = Vec3::new(theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin());
+            let n = Vec3::new(
+                theta.sin() * phi.cos(),
+                theta.cos(),
+                -theta.sin() * phi.sin(),
+            );
             mesh.positions.push(n * radius);
             mesh.normals.push(n);
-            mesh.uvs
-                .push(Vec2::new(i as f32 / slices as f32, j as f32 / stacks as f32));
+            mesh.uvs.push(Vec2::new(
+                i as f32 / slices as f32,
+                j as f32 / stacks as f32,
+            ));
         }
     }
     let row = slices + 1;
@@ -96,7 +102,10 @@ mod tests {
             let face = (b - a).cross(c - a);
             assert!(face.length() > 0.0);
             let n = mesh.normals[t[0] as usize];
-            assert!(face.normalize().dot(n) > 0.5, "winding disagrees with normal");
+            assert!(
+                face.normalize().dot(n) > 0.5,
+                "winding disagrees with normal"
+            );
         }
     }
 

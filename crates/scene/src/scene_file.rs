@@ -8,7 +8,7 @@ use serde::Deserialize;
 
 use crate::environment::{Environment, SkyParams};
 use crate::mesh::{Material, Object};
-use crate::{limits, loaders, primitives, Camera, PointLight, Scene, SceneError};
+use crate::{Camera, PointLight, Scene, SceneError, limits, loaders, primitives};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -90,7 +90,8 @@ pub fn load(path: &Path) -> Result<Scene, SceneError> {
         return Err(SceneError::too_large(path, "scene file is over 16 MiB"));
     }
     let bytes = std::fs::read(path).map_err(|e| SceneError::io(path, e))?;
-    let text = String::from_utf8(bytes).map_err(|_| SceneError::parse(path, "scene file is not UTF-8 text"))?;
+    let text = String::from_utf8(bytes)
+        .map_err(|_| SceneError::parse(path, "scene file is not UTF-8 text"))?;
     parse(&text, path)
 }
 
@@ -100,9 +101,19 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
     let file: SceneFile = toml::from_str(text).map_err(|e| {
         let line = e
             .span()
-            .map(|s| format!("line {}: ", text[..s.start.min(text.len())].matches('\n').count() + 1))
+            .map(|s| {
+                format!(
+                    "line {}: ",
+                    text[..s.start.min(text.len())].matches('\n').count() + 1
+                )
+            })
             .unwrap_or_default();
-        let message = e.message().lines().next().unwrap_or("invalid TOML").to_string();
+        let message = e
+            .message()
+            .lines()
+            .next()
+            .unwrap_or("invalid TOML")
+            .to_string();
         SceneError::parse(path, format!("{line}{message}"))
     })?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
@@ -119,25 +130,38 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
     if triangles > limits::MAX_TRIANGLES {
         return Err(SceneError::too_large(
             path,
-            format!("{triangles} triangles is over the budget of {}", limits::MAX_TRIANGLES),
+            format!(
+                "{triangles} triangles is over the budget of {}",
+                limits::MAX_TRIANGLES
+            ),
         ));
     }
 
     let mut lights = Vec::new();
     for (i, l) in file.lights.iter().enumerate() {
         if l.kind != "point" {
-            return Err(bad(format!("lights[{i}]: unknown type '{}' (known: point)", l.kind)));
+            return Err(bad(format!(
+                "lights[{i}]: unknown type '{}' (known: point)",
+                l.kind
+            )));
         }
         let light = PointLight {
             position: Vec3::from(l.position),
             color: Vec3::from(l.color.unwrap_or([1.0; 3])),
             intensity: l.intensity.unwrap_or(10.0),
         };
-        if !light.position.is_finite() || !light.color.is_finite() || light.color.min_element() < 0.0 {
-            return Err(bad(format!("lights[{i}]: position and color must be finite, color >= 0")));
+        if !light.position.is_finite()
+            || !light.color.is_finite()
+            || light.color.min_element() < 0.0
+        {
+            return Err(bad(format!(
+                "lights[{i}]: position and color must be finite, color >= 0"
+            )));
         }
         if !(light.intensity.is_finite() && light.intensity >= 0.0) {
-            return Err(bad(format!("lights[{i}]: intensity must be a finite number >= 0")));
+            return Err(bad(format!(
+                "lights[{i}]: intensity must be a finite number >= 0"
+            )));
         }
         lights.push(light);
     }
@@ -161,7 +185,9 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
             look_at: Vec3::from(c.look_at),
             up: Vec3::from(c.up.unwrap_or([0.0, 1.0, 0.0])),
             fov_y_deg: c.fov_y_deg.unwrap_or(45.0),
-            near: c.near.unwrap_or_else(|| default_near(&scene, Vec3::from(c.position))),
+            near: c
+                .near
+                .unwrap_or_else(|| default_near(&scene, Vec3::from(c.position))),
         },
         None => frame_camera(&scene),
     };
@@ -171,8 +197,14 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
         for (key, value) in table {
             let text = match value {
                 toml::Value::String(s) => s.clone(),
-                toml::Value::Integer(_) | toml::Value::Float(_) | toml::Value::Boolean(_) => value.to_string(),
-                _ => return Err(bad(format!("[ssdo] {key}: expected a number, boolean or string"))),
+                toml::Value::Integer(_) | toml::Value::Float(_) | toml::Value::Boolean(_) => {
+                    value.to_string()
+                }
+                _ => {
+                    return Err(bad(format!(
+                        "[ssdo] {key}: expected a number, boolean or string"
+                    )));
+                }
             };
             scene.parameters.push((key.clone(), text));
         }
@@ -180,7 +212,11 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
     Ok(scene)
 }
 
-fn build_environment(e: &EnvironmentDesc, dir: &Path, path: &Path) -> Result<Environment, SceneError> {
+fn build_environment(
+    e: &EnvironmentDesc,
+    dir: &Path,
+    path: &Path,
+) -> Result<Environment, SceneError> {
     let bad = |m: &str| SceneError::invalid(path, format!("[environment] {m}"));
     let given = [e.uniform.is_some(), e.file.is_some(), e.sky.is_some()];
     if given.iter().filter(|g| **g).count() > 1 {
@@ -219,9 +255,18 @@ fn build_environment(e: &EnvironmentDesc, dir: &Path, path: &Path) -> Result<Env
     Ok(env)
 }
 
-fn build_object(desc: &ObjectDesc, index: usize, dir: &Path, path: &Path) -> Result<Vec<Object>, SceneError> {
-    let name = desc.name.clone().unwrap_or_else(|| format!("{} {index}", desc.shape));
-    let bad = |m: String| SceneError::invalid(path, format!("objects[{index}] ({}): {m}", desc.shape));
+fn build_object(
+    desc: &ObjectDesc,
+    index: usize,
+    dir: &Path,
+    path: &Path,
+) -> Result<Vec<Object>, SceneError> {
+    let name = desc
+        .name
+        .clone()
+        .unwrap_or_else(|| format!("{} {index}", desc.shape));
+    let bad =
+        |m: String| SceneError::invalid(path, format!("objects[{index}] ({}): {m}", desc.shape));
     let not_for = |key: &str, present: bool| -> Result<(), SceneError> {
         if present {
             Err(bad(format!("'{key}' does not apply to this shape")))
@@ -272,7 +317,10 @@ fn build_object(desc: &ObjectDesc, index: usize, dir: &Path, path: &Path) -> Res
             if size.len() != 3 || !positive(&size) {
                 return Err(bad("size must be [x, y, z], all > 0".into()));
             }
-            vec![(primitives::cuboid(Vec3::new(size[0], size[1], size[2])), material.clone())]
+            vec![(
+                primitives::cuboid(Vec3::new(size[0], size[1], size[2])),
+                material.clone(),
+            )]
         }
         "sphere" => {
             not_for("size", desc.size.is_some())?;
@@ -313,13 +361,19 @@ fn build_object(desc: &ObjectDesc, index: usize, dir: &Path, path: &Path) -> Res
                 .collect()
         }
         other => {
-            return Err(bad(format!("unknown shape '{other}' (known: plane, box, sphere, mesh)")));
+            return Err(bad(format!(
+                "unknown shape '{other}' (known: plane, box, sphere, mesh)"
+            )));
         }
     }
     .into_iter()
     .enumerate()
     .map(|(k, (mesh, material))| Object {
-        name: if k == 0 { name.clone() } else { format!("{name} #{k}") },
+        name: if k == 0 {
+            name.clone()
+        } else {
+            format!("{name} #{k}")
+        },
         mesh: mesh.transformed(transform),
         material,
     })
@@ -355,7 +409,11 @@ fn object_transform(desc: &ObjectDesc) -> Result<Mat4, String> {
 
 fn resolve(dir: &Path, p: &str) -> PathBuf {
     let p = Path::new(p);
-    if p.is_absolute() { p.to_path_buf() } else { dir.join(p) }
+    if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        dir.join(p)
+    }
 }
 
 /// A near plane a thousandth of the way across the scene from the eye, so
@@ -440,7 +498,10 @@ radius = 0.5
         assert_eq!(s.camera.fov_y_deg, 45.0);
         assert_eq!(
             s.parameters,
-            vec![("radius".to_string(), "0.5".to_string()), ("samples".to_string(), "16".to_string())]
+            vec![
+                ("radius".to_string(), "0.5".to_string()),
+                ("samples".to_string(), "16".to_string())
+            ]
         );
         // The box was rotated 90 degrees about Y: its 1 x 2 x 1 size stays.
         let b = s.objects[1].mesh.bounds();
@@ -471,26 +532,59 @@ radius = 0.5
     #[test]
     fn invalid_files_give_one_line_errors_that_name_the_problem() {
         let cases = [
-            ("[camera]\nposition = [0,0,0]\nlook_at = [0,0,-1]\nzoom = 2\n[[objects]]\nshape = \"box\"\n", "zoom"),
+            (
+                "[camera]\nposition = [0,0,0]\nlook_at = [0,0,-1]\nzoom = 2\n[[objects]]\nshape = \"box\"\n",
+                "zoom",
+            ),
             ("[[objects]]\nshape = \"torus\"\n", "torus"),
             ("[[objects]]\nshape = \"box\"\nsize = [1.0, 2.0]\n", "size"),
             ("[[objects]]\nshape = \"box\"\nradius = 1.0\n", "radius"),
-            ("[[objects]]\nshape = \"sphere\"\nradius = \"big\"\n", "line 3"),
+            (
+                "[[objects]]\nshape = \"sphere\"\nradius = \"big\"\n",
+                "line 3",
+            ),
             ("[[objects]]\nshape = \"mesh\"\n", "path"),
-            ("[[objects]]\nshape = \"box\"\nalbedo = [2.0, 0.0, 0.0]\n", "albedo"),
-            ("[[lights]]\ntype = \"spot\"\nposition = [0,1,0]\n[[objects]]\nshape = \"box\"\n", "spot"),
-            ("[environment]\nuniform = [1,1,1]\nsky = {}\n[[objects]]\nshape = \"box\"\n", "only one"),
-            ("[camera]\nposition = [0,0,0]\nlook_at = [0,0,0]\n[[objects]]\nshape = \"box\"\n", "same point"),
-            ("[camera]\nposition = [0,0,1]\nlook_at = [0,0,0]\nfov_y_deg = 0.0\n[[objects]]\nshape = \"box\"\n", "fov"),
+            (
+                "[[objects]]\nshape = \"box\"\nalbedo = [2.0, 0.0, 0.0]\n",
+                "albedo",
+            ),
+            (
+                "[[lights]]\ntype = \"spot\"\nposition = [0,1,0]\n[[objects]]\nshape = \"box\"\n",
+                "spot",
+            ),
+            (
+                "[environment]\nuniform = [1,1,1]\nsky = {}\n[[objects]]\nshape = \"box\"\n",
+                "only one",
+            ),
+            (
+                "[camera]\nposition = [0,0,0]\nlook_at = [0,0,0]\n[[objects]]\nshape = \"box\"\n",
+                "same point",
+            ),
+            (
+                "[camera]\nposition = [0,0,1]\nlook_at = [0,0,0]\nfov_y_deg = 0.0\n[[objects]]\nshape = \"box\"\n",
+                "fov",
+            ),
             ("", "no objects"),
             ("[[objects]\nshape = \"box\"\n", "line 1"),
-            ("[environment]\nsky = { sun_elevation_deg = 100.0 }\n[[objects]]\nshape = \"box\"\n", "elevation"),
-            ("[ssdo]\nsamples = [1, 2]\n[[objects]]\nshape = \"box\"\n", "samples"),
+            (
+                "[environment]\nsky = { sun_elevation_deg = 100.0 }\n[[objects]]\nshape = \"box\"\n",
+                "elevation",
+            ),
+            (
+                "[ssdo]\nsamples = [1, 2]\n[[objects]]\nshape = \"box\"\n",
+                "samples",
+            ),
         ];
         for (text, needle) in cases {
             let e = error_of(text);
-            assert!(e.contains(needle), "error {e:?} does not mention {needle:?}");
-            assert!(e.starts_with("test.toml"), "error {e:?} does not name the file");
+            assert!(
+                e.contains(needle),
+                "error {e:?} does not mention {needle:?}"
+            );
+            assert!(
+                e.starts_with("test.toml"),
+                "error {e:?} does not name the file"
+            );
             assert!(!e.contains('\n'), "error is not one line: {e:?}");
         }
     }

@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use glam::{Vec2, Vec3};
 
-pub use sh::{sh9_basis, IrradianceSh};
+pub use sh::{IrradianceSh, sh9_basis};
 pub use sky::SkyParams;
 
 /// A linear RGB float image, row 0 at the top.
@@ -159,7 +159,11 @@ pub fn dir_to_equirect(d: Vec3) -> Vec2 {
 pub fn equirect_to_dir(uv: Vec2) -> Vec3 {
     let phi = (uv.x - 0.5) * std::f32::consts::TAU;
     let theta = uv.y * std::f32::consts::PI;
-    Vec3::new(theta.sin() * phi.sin(), theta.cos(), -theta.sin() * phi.cos())
+    Vec3::new(
+        theta.sin() * phi.sin(),
+        theta.cos(),
+        -theta.sin() * phi.cos(),
+    )
 }
 
 /// World direction to (layer, uv) of a cube map laid out as
@@ -186,7 +190,10 @@ pub fn dir_to_cube(world: Vec3) -> (usize, Vec2) {
         (5, -d.x, -d.y, a.z)
     };
     let ma = ma.max(1e-30);
-    (face, Vec2::new(0.5 * (sc / ma + 1.0), 0.5 * (tc / ma + 1.0)))
+    (
+        face,
+        Vec2::new(0.5 * (sc / ma + 1.0), 0.5 * (tc / ma + 1.0)),
+    )
 }
 
 /// Inverse of [`dir_to_cube`] (not normalised).
@@ -227,7 +234,11 @@ mod tests {
             assert_eq!(f, i);
             assert!((uv - Vec2::splat(0.5)).length() < 1e-6);
         }
-        for d in [Vec3::new(0.3, 0.5, -0.8), Vec3::new(-0.9, -0.1, 0.4), Vec3::new(0.1, -0.9, 0.2)] {
+        for d in [
+            Vec3::new(0.3, 0.5, -0.8),
+            Vec3::new(-0.9, -0.1, 0.4),
+            Vec3::new(0.1, -0.9, 0.2),
+        ] {
             let d = d.normalize();
             let (f, uv) = dir_to_cube(d);
             assert!((cube_to_dir(f, uv).normalize() - d).length() < 1e-5);

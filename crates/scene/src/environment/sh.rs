@@ -4,7 +4,7 @@ use std::f32::consts::PI;
 
 use glam::{Vec2, Vec3};
 
-use super::{cube_to_dir, equirect_to_dir, Environment, EnvironmentSource};
+use super::{Environment, EnvironmentSource, cube_to_dir, equirect_to_dir};
 
 /// The 9 real SH basis functions at unit direction `d`, in the order
 /// (0,0), (1,-1), (1,0), (1,1), (2,-2), (2,-1), (2,0), (2,1), (2,2).
@@ -81,7 +81,8 @@ pub(super) fn project(env: &Environment) -> IrradianceSh {
                 let n = img.width;
                 for y in 0..n {
                     for x in 0..n {
-                        let uv = Vec2::new((x as f32 + 0.5) / n as f32, (y as f32 + 0.5) / n as f32);
+                        let uv =
+                            Vec2::new((x as f32 + 0.5) / n as f32, (y as f32 + 0.5) / n as f32);
                         let solid_angle = cube_texel_solid_angle(x, y, n);
                         add(cube_to_dir(f, uv).normalize(), img.texel(x, y), solid_angle);
                     }
@@ -115,7 +116,7 @@ fn cube_texel_solid_angle(x: u32, y: u32, n: u32) -> f32 {
 mod tests {
     use std::sync::Arc;
 
-    use super::super::{EnvironmentSource, HdrImage, CUBE_FACE_NAMES};
+    use super::super::{CUBE_FACE_NAMES, EnvironmentSource, HdrImage};
     use super::*;
 
     fn env(source: EnvironmentSource) -> Environment {
@@ -158,7 +159,10 @@ mod tests {
         let pixels = (0..w * h)
             .map(|i| if (i / w) < h / 2 { [1.0; 3] } else { [0.0; 3] })
             .collect();
-        let e = env(EnvironmentSource::Equirect(Arc::new(HdrImage::new(w, h, pixels)))).irradiance_sh();
+        let e = env(EnvironmentSource::Equirect(Arc::new(HdrImage::new(
+            w, h, pixels,
+        ))))
+        .irradiance_sh();
         assert!((e.irradiance(Vec3::Y).x - PI).abs() < 0.1 * PI);
         assert!(e.irradiance(-Vec3::Y).x.abs() < 0.1 * PI);
         assert!((e.irradiance(Vec3::X).x - PI / 2.0).abs() < 0.02);

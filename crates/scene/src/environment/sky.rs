@@ -6,7 +6,7 @@
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
-use super::{equirect_to_dir, HdrImage};
+use super::{HdrImage, equirect_to_dir};
 
 /// Parameters of the procedural sky.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -71,7 +71,10 @@ impl SkyParams {
             .into_par_iter()
             .map(|i| {
                 let (x, y) = (i % width, i / width);
-                let uv = Vec2::new((x as f32 + 0.5) / width as f32, (y as f32 + 0.5) / height as f32);
+                let uv = Vec2::new(
+                    (x as f32 + 0.5) / width as f32,
+                    (y as f32 + 0.5) / height as f32,
+                );
                 self.radiance(equirect_to_dir(uv)).to_array()
             })
             .collect();
@@ -79,7 +82,8 @@ impl SkyParams {
     }
 
     pub fn validate(&self) -> Result<(), String> {
-        if !(self.sun_elevation_deg.is_finite() && (-90.0..=90.0).contains(&self.sun_elevation_deg)) {
+        if !(self.sun_elevation_deg.is_finite() && (-90.0..=90.0).contains(&self.sun_elevation_deg))
+        {
             return Err(format!(
                 "sky sun_elevation_deg = {} is outside [-90, 90]",
                 self.sun_elevation_deg
@@ -89,7 +93,10 @@ impl SkyParams {
             return Err("sky sun_azimuth_deg must be a finite number".into());
         }
         if !(self.sun_strength.is_finite() && self.sun_strength >= 0.0) {
-            return Err(format!("sky sun_strength = {} must be >= 0", self.sun_strength));
+            return Err(format!(
+                "sky sun_strength = {} must be >= 0",
+                self.sun_strength
+            ));
         }
         Ok(())
     }

@@ -5,19 +5,25 @@
 
 use std::path::Path;
 
+use crate::SceneError;
 use crate::environment::EnvironmentSource;
 use crate::mesh::{Material, Object};
-use crate::SceneError;
 
 /// Loads a mesh file as objects in the file's own coordinates (glTF node
 /// transforms applied). `default_material` is used where the file has none.
 pub fn load_mesh_file(path: &Path, default_material: &Material) -> Result<Vec<Object>, SceneError> {
     let _ = default_material;
-    Err(SceneError::invalid(path, "mesh loading is not available yet"))
+    Err(SceneError::invalid(
+        path,
+        "mesh loading is not available yet",
+    ))
 }
 
 /// Loads an environment: an equirectangular `.hdr` or `.exr` panorama, or a
 /// folder holding six cube faces (see [`crate::environment::CUBE_FACE_NAMES`]).
 pub fn load_environment(path: &Path) -> Result<EnvironmentSource, SceneError> {
-    Err(SceneError::invalid(path, "environment loading is not available yet"))
+    Err(SceneError::invalid(
+        path,
+        "environment loading is not available yet",
+    ))
 }

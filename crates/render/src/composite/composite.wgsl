@@ -1,0 +1,137 @@
+// Pass 8, composite: the chosen view as linear HDR, and exposed, filmic
+// tonemapped and sRGB-encoded for display and PNG.
+
+@group(1) @binding(0) var depth_tex: texture_depth_2d;
+@group(1) @binding(1) var normal_tex: texture_2d<f32>;
+@group(1) @binding(2) var albedo_tex: texture_2d<f32>;
+@group(1) @binding(3) var light_diffuse_tex: texture_2d<f32>;
+@group(1) @binding(4) var light_specular_tex: texture_2d<f32>;
+@group(1) @binding(5) var direct_raw_tex: texture_2d<f32>;
+@group(1) @binding(6) var direct_tex: texture_2d<f32>;
+@group(1) @binding(7) var indirect_raw_tex: texture_2d<f32>;
+@group(1) @binding(8) var indirect_tex: texture_2d<f32>;
+@group(1) @binding(9) var sky_tex: texture_2d<f32>;
+
+// View indices, in the order of View::ALL.
+const VIEW_FINAL: u32 = 0u;
+const VIEW_ALBEDO: u32 = 1u;
+const VIEW_NORMAL: u32 = 2u;
+const VIEW_DEPTH: u32 = 3u;
+const VIEW_LIGHT: u32 = 4u;
+const VIEW_DIRECT: u32 = 5u;
+const VIEW_DIRECT_RAW: u32 = 6u;
+const VIEW_INDIRECT: u32 = 7u;
+const VIEW_INDIRECT_RAW: u32 = 8u;
+const VIEW_AMBIENT: u32 = 9u;
+const VIEW_SKY: u32 = 10u;
+
+@vertex
+fn vs_main(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
+    // One triangle covering the screen.
+    let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
+    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
+fn indirect_enabled() -> bool {
+    return frame.ssdo2.z > 0.5;
+}
+
+// The linear value of the chosen view at pixel p.
+fn view_value(p: vec2<i32>) -> vec3<f32> {
+    let depth = textureLoad(depth_tex, p, 0);
+    let geometry = has_geometry(depth);
+    let view = frame.counts.z;
+    if view == VIEW_SKY {
+        return textureLoad(sky_tex, p, 0).rgb;
+    }
+    if !geometry {
+        if view == VIEW_FINAL {
+            return textureLoad(sky_tex, p, 0).rgb;
+        }
+        return vec3<f32>(0.0);
+    }
+    let albedo = textureLoad(albedo_tex, p, 0).rgb;
+    let light = textureLoad(light_diffuse_tex, p, 0).rgb + textureLoad(light_specular_tex, p, 0).rgb;
+    let direct = textureLoad(direct_tex, p, 0).rgb;
+    var indirect = vec3<f32>(0.0);
+    if indirect_enabled() {
+        indirect = textureLoad(indirect_tex, p, 0).rgb;
+    }
+    switch view {
+        case VIEW_ALBEDO: { return albedo; }
+        case VIEW_NORMAL: { return textureLoad(normal_tex, p, 0).xyz; }
+        case VIEW_DEPTH: { return vec3<f32>(-view_z_from_depth(depth)); }
+        case VIEW_LIGHT: { return light; }
+        case VIEW_DIRECT: { return direct; }
+        case VIEW_DIRECT_RAW: { return textureLoad(direct_raw_tex, p, 0).rgb * albedo; }
+        case VIEW_INDIRECT: { return indirect; }
+        case VIEW_INDIRECT_RAW: {
+            if indirect_enabled() {
+                return textureLoad(indirect_raw_tex, p, 0).rgb * albedo;
+            }
+            return vec3<f32>(0.0);
+        }
+        case VIEW_AMBIENT: { return direct + indirect; }
+        default: { return light + direct + indirect; }
+    }
+}
+
+// ACES filmic curve, Narkowicz's fit.
+fn tonemap(x: vec3<f32>) -> vec3<f32> {
+    return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), vec3<f32>(0.0), vec3<f32>(1.0));
+}
+
+fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
+    return select(pow((c + 0.055) / 1.055, vec3<f32>(2.4)), c / 12.92, c <= vec3<f32>(0.04045));
+}
+
+fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
+    return select(1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055, c * 12.92, c <= vec3<f32>(0.0031308));
+}
+
+// Display colour in linear terms: the sRGB target (or the manual encode
+// below) turns it into sRGB bytes.
+fn display_value(p: vec2<i32>, v: vec3<f32>) -> vec3<f32> {
+    let view = frame.counts.z;
+    var shown: vec3<f32>;
+    if view == VIEW_ALBEDO {
+        shown = clamp(v, vec3<f32>(0.0), vec3<f32>(1.0));
+    } else if view == VIEW_NORMAL {
+        // Stored bytes are n · ½ + ½, so undo the sRGB encode to come.
+        shown = srgb_to_linear(clamp(v * 0.5 + 0.5, vec3<f32>(0.0), vec3<f32>(1.0)));
+        if !has_geometry(textureLoad(depth_tex, p, 0)) {
+            shown = vec3<f32>(0.0);
+        }
+    } else if view == VIEW_DEPTH {
+        // Near is white, the far end of the scene black.
+        let g = select(0.0, clamp(1.0 - v.x / frame.scale.w, 0.0, 1.0), v.x > 0.0);
+        shown = srgb_to_linear(vec3<f32>(g));
+    } else {
+        shown = tonemap(max(v, vec3<f32>(0.0)) * frame.scale.z);
+    }
+    if frame.ssdo2.w > 0.5 {
+        return linear_to_srgb(shown);
+    }
+    return shown;
+}
+
+@fragment
+fn fs_display(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(frag.xy);
+    return vec4<f32>(display_value(p, view_value(p)), 1.0);
+}
+
+struct HdrOut {
+    @location(0) display: vec4<f32>,
+    @location(1) hdr: vec4<f32>,
+};
+
+@fragment
+fn fs_display_hdr(@builtin(position) frag: vec4<f32>) -> HdrOut {
+    let p = vec2<i32>(frag.xy);
+    let v = view_value(p);
+    var out: HdrOut;
+    out.display = vec4<f32>(display_value(p, v), 1.0);
+    out.hdr = vec4<f32>(v, 1.0);
+    return out;
+}

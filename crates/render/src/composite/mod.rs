@@ -1,0 +1,123 @@
+//! Pass 8, composite: the chosen view, linear (for EXR) and tonemapped for
+//! display.
+
+use crate::recorder::Recorder;
+use crate::targets::{FrameTargets, HDR_OUTPUT_FORMAT};
+use crate::util;
+
+pub struct CompositePass {
+    layout: wgpu::BindGroupLayout,
+    display: wgpu::RenderPipeline,
+    display_hdr: wgpu::RenderPipeline,
+    pub display_format: wgpu::TextureFormat,
+}
+
+impl CompositePass {
+    pub fn new(
+        device: &wgpu::Device,
+        frame_layout: &wgpu::BindGroupLayout,
+        display_format: wgpu::TextureFormat,
+    ) -> Self {
+        let mut entries = vec![util::depth_texture(0)];
+        entries.extend((1..10).map(util::float_texture));
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("composite"),
+            entries: &entries,
+        });
+        let module = util::shader(device, "composite", include_str!("composite.wgsl"));
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("composite"),
+            bind_group_layouts: &[Some(frame_layout), Some(&layout)],
+            ..Default::default()
+        });
+        let pipeline = |entry: &str, targets: &[Option<wgpu::ColorTargetState>]| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("composite"),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: Default::default(),
+                depth_stencil: None,
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    targets,
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        CompositePass {
+            display: pipeline("fs_display", &[Some(display_format.into())]),
+            display_hdr: pipeline(
+                "fs_display_hdr",
+                &[Some(display_format.into()), Some(HDR_OUTPUT_FORMAT.into())],
+            ),
+            layout,
+            display_format,
+        }
+    }
+
+    pub fn bind(&self, device: &wgpu::Device, t: &FrameTargets) -> wgpu::BindGroup {
+        let g = &t.gbuffer;
+        util::texture_bind_group(
+            device,
+            "composite",
+            &self.layout,
+            &[
+                &g.depth.view,
+                &g.normal.view,
+                &g.albedo.view,
+                &t.light_diffuse.view,
+                &t.light_specular.view,
+                &t.direct_raw.view,
+                &t.direct.view,
+                &t.indirect_raw.view,
+                &t.indirect.view,
+                &t.sky.view,
+            ],
+        )
+    }
+
+    /// Draws the view into `display` (and the linear value into `hdr`).
+    pub fn record(
+        &self,
+        rec: &mut Recorder,
+        frame: &wgpu::BindGroup,
+        bind: &wgpu::BindGroup,
+        display: &wgpu::TextureView,
+        hdr: Option<&wgpu::TextureView>,
+    ) {
+        let attach = |view| {
+            Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })
+        };
+        let mut targets = vec![attach(display)];
+        if let Some(h) = hdr {
+            targets.push(attach(h));
+        }
+        rec.render("composite", &targets, None, |pass| {
+            pass.set_pipeline(if hdr.is_some() {
+                &self.display_hdr
+            } else {
+                &self.display
+            });
+            pass.set_bind_group(0, frame, &[]);
+            pass.set_bind_group(1, bind, &[]);
+            pass.draw(0..3, 0..1);
+        });
+    }
+}

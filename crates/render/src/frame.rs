@@ -1,0 +1,372 @@
+//! The frame: every GPU resource of a scene at one size, and
+//! [`Renderer::record_frame`], which records DESIGN.md's pass table.
+
+use glam::Vec3;
+use ssdo_scene::{Camera, Environment, Scene};
+
+use crate::blur::{BlurBindings, BlurGeometry, BlurPass};
+use crate::composite::CompositePass;
+use crate::device::Gpu;
+use crate::env::EnvironmentGpu;
+use crate::gbuffer::GeometryPass;
+use crate::lighting::LightingPass;
+use crate::recorder::{PassTime, Recorder, Timing};
+use crate::samples;
+use crate::scene_gpu::{self, SceneGpu};
+use crate::settings::{Method, Settings, View};
+use crate::shared::{self, FrameBindings};
+use crate::sky::SkyPass;
+use crate::ssao::AmbientPasses;
+use crate::ssdo::{SsdoBindings, SsdoInputs, SsdoPasses};
+use crate::targets::FrameTargets;
+use crate::uniforms::{self, FrameInputs, FrameUniforms};
+
+/// Why a frame cannot be set up.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FrameError {
+    Size { width: u32, height: u32, max: u32 },
+}
+
+impl std::fmt::Display for FrameError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FrameError::Size { width, height, max } => write!(
+                f,
+                "image size {width}x{height} is not possible: width and height must be between 1 and {max} on this adapter"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for FrameError {}
+
+/// Checks a frame size against the adapter's limits.
+pub fn check_size(device: &wgpu::Device, width: u32, height: u32) -> Result<(), FrameError> {
+    let max = device.limits().max_texture_dimension_2d;
+    if width == 0 || height == 0 || width > max || height > max {
+        return Err(FrameError::Size { width, height, max });
+    }
+    Ok(())
+}
+
+/// Per-size bind groups of the passes.
+struct PassBindings {
+    lighting: wgpu::BindGroup,
+    ssdo: SsdoBindings,
+    ambient: wgpu::BindGroup,
+    blur_direct: BlurBindings,
+    blur_indirect: BlurBindings,
+    sky: wgpu::BindGroup,
+    composite: wgpu::BindGroup,
+}
+
+pub struct Renderer {
+    frame_layout: wgpu::BindGroupLayout,
+    material_layout: wgpu::BindGroupLayout,
+    geometry: GeometryPass,
+    lighting: LightingPass,
+    ssdo: SsdoPasses,
+    ambient: AmbientPasses,
+    blur: BlurPass,
+    sky: SkyPass,
+    composite: CompositePass,
+    scene: SceneGpu,
+    env: EnvironmentGpu,
+    frame: FrameBindings,
+    targets: FrameTargets,
+    binds: PassBindings,
+    settings: Settings,
+    lights: Vec<ssdo_scene::PointLight>,
+    bounds: ssdo_scene::Aabb,
+}
+
+impl Renderer {
+    /// Uploads `scene` and builds every pass for `width` x `height` frames
+    /// displayed in `display_format`.
+    pub fn new(
+        gpu: &Gpu,
+        scene: &Scene,
+        settings: &Settings,
+        width: u32,
+        height: u32,
+        display_format: wgpu::TextureFormat,
+    ) -> Result<Renderer, FrameError> {
+        let device = &gpu.device;
+        check_size(device, width, height)?;
+        let frame_layout = shared::frame_layout(device);
+        let material_layout = scene_gpu::material_layout(device);
+        let env = EnvironmentGpu::new(device, &gpu.queue, &scene.environment);
+        let frame = FrameBindings::new(
+            device,
+            &frame_layout,
+            &env,
+            &samples::sample_sets(settings.samples),
+            &light_buffer(&scene.lights),
+        );
+        let targets = FrameTargets::new(device, width, height);
+        let lighting = LightingPass::new(device, &frame_layout);
+        let ssdo = SsdoPasses::new(device, &frame_layout);
+        let ambient = AmbientPasses::new(device, &frame_layout);
+        let blur = BlurPass::new(device, &frame_layout);
+        let sky = SkyPass::new(device, &frame_layout);
+        let composite = CompositePass::new(device, &frame_layout, display_format);
+        let binds = bind_passes(
+            device, &targets, &lighting, &ssdo, &ambient, &blur, &sky, &composite,
+        );
+        Ok(Renderer {
+            geometry: GeometryPass::new(device, &frame_layout, &material_layout),
+            scene: SceneGpu::new(device, &gpu.queue, &material_layout, scene),
+            lighting,
+            ssdo,
+            ambient,
+            blur,
+            sky,
+            composite,
+            env,
+            frame,
+            targets,
+            binds,
+            settings: *settings,
+            lights: scene.lights.clone(),
+            bounds: scene.bounds(),
+            frame_layout,
+            material_layout,
+        })
+    }
+
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    pub fn targets(&self) -> &FrameTargets {
+        &self.targets
+    }
+
+    pub fn environment(&self) -> &EnvironmentGpu {
+        &self.env
+    }
+
+    /// Changes parameters; the sample sets are rebuilt when N changes.
+    pub fn set_settings(&mut self, gpu: &Gpu, settings: &Settings) {
+        let rebuild = settings.samples != self.settings.samples;
+        self.settings = *settings;
+        if rebuild {
+            self.rebuild_frame_bindings(gpu);
+        }
+    }
+
+    /// Replaces the environment (cube map, mips and SH).
+    pub fn set_environment(&mut self, gpu: &Gpu, env: &Environment) {
+        self.env = EnvironmentGpu::new(&gpu.device, &gpu.queue, env);
+        self.rebuild_frame_bindings(gpu);
+    }
+
+    /// Replaces the scene's geometry, lights and environment.
+    pub fn set_scene(&mut self, gpu: &Gpu, scene: &Scene) {
+        self.scene = SceneGpu::new(&gpu.device, &gpu.queue, &self.material_layout, scene);
+        self.lights = scene.lights.clone();
+        self.bounds = scene.bounds();
+        self.set_environment(gpu, &scene.environment);
+    }
+
+    fn rebuild_frame_bindings(&mut self, gpu: &Gpu) {
+        self.frame = FrameBindings::new(
+            &gpu.device,
+            &self.frame_layout,
+            &self.env,
+            &samples::sample_sets(self.settings.samples),
+            &light_buffer(&self.lights),
+        );
+    }
+
+    /// Resizes every target.
+    pub fn resize(&mut self, gpu: &Gpu, width: u32, height: u32) -> Result<(), FrameError> {
+        check_size(&gpu.device, width, height)?;
+        if (width, height) == (self.targets.width, self.targets.height) {
+            return Ok(());
+        }
+        self.targets = FrameTargets::new(&gpu.device, width, height);
+        self.binds = bind_passes(
+            &gpu.device,
+            &self.targets,
+            &self.lighting,
+            &self.ssdo,
+            &self.ambient,
+            &self.blur,
+            &self.sky,
+            &self.composite,
+        );
+        Ok(())
+    }
+
+    /// Renders one frame seen by `camera` into `display` (a texture of the
+    /// display format and the frame's size) and, with `hdr`, the linear view
+    /// into `targets().hdr`. Returns the pass times when timing.
+    pub fn render(
+        &mut self,
+        gpu: &Gpu,
+        camera: &Camera,
+        view: View,
+        display: &wgpu::TextureView,
+        hdr: bool,
+        timing: Timing,
+    ) -> Vec<PassTime> {
+        self.upload_frame_uniforms(gpu, camera, view);
+        let mut rec = Recorder::new(&gpu.device, &gpu.queue, timing);
+        let hdr_view = hdr.then_some(&self.targets.hdr.view);
+        self.record_frame(&mut rec, display, hdr_view);
+        rec.finish()
+    }
+
+    fn upload_frame_uniforms(&self, gpu: &Gpu, camera: &Camera, view: View) {
+        let view_matrix = camera.view_matrix();
+        let max_depth = bounds_corners(&self.bounds)
+            .map(|c| -view_matrix.transform_point3(c).z)
+            .into_iter()
+            .fold(camera.near, f32::max);
+        let u = FrameUniforms::new(&FrameInputs {
+            camera,
+            width: self.targets.width,
+            height: self.targets.height,
+            settings: &self.settings,
+            view,
+            irradiance: &self.env.irradiance,
+            env_face_size: self.env.face_size,
+            env_mip_levels: self.env.mip_levels,
+            light_count: self.lights.len() as u32,
+            max_depth,
+            manual_srgb: !self.composite.display_format.is_srgb(),
+        });
+        gpu.queue
+            .write_buffer(&self.frame.uniforms, 0, bytemuck::bytes_of(&u));
+        if !self.lights.is_empty() {
+            let lights = uniforms::lights_in_view(&self.lights, view_matrix);
+            gpu.queue
+                .write_buffer(&self.frame.lights, 0, bytemuck::cast_slice(&lights));
+        }
+    }
+
+    /// The pass table of DESIGN.md section 1, in order.
+    fn record_frame(
+        &self,
+        rec: &mut Recorder,
+        display: &wgpu::TextureView,
+        hdr: Option<&wgpu::TextureView>,
+    ) {
+        let size = (self.targets.width, self.targets.height);
+        let (f, b, s) = (&self.frame.bind_group, &self.binds, &self.settings);
+
+        // 1 geometry: meshes → depth, normal, albedo
+        self.geometry
+            .record(rec, f, &self.scene, &self.targets.gbuffer);
+        // 2 lighting: G-buffer, lights → light
+        self.lighting.record(rec, f, &b.lighting, size);
+        match s.method {
+            Method::Ssdo => {
+                // 3 SSDO direct: G-buffer, environment → direct-raw
+                self.ssdo.record_direct(rec, f, &b.ssdo, size);
+                // 4 blur direct: direct-raw, G-buffer → direct
+                self.blur
+                    .record(rec, "blur-direct", f, &b.blur_direct, s.blur, size);
+                if s.indirect {
+                    // 5 SSDO indirect: G-buffer, light + direct → indirect-raw
+                    self.ssdo.record_indirect(rec, f, &b.ssdo, size);
+                    // 6 blur indirect: indirect-raw, G-buffer → indirect
+                    self.blur
+                        .record(rec, "blur-indirect", f, &b.blur_indirect, s.blur, size);
+                }
+            }
+            Method::Ssao => {
+                // 3-6 replaced: SSAO × irradiance → direct-raw, blurred → direct
+                self.ambient.record_ssao(rec, f, &b.ambient, size);
+                self.blur
+                    .record(rec, "blur-ssao", f, &b.blur_direct, s.blur, size);
+            }
+            Method::None => {
+                // 3-6 replaced: unoccluded irradiance → direct-raw → direct
+                self.ambient.record_unoccluded(rec, f, &b.ambient, size);
+                self.blur
+                    .record(rec, "modulate", f, &b.blur_direct, false, size);
+            }
+        }
+        // 7 sky: environment where no geometry is → sky
+        self.sky.record(rec, f, &b.sky, size);
+        // 8 composite: everything → the chosen view, HDR and display
+        self.composite.record(rec, f, &b.composite, display, hdr);
+    }
+
+    /// GPU memory of the frame's render targets, bytes.
+    pub fn target_bytes(&self) -> u64 {
+        self.targets.bytes()
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn bind_passes(
+    device: &wgpu::Device,
+    t: &FrameTargets,
+    lighting: &LightingPass,
+    ssdo: &SsdoPasses,
+    ambient: &AmbientPasses,
+    blur: &BlurPass,
+    sky: &SkyPass,
+    composite: &CompositePass,
+) -> PassBindings {
+    let g = &t.gbuffer;
+    let geometry = BlurGeometry {
+        depth: &g.depth.view,
+        normal: &g.normal.view,
+        albedo: &g.albedo.view,
+    };
+    PassBindings {
+        lighting: lighting.bind(device, t),
+        ssdo: ssdo.bind(
+            device,
+            &SsdoInputs {
+                depth: &g.depth.view,
+                normal: &g.normal.view,
+                direct_raw: &t.direct_raw.view,
+                light_diffuse: &t.light_diffuse.view,
+                direct: &t.direct.view,
+                indirect_raw: &t.indirect_raw.view,
+            },
+        ),
+        ambient: ambient.bind(device, &g.depth.view, &g.normal.view, &t.direct_raw.view),
+        blur_direct: blur.bind(
+            device,
+            &geometry,
+            &t.direct_raw.view,
+            &t.blur_scratch.view,
+            &t.direct.view,
+        ),
+        blur_indirect: blur.bind(
+            device,
+            &geometry,
+            &t.indirect_raw.view,
+            &t.blur_scratch.view,
+            &t.indirect.view,
+        ),
+        sky: sky.bind(device, &g.depth.view, &t.sky.view),
+        composite: composite.bind(device, t),
+    }
+}
+
+/// Initial contents of the light buffer (positions are rewritten each frame
+/// in view space); never empty, as wgpu refuses empty storage buffers.
+fn light_buffer(lights: &[ssdo_scene::PointLight]) -> Vec<uniforms::PointLightGpu> {
+    if lights.is_empty() {
+        vec![uniforms::no_light()]
+    } else {
+        uniforms::lights_in_view(lights, glam::Mat4::IDENTITY)
+    }
+}
+
+fn bounds_corners(b: &ssdo_scene::Aabb) -> [Vec3; 8] {
+    std::array::from_fn(|i| {
+        Vec3::new(
+            if i & 1 == 0 { b.min.x } else { b.max.x },
+            if i & 2 == 0 { b.min.y } else { b.max.y },
+            if i & 4 == 0 { b.min.z } else { b.max.z },
+        )
+    })
+}

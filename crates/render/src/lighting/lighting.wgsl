@@ -1,0 +1,45 @@
+// Pass 2, lighting: Blinn-Phong from every point light, without shadows.
+// Diffuse and specular go to separate targets: the bounce pass needs the
+// diffuse part alone as its sender radiance.
+
+@group(1) @binding(0) var depth_tex: texture_depth_2d;
+@group(1) @binding(1) var normal_tex: texture_2d<f32>;
+@group(1) @binding(2) var albedo_tex: texture_2d<f32>;
+@group(1) @binding(3) var diffuse_out: texture_storage_2d<rgba32float, write>;
+@group(1) @binding(4) var specular_out: texture_storage_2d<rgba32float, write>;
+
+@compute @workgroup_size(8, 8)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let p = vec2<i32>(id.xy);
+    if f32(p.x) >= frame.size.x || f32(p.y) >= frame.size.y {
+        return;
+    }
+    let depth = textureLoad(depth_tex, p, 0);
+    var diffuse = vec3<f32>(0.0);
+    var specular = vec3<f32>(0.0);
+    if has_geometry(depth) {
+        let pos = view_position(p, depth);
+        let ns = textureLoad(normal_tex, p, 0);
+        let n = ns.xyz;
+        let shininess = ns.w;
+        let albedo = textureLoad(albedo_tex, p, 0);
+        let v = normalize(-pos);
+        // Energy-normalised Blinn-Phong lobe.
+        let spec_norm = albedo.a * (shininess + 8.0) / (8.0 * PI);
+        for (var i = 0u; i < frame.counts.y; i++) {
+            let to_light = lights[i].position.xyz - pos;
+            let d2 = max(dot(to_light, to_light), 1e-8);
+            let l = to_light * inverseSqrt(d2);
+            let n_dot_l = dot(n, l);
+            if n_dot_l <= 0.0 {
+                continue;
+            }
+            let irradiance = lights[i].intensity.rgb * frame.scale.y * (n_dot_l / d2);
+            let h = normalize(l + v);
+            diffuse += albedo.rgb / PI * irradiance;
+            specular += spec_norm * pow(max(dot(n, h), 0.0), shininess) * irradiance;
+        }
+    }
+    textureStore(diffuse_out, p, vec4<f32>(diffuse, 1.0));
+    textureStore(specular_out, p, vec4<f32>(specular, 1.0));
+}

@@ -1,0 +1,126 @@
+//! Copying textures back to the CPU (for files and tests).
+
+use crate::device::Gpu;
+
+/// Reads a whole single-layer texture's bytes, rows unpadded.
+pub fn read_texture_bytes(
+    gpu: &Gpu,
+    texture: &wgpu::Texture,
+    aspect: wgpu::TextureAspect,
+) -> Vec<u8> {
+    let (w, h) = (texture.width(), texture.height());
+    let bpp = texture
+        .format()
+        .block_copy_size(Some(aspect))
+        .expect("copyable format");
+    let unpadded = w * bpp;
+    let padded =
+        unpadded.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: padded as u64 * h as u64,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded),
+                rows_per_image: Some(h),
+            },
+        },
+        wgpu::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        },
+    );
+    gpu.queue.submit([encoder.finish()]);
+    let slice = buffer.slice(..);
+    slice.map_async(wgpu::MapMode::Read, |_| {});
+    gpu.wait();
+    let data = slice.get_mapped_range().expect("mapped readback buffer");
+    let mut out = Vec::with_capacity((unpadded * h) as usize);
+    for row in data.chunks_exact(padded as usize) {
+        out.extend_from_slice(&row[..unpadded as usize]);
+    }
+    out
+}
+
+/// An RGBA32F texture as texels.
+pub fn read_rgba32f(gpu: &Gpu, texture: &wgpu::Texture) -> Vec<[f32; 4]> {
+    assert_eq!(texture.format(), wgpu::TextureFormat::Rgba32Float);
+    bytemuck::cast_slice(&read_texture_bytes(gpu, texture, wgpu::TextureAspect::All)).to_vec()
+}
+
+/// An RGBA16F texture as f32 texels.
+pub fn read_rgba16f(gpu: &Gpu, texture: &wgpu::Texture) -> Vec<[f32; 4]> {
+    assert_eq!(texture.format(), wgpu::TextureFormat::Rgba16Float);
+    let bytes = read_texture_bytes(gpu, texture, wgpu::TextureAspect::All);
+    bytes
+        .chunks_exact(8)
+        .map(|t| std::array::from_fn(|c| f16_to_f32(u16::from_le_bytes([t[2 * c], t[2 * c + 1]]))))
+        .collect()
+}
+
+/// Any float colour texture of the frame (RGBA32F or RGBA16F) as f32 texels.
+pub fn read_float_texture(gpu: &Gpu, texture: &wgpu::Texture) -> Vec<[f32; 4]> {
+    match texture.format() {
+        wgpu::TextureFormat::Rgba16Float => read_rgba16f(gpu, texture),
+        _ => read_rgba32f(gpu, texture),
+    }
+}
+
+/// A Depth32Float texture as depth values.
+pub fn read_depth(gpu: &Gpu, texture: &wgpu::Texture) -> Vec<f32> {
+    bytemuck::cast_slice(&read_texture_bytes(
+        gpu,
+        texture,
+        wgpu::TextureAspect::DepthOnly,
+    ))
+    .to_vec()
+}
+
+/// IEEE half to single precision.
+pub fn f16_to_f32(h: u16) -> f32 {
+    let sign = ((h >> 15) as u32) << 31;
+    let exp = ((h >> 10) & 0x1f) as u32;
+    let mant = (h & 0x3ff) as u32;
+    let bits = match (exp, mant) {
+        (0, 0) => sign,
+        (0, m) => {
+            // Subnormal: renormalise.
+            let shift = m.leading_zeros() - 21;
+            let m = (m << shift) & 0x3ff;
+            sign | ((113 - shift) << 23) | (m << 13)
+        }
+        (0x1f, 0) => sign | 0x7f80_0000,
+        (0x1f, m) => sign | 0x7f80_0000 | (m << 13),
+        (e, m) => sign | ((e + 112) << 23) | (m << 13),
+    };
+    f32::from_bits(bits)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::f16_to_f32;
+
+    #[test]
+    fn half_floats_convert_exactly() {
+        assert_eq!(f16_to_f32(0x3c00), 1.0);
+        assert_eq!(f16_to_f32(0xc000), -2.0);
+        assert_eq!(f16_to_f32(0x3555), 0.333_251_95);
+        assert_eq!(f16_to_f32(0x0001), 5.960_464_5e-8);
+        assert_eq!(f16_to_f32(0x7bff), 65504.0);
+        assert!(f16_to_f32(0x7c00).is_infinite());
+    }
+}

@@ -1,0 +1,1 @@
+// CPU port: to be written

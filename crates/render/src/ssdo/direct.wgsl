@@ -1,0 +1,56 @@
+// Pass 3, SSDO direct: environment light with directional visibility.
+//
+//   L_dir(P) = ρ/N · Σ_i L_in(ω_i) · V_i        (ω_i cosine-distributed)
+//
+// Sample S_i = P + λ_i ω_i is projected to the screen; it is occluded when it
+// lies behind the surface seen there (occlusion_weight). Written without
+// the receiver's albedo ρ: the blur multiplies it in after filtering, so
+// texture detail is not blurred. L_in comes from the prefiltered cube level
+// whose texel solid angle matches one sample's 2π/N.
+
+@group(1) @binding(0) var depth_tex: texture_depth_2d;
+@group(1) @binding(1) var normal_tex: texture_2d<f32>;
+@group(1) @binding(2) var direct_out: texture_storage_2d<rgba32float, write>;
+
+@compute @workgroup_size(8, 8)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let p = vec2<i32>(id.xy);
+    if f32(p.x) >= frame.size.x || f32(p.y) >= frame.size.y {
+        return;
+    }
+    let depth = textureLoad(depth_tex, p, 0);
+    if !has_geometry(depth) {
+        textureStore(direct_out, p, vec4<f32>(0.0));
+        return;
+    }
+    let pos = view_position(p, depth);
+    let n = textureLoad(normal_tex, p, 0).xyz;
+    let basis = tangent_frame(n);
+    let n_samples = frame.counts.x;
+    let first = sample_set(p) * n_samples;
+    let radius = frame.ssdo.x;
+    let lod = frame.ssdo2.y;
+    let max_pixel = vec2<i32>(frame.size.xy) - 1;
+
+    var sum = vec3<f32>(0.0);
+    for (var i = 0u; i < n_samples; i++) {
+        let smp = sample_sets[first + i];
+        let dir = basis * smp.xyz;
+        let s = pos + dir * (smp.w * radius);
+        var visibility = 1.0;
+        if s.z < 0.0 {
+            let q = project_to_pixel(s);
+            let qi = vec2<i32>(floor(q));
+            if all(qi >= vec2<i32>(0)) && all(qi <= max_pixel) {
+                let q_depth = textureLoad(depth_tex, qi, 0);
+                if has_geometry(q_depth) {
+                    let gap = view_z_from_depth(q_depth) - s.z;
+                    visibility = 1.0 - occlusion_weight(gap);
+                }
+            }
+        }
+        sum += environment(dir, lod) * visibility;
+    }
+    let l_dir = sum * (frame.scale.x / f32(n_samples));
+    textureStore(direct_out, p, vec4<f32>(l_dir, 1.0));
+}

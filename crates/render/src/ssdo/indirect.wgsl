@@ -1,0 +1,71 @@
+// Pass 5, SSDO indirect: one diffuse bounce from the occluders of pass 3.
+//
+//   L_ind(P) = Σ_i ρ/π · L_s · (1 − V_i) · A_s · cos θ_s · cos θ_r / d_i²,
+//   A_s = π r² / N · bounce
+//
+// Each occluded sample's visible surface point Q_i is a sender patch with
+// normal n_s and outgoing diffuse radiance L_s = light (diffuse) + direct
+// there. d_i = |P − Q_i| clamped from below; both cosines clamped at 0, so
+// back-facing senders and senders below P's tangent plane add nothing.
+// Written without the receiver's albedo ρ (the blur multiplies it in).
+
+@group(1) @binding(0) var depth_tex: texture_depth_2d;
+@group(1) @binding(1) var normal_tex: texture_2d<f32>;
+@group(1) @binding(2) var light_diffuse_tex: texture_2d<f32>;
+@group(1) @binding(3) var direct_tex: texture_2d<f32>;
+@group(1) @binding(4) var indirect_out: texture_storage_2d<rgba32float, write>;
+
+@compute @workgroup_size(8, 8)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let p = vec2<i32>(id.xy);
+    if f32(p.x) >= frame.size.x || f32(p.y) >= frame.size.y {
+        return;
+    }
+    let depth = textureLoad(depth_tex, p, 0);
+    if !has_geometry(depth) {
+        textureStore(indirect_out, p, vec4<f32>(0.0));
+        return;
+    }
+    let pos = view_position(p, depth);
+    let n = textureLoad(normal_tex, p, 0).xyz;
+    let basis = tangent_frame(n);
+    let n_samples = frame.counts.x;
+    let first = sample_set(p) * n_samples;
+    let radius = frame.ssdo.x;
+    let min_distance = frame.ssdo.w;
+    let max_pixel = vec2<i32>(frame.size.xy) - 1;
+
+    var sum = vec3<f32>(0.0);
+    for (var i = 0u; i < n_samples; i++) {
+        let smp = sample_sets[first + i];
+        let s = pos + (basis * smp.xyz) * (smp.w * radius);
+        if s.z >= 0.0 {
+            continue;
+        }
+        let qi = vec2<i32>(floor(project_to_pixel(s)));
+        if any(qi < vec2<i32>(0)) || any(qi > max_pixel) {
+            continue;
+        }
+        let q_depth = textureLoad(depth_tex, qi, 0);
+        if !has_geometry(q_depth) {
+            continue;
+        }
+        let occlusion = occlusion_weight(view_z_from_depth(q_depth) - s.z);
+        if occlusion <= 0.0 {
+            continue;
+        }
+        let q = view_position(qi, q_depth);
+        let n_s = textureLoad(normal_tex, qi, 0).xyz;
+        let to_receiver = pos - q;
+        let dist = length(to_receiver);
+        let w = to_receiver / max(dist, 1e-20);
+        let cos_s = max(dot(n_s, w), 0.0);
+        let cos_r = max(dot(n, -w), 0.0);
+        let d = max(dist, min_distance);
+        let l_s = textureLoad(light_diffuse_tex, qi, 0).rgb + textureLoad(direct_tex, qi, 0).rgb;
+        sum += l_s * (occlusion * cos_s * cos_r / (d * d));
+    }
+    // ρ/π · A_s with A_s = π r² bounce / N: the π cancels; ρ comes in the blur.
+    let l_ind = sum * frame.ssdo2.x;
+    textureStore(indirect_out, p, vec4<f32>(l_ind, 1.0));
+}

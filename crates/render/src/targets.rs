@@ -1,0 +1,129 @@
+//! The render targets of one frame size: the G-buffer and every pass's
+//! output, named as the views of DESIGN.md section 4.
+
+use crate::util::HDR_FORMAT;
+
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// View-space normal (xyz) and shininess (w).
+pub const NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// Linear albedo (rgb) and specular strength (a).
+pub const ALBEDO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// Linear HDR copy of the displayed view, for EXR output.
+pub const HDR_OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+
+pub struct Target {
+    pub texture: wgpu::Texture,
+    pub view: wgpu::TextureView,
+}
+
+impl Target {
+    pub fn new(
+        device: &wgpu::Device,
+        label: &str,
+        width: u32,
+        height: u32,
+        format: wgpu::TextureFormat,
+        usage: wgpu::TextureUsages,
+    ) -> Target {
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&Default::default());
+        Target { texture, view }
+    }
+
+    /// Bytes of GPU memory it occupies.
+    pub fn bytes(&self) -> u64 {
+        let s = self.texture.size();
+        let bpp = self.texture.format().block_copy_size(None).unwrap_or(4) as u64;
+        s.width as u64 * s.height as u64 * bpp
+    }
+}
+
+/// The G-buffer of pass 1: what an application embedding the SSDO passes
+/// hands over.
+pub struct GBuffer {
+    pub depth: Target,
+    pub normal: Target,
+    pub albedo: Target,
+}
+
+/// All targets of a frame.
+pub struct FrameTargets {
+    pub width: u32,
+    pub height: u32,
+    pub gbuffer: GBuffer,
+    pub light_diffuse: Target,
+    pub light_specular: Target,
+    pub direct_raw: Target,
+    pub direct: Target,
+    pub indirect_raw: Target,
+    pub indirect: Target,
+    /// Between the horizontal and the vertical blur.
+    pub blur_scratch: Target,
+    pub sky: Target,
+    pub hdr: Target,
+}
+
+impl FrameTargets {
+    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> FrameTargets {
+        use wgpu::TextureUsages as U;
+        let attach = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
+        let storage = U::STORAGE_BINDING | U::TEXTURE_BINDING | U::COPY_SRC;
+        let t = |label, format, usage| Target::new(device, label, width, height, format, usage);
+        FrameTargets {
+            width,
+            height,
+            gbuffer: GBuffer {
+                depth: t("depth", DEPTH_FORMAT, attach),
+                normal: t("normal", NORMAL_FORMAT, attach),
+                albedo: t("albedo", ALBEDO_FORMAT, attach),
+            },
+            light_diffuse: t("light diffuse", HDR_FORMAT, storage),
+            light_specular: t("light specular", HDR_FORMAT, storage),
+            direct_raw: t("direct-raw", HDR_FORMAT, storage),
+            direct: t("direct", HDR_FORMAT, storage),
+            indirect_raw: t("indirect-raw", HDR_FORMAT, storage),
+            indirect: t("indirect", HDR_FORMAT, storage),
+            blur_scratch: t("blur scratch", HDR_FORMAT, storage),
+            sky: t("sky", HDR_FORMAT, storage),
+            hdr: t(
+                "hdr output",
+                HDR_OUTPUT_FORMAT,
+                U::RENDER_ATTACHMENT | U::COPY_SRC,
+            ),
+        }
+    }
+
+    /// GPU memory of all targets, bytes.
+    pub fn bytes(&self) -> u64 {
+        [
+            &self.gbuffer.depth,
+            &self.gbuffer.normal,
+            &self.gbuffer.albedo,
+            &self.light_diffuse,
+            &self.light_specular,
+            &self.direct_raw,
+            &self.direct,
+            &self.indirect_raw,
+            &self.indirect,
+            &self.blur_scratch,
+            &self.sky,
+            &self.hdr,
+        ]
+        .iter()
+        .map(|t| t.bytes())
+        .sum()
+    }
+}
