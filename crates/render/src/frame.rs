@@ -219,12 +219,24 @@ impl Renderer {
     }
 
     fn upload_frame_uniforms(&self, gpu: &Gpu, camera: &Camera, view: View) {
+        let u = self.frame_uniforms(camera, view);
+        gpu.queue
+            .write_buffer(&self.frame.uniforms, 0, bytemuck::bytes_of(&u));
+        if !self.lights.is_empty() {
+            let lights = uniforms::lights_in_view(&self.lights, camera.view_matrix());
+            gpu.queue
+                .write_buffer(&self.frame.lights, 0, bytemuck::cast_slice(&lights));
+        }
+    }
+
+    /// The uniforms a frame seen by `camera` gets (for CPU ports of passes).
+    pub fn frame_uniforms(&self, camera: &Camera, view: View) -> FrameUniforms {
         let view_matrix = camera.view_matrix();
         let max_depth = bounds_corners(&self.bounds)
             .map(|c| -view_matrix.transform_point3(c).z)
             .into_iter()
             .fold(camera.near, f32::max);
-        let u = FrameUniforms::new(&FrameInputs {
+        FrameUniforms::new(&FrameInputs {
             camera,
             width: self.targets.width,
             height: self.targets.height,
@@ -236,14 +248,7 @@ impl Renderer {
             light_count: self.lights.len() as u32,
             max_depth,
             manual_srgb: !self.composite.display_format.is_srgb(),
-        });
-        gpu.queue
-            .write_buffer(&self.frame.uniforms, 0, bytemuck::bytes_of(&u));
-        if !self.lights.is_empty() {
-            let lights = uniforms::lights_in_view(&self.lights, view_matrix);
-            gpu.queue
-                .write_buffer(&self.frame.lights, 0, bytemuck::cast_slice(&lights));
-        }
+        })
     }
 
     /// The pass table of DESIGN.md section 1, in order.

@@ -8,7 +8,37 @@ pub fn read_texture_bytes(
     texture: &wgpu::Texture,
     aspect: wgpu::TextureAspect,
 ) -> Vec<u8> {
-    let (w, h) = (texture.width(), texture.height());
+    read_layer_bytes(gpu, texture, aspect, 0, 0)
+}
+
+/// One layer of one mip level of an RGBA16F array or cube texture, as f32.
+pub fn read_rgba16f_layer(
+    gpu: &Gpu,
+    texture: &wgpu::Texture,
+    level: u32,
+    layer: u32,
+) -> Vec<[f32; 4]> {
+    assert_eq!(texture.format(), wgpu::TextureFormat::Rgba16Float);
+    half_texels(&read_layer_bytes(
+        gpu,
+        texture,
+        wgpu::TextureAspect::All,
+        level,
+        layer,
+    ))
+}
+
+fn read_layer_bytes(
+    gpu: &Gpu,
+    texture: &wgpu::Texture,
+    aspect: wgpu::TextureAspect,
+    level: u32,
+    layer: u32,
+) -> Vec<u8> {
+    let (w, h) = (
+        (texture.width() >> level).max(1),
+        (texture.height() >> level).max(1),
+    );
     let bpp = texture
         .format()
         .block_copy_size(Some(aspect))
@@ -26,8 +56,12 @@ pub fn read_texture_bytes(
     encoder.copy_texture_to_buffer(
         wgpu::TexelCopyTextureInfo {
             texture,
-            mip_level: 0,
-            origin: wgpu::Origin3d::ZERO,
+            mip_level: level,
+            origin: wgpu::Origin3d {
+                x: 0,
+                y: 0,
+                z: layer,
+            },
             aspect,
         },
         wgpu::TexelCopyBufferInfo {
@@ -65,7 +99,10 @@ pub fn read_rgba32f(gpu: &Gpu, texture: &wgpu::Texture) -> Vec<[f32; 4]> {
 /// An RGBA16F texture as f32 texels.
 pub fn read_rgba16f(gpu: &Gpu, texture: &wgpu::Texture) -> Vec<[f32; 4]> {
     assert_eq!(texture.format(), wgpu::TextureFormat::Rgba16Float);
-    let bytes = read_texture_bytes(gpu, texture, wgpu::TextureAspect::All);
+    half_texels(&read_texture_bytes(gpu, texture, wgpu::TextureAspect::All))
+}
+
+fn half_texels(bytes: &[u8]) -> Vec<[f32; 4]> {
     bytes
         .chunks_exact(8)
         .map(|t| std::array::from_fn(|c| f16_to_f32(u16::from_le_bytes([t[2 * c], t[2 * c + 1]]))))

@@ -7,7 +7,9 @@
 //! together are the first 16 N points: the blur over a 4 x 4 footprint sees
 //! 16 N well-spread samples. Per point, (u1, u2) become a cosine-distributed
 //! direction in the tangent frame and u3 the distance as a fraction of the
-//! radius, in (0, 1].
+//! radius, ∛u3 in (0, 1]: uniform over the volume of the sampling ball, so
+//! most samples reach far enough to find an occluder within r, while short
+//! ones still find close senders for the bounce.
 
 use glam::Vec4;
 
@@ -25,7 +27,7 @@ pub fn sample_sets(samples_per_set: u32) -> Vec<Vec4> {
             let r = u[0].sqrt();
             let phi = std::f64::consts::TAU * u[1];
             let z = (1.0 - u[0]).max(0.0).sqrt();
-            let lambda = 1.0 - u[2];
+            let lambda = (1.0 - u[2]).cbrt();
             Vec4::new(
                 (r * phi.cos()) as f32,
                 (r * phi.sin()) as f32,
@@ -52,7 +54,7 @@ mod tests {
     #[test]
     fn directions_are_cosine_distributed() {
         // E[cos θ] = 2/3 and E[cos² θ] = 1/2 under the cosine density;
-        // mean lengths 1/2.
+        // lengths ∛u have mean 3/4.
         let s = sample_sets(64);
         let n = s.len() as f32;
         let mean_z: f32 = s.iter().map(|v| v.z).sum::<f32>() / n;
@@ -60,7 +62,7 @@ mod tests {
         let mean_l: f32 = s.iter().map(|v| v.w).sum::<f32>() / n;
         assert!((mean_z - 2.0 / 3.0).abs() < 0.01, "{mean_z}");
         assert!((mean_z2 - 0.5).abs() < 0.01, "{mean_z2}");
-        assert!((mean_l - 0.5).abs() < 0.01, "{mean_l}");
+        assert!((mean_l - 0.75).abs() < 0.01, "{mean_l}");
         // And each set on its own is roughly balanced around the normal.
         for set in s.chunks(64) {
             let m = set.iter().fold(Vec4::ZERO, |a, v| a + *v) / 64.0;

@@ -137,9 +137,10 @@ pub struct Settings {
     /// Sampling radius r, world units, > 0. Default 0.5 (built-in scenes and
     /// framed meshes are a few units across).
     pub radius: f32,
-    /// Depth bias of the occlusion test, × radius, in [0, 1]. A sample is an
-    /// occluder only when it lies more than this behind the visible surface.
-    /// Default 0.02.
+    /// Bias of the occlusion test, × radius, in [0, 1]. A sample starts to
+    /// occlude when it lies more than this behind the visible surface and
+    /// that surface rises more than this above the receiver's tangent plane;
+    /// it occludes fully at twice this. Default 0.005.
     pub bias: f32,
     /// Occluder thickness, × radius, in (0, 100]. A sample lying `gap` behind
     /// the visible surface occludes fully while gap ≤ thickness, fading
@@ -180,7 +181,7 @@ impl Default for Settings {
             method: Method::Ssdo,
             samples: 16,
             radius: 0.5,
-            bias: 0.02,
+            bias: 0.005,
             thickness: 1.0,
             bounce: 1.0,
             distance_clamp: 0.1,

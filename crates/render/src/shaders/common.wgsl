@@ -115,14 +115,24 @@ fn irradiance(n_view: vec3<f32>) -> vec3<f32> {
     return max(e, vec3<f32>(0.0));
 }
 
-// Occlusion weight of a sample lying `gap` (view-depth units) behind the
-// visible surface: 0 in front of it or within the bias, 1 up to the
-// thickness, fading linearly to 0 at twice the thickness.
-fn occlusion_weight(gap: f32) -> f32 {
+// Occlusion weight of sample S for the receiver at P (normal n), given the
+// surface point Q seen at S's pixel (all view space). S occludes when it lies
+// behind Q (gap along the view axis) and Q rises above P's tangent plane;
+// both tests ramp in linearly over one bias length beyond the bias, so tiny
+// depth or normal differences never flip a sample. The tangent-plane test
+// keeps a flat surface from occluding itself at grazing angles, where the
+// depth at a pixel's centre can lie far in front of a sample projected near
+// the pixel's edge. A surface far in front of S is a separate foreground
+// object, not an occluder (no halos): the weight fades linearly from 1 at a
+// gap of `thickness` to 0 at twice that.
+fn occlusion_weight(p: vec3<f32>, n: vec3<f32>, s: vec3<f32>, q: vec3<f32>) -> f32 {
     let bias = frame.ssdo.y;
     let thickness = frame.ssdo.z;
-    if gap <= bias {
-        return 0.0;
-    }
-    return clamp(2.0 - gap / thickness, 0.0, 1.0);
+    let inv_bias = 1.0 / max(bias, 1e-20);
+    let gap = q.z - s.z;
+    let height = dot(n, q - p);
+    let behind = clamp((gap - bias) * inv_bias, 0.0, 1.0);
+    let above = clamp((height - bias) * inv_bias, 0.0, 1.0);
+    let fade_out = clamp(2.0 - gap / thickness, 0.0, 1.0);
+    return behind * above * fade_out;
 }

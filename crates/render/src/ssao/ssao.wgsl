@@ -38,7 +38,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             if all(qi >= vec2<i32>(0)) && all(qi <= max_pixel) {
                 let q_depth = textureLoad(depth_tex, qi, 0);
                 if has_geometry(q_depth) {
-                    occluded += occlusion_weight(view_z_from_depth(q_depth) - s.z);
+                    occluded += occlusion_weight(pos, n, s, view_position(qi, q_depth));
                 }
             }
         }

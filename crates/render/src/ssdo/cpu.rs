@@ -1,1 +1,187 @@
-// CPU port: to be written
+//! A CPU port of the SSDO direct and indirect estimators, line for line the
+//! maths of direct.wgsl and indirect.wgsl, run on a read-back G-buffer with
+//! the same frame uniforms and sample sets. The tests hold the shaders to it;
+//! it is also the readable reference for embedding the method elsewhere.
+
+use glam::{IVec2, Mat3, Vec2, Vec3, Vec4};
+
+use crate::uniforms::FrameUniforms;
+
+/// A read-back G-buffer plus the bounce inputs, row-major, row 0 at the top.
+pub struct CpuGBuffer {
+    pub width: u32,
+    pub height: u32,
+    pub depth: Vec<f32>,
+    pub normal: Vec<Vec3>,
+    /// Diffuse point-light radiance (for the bounce).
+    pub light_diffuse: Vec<Vec3>,
+    /// Blurred direct light with albedo (for the bounce).
+    pub direct: Vec<Vec3>,
+}
+
+/// The frame constants the estimators use, from the same uniforms the GPU
+/// gets.
+struct Frame<'a> {
+    u: &'a FrameUniforms,
+    samples: &'a [Vec4],
+}
+
+impl Frame<'_> {
+    fn has_geometry(&self, d: f32) -> bool {
+        d != self.u.depth[2]
+    }
+    fn view_z(&self, d: f32) -> f32 {
+        -self.u.depth[1] / (d + self.u.depth[0])
+    }
+    fn view_position(&self, p: IVec2, d: f32) -> Vec3 {
+        let z = self.view_z(d);
+        let s = self.u.size;
+        let ndc = Vec2::new(
+            (p.x as f32 + 0.5) * s[2] * 2.0 - 1.0,
+            1.0 - (p.y as f32 + 0.5) * s[3] * 2.0,
+        );
+        let pr = self.u.proj;
+        Vec3::new(
+            (ndc.x * -z - pr[2] * z) / pr[0],
+            (ndc.y * -z - pr[3] * z) / pr[1],
+            z,
+        )
+    }
+    fn project_to_pixel(&self, s: Vec3) -> Vec2 {
+        let w = -s.z;
+        let pr = self.u.proj;
+        let ndc = Vec2::new(
+            (pr[0] * s.x + pr[2] * s.z) / w,
+            (pr[1] * s.y + pr[3] * s.z) / w,
+        );
+        Vec2::new(
+            (ndc.x * 0.5 + 0.5) * self.u.size[0],
+            (0.5 - ndc.y * 0.5) * self.u.size[1],
+        )
+    }
+    fn occlusion_weight(&self, p: Vec3, n: Vec3, s: Vec3, q: Vec3) -> f32 {
+        let (bias, thickness) = (self.u.ssdo[1], self.u.ssdo[2]);
+        let inv_bias = 1.0 / bias.max(1e-20);
+        let gap = q.z - s.z;
+        let height = n.dot(q - p);
+        let behind = ((gap - bias) * inv_bias).clamp(0.0, 1.0);
+        let above = ((height - bias) * inv_bias).clamp(0.0, 1.0);
+        let fade_out = (2.0 - gap / thickness).clamp(0.0, 1.0);
+        behind * above * fade_out
+    }
+    fn set(&self, p: IVec2) -> usize {
+        ((p.x & 3) + 4 * (p.y & 3)) as usize
+    }
+    fn n(&self) -> usize {
+        self.u.counts[0] as usize
+    }
+}
+
+/// Duff et al.'s branchless tangent frame, as in common.wgsl.
+pub fn tangent_frame(n: Vec3) -> Mat3 {
+    let s = if n.z >= 0.0 { 1.0 } else { -1.0 };
+    let a = -1.0 / (s + n.z);
+    let b = n.x * n.y * a;
+    let t = Vec3::new(1.0 + s * n.x * n.x * a, s * b, -s * n.x);
+    let bt = Vec3::new(b, s + n.y * n.y * a, -n.y);
+    Mat3::from_cols(t, bt, n)
+}
+
+/// `direct-raw` (before albedo): (1/N) Σ L_in(ω_i) V_i · intensity, where
+/// `environment` gives the unscaled radiance towards a view-space direction.
+pub fn direct_raw(
+    g: &CpuGBuffer,
+    u: &FrameUniforms,
+    samples: &[Vec4],
+    environment: impl Fn(Vec3) -> Vec3,
+) -> Vec<Vec3> {
+    let f = Frame { u, samples };
+    let max_pixel = IVec2::new(g.width as i32 - 1, g.height as i32 - 1);
+    pixels(g)
+        .map(|p| {
+            let i = index(g, p);
+            let depth = g.depth[i];
+            if !f.has_geometry(depth) {
+                return Vec3::ZERO;
+            }
+            let pos = f.view_position(p, depth);
+            let basis = tangent_frame(g.normal[i]);
+            let first = f.set(p) * f.n();
+            let mut sum = Vec3::ZERO;
+            for smp in &f.samples[first..first + f.n()] {
+                let dir = basis * smp.truncate();
+                let s = pos + dir * (smp.w * u.ssdo[0]);
+                let mut visibility = 1.0;
+                if s.z < 0.0 {
+                    let qi = f.project_to_pixel(s).floor().as_ivec2();
+                    if qi.cmpge(IVec2::ZERO).all() && qi.cmple(max_pixel).all() {
+                        let q_depth = g.depth[index(g, qi)];
+                        if f.has_geometry(q_depth) {
+                            let q = f.view_position(qi, q_depth);
+                            visibility = 1.0 - f.occlusion_weight(pos, g.normal[i], s, q);
+                        }
+                    }
+                }
+                sum += environment(dir) * visibility;
+            }
+            sum * (u.scale[0] / f.n() as f32)
+        })
+        .collect()
+}
+
+/// `indirect-raw` (before albedo): the sender-patch sum of indirect.wgsl.
+pub fn indirect_raw(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<Vec3> {
+    let f = Frame { u, samples };
+    let max_pixel = IVec2::new(g.width as i32 - 1, g.height as i32 - 1);
+    pixels(g)
+        .map(|p| {
+            let i = index(g, p);
+            let depth = g.depth[i];
+            if !f.has_geometry(depth) {
+                return Vec3::ZERO;
+            }
+            let pos = f.view_position(p, depth);
+            let n = g.normal[i];
+            let basis = tangent_frame(n);
+            let first = f.set(p) * f.n();
+            let mut sum = Vec3::ZERO;
+            for smp in &f.samples[first..first + f.n()] {
+                let s = pos + (basis * smp.truncate()) * (smp.w * u.ssdo[0]);
+                if s.z >= 0.0 {
+                    continue;
+                }
+                let qi = f.project_to_pixel(s).floor().as_ivec2();
+                if qi.cmplt(IVec2::ZERO).any() || qi.cmpgt(max_pixel).any() {
+                    continue;
+                }
+                let qidx = index(g, qi);
+                let q_depth = g.depth[qidx];
+                if !f.has_geometry(q_depth) {
+                    continue;
+                }
+                let q = f.view_position(qi, q_depth);
+                let occlusion = f.occlusion_weight(pos, n, s, q);
+                if occlusion <= 0.0 {
+                    continue;
+                }
+                let to_receiver = pos - q;
+                let dist = to_receiver.length();
+                let w = to_receiver / dist.max(1e-20);
+                let cos_s = g.normal[qidx].dot(w).max(0.0);
+                let cos_r = n.dot(-w).max(0.0);
+                let d = dist.max(u.ssdo[3]);
+                let l_s = g.light_diffuse[qidx] + g.direct[qidx];
+                sum += l_s * (occlusion * cos_s * cos_r / (d * d));
+            }
+            sum * u.ssdo2[0]
+        })
+        .collect()
+}
+
+fn pixels(g: &CpuGBuffer) -> impl Iterator<Item = IVec2> + '_ {
+    (0..g.height as i32).flat_map(move |y| (0..g.width as i32).map(move |x| IVec2::new(x, y)))
+}
+
+fn index(g: &CpuGBuffer, p: IVec2) -> usize {
+    p.y as usize * g.width as usize + p.x as usize
+}

@@ -3,7 +3,8 @@
 //   L_dir(P) = ρ/N · Σ_i L_in(ω_i) · V_i        (ω_i cosine-distributed)
 //
 // Sample S_i = P + λ_i ω_i is projected to the screen; it is occluded when it
-// lies behind the surface seen there (occlusion_weight). Written without
+// lies behind the surface seen there, which rises above P's tangent plane
+// (occlusion_weight in common.wgsl). Written without
 // the receiver's albedo ρ: the blur multiplies it in after filtering, so
 // texture detail is not blurred. L_in comes from the prefiltered cube level
 // whose texel solid angle matches one sample's 2π/N.
@@ -44,8 +45,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             if all(qi >= vec2<i32>(0)) && all(qi <= max_pixel) {
                 let q_depth = textureLoad(depth_tex, qi, 0);
                 if has_geometry(q_depth) {
-                    let gap = view_z_from_depth(q_depth) - s.z;
-                    visibility = 1.0 - occlusion_weight(gap);
+                    visibility = 1.0 - occlusion_weight(pos, n, s, view_position(qi, q_depth));
                 }
             }
         }

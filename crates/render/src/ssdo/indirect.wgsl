@@ -50,11 +50,11 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         if !has_geometry(q_depth) {
             continue;
         }
-        let occlusion = occlusion_weight(view_z_from_depth(q_depth) - s.z);
+        let q = view_position(qi, q_depth);
+        let occlusion = occlusion_weight(pos, n, s, q);
         if occlusion <= 0.0 {
             continue;
         }
-        let q = view_position(qi, q_depth);
         let n_s = textureLoad(normal_tex, qi, 0).xyz;
         let to_receiver = pos - q;
         let dist = length(to_receiver);

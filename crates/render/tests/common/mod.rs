@@ -1,0 +1,196 @@
+//! Helpers for the GPU tests: scenes built in code, one frame rendered on
+//! the test adapter (lavapipe in CI), every target read back.
+#![allow(dead_code)]
+
+use glam::{Mat4, Vec3, Vec4};
+use ssdo_render::readback;
+use ssdo_render::ssdo::cpu::CpuGBuffer;
+use ssdo_render::uniforms::FrameUniforms;
+use ssdo_render::{Gpu, Headless, Settings, Timing, View};
+use ssdo_scene::mesh::{Material, Object};
+use ssdo_scene::{Camera, Environment, Mesh, PointLight, Scene, primitives};
+
+pub fn gpu() -> Gpu {
+    Gpu::headless().unwrap_or_else(|e| panic!("{e}"))
+}
+
+pub fn object(mesh: Mesh, transform: Mat4, albedo: Vec3) -> Object {
+    let (mesh, _) = mesh.transformed(transform).sanitized();
+    Object {
+        name: "test object".into(),
+        mesh,
+        material: Material {
+            albedo,
+            specular: 0.0,
+            ..Material::default()
+        },
+    }
+}
+
+pub fn floor(albedo: Vec3) -> Object {
+    object(primitives::plane(60.0, 60.0), Mat4::IDENTITY, albedo)
+}
+
+pub fn cuboid(size: Vec3, center: Vec3, albedo: Vec3) -> Object {
+    object(
+        primitives::cuboid(size),
+        Mat4::from_translation(center),
+        albedo,
+    )
+}
+
+pub fn scene(
+    objects: Vec<Object>,
+    environment: Environment,
+    camera: Camera,
+    lights: Vec<PointLight>,
+) -> Scene {
+    Scene {
+        name: "test".into(),
+        camera,
+        environment,
+        lights,
+        objects,
+        parameters: vec![],
+    }
+}
+
+pub fn camera(position: Vec3, look_at: Vec3) -> Camera {
+    Camera {
+        position,
+        look_at,
+        up: Vec3::Y,
+        fov_y_deg: 45.0,
+        near: 0.05,
+    }
+}
+
+/// Everything one frame produced, read back.
+pub struct Frame {
+    pub width: u32,
+    pub height: u32,
+    pub uniforms: FrameUniforms,
+    pub depth: Vec<f32>,
+    pub normal: Vec<Vec3>,
+    pub albedo: Vec<Vec4>,
+    pub light_diffuse: Vec<Vec3>,
+    pub light_specular: Vec<Vec3>,
+    pub direct_raw: Vec<Vec3>,
+    pub direct: Vec<Vec3>,
+    pub indirect_raw: Vec<Vec3>,
+    pub indirect: Vec<Vec3>,
+    pub sky: Vec<Vec3>,
+    /// The composite's linear output of the requested view.
+    pub view: Vec<Vec3>,
+    pub display: Vec<u8>,
+    pub camera: Camera,
+}
+
+pub fn render(
+    gpu: &Gpu,
+    scene: &Scene,
+    settings: &Settings,
+    width: u32,
+    height: u32,
+    view: View,
+) -> Frame {
+    let mut h = Headless::new(gpu, scene, settings, width, height).unwrap();
+    h.render(gpu, &scene.camera, view, Timing::Off);
+    let t = h.renderer.targets();
+    let rgb = |tex: &wgpu::Texture| -> Vec<Vec3> {
+        readback::read_float_texture(gpu, tex)
+            .iter()
+            .map(|p| Vec3::new(p[0], p[1], p[2]))
+            .collect()
+    };
+    let normal_rgba = readback::read_float_texture(gpu, &t.gbuffer.normal.texture);
+    let albedo: Vec<Vec4> =
+        readback::read_texture_bytes(gpu, &t.gbuffer.albedo.texture, wgpu::TextureAspect::All)
+            .chunks_exact(4)
+            .map(|c| Vec4::new(c[0] as f32, c[1] as f32, c[2] as f32, c[3] as f32) / 255.0)
+            .collect();
+    Frame {
+        width,
+        height,
+        uniforms: h.renderer.frame_uniforms(&scene.camera, view),
+        depth: readback::read_depth(gpu, &t.gbuffer.depth.texture),
+        normal: normal_rgba
+            .iter()
+            .map(|p| Vec3::new(p[0], p[1], p[2]))
+            .collect(),
+        albedo,
+        light_diffuse: rgb(&t.light_diffuse.texture),
+        light_specular: rgb(&t.light_specular.texture),
+        direct_raw: rgb(&t.direct_raw.texture),
+        direct: rgb(&t.direct.texture),
+        indirect_raw: rgb(&t.indirect_raw.texture),
+        indirect: rgb(&t.indirect.texture),
+        sky: rgb(&t.sky.texture),
+        view: h
+            .read_hdr(gpu)
+            .iter()
+            .map(|p| Vec3::new(p[0], p[1], p[2]))
+            .collect(),
+        display: h.read_display(gpu),
+        camera: scene.camera,
+    }
+}
+
+impl Frame {
+    pub fn index(&self, x: u32, y: u32) -> usize {
+        (y * self.width + x) as usize
+    }
+
+    pub fn has_geometry(&self, i: usize) -> bool {
+        self.depth[i] != 0.0
+    }
+
+    /// World-space position of the surface at pixel i (reconstructed from
+    /// depth as the shaders do).
+    pub fn world_position(&self, i: usize) -> Vec3 {
+        let (x, y) = (i as u32 % self.width, i as u32 / self.width);
+        let (o, d) = self.camera.primary_ray(x, y, self.width, self.height);
+        let z = self.uniforms.depth[1] / (self.depth[i] + self.uniforms.depth[0]);
+        let forward = (self.camera.look_at - self.camera.position).normalize();
+        o + d * (z / d.dot(forward))
+    }
+
+    /// World-space normal at pixel i.
+    pub fn world_normal(&self, i: usize) -> Vec3 {
+        self.camera
+            .camera_to_world()
+            .transform_vector3(self.normal[i])
+    }
+
+    pub fn cpu_gbuffer(&self) -> CpuGBuffer {
+        CpuGBuffer {
+            width: self.width,
+            height: self.height,
+            depth: self.depth.clone(),
+            normal: self.normal.clone(),
+            light_diffuse: self.light_diffuse.clone(),
+            direct: self.direct.clone(),
+        }
+    }
+
+    /// Indices of pixels whose world position satisfies `keep`.
+    pub fn pixels_where(&self, keep: impl Fn(usize, Vec3) -> bool) -> Vec<usize> {
+        (0..self.depth.len())
+            .filter(|&i| self.has_geometry(i) && keep(i, self.world_position(i)))
+            .collect()
+    }
+}
+
+pub fn mean(values: impl IntoIterator<Item = f32>) -> f32 {
+    let (mut s, mut n) = (0.0f64, 0usize);
+    for v in values {
+        s += v as f64;
+        n += 1;
+    }
+    assert!(n > 0, "no pixels selected");
+    (s / n as f64) as f32
+}
+
+pub fn luminance(c: Vec3) -> f32 {
+    0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
+}

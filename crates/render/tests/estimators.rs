@@ -1,0 +1,473 @@
+//! The estimators against physical facts and against the CPU port
+//! (DESIGN.md sections 2 and 5), on the test adapter at small sizes.
+
+mod common;
+
+use std::sync::Arc;
+
+use common::*;
+use glam::{Mat4, Vec2, Vec3};
+use ssdo_render::ssdo::cpu;
+use ssdo_render::{Method, Settings, View, samples};
+use ssdo_scene::environment::equirect_to_dir;
+use ssdo_scene::{Environment, EnvironmentSource, HdrImage, PointLight, primitives};
+
+const RHO: f32 = 0.6; // exactly 153/255 in the albedo target
+const L: f32 = 1.0;
+
+fn settings(method: Method, samples: u32) -> Settings {
+    Settings {
+        method,
+        samples,
+        radius: 0.5,
+        ..Settings::default()
+    }
+}
+
+/// A floor and a sphere floating above it, under a uniform environment.
+fn furnace_scene() -> ssdo_scene::Scene {
+    let sphere = object(
+        primitives::sphere(0.5, 48),
+        Mat4::from_translation(Vec3::new(0.0, 1.5, 0.0)),
+        Vec3::splat(RHO),
+    );
+    scene(
+        vec![floor(Vec3::splat(RHO)), sphere],
+        Environment::uniform(Vec3::splat(L)),
+        camera(Vec3::new(0.0, 3.0, 5.0), Vec3::new(0.0, 0.8, 0.0)),
+        vec![],
+    )
+}
+
+#[test]
+fn white_furnace_open_surfaces_get_rho_l_for_every_method() {
+    let gpu = gpu();
+    let s = furnace_scene();
+    for (method, n) in [
+        (Method::Ssdo, 8),
+        (Method::Ssdo, 16),
+        (Method::Ssao, 8),
+        (Method::Ssao, 16),
+        (Method::None, 16),
+    ] {
+        let f = render(&gpu, &s, &settings(method, n), 128, 96, View::Direct);
+        let centre = Vec3::new(0.0, 1.5, 0.0);
+        // The open floor, well away from the sphere's shadow region, and the
+        // part of the sphere facing the camera.
+        let open_floor =
+            f.pixels_where(|_, p| p.y.abs() < 1e-3 && Vec2::new(p.x, p.z).length() > 2.0);
+        let to_cam = (s.camera.position - centre).normalize();
+        let sphere_front = f.pixels_where(|_, p| {
+            (p - centre).length() < 0.51 && (p - centre).normalize().dot(to_cam) > 0.8
+        });
+        assert!(open_floor.len() > 1000 && sphere_front.len() > 50);
+        let worst = open_floor
+            .iter()
+            .chain(&sphere_front)
+            .map(|&i| (f.direct[i].x / (RHO * L) - 1.0).abs())
+            .fold(0.0, f32::max);
+        eprintln!(
+            "furnace {method} N={n}: worst relative deviation {worst:.2e} over {} pixels",
+            open_floor.len() + sphere_front.len()
+        );
+        for set in [&open_floor, &sphere_front] {
+            for &i in set.iter() {
+                let d = f.direct[i];
+                assert!(
+                    (d - Vec3::splat(RHO * L)).abs().max_element() < 0.02 * RHO * L,
+                    "{method} N={n}: direct {d} at {}",
+                    f.world_position(i)
+                );
+            }
+        }
+    }
+}
+
+/// A floor meeting a tall, wide wall at z = 0 (wall on the -Z side).
+fn wall_scene() -> ssdo_scene::Scene {
+    let wall = cuboid(
+        Vec3::new(40.0, 10.0, 1.0),
+        Vec3::new(0.0, 5.0, -0.5),
+        Vec3::splat(RHO),
+    );
+    scene(
+        vec![floor(Vec3::splat(RHO)), wall],
+        Environment::uniform(Vec3::splat(L)),
+        camera(Vec3::new(0.0, 1.6, 3.2), Vec3::new(0.0, 0.0, 0.8)),
+        vec![],
+    )
+}
+
+#[test]
+fn wall_foot_gets_half_the_open_value_rising_to_it_beyond_r() {
+    let gpu = gpu();
+    let s = wall_scene();
+    let r = 1.0;
+    let settings = Settings {
+        samples: 16,
+        radius: r,
+        ..Settings::default()
+    };
+    // Fine enough that the foot row of floor pixels lies about r / 100 from
+    // the wall and the blur's footprint there spans a few hundredths of r.
+    let f = render(&gpu, &s, &settings, 384, 384, View::Direct);
+    let open = RHO * L;
+    let floor_at = |lo: f32, hi: f32| {
+        let px =
+            f.pixels_where(|_, p| p.y.abs() < 1e-3 && p.x.abs() < 0.5 && p.z >= lo && p.z < hi);
+        mean(px.iter().map(|&i| f.direct[i].x))
+    };
+    // The row of floor pixels touching the wall.
+    let foot = floor_at(0.0, 0.017);
+    eprintln!(
+        "wall foot: {foot} = {:.3} of the open value {open}",
+        foot / open
+    );
+    assert!(
+        (foot / open - 0.5).abs() < 0.05,
+        "foot {foot} vs open {open}"
+    );
+    // Beyond r the wall is out of reach.
+    let beyond = floor_at(1.05 * r, 1.5 * r);
+    assert!((beyond / open - 1.0).abs() < 0.01, "beyond r: {beyond}");
+    // In between, the value rises with distance.
+    let steps: Vec<f32> = (0..5)
+        .map(|k| floor_at(0.1 * r * (2 * k + 1) as f32, 0.1 * r * (2 * k + 2) as f32))
+        .collect();
+    for w in steps.windows(2) {
+        assert!(w[1] > w[0] - 0.005, "not rising: {steps:?}");
+    }
+    assert!(steps[0] < steps[4] - 0.05, "{steps:?}");
+}
+
+#[test]
+fn occlusion_never_adds_energy() {
+    let gpu = gpu();
+    let mut s = ssdo_scene::builtin::default_scene();
+    s.environment = Environment::uniform(Vec3::splat(L));
+    for method in [Method::Ssdo, Method::Ssao] {
+        for view in [View::DirectRaw, View::Direct] {
+            let f = render(&gpu, &s, &settings(method, 16), 128, 80, view);
+            let mut occluded = 0;
+            for i in 0..f.depth.len() {
+                if !f.has_geometry(i) {
+                    continue;
+                }
+                let unoccluded = f.albedo[i].truncate() * L;
+                let v = f.view[i];
+                assert!(
+                    v.cmple(unoccluded * 1.0001 + 1e-6).all(),
+                    "{method} {view}: {v} > {unoccluded}"
+                );
+                if v.x < 0.95 * unoccluded.x {
+                    occluded += 1;
+                }
+            }
+            assert!(
+                occluded > 100,
+                "{method} {view}: the scene has creases, yet nothing is occluded"
+            );
+        }
+    }
+}
+
+/// A white floor beside a low wall of the given albedo (the wall's face at
+/// z = 0, facing +Z), uniform sky and a point light.
+fn bounce_scene(wall_albedo: Vec3, camera_pos: Vec3) -> ssdo_scene::Scene {
+    let wall = cuboid(
+        Vec3::new(6.0, 0.6, 0.2),
+        Vec3::new(0.0, 0.3, -0.1),
+        wall_albedo,
+    );
+    scene(
+        vec![floor(Vec3::splat(0.8)), wall],
+        Environment::uniform(Vec3::splat(1.0)),
+        camera(camera_pos, Vec3::new(0.0, 0.3, 0.0)),
+        vec![PointLight {
+            position: Vec3::new(0.0, 1.5, 2.0),
+            color: Vec3::ONE,
+            intensity: 4.0,
+        }],
+    )
+}
+
+fn floor_near_wall(f: &Frame, front: bool) -> Vec<usize> {
+    f.pixels_where(|_, p| {
+        let z = if front { p.z } else { -p.z - 0.2 };
+        p.y.abs() < 1e-3 && p.x.abs() < 2.0 && z > 0.0 && z < 0.3
+    })
+}
+
+#[test]
+fn black_senders_give_no_bounce() {
+    let gpu = gpu();
+    let s = bounce_scene(Vec3::ZERO, Vec3::new(0.5, 1.6, 3.0));
+    let f = render(
+        &gpu,
+        &s,
+        &settings(Method::Ssdo, 16),
+        128,
+        96,
+        View::Indirect,
+    );
+    let near = floor_near_wall(&f, true);
+    assert!(near.len() > 100);
+    let max = f
+        .indirect
+        .iter()
+        .map(|c| c.max_element())
+        .fold(0.0, f32::max);
+    assert!(max < 1e-6, "indirect {max} from black senders");
+}
+
+#[test]
+fn a_red_wall_bleeds_red_onto_a_white_floor() {
+    let gpu = gpu();
+    let s = bounce_scene(Vec3::new(0.8, 0.05, 0.05), Vec3::new(0.5, 1.6, 3.0));
+    let f = render(
+        &gpu,
+        &s,
+        &settings(Method::Ssdo, 16),
+        128,
+        96,
+        View::Indirect,
+    );
+    let near = floor_near_wall(&f, true);
+    let r = mean(near.iter().map(|&i| f.indirect[i].x));
+    let g = mean(near.iter().map(|&i| f.indirect[i].y));
+    let b = mean(near.iter().map(|&i| f.indirect[i].z));
+    eprintln!("floor beside a red wall: indirect rgb {r} {g} {b}");
+    assert!(r > 0.01, "no bounce: {r}");
+    assert!(r > 4.0 * g && r > 4.0 * b, "not red-dominant: {r} {g} {b}");
+}
+
+#[test]
+fn senders_facing_away_from_the_receiver_give_nothing() {
+    // Seen from behind the wall, the wall's visible face turns away from the
+    // floor in front of it: those floor pixels receive no bounce from it.
+    let gpu = gpu();
+    let s = bounce_scene(Vec3::new(0.8, 0.05, 0.05), Vec3::new(0.3, 6.0, -2.0));
+    let f = render(
+        &gpu,
+        &s,
+        &settings(Method::Ssdo, 16),
+        128,
+        96,
+        View::Indirect,
+    );
+    let front_floor = floor_near_wall(&f, true);
+    assert!(
+        front_floor.len() > 50,
+        "the camera sees the floor over the wall"
+    );
+    let max = front_floor
+        .iter()
+        .map(|&i| f.indirect[i].max_element())
+        .fold(0.0, f32::max);
+    assert!(max < 1e-6, "bounce {max} from a back-facing sender");
+}
+
+/// An environment bright only towards +X: 0.05 + 2 max(0, x)².
+fn bright_towards_x() -> Environment {
+    let (w, h) = (256, 128);
+    let pixels = (0..w * h)
+        .map(|i| {
+            let uv = Vec2::new(
+                ((i % w) as f32 + 0.5) / w as f32,
+                ((i / w) as f32 + 0.5) / h as f32,
+            );
+            let d = equirect_to_dir(uv);
+            [0.05 + 2.0 * d.x.max(0.0).powi(2); 3]
+        })
+        .collect();
+    Environment {
+        source: EnvironmentSource::Equirect(Arc::new(HdrImage::new(w, h, pixels))),
+        sky: None,
+        intensity: 1.0,
+        description: "bright towards +X".into(),
+    }
+}
+
+#[test]
+fn directional_occlusion_sees_which_side_the_light_comes_from_and_ssao_does_not() {
+    // A box on the floor. Beside its -X face the box hides the bright +X
+    // sky; beside its +X face it only hides the dim -X sky. Each side is
+    // seen by a camera on that side, the two cameras mirror images.
+    let gpu = gpu();
+    let box_scene = |sign: f32| {
+        scene(
+            vec![
+                floor(Vec3::splat(RHO)),
+                cuboid(
+                    Vec3::new(1.0, 1.0, 1.0),
+                    Vec3::new(0.0, 0.5, 0.0),
+                    Vec3::splat(RHO),
+                ),
+            ],
+            bright_towards_x(),
+            camera(
+                Vec3::new(sign * 2.5, 2.5, 2.0),
+                Vec3::new(sign * 0.5, 0.2, 0.0),
+            ),
+            vec![],
+        )
+    };
+    let side = |method: Method, sign: f32| {
+        let f = render(
+            &gpu,
+            &box_scene(sign),
+            &settings(method, 16),
+            160,
+            120,
+            View::Direct,
+        );
+        let px = f.pixels_where(|_, p| {
+            p.y.abs() < 1e-3 && p.z.abs() < 0.3 && sign * p.x > 0.5 && sign * p.x < 0.6
+        });
+        assert!(px.len() > 20, "{} floor pixels beside the box", px.len());
+        mean(px.iter().map(|&i| f.direct[i].x))
+    };
+    let (minus, plus) = (side(Method::Ssdo, -1.0), side(Method::Ssdo, 1.0));
+    eprintln!("ssdo beside the box: -X side {minus}, +X side {plus}");
+    assert!(minus < 0.8 * plus, "ssdo: -X side {minus}, +X side {plus}");
+    let (minus, plus) = (side(Method::Ssao, -1.0), side(Method::Ssao, 1.0));
+    eprintln!("ssao beside the box: -X side {minus}, +X side {plus}");
+    assert!(
+        (minus / plus - 1.0).abs() < 0.03,
+        "ssao: -X side {minus}, +X side {plus}"
+    );
+}
+
+/// Standard deviation of the 16 phase means (x mod 4, y mod 4) over pixels,
+/// relative to their mean.
+fn phase_spread(f: &Frame, px: &[usize], value: impl Fn(usize) -> f32) -> f32 {
+    let mut sums = [0.0f64; 16];
+    let mut counts = [0usize; 16];
+    for &i in px {
+        let (x, y) = (i as u32 % f.width, i as u32 / f.width);
+        let k = (x % 4 + 4 * (y % 4)) as usize;
+        sums[k] += value(i) as f64;
+        counts[k] += 1;
+    }
+    let means: Vec<f64> = (0..16).map(|k| sums[k] / counts[k].max(1) as f64).collect();
+    let m = means.iter().sum::<f64>() / 16.0;
+    let var = means.iter().map(|v| (v - m).powi(2)).sum::<f64>() / 16.0;
+    (var.sqrt() / m) as f32
+}
+
+#[test]
+fn the_blur_removes_the_interleaving_pattern_on_flat_regions() {
+    let gpu = gpu();
+    let mut s = furnace_scene();
+    s.environment = Environment::sky(ssdo_scene::SkyParams::default());
+    let f = render(&gpu, &s, &settings(Method::Ssdo, 8), 128, 96, View::Final);
+    let open = f.pixels_where(|_, p| p.y.abs() < 1e-3 && Vec2::new(p.x, p.z).length() > 2.5);
+    let raw = phase_spread(&f, &open, |i| f.direct_raw[i].x);
+    let blurred = phase_spread(&f, &open, |i| f.direct[i].x);
+    eprintln!("4x4 phase spread on a flat floor: raw {raw:.2e}, blurred {blurred:.2e}");
+    assert!(
+        raw > 0.01,
+        "the raw buffer should show the 4x4 pattern: {raw}"
+    );
+    assert!(blurred < raw / 10.0, "blurred {blurred} vs raw {raw}");
+}
+
+#[test]
+fn the_blur_does_not_leak_across_a_depth_edge() {
+    // A box face facing the camera in front of a distant floor: their raw
+    // values differ (different normals under the sky).
+    let gpu = gpu();
+    let s = scene(
+        vec![
+            floor(Vec3::splat(RHO)),
+            cuboid(
+                Vec3::new(2.0, 2.0, 0.5),
+                Vec3::new(0.0, 2.0, 0.0),
+                Vec3::splat(RHO),
+            ),
+        ],
+        Environment::sky(ssdo_scene::SkyParams::default()),
+        camera(Vec3::new(0.0, 2.0, 4.0), Vec3::new(0.0, 2.0, 0.0)),
+        vec![],
+    );
+    let mut st = settings(Method::Ssdo, 16);
+    st.indirect = false;
+    let f = render(&gpu, &s, &st, 128, 96, View::Direct);
+    let is_face = |i: usize| f.has_geometry(i) && (f.world_position(i).z - 0.25).abs() < 1e-3;
+    // Walk along the middle row: find the face's left edge.
+    let y = f.height / 2;
+    let xs: Vec<u32> = (1..f.width)
+        .filter(|&x| is_face(f.index(x, y)) && !is_face(f.index(x - 1, y)))
+        .collect();
+    assert_eq!(xs.len(), 1, "one left edge of the face");
+    let edge = xs[0];
+    // Raw (with albedo) means away from the edge on each side.
+    let face_mean = mean((edge + 4..edge + 12).map(|x| f.direct_raw[f.index(x, y)].x * RHO));
+    let bg_mean = mean((edge - 12..edge - 4).map(|x| f.direct_raw[f.index(x, y)].x * RHO));
+    let jump = (face_mean - bg_mean).abs();
+    assert!(
+        jump > 0.05,
+        "the two sides should differ: {face_mean} {bg_mean}"
+    );
+    // Every blurred pixel within 3 of the edge stays with its own side.
+    for k in 0..3 {
+        let inside = f.direct[f.index(edge + k, y)].x;
+        let outside = f.direct[f.index(edge - 1 - k, y)].x;
+        assert!(
+            (inside - face_mean).abs() < 0.2 * jump,
+            "face pixel {k} from the edge: {inside} vs {face_mean}"
+        );
+        assert!(
+            (outside - bg_mean).abs() < 0.2 * jump,
+            "background pixel {k} from the edge: {outside} vs {bg_mean}"
+        );
+    }
+}
+
+fn relative_agreement(gpu_values: &[Vec3], cpu_values: &[Vec3]) -> (f32, f32) {
+    let scale = mean(cpu_values.iter().map(|c| c.max_element())).max(1e-6);
+    let mut within = 0usize;
+    let mut total_err = 0.0f64;
+    for (g, c) in gpu_values.iter().zip(cpu_values) {
+        let err = (*g - *c).abs().max_element();
+        total_err += err as f64;
+        if err <= 1e-3 * c.max_element().max(0.05 * scale) {
+            within += 1;
+        }
+    }
+    let mean_rel = (total_err / gpu_values.len() as f64) as f32 / scale;
+    (within as f32 / gpu_values.len() as f32, mean_rel)
+}
+
+#[test]
+fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
+    let gpu = gpu();
+    let mut s = ssdo_scene::builtin::default_scene();
+    s.environment = Environment::uniform(Vec3::splat(L));
+    let st = settings(Method::Ssdo, 16);
+    let f = render(&gpu, &s, &st, 128, 80, View::Final);
+    let sets = samples::sample_sets(st.samples);
+    let g = f.cpu_gbuffer();
+    let direct = cpu::direct_raw(&g, &f.uniforms, &sets, |_| Vec3::splat(L));
+    let (share, mean_rel) = relative_agreement(&f.direct_raw, &direct);
+    eprintln!(
+        "gpu vs cpu direct: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
+    );
+    assert!(
+        share > 0.995 && mean_rel < 1e-3,
+        "direct: {share} of pixels within 1e-3, mean relative error {mean_rel}"
+    );
+    let indirect = cpu::indirect_raw(&g, &f.uniforms, &sets);
+    let (share, mean_rel) = relative_agreement(&f.indirect_raw, &indirect);
+    eprintln!(
+        "gpu vs cpu indirect: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
+    );
+    assert!(
+        share > 0.995 && mean_rel < 1e-3,
+        "indirect: {share} of pixels within 1e-3, mean relative error {mean_rel}"
+    );
+    assert!(
+        indirect.iter().any(|c| c.max_element() > 1e-3),
+        "the scene has a bounce"
+    );
+}
