@@ -3,6 +3,7 @@
 mod args;
 mod output;
 mod render;
+mod view;
 
 use std::process::ExitCode;
 
@@ -23,12 +24,15 @@ struct Cli {
 enum Command {
     /// Render a scene to a PNG (tonemapped) or EXR (linear) file.
     Render(render::RenderArgs),
+    /// Open an interactive window on a scene.
+    View(view::ViewArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(a) => render::run(a),
+        Command::View(a) => view::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,91 @@
+//! `ssdo render` as a user runs it: files written, and bad input refused
+//! with one line, a non-zero exit and no output file.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn ssdo(args: &[&str], dir: &Path) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_ssdo"));
+    // Mesa warns on stderr without a runtime folder; give it one.
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        cmd.env("XDG_RUNTIME_DIR", std::env::temp_dir());
+    }
+    cmd.args(args).current_dir(dir).output().expect("run ssdo")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ssdo-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn renders_png_and_exr_of_the_default_scene() {
+    let dir = temp_dir("ok");
+    let out = ssdo(&["render", "--width", "96", "--height", "64", "-o", "a.png"], &dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let img = image::open(dir.join("a.png")).unwrap().to_rgba8();
+    assert_eq!(img.dimensions(), (96, 64));
+    let out = ssdo(&["render", "cornell", "--width", "48", "--height", "32", "--view", "direct", "-o", "b.exr"], &dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let exr = exr::prelude::read_first_rgba_layer_from_file(
+        dir.join("b.exr"),
+        |res, _| vec![[0.0f32; 4]; res.width() * res.height()],
+        |px: &mut Vec<[f32; 4]>, p, (r, g, b, a): (f32, f32, f32, f32)| px[p.y() * 48 + p.x()] = [r, g, b, a],
+    )
+    .unwrap();
+    let pixels = &exr.layer_data.channel_data.pixels;
+    assert!(pixels.iter().any(|p| p[0] > 0.01), "direct light in the Cornell box");
+    // No temporary files are left behind.
+    let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(names.len(), 2, "{names:?}");
+}
+
+#[test]
+fn bad_input_is_one_line_a_failure_and_no_file() {
+    let dir = temp_dir("bad");
+    std::fs::write(dir.join("broken.toml"), "[camera\nposition = 1").unwrap();
+    std::fs::write(dir.join("unknown.toml"), "[[objects]]\nshape = \"box\"\ncolour = [1, 0, 0]\n").unwrap();
+    std::fs::write(dir.join("ssdo.toml"), "[[objects]]\nshape = \"box\"\n[ssdo]\nsamples = 0\n").unwrap();
+    std::fs::write(dir.join("garbage.obj"), [0xffu8, 0xfe, 0x00, 0x12, 0x34]).unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (&["render", "missing.toml"], "missing.toml"),
+        (&["render", "broken.toml"], "broken.toml"),
+        (&["render", "unknown.toml"], "colour"),
+        (&["render", "ssdo.toml"], "samples"),
+        (&["render", "nosuchscene"], "unknown built-in scene"),
+        (&["render", "--view", "diffuse"], "unknown view"),
+        (&["render", "--method", "hbao"], "unknown method"),
+        (&["render", "--width", "0"], "size"),
+        (&["render", "--width", "1000000", "--height", "10"], "size"),
+        (&["render", "--set", "radiuss=2"], "unknown parameter"),
+        (&["render", "--set", "samples=300"], "samples"),
+        (&["render", "--samples", "0"], "samples"),
+        (&["render", "--env", "nothere.hdr"], "nothere.hdr"),
+        (&["render", "-o", "out.jpg"], "png or .exr"),
+        (&["render", "-o", "no/such/folder/out.png"], "does not exist"),
+        (&["render", "garbage.obj"], "garbage.obj"),
+    ];
+    std::fs::write(dir.join("out.png"), b"earlier result").unwrap();
+    for (args, needle) in cases {
+        let mut full: Vec<&str> = args.to_vec();
+        if !full.contains(&"-o") {
+            full.extend(["-o", "out.png"]);
+        }
+        full.extend(["--width", "32", "--height", "32"].iter().filter(|_| !args.contains(&"--width")));
+        let out = ssdo(&full, &dir);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: not one line: {err}");
+        assert!(err.contains(needle), "{args:?}: {err:?} does not mention {needle:?}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert_eq!(std::fs::read(dir.join("out.png")).unwrap(), b"earlier result", "{args:?} touched the output");
+    }
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["broken.toml", "garbage.obj", "out.png", "ssdo.toml", "unknown.toml"]);
+}
