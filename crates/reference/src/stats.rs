@@ -82,10 +82,16 @@ mod tests {
 
     #[test]
     fn relative_error_definition() {
-        let px = [(Vec3::splat(2.0), Vec3::splat(0.04)), (Vec3::splat(2.0), Vec3::splat(0.0))];
+        let px = [
+            (Vec3::splat(2.0), Vec3::splat(0.04)),
+            (Vec3::splat(2.0), Vec3::splat(0.0)),
+        ];
         let e = relative_standard_error(px.into_iter());
         assert!((e - (0.02f32).sqrt() / 2.0).abs() < 1e-6);
-        assert_eq!(relative_standard_error([(Vec3::ZERO, Vec3::ZERO)].into_iter()), 0.0);
+        assert_eq!(
+            relative_standard_error([(Vec3::ZERO, Vec3::ZERO)].into_iter()),
+            0.0
+        );
         assert_eq!(relative_standard_error(std::iter::empty()), 0.0);
     }
 }

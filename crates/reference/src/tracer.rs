@@ -133,7 +133,8 @@ impl Tracer {
                 }
                 let [a, b, c] = idx.map(|i| mesh.positions[i]);
                 let face = (b - a).cross(c - a);
-                if !(face.length_squared() > 0.0) || !face.is_finite() {
+                let area2 = face.length_squared();
+                if !area2.is_finite() || area2 <= 0.0 {
                     continue;
                 }
                 let geometric_normal = face.normalize();
@@ -376,7 +377,9 @@ mod tests {
     fn hits_interpolate_position_normal_and_uv() {
         let tracer = Tracer::new(&scene_of(vec![triangle()]));
         let origin = Vec3::new(0.5, 0.25, 3.0);
-        let hit = tracer.intersect(origin, -Vec3::Z, 0.0, f32::INFINITY).unwrap();
+        let hit = tracer
+            .intersect(origin, -Vec3::Z, 0.0, f32::INFINITY)
+            .unwrap();
         assert!((hit.t - 3.0).abs() < 1e-6);
         let s = tracer.surface(&hit, -Vec3::Z);
         assert!((s.position - Vec3::new(0.5, 0.25, 0.0)).length() < 1e-6);
@@ -394,7 +397,9 @@ mod tests {
     fn surfaces_are_two_sided() {
         let tracer = Tracer::new(&scene_of(vec![triangle()]));
         let origin = Vec3::new(0.5, 0.25, -3.0);
-        let hit = tracer.intersect(origin, Vec3::Z, 0.0, f32::INFINITY).unwrap();
+        let hit = tracer
+            .intersect(origin, Vec3::Z, 0.0, f32::INFINITY)
+            .unwrap();
         let s = tracer.surface(&hit, Vec3::Z);
         assert_eq!(s.geometric_normal, -Vec3::Z);
         assert!(s.shading_normal.z < -0.9);
@@ -443,7 +448,11 @@ mod tests {
     #[test]
     fn an_empty_scene_misses_everything() {
         let tracer = Tracer::new(&scene_of(vec![]));
-        assert!(tracer.intersect(Vec3::ZERO, Vec3::X, 0.0, f32::INFINITY).is_none());
+        assert!(
+            tracer
+                .intersect(Vec3::ZERO, Vec3::X, 0.0, f32::INFINITY)
+                .is_none()
+        );
         assert!(!tracer.occluded(Vec3::ZERO, Vec3::X, f32::INFINITY));
     }
 }
