@@ -131,3 +131,39 @@ fn light_bounced_off_a_ceiling() {
     let expected = FLOOR * ceiling_albedo * (integral / (PI as f64 * PI as f64)) as f32;
     assert_close(p.indirect, expected, 0.03, "light bounced off the ceiling");
 }
+
+/// Geometry farther than r from P and from every sender changes nothing
+/// under near visibility, not even the senders' own sky: a black roof 50
+/// above a red wall on the floor leaves a near render (r = 10) unchanged,
+/// sample for sample, while it darkens a full one.
+#[test]
+fn near_visibility_applies_to_the_senders_sky_too() {
+    let red = Vec3::new(0.9, 0.2, 0.1);
+    let roof = object(
+        primitives::plane(400.0, 400.0),
+        Mat4::from_translation(Vec3::Y * 50.0),
+        Vec3::ZERO,
+    );
+    let open = scene(
+        vec![floor(FLOOR), wall(red)],
+        Environment::uniform(Vec3::ONE),
+        vec![],
+    );
+    let mut roofed = open.clone();
+    roofed.objects.push(roof);
+    let camera = looking_down_at(Vec3::new(0.3, 0.0, 0.0), 1.0);
+    let near = settings(4096, Visibility::Near, 10.0);
+    let full = settings(4096, Visibility::Full, 10.0);
+    let (near_open, near_roofed) = (
+        shade_point(&open, camera, &near),
+        shade_point(&roofed, camera, &near),
+    );
+    assert!(near_open.indirect.x > 0.1);
+    assert_eq!(near_open, near_roofed);
+    let (full_open, full_roofed) = (
+        shade_point(&open, camera, &full),
+        shade_point(&roofed, camera, &full),
+    );
+    assert!(full_roofed.indirect.x < 0.5 * full_open.indirect.x);
+    assert!(full_roofed.direct.x < 0.5 * full_open.direct.x);
+}
