@@ -27,6 +27,16 @@
 //!
 //! The estimators are unbiased; every pixel has its own generator seeded from
 //! `(seed, pixel index)`, so an image is the same for any number of threads.
+//!
+//! Noise: directions are cosine-distributed only (no importance sampling of
+//! the environment), so a small bright source costs many samples. Under the
+//! default procedural sky, whose sun and glow carry much of the irradiance,
+//! the relative standard error of `direct` is about 0.37 at 64 spp on the
+//! default scene and falls as 1/sqrt(spp); [`TermErrors`] reports it for
+//! every render. Uniform and smooth environments converge far faster.
+//!
+//! Speed: `cargo run --release -p ssdo-reference --example throughput
+//! [SCENE] [WxH] [SPP]` reports rays per second.
 
 mod estimators;
 pub mod sampling;
