@@ -1,7 +1,11 @@
 //! `ssdo`: render, view, reference, compare and bench.
 
 mod args;
+mod bench;
+mod compare;
+mod figure;
 mod output;
+mod reference;
 mod render;
 mod view;
 
@@ -26,6 +30,12 @@ enum Command {
     Render(render::RenderArgs),
     /// Open an interactive window on a scene.
     View(view::ViewArgs),
+    /// Compute the CPU ground truth of one term.
+    Reference(reference::ReferenceArgs),
+    /// Measure ssdo, ssao and none against the reference.
+    Compare(compare::CompareArgs),
+    /// Time every pass over sizes, sample counts and methods.
+    Bench(bench::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +43,9 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(a) => render::run(a),
         Command::View(a) => view::run(a),
+        Command::Reference(a) => reference::run(a),
+        Command::Compare(a) => compare::run(a),
+        Command::Bench(a) => bench::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
