@@ -2,8 +2,17 @@
 //! OFF) and environments (Radiance HDR, OpenEXR, a folder of six cube faces).
 //! Every loader checks sizes against [`crate::limits`] before allocating and
 //! reports problems as one-line [`SceneError`]s.
+//!
+//! Policy for bad geometry, the same for every format: each object goes
+//! through [`Mesh::sanitized`](crate::mesh::Mesh::sanitized) (triangles with
+//! an index out of range, a non-finite corner or zero area are dropped;
+//! missing or broken normals become smooth normals; broken texture
+//! coordinates are dropped). An object with no triangles left is dropped, and
+//! a file whose every object is empty is an error.
 
 mod images;
+mod off;
+mod ply;
 
 use std::fmt::Display;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -11,17 +20,32 @@ use std::path::Path;
 
 use crate::SceneError;
 use crate::environment::EnvironmentSource;
-use crate::limits::MAX_FILE_BYTES;
+use crate::limits::{MAX_FILE_BYTES, MAX_TRIANGLES, MAX_VERTICES};
 use crate::mesh::{Material, Object};
+
+/// Mesh file extensions [`load_mesh_file`] understands (lower case).
+const MESH_EXTENSIONS: &str = ".ply or .off";
 
 /// Loads a mesh file as objects in the file's own coordinates (glTF node
 /// transforms applied). `default_material` is used where the file has none.
+///
+/// The format follows the extension, case-insensitively: `.ply` (ASCII or
+/// binary) and `.off`.
+/// Objects are named after the file stem and, where the file names them, the
+/// mesh (`stem/name`).
 pub fn load_mesh_file(path: &Path, default_material: &Material) -> Result<Vec<Object>, SceneError> {
-    let _ = default_material;
-    Err(SceneError::invalid(
-        path,
-        "mesh loading is not available yet",
-    ))
+    let ext = extension(path);
+    let objects = match ext.as_str() {
+        "ply" => ply::load(path, &read_file(path)?, default_material)?,
+        "off" => off::load(path, &read_file(path)?, default_material)?,
+        _ => {
+            return Err(SceneError::invalid(
+                path,
+                format!("not a mesh file (expected {MESH_EXTENSIONS})"),
+            ));
+        }
+    };
+    finish_objects(path, objects)
 }
 
 /// Loads an environment: an equirectangular `.hdr` or `.exr` panorama, or a
@@ -117,6 +141,61 @@ pub(crate) fn guard<T>(
     }
 }
 
+/// `stem/name`, or the stem alone when the file gives no name.
+pub(crate) fn object_name(path: &Path, name: &str) -> String {
+    let stem = crate::file_stem(path);
+    let name = name.trim();
+    if name.is_empty() {
+        stem
+    } else {
+        format!("{stem}/{name}")
+    }
+}
+
+/// The policy of the module documentation: sanitize every object, drop the
+/// empty ones, and enforce the vertex and triangle budgets.
+fn finish_objects(path: &Path, objects: Vec<Object>) -> Result<Vec<Object>, SceneError> {
+    let mut kept = Vec::with_capacity(objects.len());
+    let mut triangles = 0usize;
+    for object in objects {
+        if object.mesh.positions.len() > MAX_VERTICES {
+            return Err(SceneError::too_large(
+                path,
+                format!(
+                    "mesh '{}' has {} vertices, more than the limit of {MAX_VERTICES}",
+                    object.name,
+                    object.mesh.positions.len()
+                ),
+            ));
+        }
+        let (mesh, _report) = object.mesh.sanitized();
+        if mesh.triangle_count() == 0 {
+            continue;
+        }
+        triangles = triangles.saturating_add(mesh.triangle_count());
+        if triangles > MAX_TRIANGLES {
+            return Err(too_many_triangles(path, triangles));
+        }
+        kept.push(Object {
+            name: object.name,
+            mesh,
+            material: object.material,
+        });
+    }
+    if kept.is_empty() {
+        return Err(SceneError::invalid(path, "the file has no triangles"));
+    }
+    Ok(kept)
+}
+
+/// The error for a file over [`MAX_TRIANGLES`].
+pub(crate) fn too_many_triangles(path: &Path, count: impl Display) -> SceneError {
+    SceneError::too_large(
+        path,
+        format!("{count} triangles or more, over the limit of {MAX_TRIANGLES}"),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -131,5 +210,11 @@ mod tests {
         let r: Result<(), _> = guard(Path::new("x.bin"), "decoder", || panic!("boom"));
         let msg = r.unwrap_err().to_string();
         assert!(msg.contains("x.bin") && msg.contains("boom"), "{msg}");
+    }
+
+    #[test]
+    fn object_names_join_stem_and_name() {
+        assert_eq!(object_name(Path::new("/a/bunny.obj"), "ears"), "bunny/ears");
+        assert_eq!(object_name(Path::new("/a/bunny.obj"), " "), "bunny");
     }
 }

@@ -6,13 +6,28 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use ssdo_scene::environment::{CUBE_FACE_NAMES, EnvironmentSource, HdrImage};
-use ssdo_scene::{SceneError, Vec3};
+use ssdo_scene::loaders::load_mesh_file;
+use ssdo_scene::{Material, Object, SceneError, Vec3};
 use tempfile::TempDir;
 
 pub fn write(dir: &TempDir, name: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
     let path = dir.path().join(name);
     std::fs::write(&path, bytes).unwrap();
     path
+}
+
+pub fn default_material() -> Material {
+    Material {
+        albedo: Vec3::new(0.3, 0.35, 0.4),
+        ..Material::default()
+    }
+}
+
+pub fn load(path: &Path) -> Vec<Object> {
+    match load_mesh_file(path, &default_material()) {
+        Ok(o) => o,
+        Err(e) => panic!("{e}"),
+    }
 }
 
 /// The error must be one line that names the file.
@@ -41,6 +56,51 @@ pub fn png_bytes(w: u32, h: u32, rgba: [u8; 4]) -> Vec<u8> {
     img.write_to(&mut out, image::ImageFormat::Png).unwrap();
     out.into_inner()
 }
+
+/// A quad facing +Y, written with x as double, y as float and z as int, a
+/// quad face, and an extra element after the faces.
+pub fn ply_quad(encoding: &str) -> Vec<u8> {
+    let verts: [[i32; 3]; 4] = [[0, 0, 0], [1, 0, 0], [1, 0, -1], [0, 0, -1]];
+    let mut out = format!(
+        "ply\nformat {encoding} 1.0\ncomment a quad\nelement vertex 4\nproperty double x\nproperty float y\n\
+         property int z\nelement face 1\nproperty list uchar int vertex_indices\n\
+         element edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n"
+    )
+    .into_bytes();
+    let big = encoding == "binary_big_endian";
+    match encoding {
+        "ascii" => {
+            for v in verts {
+                out.extend_from_slice(format!("{} {} {}\n", v[0], v[1], v[2]).as_bytes());
+            }
+            out.extend_from_slice(b"4 0 1 2 3\n0 1\n");
+        }
+        _ => {
+            let mut put = |b: &[u8]| {
+                let mut b = b.to_vec();
+                if big {
+                    b.reverse();
+                }
+                out.extend_from_slice(&b);
+            };
+            for v in verts {
+                put(&f64::from(v[0]).to_le_bytes());
+                put(&(v[1] as f32).to_le_bytes());
+                put(&v[2].to_le_bytes());
+            }
+            put(&[4]);
+            for i in [0i32, 1, 2, 3] {
+                put(&i.to_le_bytes());
+            }
+            put(&0i32.to_le_bytes());
+            put(&1i32.to_le_bytes());
+        }
+    }
+    out
+}
+
+pub const CUBE_OFF: &str = "OFF\n# a unit cube\n8 6 12\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n\n\
+    4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4   # a comment\n4 2 3 7 6\n4 1 2 6 5\n4 0 4 7 3\n";
 
 pub fn equirect(source: EnvironmentSource) -> Arc<HdrImage> {
     match source {
