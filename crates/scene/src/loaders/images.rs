@@ -1,5 +1,5 @@
 //! Images: environment panoramas and cube faces (Radiance HDR, OpenEXR,
-//! sRGB PNG / JPEG) as linear float images.
+//! sRGB PNG / JPEG) as linear float images, and RGBA8 textures for meshes.
 //! Dimensions are read from the header and checked against
 //! [`crate::limits`] before any pixel is decoded.
 
@@ -13,6 +13,7 @@ use super::{guard, one_line, read_file};
 use crate::SceneError;
 use crate::environment::{CUBE_FACE_NAMES, EnvironmentSource, HdrImage};
 use crate::limits::{MAX_IMAGE_DIMENSION, MAX_IMAGE_PIXELS};
+use crate::mesh::Texture;
 
 /// Extensions a cube face may have, lower case.
 const FACE_EXTENSIONS: [&str; 5] = ["png", "jpg", "jpeg", "hdr", "exr"];
@@ -156,6 +157,24 @@ pub(crate) fn decode_ldr(
         pixel_budget,
     )?;
     Ok(to_hdr_image(&image, srgb_decode))
+}
+
+/// A PNG or JPEG texture as RGBA8, colour channels left sRGB-encoded.
+pub(crate) fn decode_texture(path: &Path, bytes: &[u8]) -> Result<Texture, SceneError> {
+    let image = decode_image(
+        path,
+        bytes,
+        &[ImageFormat::Png, ImageFormat::Jpeg],
+        None,
+        MAX_IMAGE_PIXELS,
+    )?;
+    let rgba = image.to_rgba8();
+    let (width, height) = rgba.dimensions();
+    Ok(Texture {
+        width,
+        height,
+        rgba8: rgba.into_raw(),
+    })
 }
 
 /// Names an EXR compression the `exr` crate cannot decode, if this is one.

@@ -10,7 +10,9 @@
 //! coordinates are dropped). An object with no triangles left is dropped, and
 //! a file whose every object is empty is an error.
 
+mod gltf;
 mod images;
+mod obj;
 mod off;
 mod ply;
 
@@ -24,18 +26,20 @@ use crate::limits::{MAX_FILE_BYTES, MAX_TRIANGLES, MAX_VERTICES};
 use crate::mesh::{Material, Object};
 
 /// Mesh file extensions [`load_mesh_file`] understands (lower case).
-const MESH_EXTENSIONS: &str = ".ply or .off";
+const MESH_EXTENSIONS: &str = ".obj, .gltf, .glb, .ply or .off";
 
 /// Loads a mesh file as objects in the file's own coordinates (glTF node
 /// transforms applied). `default_material` is used where the file has none.
 ///
-/// The format follows the extension, case-insensitively: `.ply` (ASCII or
-/// binary) and `.off`.
+/// The format follows the extension, case-insensitively: `.obj` (with its MTL
+/// when present), `.gltf` / `.glb`, `.ply` (ASCII or binary) and `.off`.
 /// Objects are named after the file stem and, where the file names them, the
 /// mesh (`stem/name`).
 pub fn load_mesh_file(path: &Path, default_material: &Material) -> Result<Vec<Object>, SceneError> {
     let ext = extension(path);
     let objects = match ext.as_str() {
+        "obj" => obj::load(path, &read_file(path)?, default_material)?,
+        "gltf" | "glb" => gltf::load(path, &read_file(path)?, default_material)?,
         "ply" => ply::load(path, &read_file(path)?, default_material)?,
         "off" => off::load(path, &read_file(path)?, default_material)?,
         _ => {

@@ -1,0 +1,153 @@
+//! Wavefront OBJ through `tobj`, polygons triangulated and attributes
+//! re-indexed to one index per corner.
+//!
+//! Materials: an MTL's `Kd` becomes the albedo and its `map_Kd` (PNG or JPEG,
+//! looked up relative to the OBJ's folder) the albedo texture; everything
+//! else comes from the default material. A missing MTL or texture file is not
+//! an error (the default material, or no texture, is used); a malformed one
+//! is. Texture coordinates are flipped to the glTF convention the renderer
+//! uses ((0, 0) at the image's top-left): v' = 1 - v.
+
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::io::Cursor;
+use std::path::Path;
+use std::sync::Arc;
+
+use glam::{Vec2, Vec3};
+
+use super::{guard, images, object_name, one_line, read_file};
+use crate::SceneError;
+use crate::mesh::{Material, Mesh, Object, Texture};
+
+pub(crate) fn load(
+    path: &Path,
+    bytes: &[u8],
+    default_material: &Material,
+) -> Result<Vec<Object>, SceneError> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    // `..Default::default()` stays for the fields tobj's optional features add.
+    #[allow(clippy::needless_update)]
+    let options = tobj::LoadOptions {
+        single_index: true,
+        triangulate: true,
+        ignore_points: true,
+        ignore_lines: true,
+        ..Default::default()
+    };
+
+    // A malformed MTL is reported; a missing one only means default materials.
+    let mtl_error: RefCell<Option<SceneError>> = RefCell::new(None);
+    let load_mtl = |name: &Path| -> tobj::MTLLoadResult {
+        let mtl_path = dir.join(name);
+        if !mtl_path.is_file() {
+            return Err(tobj::LoadError::OpenFileFailed);
+        }
+        let result = read_file(&mtl_path).and_then(|b| {
+            tobj::load_mtl_buf(&mut Cursor::new(b)).map_err(|e| {
+                SceneError::parse(&mtl_path, format!("cannot read the material library: {e}"))
+            })
+        });
+        result.map_err(|e| {
+            mtl_error.borrow_mut().get_or_insert(e);
+            tobj::LoadError::GenericFailure
+        })
+    };
+    let (models, materials) = guard(path, "OBJ parser", || {
+        tobj::load_obj_buf(&mut Cursor::new(bytes), &options, load_mtl)
+            .map_err(|e| SceneError::parse(path, one_line(format!("not a valid OBJ file: {e}"))))
+    })?;
+    if let Some(e) = mtl_error.into_inner() {
+        return Err(e);
+    }
+    let materials = materials.unwrap_or_default();
+
+    let mut textures: HashMap<String, Option<Arc<Texture>>> = HashMap::new();
+    let mut resolved: Vec<Option<Material>> = vec![None; materials.len()];
+    let mut objects = Vec::with_capacity(models.len());
+    for model in models {
+        let m = model.mesh;
+        let positions: Vec<Vec3> = m
+            .positions
+            .chunks_exact(3)
+            .map(|p| Vec3::new(p[0], p[1], p[2]))
+            .collect();
+        let normals: Vec<Vec3> = m
+            .normals
+            .chunks_exact(3)
+            .map(|n| Vec3::new(n[0], n[1], n[2]))
+            .collect();
+        let uvs: Vec<Vec2> = m
+            .texcoords
+            .chunks_exact(2)
+            .map(|t| Vec2::new(t[0], 1.0 - t[1]))
+            .collect();
+        let material = match m
+            .material_id
+            .and_then(|id| materials.get(id).map(|mat| (id, mat)))
+        {
+            None => default_material.clone(),
+            Some((id, mtl)) => match resolved.get(id).cloned().flatten() {
+                Some(done) => done,
+                None => {
+                    let done = convert_material(dir, mtl, default_material, &mut textures)?;
+                    if let Some(slot) = resolved.get_mut(id) {
+                        *slot = Some(done.clone());
+                    }
+                    done
+                }
+            },
+        };
+        objects.push(Object {
+            name: object_name(path, &model.name),
+            mesh: Mesh {
+                positions,
+                normals,
+                uvs,
+                indices: m.indices,
+            },
+            material,
+        });
+    }
+    Ok(objects)
+}
+
+/// An MTL material on top of the default one: `Kd` and `map_Kd`.
+fn convert_material(
+    dir: &Path,
+    mtl: &tobj::Material,
+    default_material: &Material,
+    textures: &mut HashMap<String, Option<Arc<Texture>>>,
+) -> Result<Material, SceneError> {
+    let mut material = default_material.clone();
+    if let Some(kd) = mtl.diffuse {
+        let kd = Vec3::from(kd);
+        if kd.is_finite() {
+            material.albedo = kd.clamp(Vec3::ZERO, Vec3::ONE);
+        }
+    }
+    if let Some(name) = mtl
+        .diffuse_texture
+        .as_deref()
+        .map(str::trim)
+        .filter(|n| !n.is_empty())
+    {
+        let texture = match textures.get(name) {
+            Some(t) => t.clone(),
+            None => {
+                let file = dir.join(name);
+                let t = if file.is_file() {
+                    Some(Arc::new(images::decode_texture(&file, &read_file(&file)?)?))
+                } else {
+                    None
+                };
+                textures.insert(name.to_string(), t.clone());
+                t
+            }
+        };
+        if texture.is_some() {
+            material.albedo_texture = texture;
+        }
+    }
+    Ok(material)
+}
