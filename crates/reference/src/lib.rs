@@ -38,6 +38,7 @@
 //! Speed: `cargo run --release -p ssdo-reference --example throughput
 //! [SCENE] [WxH] [SPP]` reports rays per second.
 
+pub mod env_sampling;
 mod estimators;
 pub mod sampling;
 mod stats;

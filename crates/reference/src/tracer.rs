@@ -1,7 +1,7 @@
 //! Ray queries over every triangle of a scene: an eight-wide compressed BVH
 //! (`obvhs`'s CWBVH) for traversal, a Möller–Trumbore test per triangle, and
 //! the surface data (two-sided normals, texture coordinates, material) of a
-//! hit.
+//! hit; and the scene environment's sampling distribution.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Duration;
@@ -14,6 +14,8 @@ use obvhs::{
     triangle::Triangle,
 };
 use ssdo_scene::{Material, Scene};
+
+use crate::env_sampling::EnvironmentDistribution;
 
 /// One triangle laid out for intersection: a corner and two edges.
 #[derive(Debug, Clone, Copy)]
@@ -104,7 +106,8 @@ impl Surface<'_> {
     }
 }
 
-/// The scene's triangles in a BVH, and a count of the rays traced.
+/// The scene's triangles in a BVH, the distribution that samples its
+/// environment, and a count of the rays traced.
 pub struct Tracer {
     bvh: Option<CwBvh>,
     /// Geometry and shading data in the BVH's primitive order.
@@ -113,12 +116,15 @@ pub struct Tracer {
     materials: Vec<Material>,
     triangle_count: usize,
     epsilon: f32,
+    environment: Option<EnvironmentDistribution>,
     rays: AtomicU64,
 }
 
 impl Tracer {
-    /// Builds the BVH over all triangles of all objects (world space).
+    /// Builds the BVH over all triangles of all objects (world space) and
+    /// the environment's sampling distribution.
     pub fn new(scene: &Scene) -> Tracer {
+        let environment = EnvironmentDistribution::new(&scene.environment);
         let mut triangles = Vec::with_capacity(scene.triangle_count());
         let mut shading = Vec::with_capacity(scene.triangle_count());
         let mut materials = Vec::with_capacity(scene.objects.len());
@@ -187,6 +193,7 @@ impl Tracer {
                 materials,
                 triangle_count,
                 epsilon,
+                environment,
                 rays: AtomicU64::new(0),
             };
         }
@@ -220,6 +227,7 @@ impl Tracer {
             materials,
             triangle_count,
             epsilon,
+            environment,
             rays: AtomicU64::new(0),
         }
     }
@@ -233,6 +241,12 @@ impl Tracer {
     /// geometric normal: 1e-5 of the scene's size.
     pub fn epsilon(&self) -> f32 {
         self.epsilon
+    }
+
+    /// The distribution that samples the scene's environment; `None` for a
+    /// uniform or black one.
+    pub fn environment_distribution(&self) -> Option<&EnvironmentDistribution> {
+        self.environment.as_ref()
     }
 
     /// Rays traced through this tracer so far: by [`Tracer::intersect`],
