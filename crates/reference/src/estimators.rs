@@ -1,16 +1,48 @@
 //! The Monte Carlo estimators of the quantities SSDO approximates, for one
-//! primary ray. All directions are cosine-distributed (pdf cos θ / π), so a
-//! sample of (ρ/π)∫ X(ω) cos θ dω is simply ρ·X(ω).
+//! primary ray.
 //!
 //! Per pixel: one primary ray; `light` evaluated once (no sampling); then
-//! `spp` samples, each one cosine-distributed ray from P that serves both
-//! sampled terms:
-//! - it escapes (no hit within the visibility range): a `direct` sample
-//!   ρ·L_env(ω) and an `indirect` sample 0;
-//! - it hits Q within the range: a `direct` sample 0 and an `indirect` sample
-//!   ρ·L_o(Q), with L_o(Q) = ρ_Q/π·(E_lights(Q) + E_env(Q)), the lights'
-//!   irradiance with shadow rays and the environment's irradiance from one
-//!   cosine-distributed ray at Q (π·L_env(ω')·V).
+//! `spp` samples. Each sample traces one cosine-distributed ray from P
+//! (density p_c = cos θ / π) that serves both sampled terms, and, where the
+//! environment has a sampling distribution ([`Sampling::CosineAndEnvironment`]
+//! and a non-uniform environment), one ray towards a direction drawn from
+//! the environment's luminance (density p_e, see [`crate::env_sampling`]).
+//!
+//! `direct`, (ρ/π)∫ L_env(ω)·V(P, ω)·cos θ dω, combines the two directions
+//! by multiple importance sampling with the balance heuristic,
+//! w_c = p_c/(p_c + p_e) and w_e = p_e/(p_c + p_e), both densities evaluated
+//! at the same direction (p_e by [`EnvironmentDistribution::pdf`], the
+//! texel containing it), so the weights of every direction sum to one and
+//! the estimate stays unbiased. Each ray then contributes f/(p_c + p_e)
+//! with f = (ρ/π)·L_env·V·cos θ:
+//! - the cosine ray escapes (no hit within the visibility range):
+//!   w_c·ρ·L_env(ω_c); it hits something: 0;
+//! - the environment ray lies above both the geometric and the shading
+//!   surface and nothing blocks it within the range (an any-hit query):
+//!   (ρ/π)·L_env(ω_e)·cos θ_e/(p_c + p_e); otherwise 0.
+//!
+//! The cosine strategy covers the whole hemisphere, so texels the
+//! environment never samples (p_e = 0: dark, or bright only through the
+//! bilinear lookup's spill) are still reached, with w_c = 1. The power
+//! heuristic (β = 2) did slightly worse on the default scene, where
+//! occlusion often defeats the environment strategy.
+//!
+//! Where the environment has no distribution, w_c = 1 and there is no
+//! environment ray: the cosine-only estimator, ρ·L_env(ω_c) per sample,
+//! exactly as with [`Sampling::Cosine`].
+//!
+//! `indirect` uses the cosine ray alone: where it hits Q within the range,
+//! ρ·L_o(Q) with L_o(Q) = ρ_Q/π·(E_lights(Q) + E_env(Q)), the lights'
+//! irradiance with shadow rays and the environment's irradiance
+//! ∫ L_env·V·cos θ dω at Q estimated as at P, from one cosine ray and one
+//! environment ray at Q under the same weights: π·w_c·L_env·V and
+//! L_env·V·cos θ/(p_c + p_e). (Choosing one of the two per sample, one-sample
+//! MIS, saves a ray at Q but was noisier per unit of time.)
+//!
+//! Every sample draws the same count of uniform numbers whatever happens to
+//! it, so that renders differing only in visibility or radius use the same
+//! directions: 4 without a distribution (the cosine directions at P and Q)
+//! and 12 with one (then also 4 for each environment direction).
 //!
 //! A direction below the geometric surface (a shading normal tilted away
 //! from the face) is blocked by the surface itself: both samples are 0. The
@@ -21,10 +53,25 @@ use std::f32::consts::PI;
 use glam::Vec3;
 use ssdo_scene::{PointLight, Scene};
 
+use crate::env_sampling::EnvironmentDistribution;
 use crate::sampling::{Pcg32, cosine_direction};
 use crate::stats::Accumulator;
 use crate::tracer::{Surface, Tracer};
-use crate::{ReferenceSettings, Visibility};
+use crate::{ReferenceSettings, Sampling, Visibility};
+
+/// Multiple importance sampling weight of a cosine-distributed direction of
+/// density `pc` where the environment distribution has density `pe`: the
+/// balance heuristic; 1 where the environment cannot sample it.
+fn cosine_weight(pc: f32, pe: f32) -> f32 {
+    if pe > 0.0 { pc / (pc + pe) } else { 1.0 }
+}
+
+/// w_e/p_e for an environment direction of density `pe` where the cosine
+/// density is `pc` > 0: 1/(p_c + p_e), the factor of L·V·cos θ in the
+/// environment sample. Zero for a zero density.
+fn environment_factor(pc: f32, pe: f32) -> f32 {
+    if pe > 0.0 { 1.0 / (pc + pe) } else { 0.0 }
+}
 
 /// Variances of a pixel's means, per channel (NaN with one sample).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -48,23 +95,62 @@ pub struct PixelEstimate {
     pub variance: TermVariances,
 }
 
-/// The per-thread state of shading: the scene, the settings in effect and a
-/// count of the rays traced (added to the tracer's total by the caller).
+/// The per-thread state of shading: the scene, the settings in effect, the
+/// environment distribution in use and a count of the rays traced (added to
+/// the tracer's total by the caller).
 pub(crate) struct Shader<'a> {
     pub tracer: &'a Tracer,
     pub scene: &'a Scene,
     pub settings: &'a ReferenceSettings,
+    /// `None`: cosine-distributed directions only.
+    distribution: Option<&'a EnvironmentDistribution>,
     pub rays: u64,
 }
 
 impl<'a> Shader<'a> {
     pub fn new(tracer: &'a Tracer, scene: &'a Scene, settings: &'a ReferenceSettings) -> Self {
+        let distribution = match settings.sampling {
+            Sampling::Cosine => None,
+            Sampling::CosineAndEnvironment => tracer.environment_distribution(),
+        };
         Shader {
             tracer,
             scene,
             settings,
+            distribution,
             rays: 0,
         }
+    }
+
+    /// The MIS weight of the cosine-distributed direction `w` at `s`.
+    fn cosine_weight(&self, s: &Surface, w: Vec3) -> f32 {
+        match self.distribution {
+            None => 1.0,
+            Some(d) => cosine_weight(w.dot(s.shading_normal).max(0.0) / PI, d.pdf(w)),
+        }
+    }
+
+    /// The environment half of the MIS estimate of ∫ L_env·V·cos θ dω at a
+    /// surface, for the direction the distribution draws from `u`: with the
+    /// visibility in effect, L_env·V·cos θ/(p_c + p_e). Zero without a
+    /// distribution, and for a direction below either surface.
+    fn environment_sample(&mut self, s: &Surface, u: [f32; 4]) -> Vec3 {
+        let Some(distribution) = self.distribution else {
+            return Vec3::ZERO;
+        };
+        let (w, pe) = distribution.sample(u);
+        let cos = w.dot(s.shading_normal);
+        if pe <= 0.0 || cos <= 0.0 || w.dot(s.geometric_normal) <= 0.0 {
+            return Vec3::ZERO;
+        }
+        self.rays += 1;
+        if self
+            .tracer
+            .any(self.tracer.offset_origin(s, w), w, self.range())
+        {
+            return Vec3::ZERO;
+        }
+        self.environment(w) * (cos * environment_factor(cos / PI, pe))
     }
 
     /// Environment radiance with the intensity in effect.
@@ -135,27 +221,34 @@ impl<'a> Shader<'a> {
         e
     }
 
-    /// One-sample estimate of the environment irradiance at a surface, with
-    /// the visibility in effect: π·L_env(ω)·V for the cosine-distributed ω
-    /// that `u` (two uniform numbers) picks.
-    fn environment_irradiance(&mut self, s: &Surface, u: [f32; 2]) -> Vec3 {
-        let w = cosine_direction(s.shading_normal, u);
+    /// Estimate of the environment irradiance at a surface, with the
+    /// visibility in effect: π·w_c·L_env(ω)·V for the cosine-distributed ω
+    /// that `u_cosine` picks, plus the environment sample `u_environment`
+    /// picks (nothing without a distribution).
+    fn environment_irradiance(
+        &mut self,
+        s: &Surface,
+        u_cosine: [f32; 2],
+        u_environment: [f32; 4],
+    ) -> Vec3 {
+        let from_environment = self.environment_sample(s, u_environment);
+        let w = cosine_direction(s.shading_normal, u_cosine);
         if w.dot(s.geometric_normal) <= 0.0 {
-            return Vec3::ZERO;
+            return from_environment;
         }
         self.rays += 1;
         if self
             .tracer
             .any(self.tracer.offset_origin(s, w), w, self.range())
         {
-            return Vec3::ZERO;
+            return from_environment;
         }
-        self.environment(w) * PI
+        self.environment(w) * (PI * self.cosine_weight(s, w)) + from_environment
     }
 
     /// Outgoing diffuse radiance of a sender: ρ_Q/π·(E_lights + E_env).
-    fn sender_radiance(&mut self, q: &Surface, u: [f32; 2]) -> Vec3 {
-        let e = self.light_irradiance(q) + self.environment_irradiance(q, u);
+    fn sender_radiance(&mut self, q: &Surface, u_cosine: [f32; 2], u_env: [f32; 4]) -> Vec3 {
+        let e = self.light_irradiance(q) + self.environment_irradiance(q, u_cosine, u_env);
         q.albedo() / PI * e
     }
 
@@ -180,24 +273,37 @@ impl<'a> Shader<'a> {
             Accumulator::default(),
             Accumulator::default(),
         );
+        // A fixed count of numbers per sample whatever happens to it, so that
+        // renders differing only in visibility or radius use the same
+        // directions: the cosine directions at P and Q, then (with a
+        // distribution) the environment directions at P and Q.
+        let count = if self.distribution.is_some() { 12 } else { 4 };
+        let mut u = [0.0f32; 12];
         for _ in 0..spp {
-            // Four numbers per sample whatever happens to it, so that renders
-            // differing only in visibility or radius use the same directions.
-            let u = [(); 4].map(|_| rng.next_f32());
-            let w = cosine_direction(p.shading_normal, [u[0], u[1]]);
-            let (d, i) = if w.dot(p.geometric_normal) <= 0.0 {
+            for x in &mut u[..count] {
+                *x = rng.next_f32();
+            }
+            let [c0, c1, c2, c3, e @ ..] = u;
+            let [p0, p1, p2, p3, q0, q1, q2, q3] = e;
+            let w = cosine_direction(p.shading_normal, [c0, c1]);
+            let (mut d, i) = if w.dot(p.geometric_normal) <= 0.0 {
                 (Vec3::ZERO, Vec3::ZERO)
             } else {
                 self.rays += 1;
                 let o = self.tracer.offset_origin(&p, w);
                 match self.tracer.closest(o, w, 0.0, range) {
-                    None => (albedo * self.environment(w), Vec3::ZERO),
+                    None => (
+                        albedo * self.environment(w) * self.cosine_weight(&p, w),
+                        Vec3::ZERO,
+                    ),
                     Some(h) => {
                         let q = self.tracer.surface(&h, w);
-                        (Vec3::ZERO, albedo * self.sender_radiance(&q, [u[2], u[3]]))
+                        let l_o = self.sender_radiance(&q, [c2, c3], [q0, q1, q2, q3]);
+                        (Vec3::ZERO, albedo * l_o)
                     }
                 }
             };
+            d += albedo / PI * self.environment_sample(&p, [p0, p1, p2, p3]);
             direct.add(d);
             indirect.add(i);
             both.add(d + i);

@@ -28,15 +28,28 @@
 //! The estimators are unbiased; every pixel has its own generator seeded from
 //! `(seed, pixel index)`, so an image is the same for any number of threads.
 //!
-//! Noise: directions are cosine-distributed only (no importance sampling of
-//! the environment), so a small bright source costs many samples. Under the
-//! default procedural sky, whose sun and glow carry much of the irradiance,
-//! the relative standard error of `direct` is about 0.37 at 64 spp on the
-//! default scene and falls as 1/sqrt(spp); [`TermErrors`] reports it for
-//! every render. Uniform and smooth environments converge far faster.
+//! Sampling: each sample traces one cosine-distributed direction from P and,
+//! unless the environment is uniform, one drawn from the environment's
+//! luminance ([`env_sampling`]); the two are combined by multiple importance
+//! sampling (balance heuristic), and the environment irradiance of the
+//! senders the same way (see the estimators' notes in the source).
+//! [`Sampling::Cosine`] keeps to cosine-distributed directions, for
+//! comparison.
+//!
+//! Noise: [`TermErrors`] reports the relative standard error of every render;
+//! it falls as 1/sqrt(spp). On the default scene (256×144, default sky)
+//! `direct` has 0.097 at 64 spp and 0.049 at 256 with full visibility (0.077
+//! and 0.039 near, r = 0.5), `final` 0.077 and 0.039 (near: 0.069, 0.034):
+//! a quarter of what cosine sampling alone gives (0.37 and 0.29 at 64 spp),
+//! for about 2.5 times the time per sample. 1 % on `final` then takes about
+//! 4 000 spp instead of 55 000. The sun's edge still costs samples where it
+//! is partly hidden, and a one-texel sun more than a wide one (the bilinear
+//! lookup spreads it over texels of lower density); uniform and smooth
+//! environments converge fastest.
 //!
 //! Speed: `cargo run --release -p ssdo-reference --example throughput
-//! [SCENE] [WxH] [SPP]` reports rays per second.
+//! [SCENE] [WxH] [SPP]` reports rays per second and the time to 1 %, and
+//! the `noise` example the standard errors above.
 
 pub mod env_sampling;
 mod estimators;
@@ -94,6 +107,39 @@ impl fmt::Display for Visibility {
     }
 }
 
+/// How the environment's light is sampled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Sampling {
+    /// Cosine-distributed directions only: simple, and slow to converge
+    /// under a small bright source such as a sun.
+    Cosine,
+    /// Cosine-distributed directions and directions drawn from the
+    /// environment's luminance, combined by multiple importance sampling.
+    /// The same as `Cosine` for a uniform environment.
+    #[default]
+    CosineAndEnvironment,
+}
+
+impl FromStr for Sampling {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.to_ascii_lowercase().as_str() {
+            "cosine" => Ok(Sampling::Cosine),
+            "mis" | "cosine+environment" => Ok(Sampling::CosineAndEnvironment),
+            _ => Err(format!("unknown sampling '{s}' (expected cosine or mis)")),
+        }
+    }
+}
+
+impl fmt::Display for Sampling {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Sampling::Cosine => "cosine",
+            Sampling::CosineAndEnvironment => "mis",
+        })
+    }
+}
+
 /// One of the images a reference render produces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Term {
@@ -136,8 +182,10 @@ pub struct ReferenceSettings {
     pub width: u32,
     pub height: u32,
     /// Monte Carlo samples per pixel (≥ 1; ≥ 2 for a standard error). Each
-    /// sample is one ray from P, plus a shadow ray per light and one
-    /// environment ray at Q when it hits a sender.
+    /// sample is one cosine-distributed ray from P and, where the
+    /// environment is sampled too, an environment ray from P; when the first
+    /// hits a sender Q, a shadow ray per light and the same one or two
+    /// environment rays at Q.
     pub spp: u32,
     pub visibility: Visibility,
     /// The radius r of `Near` visibility, world units, > 0.
@@ -149,6 +197,8 @@ pub struct ReferenceSettings {
     pub light_intensity: f32,
     /// Seed of the per-pixel generators.
     pub seed: u64,
+    /// How environment light is sampled.
+    pub sampling: Sampling,
 }
 
 impl Default for ReferenceSettings {
@@ -162,6 +212,7 @@ impl Default for ReferenceSettings {
             environment_intensity: 1.0,
             light_intensity: 1.0,
             seed: 0,
+            sampling: Sampling::CosineAndEnvironment,
         }
     }
 }

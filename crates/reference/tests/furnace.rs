@@ -34,6 +34,7 @@ fn white_furnace_open_plane() {
             environment_intensity: 1.5,
             light_intensity: 1.0,
             seed: 3,
+            ..ReferenceSettings::default()
         };
         let image = render(&scene, &settings, &|_, _| {}).unwrap();
         assert!(
@@ -137,6 +138,7 @@ fn near_visibility_never_darkens() {
         environment_intensity: 1.0,
         light_intensity: 1.0,
         seed: 5,
+        ..ReferenceSettings::default()
     };
     let full = render(&scene, &settings, &|_, _| {}).unwrap();
     settings.visibility = Visibility::Near;

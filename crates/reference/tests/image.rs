@@ -7,7 +7,7 @@ use std::sync::Mutex;
 
 use common::*;
 use glam::{Mat4, Vec3};
-use ssdo_reference::{ReferenceImage, ReferenceSettings, Term, Visibility, render};
+use ssdo_reference::{ReferenceImage, ReferenceSettings, Sampling, Term, Visibility, render};
 use ssdo_scene::{Camera, Environment, Scene, SkyParams, primitives};
 
 fn small(spp: u32, seed: u64) -> ReferenceSettings {
@@ -20,6 +20,7 @@ fn small(spp: u32, seed: u64) -> ReferenceSettings {
         environment_intensity: 1.0,
         light_intensity: 1.0,
         seed,
+        ..ReferenceSettings::default()
     }
 }
 
@@ -209,4 +210,8 @@ fn impossible_settings_are_errors() {
     assert_eq!("Full".parse(), Ok(Visibility::Full));
     assert!("far".parse::<Visibility>().is_err());
     assert_eq!("indirect".parse(), Ok(Term::Indirect));
+    assert_eq!("mis".parse(), Ok(Sampling::CosineAndEnvironment));
+    assert_eq!("Cosine".parse(), Ok(Sampling::Cosine));
+    assert!("uniform".parse::<Sampling>().is_err());
+    assert_eq!(Sampling::default().to_string(), "mis");
 }

@@ -74,6 +74,7 @@ fn blinn_phong_on_a_plane_and_shadows_of_a_blocker() {
         environment_intensity: 1.0,
         light_intensity: light_scale,
         seed: 0,
+        ..ReferenceSettings::default()
     };
     let image = render(&scene, &settings, &|_, _| {}).unwrap();
 

@@ -52,6 +52,7 @@ pub fn settings(spp: u32, visibility: Visibility, radius: f32) -> ReferenceSetti
         environment_intensity: 1.0,
         light_intensity: 1.0,
         seed: 1,
+        ..ReferenceSettings::default()
     }
 }
 
