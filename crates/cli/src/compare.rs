@@ -10,7 +10,7 @@ use anyhow::{Context, Result};
 use clap::Args;
 use image::RgbaImage;
 use serde::Serialize;
-use ssdo_reference::{ReferenceImage, TermErrors, Visibility};
+use ssdo_reference::{ReferenceImage, TermErrors};
 use ssdo_render::{Gpu, Headless, Method, Settings, Timing, View};
 use ssdo_scene::{EnvironmentSource, Scene};
 
