@@ -252,50 +252,39 @@ impl Renderer {
     }
 
     /// The pass table of DESIGN.md section 1, in order.
-    fn record_frame(
-        &self,
-        rec: &mut Recorder,
-        display: &wgpu::TextureView,
-        hdr: Option<&wgpu::TextureView>,
-    ) {
-        let size = (self.targets.width, self.targets.height);
-        let (f, b, s) = (&self.frame.bind_group, &self.binds, &self.settings);
+    fn record_frame(&self, rec: &mut Recorder, display: &wgpu::TextureView, hdr: Option<&wgpu::TextureView>) {
+        let (f, b, s, t) = (&self.frame.bind_group, &self.binds, &self.settings, &self.targets);
 
         // 1 geometry: meshes → depth, normal, albedo
-        self.geometry
-            .record(rec, f, &self.scene, &self.targets.gbuffer);
+        self.geometry.record(rec, f, &self.scene, &t.gbuffer);
         // 2 lighting: G-buffer, lights → light
-        self.lighting.record(rec, f, &b.lighting, size);
+        self.lighting.record(rec, f, &b.lighting, t);
         match s.method {
             Method::Ssdo => {
                 // 3 SSDO direct: G-buffer, environment → direct-raw
-                self.ssdo.record_direct(rec, f, &b.ssdo, size);
+                self.ssdo.record_direct(rec, f, &b.ssdo, &t.direct_raw.view);
                 // 4 blur direct: direct-raw, G-buffer → direct
-                self.blur
-                    .record(rec, "blur-direct", f, &b.blur_direct, s.blur, size);
+                self.blur.record(rec, "blur-direct", f, &b.blur_direct, s.blur);
                 if s.indirect {
                     // 5 SSDO indirect: G-buffer, light + direct → indirect-raw
-                    self.ssdo.record_indirect(rec, f, &b.ssdo, size);
+                    self.ssdo.record_indirect(rec, f, &b.ssdo, &t.indirect_raw.view);
                     // 6 blur indirect: indirect-raw, G-buffer → indirect
-                    self.blur
-                        .record(rec, "blur-indirect", f, &b.blur_indirect, s.blur, size);
+                    self.blur.record(rec, "blur-indirect", f, &b.blur_indirect, s.blur);
                 }
             }
             Method::Ssao => {
                 // 3-6 replaced: SSAO × irradiance → direct-raw, blurred → direct
-                self.ambient.record_ssao(rec, f, &b.ambient, size);
-                self.blur
-                    .record(rec, "blur-ssao", f, &b.blur_direct, s.blur, size);
+                self.ambient.record_ssao(rec, f, &b.ambient, &t.direct_raw.view);
+                self.blur.record(rec, "blur-ssao", f, &b.blur_direct, s.blur);
             }
             Method::None => {
                 // 3-6 replaced: unoccluded irradiance → direct-raw → direct
-                self.ambient.record_unoccluded(rec, f, &b.ambient, size);
-                self.blur
-                    .record(rec, "modulate", f, &b.blur_direct, false, size);
+                self.ambient.record_unoccluded(rec, f, &b.ambient, &t.direct_raw.view);
+                self.blur.record(rec, "modulate", f, &b.blur_direct, false);
             }
         }
         // 7 sky: environment where no geometry is → sky
-        self.sky.record(rec, f, &b.sky, size);
+        self.sky.record(rec, f, &b.sky, &t.sky.view);
         // 8 composite: everything → the chosen view, HDR and display
         self.composite.record(rec, f, &b.composite, display, hdr);
     }
@@ -330,13 +319,11 @@ fn bind_passes(
             &SsdoInputs {
                 depth: &g.depth.view,
                 normal: &g.normal.view,
-                direct_raw: &t.direct_raw.view,
                 light_diffuse: &t.light_diffuse.view,
                 direct: &t.direct.view,
-                indirect_raw: &t.indirect_raw.view,
             },
         ),
-        ambient: ambient.bind(device, &g.depth.view, &g.normal.view, &t.direct_raw.view),
+        ambient: ambient.bind(device, &g.depth.view, &g.normal.view),
         blur_direct: blur.bind(
             device,
             &geometry,
@@ -351,7 +338,7 @@ fn bind_passes(
             &t.blur_scratch.view,
             &t.indirect.view,
         ),
-        sky: sky.bind(device, &g.depth.view, &t.sky.view),
+        sky: sky.bind(device, &g.depth.view),
         composite: composite.bind(device, t),
     }
 }

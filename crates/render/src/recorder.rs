@@ -176,10 +176,14 @@ impl<'a> Recorder<'a> {
                     .collect()
             }
         };
-        self.names
-            .iter()
-            .zip(times)
-            .map(|(name, ms)| PassTime { name, ms })
-            .collect()
+        // A pass made of several GPU passes (the blurs) is one entry.
+        let mut merged: Vec<PassTime> = Vec::new();
+        for (name, ms) in self.names.iter().zip(times) {
+            match merged.last_mut() {
+                Some(last) if last.name == *name => last.ms += ms,
+                _ => merged.push(PassTime { name, ms }),
+            }
+        }
+        merged
     }
 }

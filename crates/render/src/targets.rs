@@ -80,7 +80,7 @@ impl FrameTargets {
     pub fn new(device: &wgpu::Device, width: u32, height: u32) -> FrameTargets {
         use wgpu::TextureUsages as U;
         let attach = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
-        let storage = U::STORAGE_BINDING | U::TEXTURE_BINDING | U::COPY_SRC;
+        let intermediate = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
         let t = |label, format, usage| Target::new(device, label, width, height, format, usage);
         FrameTargets {
             width,
@@ -90,14 +90,14 @@ impl FrameTargets {
                 normal: t("normal", NORMAL_FORMAT, attach),
                 albedo: t("albedo", ALBEDO_FORMAT, attach),
             },
-            light_diffuse: t("light diffuse", HDR_FORMAT, storage),
-            light_specular: t("light specular", HDR_FORMAT, storage),
-            direct_raw: t("direct-raw", HDR_FORMAT, storage),
-            direct: t("direct", HDR_FORMAT, storage),
-            indirect_raw: t("indirect-raw", HDR_FORMAT, storage),
-            indirect: t("indirect", HDR_FORMAT, storage),
-            blur_scratch: t("blur scratch", HDR_FORMAT, storage),
-            sky: t("sky", HDR_FORMAT, storage),
+            light_diffuse: t("light diffuse", HDR_FORMAT, intermediate),
+            light_specular: t("light specular", HDR_FORMAT, intermediate),
+            direct_raw: t("direct-raw", HDR_FORMAT, intermediate),
+            direct: t("direct", HDR_FORMAT, intermediate),
+            indirect_raw: t("indirect-raw", HDR_FORMAT, intermediate),
+            indirect: t("indirect", HDR_FORMAT, intermediate),
+            blur_scratch: t("blur scratch", HDR_FORMAT, intermediate),
+            sky: t("sky", HDR_FORMAT, intermediate),
             hdr: t(
                 "hdr output",
                 HDR_OUTPUT_FORMAT,

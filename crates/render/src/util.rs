@@ -1,8 +1,9 @@
 //! Small helpers for the passes: shader assembly, bind-group layout entries,
-//! dispatch sizes.
+//! full-screen pipelines and their draws.
 
-/// Storage format of the HDR intermediate targets (`rgba32float` in the
-/// shaders' text).
+use crate::recorder::Recorder;
+
+/// Format of the HDR intermediate targets.
 pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
 /// Compiles a pass's shader with shaders/common.wgsl prepended.
@@ -41,19 +42,6 @@ pub fn float_texture(binding: u32) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
-pub fn storage_output(binding: u32, format: wgpu::TextureFormat) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::StorageTexture {
-            access: wgpu::StorageTextureAccess::WriteOnly,
-            format,
-            view_dimension: wgpu::TextureViewDimension::D2,
-        },
-        count: None,
-    }
-}
-
 /// A bind group whose entries are texture views in binding order.
 pub fn texture_bind_group(
     device: &wgpu::Device,
@@ -76,31 +64,75 @@ pub fn texture_bind_group(
     })
 }
 
-/// A compute pipeline over the frame bind group (0) and a pass group (1).
-pub fn compute_pipeline(
+/// A full-screen pipeline over the frame bind group (0) and a pass group
+/// (1): the shared `fullscreen` vertex shader and the pass's fragment
+/// `entry_point`, writing one target per format.
+pub fn fullscreen_pipeline(
     device: &wgpu::Device,
     label: &str,
     module: &wgpu::ShaderModule,
     entry_point: &str,
     frame_layout: &wgpu::BindGroupLayout,
     pass_layout: &wgpu::BindGroupLayout,
-) -> wgpu::ComputePipeline {
+    targets: &[wgpu::TextureFormat],
+) -> wgpu::RenderPipeline {
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some(label),
         bind_group_layouts: &[Some(frame_layout), Some(pass_layout)],
         ..Default::default()
     });
-    device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+    let targets: Vec<Option<wgpu::ColorTargetState>> = targets.iter().map(|f| Some((*f).into())).collect();
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
         layout: Some(&layout),
-        module,
-        entry_point: Some(entry_point),
-        compilation_options: Default::default(),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("fullscreen"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: Default::default(),
+        depth_stencil: None,
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(entry_point),
+            compilation_options: Default::default(),
+            targets: &targets,
+        }),
+        multiview_mask: None,
         cache: None,
     })
 }
 
-/// Workgroups of 8 x 8 covering a `width` x `height` image.
-pub fn dispatch_8x8(pass: &mut wgpu::ComputePass<'_>, width: u32, height: u32) {
-    pass.dispatch_workgroups(width.div_ceil(8), height.div_ceil(8), 1);
+/// Records a full-screen pass named `name` drawing `pipeline` into
+/// `targets` (cleared first) with the frame group and the pass's group.
+pub fn draw_fullscreen(
+    rec: &mut Recorder,
+    name: &'static str,
+    targets: &[&wgpu::TextureView],
+    pipeline: &wgpu::RenderPipeline,
+    frame: &wgpu::BindGroup,
+    bind: &wgpu::BindGroup,
+) {
+    let attachments: Vec<_> = targets
+        .iter()
+        .map(|view| {
+            Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
+            })
+        })
+        .collect();
+    rec.render(name, &attachments, None, |pass| {
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, frame, &[]);
+        pass.set_bind_group(1, bind, &[]);
+        pass.draw(0..3, 0..1);
+    });
 }

@@ -10,7 +10,6 @@
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
 @group(1) @binding(2) var albedo_tex: texture_2d<f32>;
 @group(1) @binding(3) var input_tex: texture_2d<f32>;
-@group(1) @binding(4) var output_tex: texture_storage_2d<rgba32float, write>;
 
 fn blur_along(p: vec2<i32>, axis: vec2<i32>) -> vec4<f32> {
     let depth = textureLoad(depth_tex, p, 0);
@@ -47,35 +46,24 @@ fn blur_along(p: vec2<i32>, axis: vec2<i32>) -> vec4<f32> {
     return sum / weight;
 }
 
-fn in_frame(p: vec2<i32>) -> bool {
-    return f32(p.x) < frame.size.x && f32(p.y) < frame.size.y;
+@fragment
+fn horizontal(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    return blur_along(vec2<i32>(frag.xy), vec2<i32>(1, 0));
 }
 
-@compute @workgroup_size(8, 8)
-fn horizontal(@builtin(global_invocation_id) id: vec3<u32>) {
-    let p = vec2<i32>(id.xy);
-    if in_frame(p) {
-        textureStore(output_tex, p, blur_along(p, vec2<i32>(1, 0)));
-    }
-}
-
-@compute @workgroup_size(8, 8)
-fn vertical_modulate(@builtin(global_invocation_id) id: vec3<u32>) {
-    let p = vec2<i32>(id.xy);
-    if in_frame(p) {
-        let albedo = textureLoad(albedo_tex, p, 0).rgb;
-        let v = blur_along(p, vec2<i32>(0, 1));
-        textureStore(output_tex, p, vec4<f32>(v.rgb * albedo, v.a));
-    }
+@fragment
+fn vertical_modulate(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(frag.xy);
+    let albedo = textureLoad(albedo_tex, p, 0).rgb;
+    let v = blur_along(p, vec2<i32>(0, 1));
+    return vec4<f32>(v.rgb * albedo, v.a);
 }
 
 // With the blur off: only the albedo is multiplied in.
-@compute @workgroup_size(8, 8)
-fn modulate(@builtin(global_invocation_id) id: vec3<u32>) {
-    let p = vec2<i32>(id.xy);
-    if in_frame(p) {
-        let albedo = textureLoad(albedo_tex, p, 0).rgb;
-        let v = textureLoad(input_tex, p, 0);
-        textureStore(output_tex, p, vec4<f32>(v.rgb * albedo, v.a));
-    }
+@fragment
+fn modulate(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(frag.xy);
+    let albedo = textureLoad(albedo_tex, p, 0).rgb;
+    let v = textureLoad(input_tex, p, 0);
+    return vec4<f32>(v.rgb * albedo, v.a);
 }

@@ -6,17 +6,18 @@ use crate::util::{self, HDR_FORMAT};
 
 pub struct BlurPass {
     layout: wgpu::BindGroupLayout,
-    horizontal: wgpu::ComputePipeline,
-    vertical_modulate: wgpu::ComputePipeline,
-    modulate: wgpu::ComputePipeline,
+    horizontal: wgpu::RenderPipeline,
+    vertical_modulate: wgpu::RenderPipeline,
+    modulate: wgpu::RenderPipeline,
 }
 
-/// Bind groups for one blurred signal: input → scratch → output, and
-/// input → output when only modulating.
+/// Bind groups and targets of one blurred signal: input → scratch →
+/// output, or input → output when only modulating.
 pub struct BlurBindings {
     horizontal: wgpu::BindGroup,
     vertical: wgpu::BindGroup,
-    modulate_only: wgpu::BindGroup,
+    scratch: wgpu::TextureView,
+    output: wgpu::TextureView,
 }
 
 /// The G-buffer views the blur weighs by.
@@ -35,12 +36,10 @@ impl BlurPass {
                 util::float_texture(1),
                 util::float_texture(2),
                 util::float_texture(3),
-                util::storage_output(4, HDR_FORMAT),
             ],
         });
         let module = util::shader(device, "blur", include_str!("blur.wgsl"));
-        let p =
-            |entry| util::compute_pipeline(device, "blur", &module, entry, frame_layout, &layout);
+        let p = |entry| util::fullscreen_pipeline(device, "blur", &module, entry, frame_layout, &layout, &[HDR_FORMAT]);
         BlurPass {
             horizontal: p("horizontal"),
             vertical_modulate: p("vertical_modulate"),
@@ -57,45 +56,22 @@ impl BlurPass {
         scratch: &wgpu::TextureView,
         output: &wgpu::TextureView,
     ) -> BlurBindings {
-        let group = |src, dst| {
-            util::texture_bind_group(
-                device,
-                "blur",
-                &self.layout,
-                &[g.depth, g.normal, g.albedo, src, dst],
-            )
-        };
+        let group = |src| util::texture_bind_group(device, "blur", &self.layout, &[g.depth, g.normal, g.albedo, src]);
         BlurBindings {
-            horizontal: group(input, scratch),
-            vertical: group(scratch, output),
-            modulate_only: group(input, output),
+            horizontal: group(input),
+            vertical: group(scratch),
+            scratch: scratch.clone(),
+            output: output.clone(),
         }
     }
 
-    /// Blurs (or, with `blur` off, only modulates) in one pass named `name`.
-    pub fn record(
-        &self,
-        rec: &mut Recorder,
-        name: &'static str,
-        frame: &wgpu::BindGroup,
-        b: &BlurBindings,
-        blur: bool,
-        (width, height): (u32, u32),
-    ) {
-        rec.compute(name, |pass| {
-            pass.set_bind_group(0, frame, &[]);
-            if blur {
-                pass.set_pipeline(&self.horizontal);
-                pass.set_bind_group(1, &b.horizontal, &[]);
-                util::dispatch_8x8(pass, width, height);
-                pass.set_pipeline(&self.vertical_modulate);
-                pass.set_bind_group(1, &b.vertical, &[]);
-                util::dispatch_8x8(pass, width, height);
-            } else {
-                pass.set_pipeline(&self.modulate);
-                pass.set_bind_group(1, &b.modulate_only, &[]);
-                util::dispatch_8x8(pass, width, height);
-            }
-        });
+    /// Blurs (or, with `blur` off, only modulates) as the pass named `name`.
+    pub fn record(&self, rec: &mut Recorder, name: &'static str, frame: &wgpu::BindGroup, b: &BlurBindings, blur: bool) {
+        if blur {
+            util::draw_fullscreen(rec, name, &[&b.scratch], &self.horizontal, frame, &b.horizontal);
+            util::draw_fullscreen(rec, name, &[&b.output], &self.vertical_modulate, frame, &b.vertical);
+        } else {
+            util::draw_fullscreen(rec, name, &[&b.output], &self.modulate, frame, &b.horizontal);
+        }
     }
 }

@@ -25,13 +25,6 @@ const VIEW_INDIRECT_RAW: u32 = 8u;
 const VIEW_AMBIENT: u32 = 9u;
 const VIEW_SKY: u32 = 10u;
 
-@vertex
-fn vs_main(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
-    // One triangle covering the screen.
-    let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
-    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
-}
-
 fn indirect_enabled() -> bool {
     return frame.ssdo2.z > 0.5;
 }

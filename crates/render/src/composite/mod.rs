@@ -36,7 +36,7 @@ impl CompositePass {
                 layout: Some(&pipeline_layout),
                 vertex: wgpu::VertexState {
                     module: &module,
-                    entry_point: Some("vs_main"),
+                    entry_point: Some("fullscreen"),
                     compilation_options: Default::default(),
                     buffers: &[],
                 },

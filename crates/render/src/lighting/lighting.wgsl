@@ -5,15 +5,15 @@
 @group(1) @binding(0) var depth_tex: texture_depth_2d;
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
 @group(1) @binding(2) var albedo_tex: texture_2d<f32>;
-@group(1) @binding(3) var diffuse_out: texture_storage_2d<rgba32float, write>;
-@group(1) @binding(4) var specular_out: texture_storage_2d<rgba32float, write>;
 
-@compute @workgroup_size(8, 8)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let p = vec2<i32>(id.xy);
-    if f32(p.x) >= frame.size.x || f32(p.y) >= frame.size.y {
-        return;
-    }
+struct LightOut {
+    @location(0) diffuse: vec4<f32>,
+    @location(1) specular: vec4<f32>,
+};
+
+@fragment
+fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
+    let p = vec2<i32>(frag.xy);
     let depth = textureLoad(depth_tex, p, 0);
     var diffuse = vec3<f32>(0.0);
     var specular = vec3<f32>(0.0);
@@ -40,6 +40,5 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             specular += spec_norm * pow(max(dot(n, h), 0.0), shininess) * irradiance;
         }
     }
-    textureStore(diffuse_out, p, vec4<f32>(diffuse, 1.0));
-    textureStore(specular_out, p, vec4<f32>(specular, 1.0));
+    return LightOut(vec4<f32>(diffuse, 1.0), vec4<f32>(specular, 1.0));
 }

@@ -44,6 +44,16 @@ struct PointLight {
 
 const PI: f32 = 3.14159265358979;
 
+// One triangle covering the screen: every full-screen pass draws this and
+// shades each pixel once in its fragment shader (on CPU rasterisers such as
+// lavapipe, fragment shading is much cheaper than compute with storage
+// writes).
+@vertex
+fn fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
+    let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
+    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
 fn has_geometry(depth: f32) -> bool {
     return depth != frame.depth.z;
 }

@@ -7,73 +7,37 @@ use crate::util::{self, HDR_FORMAT};
 
 pub struct AmbientPasses {
     layout: wgpu::BindGroupLayout,
-    ssao: wgpu::ComputePipeline,
-    unoccluded: wgpu::ComputePipeline,
+    ssao: wgpu::RenderPipeline,
+    unoccluded: wgpu::RenderPipeline,
 }
 
 impl AmbientPasses {
     pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("ssao"),
-            entries: &[
-                util::depth_texture(0),
-                util::float_texture(1),
-                util::storage_output(2, HDR_FORMAT),
-            ],
+            entries: &[util::depth_texture(0), util::float_texture(1)],
         });
         let module = util::shader(device, "ssao", include_str!("ssao.wgsl"));
+        let pipeline = |entry| util::fullscreen_pipeline(device, "ssao", &module, entry, frame_layout, &layout, &[HDR_FORMAT]);
         AmbientPasses {
-            ssao: util::compute_pipeline(device, "ssao", &module, "main", frame_layout, &layout),
-            unoccluded: util::compute_pipeline(
-                device,
-                "unoccluded",
-                &module,
-                "unoccluded",
-                frame_layout,
-                &layout,
-            ),
+            ssao: pipeline("main"),
+            unoccluded: pipeline("unoccluded"),
             layout,
         }
     }
 
-    /// Reads depth and normal, writes `output` (the raw ambient term).
-    pub fn bind(
-        &self,
-        device: &wgpu::Device,
-        depth: &wgpu::TextureView,
-        normal: &wgpu::TextureView,
-        output: &wgpu::TextureView,
-    ) -> wgpu::BindGroup {
-        util::texture_bind_group(device, "ssao", &self.layout, &[depth, normal, output])
+    /// Reads depth and normal.
+    pub fn bind(&self, device: &wgpu::Device, depth: &wgpu::TextureView, normal: &wgpu::TextureView) -> wgpu::BindGroup {
+        util::texture_bind_group(device, "ssao", &self.layout, &[depth, normal])
     }
 
-    pub fn record_ssao(
-        &self,
-        rec: &mut Recorder,
-        frame: &wgpu::BindGroup,
-        bind: &wgpu::BindGroup,
-        (width, height): (u32, u32),
-    ) {
-        rec.compute("ssao", |pass| {
-            pass.set_pipeline(&self.ssao);
-            pass.set_bind_group(0, frame, &[]);
-            pass.set_bind_group(1, bind, &[]);
-            util::dispatch_8x8(pass, width, height);
-        });
+    /// SSAO × irradiance → `output` (the raw ambient term).
+    pub fn record_ssao(&self, rec: &mut Recorder, frame: &wgpu::BindGroup, bind: &wgpu::BindGroup, output: &wgpu::TextureView) {
+        util::draw_fullscreen(rec, "ssao", &[output], &self.ssao, frame, bind);
     }
 
-    pub fn record_unoccluded(
-        &self,
-        rec: &mut Recorder,
-        frame: &wgpu::BindGroup,
-        bind: &wgpu::BindGroup,
-        (width, height): (u32, u32),
-    ) {
-        rec.compute("unoccluded", |pass| {
-            pass.set_pipeline(&self.unoccluded);
-            pass.set_bind_group(0, frame, &[]);
-            pass.set_bind_group(1, bind, &[]);
-            util::dispatch_8x8(pass, width, height);
-        });
+    /// Unoccluded irradiance → `output`.
+    pub fn record_unoccluded(&self, rec: &mut Recorder, frame: &wgpu::BindGroup, bind: &wgpu::BindGroup, output: &wgpu::TextureView) {
+        util::draw_fullscreen(rec, "unoccluded", &[output], &self.unoccluded, frame, bind);
     }
 }

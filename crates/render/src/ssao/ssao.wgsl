@@ -8,18 +8,13 @@
 
 @group(1) @binding(0) var depth_tex: texture_depth_2d;
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
-@group(1) @binding(2) var ambient_out: texture_storage_2d<rgba32float, write>;
 
-@compute @workgroup_size(8, 8)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let p = vec2<i32>(id.xy);
-    if f32(p.x) >= frame.size.x || f32(p.y) >= frame.size.y {
-        return;
-    }
+@fragment
+fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(frag.xy);
     let depth = textureLoad(depth_tex, p, 0);
     if !has_geometry(depth) {
-        textureStore(ambient_out, p, vec4<f32>(0.0));
-        return;
+        return vec4<f32>(0.0);
     }
     let pos = view_position(p, depth);
     let n = textureLoad(normal_tex, p, 0).xyz;
@@ -45,20 +40,17 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let a = 1.0 - occluded / f32(n_samples);
     let ambient = a * irradiance(n) * (frame.scale.x / PI);
-    textureStore(ambient_out, p, vec4<f32>(ambient, a));
+    return vec4<f32>(ambient, a);
 }
 
 // --method none: unoccluded environment light, E(n) / π (ρ in the blur).
-@compute @workgroup_size(8, 8)
-fn unoccluded(@builtin(global_invocation_id) id: vec3<u32>) {
-    let p = vec2<i32>(id.xy);
-    if f32(p.x) >= frame.size.x || f32(p.y) >= frame.size.y {
-        return;
-    }
+@fragment
+fn unoccluded(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(frag.xy);
     let depth = textureLoad(depth_tex, p, 0);
     var ambient = vec3<f32>(0.0);
     if has_geometry(depth) {
         ambient = irradiance(textureLoad(normal_tex, p, 0).xyz) * (frame.scale.x / PI);
     }
-    textureStore(ambient_out, p, vec4<f32>(ambient, 1.0));
+    return vec4<f32>(ambient, 1.0);
 }

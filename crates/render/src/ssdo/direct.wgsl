@@ -11,18 +11,13 @@
 
 @group(1) @binding(0) var depth_tex: texture_depth_2d;
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
-@group(1) @binding(2) var direct_out: texture_storage_2d<rgba32float, write>;
 
-@compute @workgroup_size(8, 8)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let p = vec2<i32>(id.xy);
-    if f32(p.x) >= frame.size.x || f32(p.y) >= frame.size.y {
-        return;
-    }
+@fragment
+fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(frag.xy);
     let depth = textureLoad(depth_tex, p, 0);
     if !has_geometry(depth) {
-        textureStore(direct_out, p, vec4<f32>(0.0));
-        return;
+        return vec4<f32>(0.0);
     }
     let pos = view_position(p, depth);
     let n = textureLoad(normal_tex, p, 0).xyz;
@@ -52,5 +47,5 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         sum += environment(dir, lod) * visibility;
     }
     let l_dir = sum * (frame.scale.x / f32(n_samples));
-    textureStore(direct_out, p, vec4<f32>(l_dir, 1.0));
+    return vec4<f32>(l_dir, 1.0);
 }

@@ -13,18 +13,13 @@
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
 @group(1) @binding(2) var light_diffuse_tex: texture_2d<f32>;
 @group(1) @binding(3) var direct_tex: texture_2d<f32>;
-@group(1) @binding(4) var indirect_out: texture_storage_2d<rgba32float, write>;
 
-@compute @workgroup_size(8, 8)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let p = vec2<i32>(id.xy);
-    if f32(p.x) >= frame.size.x || f32(p.y) >= frame.size.y {
-        return;
-    }
+@fragment
+fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(frag.xy);
     let depth = textureLoad(depth_tex, p, 0);
     if !has_geometry(depth) {
-        textureStore(indirect_out, p, vec4<f32>(0.0));
-        return;
+        return vec4<f32>(0.0);
     }
     let pos = view_position(p, depth);
     let n = textureLoad(normal_tex, p, 0).xyz;
@@ -67,5 +62,5 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     // ρ/π · A_s with A_s = π r² bounce / N: the π cancels; ρ comes in the blur.
     let l_ind = sum * frame.ssdo2.x;
-    textureStore(indirect_out, p, vec4<f32>(l_ind, 1.0));
+    return vec4<f32>(l_ind, 1.0);
 }

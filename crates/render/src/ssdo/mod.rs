@@ -4,35 +4,31 @@
 //! that the tests hold the shaders to.
 //!
 //! Inputs are plain textures, so an application with its own G-buffer can
-//! run these passes: see [`SsdoInputs`].
+//! run these passes: see [`SsdoInputs`] and `examples/embed.rs`.
 
 pub mod cpu;
 
 use crate::recorder::Recorder;
 use crate::util::{self, HDR_FORMAT};
 
-/// What the SSDO passes read and write. Depth: any perspective depth buffer
-/// (`Depth32Float`, the projection's constants go in the frame uniforms);
-/// normal: unit view-space normals in rgb of a float texture; the light and
-/// direct inputs of the bounce: linear radiance, rgb.
+/// What the SSDO passes read. Depth: a perspective depth buffer
+/// (`Depth32Float`; the projection's constants go in the frame uniforms);
+/// normal: unit view-space normals in rgb of a float texture; the bounce's
+/// inputs: linear radiance in rgb.
 pub struct SsdoInputs<'a> {
     pub depth: &'a wgpu::TextureView,
     pub normal: &'a wgpu::TextureView,
-    /// Pass 3's output, `direct-raw`.
-    pub direct_raw: &'a wgpu::TextureView,
     /// Diffuse point-light radiance of the senders.
     pub light_diffuse: &'a wgpu::TextureView,
     /// Blurred direct light with albedo (pass 4's output).
     pub direct: &'a wgpu::TextureView,
-    /// Pass 5's output, `indirect-raw`.
-    pub indirect_raw: &'a wgpu::TextureView,
 }
 
 pub struct SsdoPasses {
     direct_layout: wgpu::BindGroupLayout,
     indirect_layout: wgpu::BindGroupLayout,
-    direct: wgpu::ComputePipeline,
-    indirect: wgpu::ComputePipeline,
+    direct: wgpu::RenderPipeline,
+    indirect: wgpu::RenderPipeline,
 }
 
 pub struct SsdoBindings {
@@ -44,11 +40,7 @@ impl SsdoPasses {
     pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout) -> Self {
         let direct_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("ssdo direct"),
-            entries: &[
-                util::depth_texture(0),
-                util::float_texture(1),
-                util::storage_output(2, HDR_FORMAT),
-            ],
+            entries: &[util::depth_texture(0), util::float_texture(1)],
         });
         let indirect_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("ssdo indirect"),
@@ -57,27 +49,28 @@ impl SsdoPasses {
                 util::float_texture(1),
                 util::float_texture(2),
                 util::float_texture(3),
-                util::storage_output(4, HDR_FORMAT),
             ],
         });
         let direct_module = util::shader(device, "ssdo direct", include_str!("direct.wgsl"));
         let indirect_module = util::shader(device, "ssdo indirect", include_str!("indirect.wgsl"));
         SsdoPasses {
-            direct: util::compute_pipeline(
+            direct: util::fullscreen_pipeline(
                 device,
                 "ssdo direct",
                 &direct_module,
                 "main",
                 frame_layout,
                 &direct_layout,
+                &[HDR_FORMAT],
             ),
-            indirect: util::compute_pipeline(
+            indirect: util::fullscreen_pipeline(
                 device,
                 "ssdo indirect",
                 &indirect_module,
                 "main",
                 frame_layout,
                 &indirect_layout,
+                &[HDR_FORMAT],
             ),
             direct_layout,
             indirect_layout,
@@ -86,50 +79,23 @@ impl SsdoPasses {
 
     pub fn bind(&self, device: &wgpu::Device, i: &SsdoInputs) -> SsdoBindings {
         SsdoBindings {
-            direct: util::texture_bind_group(
-                device,
-                "ssdo direct",
-                &self.direct_layout,
-                &[i.depth, i.normal, i.direct_raw],
-            ),
+            direct: util::texture_bind_group(device, "ssdo direct", &self.direct_layout, &[i.depth, i.normal]),
             indirect: util::texture_bind_group(
                 device,
                 "ssdo indirect",
                 &self.indirect_layout,
-                &[i.depth, i.normal, i.light_diffuse, i.direct, i.indirect_raw],
+                &[i.depth, i.normal, i.light_diffuse, i.direct],
             ),
         }
     }
 
-    /// Pass 3 into `direct-raw`.
-    pub fn record_direct(
-        &self,
-        rec: &mut Recorder,
-        frame: &wgpu::BindGroup,
-        b: &SsdoBindings,
-        (width, height): (u32, u32),
-    ) {
-        rec.compute("ssdo-direct", |pass| {
-            pass.set_pipeline(&self.direct);
-            pass.set_bind_group(0, frame, &[]);
-            pass.set_bind_group(1, &b.direct, &[]);
-            util::dispatch_8x8(pass, width, height);
-        });
+    /// Pass 3: G-buffer, environment → `direct_raw`.
+    pub fn record_direct(&self, rec: &mut Recorder, frame: &wgpu::BindGroup, b: &SsdoBindings, direct_raw: &wgpu::TextureView) {
+        util::draw_fullscreen(rec, "ssdo-direct", &[direct_raw], &self.direct, frame, &b.direct);
     }
 
-    /// Pass 5 into `indirect-raw`.
-    pub fn record_indirect(
-        &self,
-        rec: &mut Recorder,
-        frame: &wgpu::BindGroup,
-        b: &SsdoBindings,
-        (width, height): (u32, u32),
-    ) {
-        rec.compute("ssdo-indirect", |pass| {
-            pass.set_pipeline(&self.indirect);
-            pass.set_bind_group(0, frame, &[]);
-            pass.set_bind_group(1, &b.indirect, &[]);
-            util::dispatch_8x8(pass, width, height);
-        });
+    /// Pass 5: G-buffer, light + direct → `indirect_raw`.
+    pub fn record_indirect(&self, rec: &mut Recorder, frame: &wgpu::BindGroup, b: &SsdoBindings, indirect_raw: &wgpu::TextureView) {
+        util::draw_fullscreen(rec, "ssdo-indirect", &[indirect_raw], &self.indirect, frame, &b.indirect);
     }
 }
