@@ -3,8 +3,10 @@
 
 use crate::recorder::Recorder;
 
-/// Format of the HDR intermediate targets.
-pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+/// Format of the HDR intermediate targets: 16-bit floats carry 11 bits of
+/// mantissa (relative error below 5e-4) over the range of radiance a frame
+/// holds, at half the memory traffic of 32-bit floats.
+pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
 /// Compiles a pass's shader with shaders/common.wgsl prepended.
 pub fn shader(device: &wgpu::Device, label: &str, source: &str) -> wgpu::ShaderModule {
