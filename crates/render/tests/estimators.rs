@@ -338,38 +338,58 @@ fn directional_occlusion_sees_which_side_the_light_comes_from_and_ssao_does_not(
     );
 }
 
-/// Standard deviation of the 16 phase means (x mod 4, y mod 4) over pixels,
-/// relative to their mean.
-fn phase_spread(f: &Frame, px: &[usize], value: impl Fn(usize) -> f32) -> f32 {
-    let mut sums = [0.0f64; 16];
-    let mut counts = [0usize; 16];
+/// Strength of the interleaving pattern: the RMS second difference along x
+/// and y (a pixel against the mean of its two neighbours), relative to the
+/// mean. Smooth shading, gradients included, scores near 0; the raw buffer,
+/// whose neighbouring pixels use different sample sets, scores high.
+fn pattern_strength(f: &Frame, px: &[usize], value: impl Fn(usize) -> f32) -> f32 {
+    let inside: std::collections::HashSet<usize> = px.iter().copied().collect();
+    let w = f.width as usize;
+    let (mut sq, mut total, mut n) = (0.0f64, 0.0f64, 0usize);
     for &i in px {
-        let (x, y) = (i as u32 % f.width, i as u32 / f.width);
-        let k = (x % 4 + 4 * (y % 4)) as usize;
-        sums[k] += value(i) as f64;
-        counts[k] += 1;
+        let neighbours = [i - 1, i + 1, i - w, i + w];
+        if !neighbours.iter().all(|j| inside.contains(j)) {
+            continue;
+        }
+        let v = |j: usize| value(j) as f64;
+        let dx = v(i) - 0.5 * (v(i - 1) + v(i + 1));
+        let dy = v(i) - 0.5 * (v(i - w) + v(i + w));
+        sq += dx * dx + dy * dy;
+        total += v(i);
+        n += 1;
     }
-    let means: Vec<f64> = (0..16).map(|k| sums[k] / counts[k].max(1) as f64).collect();
-    let m = means.iter().sum::<f64>() / 16.0;
-    let var = means.iter().map(|v| (v - m).powi(2)).sum::<f64>() / 16.0;
-    (var.sqrt() / m) as f32
+    assert!(n >= 100, "too few interior pixels: {n}");
+    ((sq / n as f64).sqrt() / (total / n as f64)) as f32
 }
 
 #[test]
 fn the_blur_removes_the_interleaving_pattern_on_flat_regions() {
+    // The floor in front of a wall, within reach of it: each 4x4 phase's
+    // sample set finds a different share of the wall.
     let gpu = gpu();
-    let mut s = furnace_scene();
-    s.environment = Environment::sky(ssdo_scene::SkyParams::default());
-    let f = render(&gpu, &s, &settings(Method::Ssdo, 8), 128, 96, View::Final);
-    let open = f.pixels_where(|_, p| p.y.abs() < 1e-3 && Vec2::new(p.x, p.z).length() > 2.5);
-    let raw = phase_spread(&f, &open, |i| f.direct_raw[i].x);
-    let blurred = phase_spread(&f, &open, |i| f.direct[i].x);
-    eprintln!("4x4 phase spread on a flat floor: raw {raw:.2e}, blurred {blurred:.2e}");
-    assert!(
-        raw > 0.01,
-        "the raw buffer should show the 4x4 pattern: {raw}"
-    );
+    let s = wall_scene();
+    let f = render(&gpu, &s, &settings(Method::Ssdo, 8), 160, 160, View::Direct);
+    let flat = f.pixels_where(|_, p| p.y.abs() < 1e-3 && p.x.abs() < 1.0 && p.z > 0.1 && p.z < 0.3);
+    assert!(flat.len() > 300, "{} pixels", flat.len());
+    let raw = pattern_strength(&f, &flat, |i| f.direct_raw[i].x);
+    let blurred = pattern_strength(&f, &flat, |i| f.direct[i].x);
+    eprintln!("4x4 pattern on the floor by a wall: raw {raw:.2e}, blurred {blurred:.2e}");
+    assert!(raw > 0.01, "the raw buffer should show the 4x4 pattern: {raw}");
     assert!(blurred < raw / 10.0, "blurred {blurred} vs raw {raw}");
+    // The raw pattern repeats every 4 pixels: pixels 4 apart (same sample
+    // set) differ much less than neighbours.
+    let rms_step = |k: usize| {
+        let set: std::collections::HashSet<usize> = flat.iter().copied().collect();
+        let d: Vec<f32> = flat
+            .iter()
+            .filter(|&&i| set.contains(&(i + k)))
+            .map(|&i| (f.direct_raw[i + k].x - f.direct_raw[i].x).powi(2))
+            .collect();
+        mean(d).sqrt()
+    };
+    let (one, four) = (rms_step(1), rms_step(4));
+    eprintln!("raw differences: neighbours {one:.3e}, 4 apart {four:.3e}");
+    assert!(four < 0.5 * one, "no period of 4: {four} vs {one}");
 }
 
 #[test]

@@ -87,8 +87,22 @@ pub fn tangent_frame(n: Vec3) -> Mat3 {
     Mat3::from_cols(t, bt, n)
 }
 
-/// `direct-raw` (before albedo): (1/N) Σ L_in(ω_i) V_i · intensity, where
-/// `environment` gives the unscaled radiance towards a view-space direction.
+/// Irradiance E(n) (unscaled) around view-space normal `n` from the
+/// uniforms' SH coefficients, as `irradiance` in common.wgsl.
+pub fn irradiance(u: &FrameUniforms, n_view: Vec3) -> Vec3 {
+    let w = glam::Mat4::from_cols_array_2d(&u.world_from_view).transform_vector3(n_view);
+    let basis = ssdo_scene::environment::sh9_basis(w);
+    let e = u
+        .sh
+        .iter()
+        .zip(basis)
+        .fold(Vec3::ZERO, |acc, (c, b)| acc + Vec3::new(c[0], c[1], c[2]) * b);
+    e.max(Vec3::ZERO)
+}
+
+/// `direct-raw` (before albedo): max(E(n)/π − (1/N) Σ L_in(ω_i) (1 − V_i), 0)
+/// · intensity, where `environment` gives the unscaled radiance towards a
+/// view-space direction.
 pub fn direct_raw(
     g: &CpuGBuffer,
     u: &FrameUniforms,
@@ -105,26 +119,30 @@ pub fn direct_raw(
                 return Vec3::ZERO;
             }
             let pos = f.view_position(p, depth);
-            let basis = tangent_frame(g.normal[i]);
+            let n = g.normal[i];
+            let basis = tangent_frame(n);
             let first = f.set(p) * f.n();
-            let mut sum = Vec3::ZERO;
+            let mut taken = Vec3::ZERO;
             for smp in &f.samples[first..first + f.n()] {
                 let dir = basis * smp.truncate();
                 let s = pos + dir * (smp.w * u.ssdo[0]);
-                let mut visibility = 1.0;
-                if s.z < 0.0 {
-                    let qi = f.project_to_pixel(s).floor().as_ivec2();
-                    if qi.cmpge(IVec2::ZERO).all() && qi.cmple(max_pixel).all() {
-                        let q_depth = g.depth[index(g, qi)];
-                        if f.has_geometry(q_depth) {
-                            let q = f.view_position(qi, q_depth);
-                            visibility = 1.0 - f.occlusion_weight(pos, g.normal[i], s, q);
-                        }
-                    }
+                if s.z >= 0.0 {
+                    continue;
                 }
-                sum += environment(dir) * visibility;
+                let qi = f.project_to_pixel(s).floor().as_ivec2();
+                if qi.cmplt(IVec2::ZERO).any() || qi.cmpgt(max_pixel).any() {
+                    continue;
+                }
+                let q_depth = g.depth[index(g, qi)];
+                if !f.has_geometry(q_depth) {
+                    continue;
+                }
+                let occlusion = f.occlusion_weight(pos, n, s, f.view_position(qi, q_depth));
+                if occlusion > 0.0 {
+                    taken += environment(dir) * occlusion;
+                }
             }
-            sum * (u.scale[0] / f.n() as f32)
+            (irradiance(u, n) / std::f32::consts::PI - taken / f.n() as f32).max(Vec3::ZERO) * u.scale[0]
         })
         .collect()
 }

@@ -4,10 +4,20 @@
 //
 // Sample S_i = P + λ_i ω_i is projected to the screen; it is occluded when it
 // lies behind the surface seen there, which rises above P's tangent plane
-// (occlusion_weight in common.wgsl). Written without
-// the receiver's albedo ρ: the blur multiplies it in after filtering, so
-// texture detail is not blurred. L_in comes from the prefiltered cube level
-// whose texel solid angle matches one sample's 2π/N.
+// (occlusion_weight in common.wgsl). L_in comes from the prefiltered cube
+// level whose texel solid angle matches one sample's 2π/N.
+//
+// The sum is evaluated as the unoccluded light minus what the occluders
+// take away, with the unoccluded part exact (the SH irradiance E(n)/π, the
+// expectation of (1/N) Σ L_in(ω_i) for cosine-distributed ω_i):
+//
+//   L_dir(P) = ρ · max(E(n)/π − (1/N) Σ_i L_in(ω_i) (1 − V_i), 0)
+//
+// a control variate: the same expectation, no noise on open surfaces, and
+// the environment is read only for occluded samples, so directional
+// occlusion costs SSAO's sampling plus one lookup per occluder. Written
+// without the receiver's albedo ρ: the blur multiplies it in after
+// filtering, so texture detail is not blurred.
 
 @group(1) @binding(0) var depth_tex: texture_depth_2d;
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
@@ -28,24 +38,27 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let lod = frame.ssdo2.y;
     let max_pixel = vec2<i32>(frame.size.xy) - 1;
 
-    var sum = vec3<f32>(0.0);
+    var taken = vec3<f32>(0.0);
     for (var i = 0u; i < n_samples; i++) {
         let smp = sample_sets[first + i];
         let dir = basis * smp.xyz;
         let s = pos + dir * (smp.w * radius);
-        var visibility = 1.0;
-        if s.z < 0.0 {
-            let q = project_to_pixel(s);
-            let qi = vec2<i32>(floor(q));
-            if all(qi >= vec2<i32>(0)) && all(qi <= max_pixel) {
-                let q_depth = textureLoad(depth_tex, qi, 0);
-                if has_geometry(q_depth) {
-                    visibility = 1.0 - occlusion_weight(pos, n, s, view_position(qi, q_depth));
-                }
-            }
+        if s.z >= 0.0 {
+            continue;
         }
-        sum += environment(dir, lod) * visibility;
+        let qi = vec2<i32>(floor(project_to_pixel(s)));
+        if any(qi < vec2<i32>(0)) || any(qi > max_pixel) {
+            continue;
+        }
+        let q_depth = textureLoad(depth_tex, qi, 0);
+        if !has_geometry(q_depth) {
+            continue;
+        }
+        let occlusion = occlusion_weight(pos, n, s, view_position(qi, q_depth));
+        if occlusion > 0.0 {
+            taken += environment(dir, lod) * occlusion;
+        }
     }
-    let l_dir = sum * (frame.scale.x / f32(n_samples));
+    let l_dir = max(irradiance(n) / PI - taken / f32(n_samples), vec3<f32>(0.0)) * frame.scale.x;
     return vec4<f32>(l_dir, 1.0);
 }
