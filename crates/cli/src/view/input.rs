@@ -1,0 +1,142 @@
+//! Key bindings of the viewer: a pure mapping from keys to actions, and the
+//! help text built from the same table, so the overlay cannot drift from
+//! what the keys do. Keys are physical positions (WASD stays WASD on any
+//! layout).
+
+use winit::keyboard::KeyCode;
+
+use super::camera_control::{FlyInput, Mode};
+
+/// Modifier keys held with a key.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Mods {
+    pub shift: bool,
+    pub ctrl: bool,
+    pub alt: bool,
+}
+
+/// Where a light-move key pushes the first point light: `right` along the
+/// view's right projected on the ground, `forward` along the view direction
+/// projected on the ground, `up` along the world up axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LightMove {
+    pub right: f32,
+    pub forward: f32,
+    pub up: f32,
+}
+
+/// What a key press does (on press, not while held: fly movement is read
+/// from the held keys, see [`fly_input`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Action {
+    ToggleFly,
+    ResetCamera,
+    ToggleHelp,
+    TogglePanel,
+    Screenshot,
+    /// Cycle the ambient method ssdo → ssao → none.
+    NextMethod,
+    /// Next (or, with shift, previous) view of `View::ALL`.
+    NextView,
+    PreviousView,
+    ToggleVsync,
+    /// Move the first point light by one step (shift: five steps).
+    MoveLight(LightMove, bool),
+    /// Leave fly mode, or close the help; quits from orbit mode.
+    Escape,
+    Quit,
+}
+
+/// The action bound to `key` with `mods`, if any. Movement keys of fly mode
+/// (W A S D Q E) map to nothing here.
+pub fn action_for_key(key: KeyCode, mods: Mods) -> Option<Action> {
+    let light = |right: f32, forward: f32, up: f32| {
+        Some(Action::MoveLight(
+            LightMove { right, forward, up },
+            mods.shift,
+        ))
+    };
+    match key {
+        KeyCode::KeyQ if mods.ctrl => Some(Action::Quit),
+        KeyCode::KeyF if !mods.ctrl => Some(Action::ToggleFly),
+        KeyCode::KeyR if !mods.ctrl => Some(Action::ResetCamera),
+        KeyCode::KeyH | KeyCode::F1 => Some(Action::ToggleHelp),
+        KeyCode::Tab => Some(Action::TogglePanel),
+        KeyCode::F12 => Some(Action::Screenshot),
+        KeyCode::KeyM => Some(Action::NextMethod),
+        KeyCode::KeyV if mods.shift => Some(Action::PreviousView),
+        KeyCode::KeyV => Some(Action::NextView),
+        KeyCode::KeyY => Some(Action::ToggleVsync),
+        KeyCode::ArrowLeft => light(-1.0, 0.0, 0.0),
+        KeyCode::ArrowRight => light(1.0, 0.0, 0.0),
+        KeyCode::ArrowUp => light(0.0, 1.0, 0.0),
+        KeyCode::ArrowDown => light(0.0, -1.0, 0.0),
+        KeyCode::PageUp => light(0.0, 0.0, 1.0),
+        KeyCode::PageDown => light(0.0, 0.0, -1.0),
+        KeyCode::Escape => Some(Action::Escape),
+        _ => None,
+    }
+}
+
+/// The fly movement from the keys currently held: W/S forward/back, A/D
+/// left/right, E/Q up/down, shift faster. Zero in orbit mode.
+pub fn fly_input(mode: Mode, held: &[KeyCode], shift: bool) -> FlyInput {
+    if mode != Mode::Fly {
+        return FlyInput::default();
+    }
+    let on = |k: KeyCode| if held.contains(&k) { 1.0 } else { 0.0 };
+    FlyInput {
+        forward: on(KeyCode::KeyW) - on(KeyCode::KeyS),
+        right: on(KeyCode::KeyD) - on(KeyCode::KeyA),
+        up: on(KeyCode::KeyE) - on(KeyCode::KeyQ),
+        fast: shift,
+    }
+}
+
+/// Whether `key` is one of the held fly-movement keys.
+pub fn is_fly_key(key: KeyCode) -> bool {
+    matches!(
+        key,
+        KeyCode::KeyW
+            | KeyCode::KeyA
+            | KeyCode::KeyS
+            | KeyCode::KeyD
+            | KeyCode::KeyQ
+            | KeyCode::KeyE
+    )
+}
+
+/// The help overlay: (keys, what they do), mouse included.
+pub const HELP: &[(&str, &str)] = &[
+    (
+        "left drag",
+        "orbit: rotate around the target / fly: look around",
+    ),
+    ("middle drag, shift + left drag", "pan (orbit mode)"),
+    ("wheel", "zoom towards the target (orbit mode)"),
+    ("F", "toggle orbit / fly mode"),
+    ("W A S D", "fly: forward, left, back, right"),
+    ("Q / E", "fly: down / up"),
+    ("shift", "fly: four times faster"),
+    ("R", "reset the camera to the scene's"),
+    (
+        "arrow keys",
+        "move the first light left/right/away/nearer (shift: 5x)",
+    ),
+    (
+        "PageUp / PageDown",
+        "move the first light up / down (shift: 5x)",
+    ),
+    ("M", "next method: ssdo, ssao, none"),
+    ("V / shift + V", "next / previous view"),
+    ("Y", "vsync on / off"),
+    ("F12", "screenshot of the scene (ssdo-screenshot-<n>.png)"),
+    ("Tab", "hide / show the panel"),
+    ("H or F1", "this help"),
+    ("Esc", "close the help, leave fly mode, or quit"),
+    ("ctrl + Q", "quit"),
+    (
+        "drop a file",
+        ".toml/.obj/.gltf/.glb/.ply/.off: open; .hdr/.exr/folder: environment",
+    ),
+];
