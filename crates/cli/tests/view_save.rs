@@ -1,0 +1,289 @@
+//! "Save scene…" of the viewer: the written file loads back with
+//! `Scene::load` and holds the viewer's camera, environment, lights and
+//! settings, with the original objects. Compiled from the viewer's sources.
+
+#![allow(dead_code)]
+
+#[path = "../src/view/save.rs"]
+mod save;
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use save::{EnvChoice, SaveInput, SceneSource, relative_to, scene_toml};
+use ssdo_render::{Method, Settings};
+use ssdo_scene::{Camera, PointLight, Scene, SkyParams};
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ssdo-save-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::canonicalize(&d).unwrap()
+}
+
+const ORIGINAL: &str = r#"
+[camera]
+position = [0.0, 1.5, 4.0]
+look_at = [0.0, 0.5, 0.0]
+
+[environment]
+uniform = [1.0, 0.9, 0.8]
+intensity = 2.0
+
+[[lights]]
+type = "point"
+position = [2.0, 3.0, 2.0]
+intensity = 10.0
+
+[[objects]]
+shape = "plane"
+size = [10.0, 10.0]
+albedo = [0.8, 0.8, 0.8]
+
+[[objects]]
+shape = "box"
+name = "crate"
+size = [1.0, 2.0, 1.0]
+translate = [0.0, 1.0, 0.0]
+rotate_deg = [0.0, 30.0, 0.0]
+specular = 0.2
+
+[[objects]]
+shape = "sphere"
+radius = 0.5
+segments = 24
+scale = [1.0, 2.0, 1.0]
+translate = [2.0, 1.0, 0.0]
+
+[ssdo]
+samples = 8
+"#;
+
+/// `p` with `..` and `.` resolved lexically.
+fn normalised(p: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for c in p.components() {
+        match c {
+            std::path::Component::ParentDir => {
+                out.pop();
+            }
+            std::path::Component::CurDir => {}
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+fn tuned_settings() -> Settings {
+    Settings {
+        method: Method::Ssao,
+        samples: 32,
+        radius: 0.75,
+        bias: 0.005,
+        thickness: 2.5,
+        bounce: 1.5,
+        distance_clamp: 0.2,
+        blur_depth: 0.03,
+        blur_normal: 0.7,
+        blur: false,
+        indirect: false,
+        environment_intensity: 1.7,
+        light_intensity: 3.0,
+        exposure: -0.5,
+    }
+}
+
+#[test]
+fn a_saved_scene_file_loads_back_with_the_viewers_state_and_its_objects() {
+    let src_dir = temp_dir("src");
+    let out_dir = temp_dir("out");
+    let original = src_dir.join("room.toml");
+    std::fs::write(&original, ORIGINAL).unwrap();
+    let before = Scene::load(original.to_str().unwrap()).unwrap();
+
+    let camera = Camera {
+        position: Vec3::new(3.0, 2.0, 1.0),
+        look_at: Vec3::new(0.1, 0.2, 0.3),
+        up: Vec3::Y,
+        fov_y_deg: 50.0,
+        near: 0.02,
+    };
+    let lights = [PointLight {
+        position: Vec3::new(-1.0, 4.0, 0.5),
+        color: Vec3::new(1.0, 0.5, 0.25),
+        intensity: 7.0,
+    }];
+    let sky = SkyParams {
+        sun_elevation_deg: 12.5,
+        sun_azimuth_deg: 200.0,
+        sun_strength: 1.5,
+    };
+    let settings = tuned_settings();
+    let source = SceneSource::of(original.to_str().unwrap());
+    assert_eq!(source, SceneSource::File(original.clone()));
+    let env = EnvChoice::Sky(sky);
+    let input = SaveInput {
+        camera,
+        environment: &env,
+        lights: &lights,
+        settings: &settings,
+        source: &source,
+    };
+    let target = out_dir.join("saved.toml");
+    let text = scene_toml(&input, &target).unwrap();
+    std::fs::write(&target, &text).unwrap();
+
+    let after = Scene::load(target.to_str().unwrap()).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    assert_eq!(after.camera, camera);
+    assert_eq!(after.lights, lights);
+    assert_eq!(after.environment.sky, Some(sky));
+    assert_eq!(after.environment.intensity, settings.environment_intensity);
+    assert_eq!(Settings::for_scene(&after).unwrap(), settings, "{text}");
+    // The objects are those of the original file.
+    assert_eq!(after.objects.len(), before.objects.len());
+    for (a, b) in after.objects.iter().zip(&before.objects) {
+        assert_eq!(a.name, b.name);
+        assert_eq!(a.material.albedo, b.material.albedo);
+        assert_eq!(a.material.specular, b.material.specular);
+        assert_eq!(a.mesh.triangle_count(), b.mesh.triangle_count());
+        let (ba, bb) = (a.mesh.bounds(), b.mesh.bounds());
+        assert!((ba.min - bb.min).length() < 1e-5 && (ba.max - bb.max).length() < 1e-5);
+    }
+
+    // Uniform and file environments are written too.
+    for env in [
+        EnvChoice::Uniform(Vec3::new(0.5, 0.25, 2.0)),
+        EnvChoice::File(src_dir.join("sky.hdr")),
+    ] {
+        let input = SaveInput {
+            environment: &env,
+            ..input
+        };
+        let text = scene_toml(&input, &target).unwrap();
+        let doc: toml::Table = toml::from_str(&text).unwrap();
+        let e = doc["environment"].as_table().unwrap();
+        match &env {
+            EnvChoice::Uniform(_) => {
+                std::fs::write(&target, &text).unwrap();
+                let s = Scene::load(target.to_str().unwrap()).unwrap();
+                assert_eq!(
+                    s.environment.source,
+                    ssdo_scene::EnvironmentSource::Uniform(Vec3::new(0.5, 0.25, 2.0))
+                );
+            }
+            EnvChoice::File(f) => {
+                let written = Path::new(e["file"].as_str().unwrap());
+                assert!(written.is_relative(), "{text}");
+                assert_eq!(normalised(&out_dir.join(written)), *f);
+            }
+            EnvChoice::Sky(_) => unreachable!(),
+        }
+    }
+}
+
+#[test]
+fn relative_object_paths_are_re_anchored_at_the_new_file() {
+    let src_dir = temp_dir("paths");
+    std::fs::create_dir_all(src_dir.join("meshes")).unwrap();
+    let original = src_dir.join("scene.toml");
+    std::fs::write(
+        &original,
+        "[[objects]]\nshape = \"mesh\"\npath = \"meshes/bunny.obj\"\nalbedo = [0.5, 0.5, 0.5]\n\n\
+         [[objects]]\nshape = \"mesh\"\npath = \"/abs/teapot.obj\"\n",
+    )
+    .unwrap();
+    let out_dir = src_dir.join("out").join("deeper");
+    std::fs::create_dir_all(&out_dir).unwrap();
+    let settings = Settings::default();
+    let source = SceneSource::File(original.clone());
+    let env = EnvChoice::Uniform(Vec3::ONE);
+    let input = SaveInput {
+        camera: Camera::default(),
+        environment: &env,
+        lights: &[],
+        settings: &settings,
+        source: &source,
+    };
+    let text = scene_toml(&input, &out_dir.join("s.toml")).unwrap();
+    let doc: toml::Table = toml::from_str(&text).unwrap();
+    let objects = doc["objects"].as_array().unwrap();
+    assert_eq!(objects.len(), 2);
+    assert_eq!(objects[0]["path"].as_str(), Some("../../meshes/bunny.obj"));
+    assert_eq!(objects[0]["albedo"].as_array().unwrap().len(), 3);
+    let teapot = Path::new(objects[1]["path"].as_str().unwrap());
+    assert_eq!(
+        normalised(&out_dir.join(teapot)),
+        Path::new("/abs/teapot.obj")
+    );
+    // Saved next to the original, paths stay as they were.
+    let text = scene_toml(&input, &src_dir.join("copy.toml")).unwrap();
+    let doc: toml::Table = toml::from_str(&text).unwrap();
+    assert_eq!(doc["objects"][0]["path"].as_str(), Some("meshes/bunny.obj"));
+}
+
+#[test]
+fn built_in_scenes_are_refused_with_the_reason() {
+    let settings = Settings::default();
+    let source = SceneSource::of("default");
+    assert_eq!(source, SceneSource::Builtin("default".into()));
+    let env = EnvChoice::Sky(SkyParams::default());
+    let input = SaveInput {
+        camera: Camera::default(),
+        environment: &env,
+        lights: &[],
+        settings: &settings,
+        source: &source,
+    };
+    let e = scene_toml(&input, Path::new("x.toml")).unwrap_err();
+    assert!(e.contains("built-in"), "{e}");
+    assert!(source.unsavable().is_some());
+}
+
+#[test]
+fn a_mesh_file_is_saved_framed_as_opening_it_frames_it() {
+    let dir = temp_dir("mesh");
+    let mesh = dir.join("tri.obj");
+    std::fs::write(
+        &mesh,
+        "v 0 0 0\nv 4 0 0\nv 0 3 1\nv 4 3 1\nf 1 2 3\nf 2 4 3\n",
+    )
+    .unwrap();
+    let spec = mesh.to_str().unwrap();
+    let opened = match Scene::load(spec) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("note: skipped, this build cannot load meshes: {e}");
+            return;
+        }
+    };
+    let settings = Settings::default();
+    let source = SceneSource::of(spec);
+    assert_eq!(source, SceneSource::Mesh(mesh.clone()));
+    let env = EnvChoice::Sky(SkyParams::default());
+    let input = SaveInput {
+        camera: opened.camera,
+        environment: &env,
+        lights: &opened.lights,
+        settings: &settings,
+        source: &source,
+    };
+    let target = dir.join("framed.toml");
+    std::fs::write(&target, scene_toml(&input, &target).unwrap()).unwrap();
+    let saved = Scene::load(target.to_str().unwrap()).unwrap();
+    assert_eq!(saved.objects.len(), opened.objects.len());
+    let (a, b) = (saved.bounds(), opened.bounds());
+    assert!((a.min - b.min).length() < 1e-4 && (a.max - b.max).length() < 1e-4);
+    for (x, y) in saved.objects.iter().zip(&opened.objects) {
+        let (a, b) = (x.mesh.bounds(), y.mesh.bounds());
+        assert!((a.min - b.min).length() < 1e-4 && (a.max - b.max).length() < 1e-4);
+    }
+}
+
+#[test]
+fn relative_paths_between_folders() {
+    let r = |p: &str, d: &str| relative_to(Path::new(p), Path::new(d)).unwrap();
+    assert_eq!(r("/a/b/c.obj", "/a/b"), PathBuf::from("c.obj"));
+    assert_eq!(r("/a/b/c.obj", "/a/x/y"), PathBuf::from("../../b/c.obj"));
+    assert_eq!(r("/a/b/c.obj", "/"), PathBuf::from("a/b/c.obj"));
+    assert_eq!(r("/a", "/a"), PathBuf::from("."));
+}
