@@ -1,9 +1,27 @@
-//! `ssdo view`: the interactive viewer.
+//! `ssdo view`: the interactive viewer. A winit window with a wgpu surface,
+//! rendered by the same frame code as `ssdo render` (the viewer adds only
+//! the window, the input and the egui panel).
+//!
+//! - [`app`]: the window, the surface, the frame loop, files and screenshots
+//! - [`camera_control`]: orbit and fly navigation (pure maths)
+//! - [`input`]: key bindings and the help text (pure)
+//! - [`panel`]: the egui panel and help overlay
+//! - [`tuning`]: quality presets and slider ranges
+//! - [`save`]: writing the current state back as a scene file
 
-use anyhow::{bail, Result};
+mod app;
+pub mod camera_control;
+pub mod input;
+mod panel;
+pub mod save;
+pub mod tuning;
+
+use std::path::PathBuf;
+
+use anyhow::{Result, bail};
 use clap::Args;
 
-use crate::args::{ParamArgs, SceneArgs, SizeArgs};
+use crate::args::{self, ParamArgs, SceneArgs, SizeArgs};
 
 #[derive(Args, Debug)]
 pub struct ViewArgs {
@@ -11,10 +29,83 @@ pub struct ViewArgs {
     pub scene: SceneArgs,
     #[command(flatten)]
     pub size: SizeArgs,
+    /// What to show first: final, albedo, normal, depth, light, direct,
+    /// direct-raw, indirect, indirect-raw, ambient, sky.
+    #[arg(long, default_value = "final")]
+    pub view: String,
     #[command(flatten)]
     pub params: ParamArgs,
+    /// Render this many frames, then exit (for scripted runs). Prints the
+    /// mean frame time.
+    #[arg(long, value_name = "N")]
+    pub frames: Option<u32>,
+    /// With --frames: write the last frame's scene view, without the panel,
+    /// to this PNG (the same image `ssdo render` makes).
+    #[arg(long, value_name = "FILE", requires = "frames")]
+    pub screenshot: Option<PathBuf>,
+    /// With --frames: write the last frame of the whole window, panel
+    /// included, to this PNG.
+    #[arg(long, value_name = "FILE", requires = "frames")]
+    pub screenshot_ui: Option<PathBuf>,
+    /// Start with vsync off (present as fast as the surface allows).
+    #[arg(long)]
+    pub no_vsync: bool,
+    /// Start with the panel hidden (Tab shows it).
+    #[arg(long)]
+    pub no_panel: bool,
+    /// Testing aid: "TICK:WxH,..." resizes the window at the given redraw
+    /// ticks; 0x0 acts as a minimise.
+    #[arg(long, hide = true, value_name = "SCRIPT")]
+    pub test_resize_script: Option<String>,
+    /// Testing aid: handles PATH as if it were dropped onto the window
+    /// (repeatable). With --frames the run waits for the loads.
+    #[arg(long, hide = true, value_name = "PATH")]
+    pub test_drop: Vec<PathBuf>,
 }
 
-pub fn run(_a: ViewArgs) -> Result<()> {
-    bail!("the viewer is not built yet")
+pub fn run(a: ViewArgs) -> Result<()> {
+    let view = args::parse_view(&a.view)?;
+    let (w, h) = (a.size.width, a.size.height);
+    if w == 0 || h == 0 || w > 16384 || h > 16384 {
+        bail!("window size {w}x{h} is not possible: width and height must be between 1 and 16384");
+    }
+    for p in [&a.screenshot, &a.screenshot_ui].into_iter().flatten() {
+        crate::output::ImageKind::of(p).and_then(|k| {
+            if k != crate::output::ImageKind::Png {
+                bail!("{}: screenshots are PNG files", p.display());
+            }
+            Ok(())
+        })?;
+        let dir = p.parent().filter(|d| !d.as_os_str().is_empty());
+        if let Some(d) = dir
+            && !d.is_dir()
+        {
+            bail!("{}: the folder {} does not exist", p.display(), d.display());
+        }
+    }
+    if a.frames == Some(0) {
+        bail!("--frames must be at least 1");
+    }
+    let script = match &a.test_resize_script {
+        Some(s) => app::parse_resize_script(s).map_err(anyhow::Error::msg)?,
+        None => Vec::new(),
+    };
+    let scene = args::load_scene(&a.scene)?;
+    let settings = args::resolve_settings(&scene, &a.params)?;
+    app::run(app::Options {
+        scene,
+        scene_spec: a.scene.scene.clone(),
+        env_override: a.scene.env.clone(),
+        settings,
+        view,
+        width: w,
+        height: h,
+        frames: a.frames,
+        screenshot: a.screenshot,
+        screenshot_ui: a.screenshot_ui,
+        vsync: !a.no_vsync,
+        show_panel: !a.no_panel,
+        resize_script: script,
+        drops: a.test_drop,
+    })
 }
