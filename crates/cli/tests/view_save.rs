@@ -222,11 +222,43 @@ fn relative_object_paths_are_re_anchored_at_the_new_file() {
 }
 
 #[test]
-fn built_in_scenes_are_refused_with_the_reason() {
+fn built_in_scenes_are_saved_as_the_primitives_they_are_made_of() {
+    let dir = temp_dir("builtin");
+    for name in ssdo_scene::builtin::NAMES {
+        let builtin = Scene::load(name).unwrap();
+        let settings = Settings::for_scene(&builtin).unwrap();
+        let source = SceneSource::of(name);
+        assert_eq!(source, SceneSource::Builtin(name.into()));
+        assert_eq!(source.unsavable(), None);
+        let env = EnvChoice::Sky(SkyParams::default());
+        let input = SaveInput {
+            camera: builtin.camera,
+            environment: &env,
+            lights: &builtin.lights,
+            settings: &settings,
+            source: &source,
+        };
+        let target = dir.join(format!("{name}.toml"));
+        let text = scene_toml(&input, &target).unwrap();
+        std::fs::write(&target, &text).unwrap();
+        let saved = Scene::load(target.to_str().unwrap()).unwrap_or_else(|e| panic!("{e}\n{text}"));
+        assert_eq!(saved.camera, builtin.camera);
+        assert_eq!(saved.lights, builtin.lights);
+        save::same_objects(&saved.objects, &builtin.objects, 1e-5).unwrap();
+        // Vertex for vertex, once degenerate triangles are dropped.
+        for (a, b) in saved.objects.iter().zip(&builtin.objects) {
+            assert_eq!(a.name, b.name);
+            let (ma, mb) = (a.mesh.clone().sanitized().0, b.mesh.clone().sanitized().0);
+            assert_eq!(ma.indices, mb.indices, "{name}: {}", a.name);
+            for (p, q) in ma.positions.iter().zip(&mb.positions) {
+                assert!((*p - *q).length() < 1e-5, "{name}: {}: {p} vs {q}", a.name);
+            }
+        }
+    }
+    // A name without a file form is refused with the reason.
+    let source = SceneSource::Builtin("elsewhere".into());
     let settings = Settings::default();
-    let source = SceneSource::of("default");
-    assert_eq!(source, SceneSource::Builtin("default".into()));
-    let env = EnvChoice::Sky(SkyParams::default());
+    let env = EnvChoice::Uniform(Vec3::ONE);
     let input = SaveInput {
         camera: Camera::default(),
         environment: &env,
@@ -235,8 +267,24 @@ fn built_in_scenes_are_refused_with_the_reason() {
         source: &source,
     };
     let e = scene_toml(&input, Path::new("x.toml")).unwrap_err();
-    assert!(e.contains("built-in"), "{e}");
-    assert!(source.unsavable().is_some());
+    assert!(e.contains("cannot be saved"), "{e}");
+}
+
+#[test]
+fn a_changed_object_is_caught_before_saving() {
+    let a = Scene::load("default").unwrap();
+    let mut b = a.clone();
+    save::same_objects(&a.objects, &b.objects, 1e-5).unwrap();
+    b.objects[3].material.albedo = Vec3::ONE;
+    assert!(save::same_objects(&a.objects, &b.objects, 1e-5).is_err());
+    let mut c = a.clone();
+    c.objects.pop();
+    assert!(save::same_objects(&a.objects, &c.objects, 1e-5).is_err());
+    let mut d = a.clone();
+    d.objects[0].mesh = d.objects[0]
+        .mesh
+        .transformed(glam::Mat4::from_translation(Vec3::X));
+    assert!(save::same_objects(&a.objects, &d.objects, 1e-5).is_err());
 }
 
 #[test]

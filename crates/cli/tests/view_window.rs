@@ -207,6 +207,53 @@ fn dropped_files_open_and_bad_ones_are_reported_without_a_crash() {
 }
 
 #[test]
+fn a_scene_saved_by_the_viewer_renders_like_what_it_showed() {
+    if !has_display() {
+        return;
+    }
+    let dir = temp_dir("save");
+    let size = ["--width", "128", "--height", "96"];
+    let tuned = [
+        "--method",
+        "ssao",
+        "--samples",
+        "8",
+        "--set",
+        "exposure=0.5",
+        "--set",
+        "blur=false",
+    ];
+    let mut args = vec![
+        "view",
+        "default",
+        "--frames",
+        "1",
+        "--save-scene",
+        "tuned.toml",
+    ];
+    args.extend(size);
+    args.extend(tuned);
+    args.extend(["--screenshot", "view.png"]);
+    succeed(&ssdo(&args, &dir), "ssdo view --save-scene");
+    let text = std::fs::read_to_string(dir.join("tuned.toml")).unwrap();
+    assert!(
+        text.contains("method = \"ssao\"") && text.contains("samples = 8"),
+        "{text}"
+    );
+    // The saved file alone gives the image the viewer showed.
+    let mut args = vec!["render", "tuned.toml", "-o", "render.png"];
+    args.extend(size);
+    succeed(&ssdo(&args, &dir), "ssdo render tuned.toml");
+    assert_flip_close(&dir.join("render.png"), &dir.join("view.png"), (128, 96));
+    // And the built-in with the same options, too.
+    let mut args = vec!["render", "default", "-o", "direct.png"];
+    args.extend(size);
+    args.extend(tuned);
+    succeed(&ssdo(&args, &dir), "ssdo render default");
+    assert_flip_close(&dir.join("direct.png"), &dir.join("render.png"), (128, 96));
+}
+
+#[test]
 fn bad_input_is_one_line_and_a_failure_before_any_window() {
     let dir = temp_dir("bad");
     for (args, needle) in [

@@ -47,6 +47,8 @@ pub struct Options {
     pub resize_script: Vec<ResizeStep>,
     /// Paths handled as dropped files once the window is up.
     pub drops: Vec<PathBuf>,
+    /// Scene file to save after the last frame of a scripted run.
+    pub save_scene: Option<PathBuf>,
 }
 
 /// A scripted resize: at redraw tick `tick`, make the window `width` x
@@ -277,6 +279,7 @@ struct Viewer {
     final_shot: (Option<PathBuf>, Option<PathBuf>),
     script: Vec<ResizeStep>,
     drops: Vec<PathBuf>,
+    save_at_exit: Option<PathBuf>,
     screenshot_counter: u32,
 
     /// A device loss or GPU error reported by wgpu's callbacks.
@@ -466,6 +469,7 @@ impl Viewer {
             final_shot: (o.screenshot, o.screenshot_ui),
             script: o.resize_script,
             drops: o.drops,
+            save_at_exit: o.save_scene,
             screenshot_counter: 0,
             fatal,
             exit: None,
@@ -917,12 +921,21 @@ impl Viewer {
             source: &self.source,
         };
         let text = save::scene_toml(&input, path).map_err(anyhow::Error::msg)?;
+        // Checked before it replaces anything: the file must load back to
+        // the objects on screen.
+        let tolerance = 1e-4 * self.camera.scene_size().max(1.0);
         output::write_atomically(path, |tmp| {
-            std::fs::write(tmp, &text).with_context(|| format!("cannot write {}", path.display()))
-        })?;
-        Scene::load(&path.display().to_string())
-            .with_context(|| format!("{} was written but does not load back", path.display()))?;
-        Ok(())
+            std::fs::write(tmp, &text)
+                .with_context(|| format!("cannot write {}", path.display()))?;
+            let back = ssdo_scene::scene_file::load(tmp)
+                .map_err(|e| anyhow!("the saved scene does not load back: {e}"))?;
+            save::same_objects(&back.objects, &self.scene.objects, tolerance).map_err(|e| {
+                anyhow!(
+                    "{}: not saved, the file would not reproduce the scene: {e}",
+                    path.display()
+                )
+            })
+        })
     }
 
     /// Applies what changed since the last frame to the renderer.
@@ -1158,7 +1171,11 @@ impl Viewer {
         self.stats
             .record(start.elapsed().as_secs_f64() * 1e3, passes);
         if last && self.exit.is_none() {
-            self.exit = Some(Ok(()));
+            let saved = match self.save_at_exit.take() {
+                Some(path) => self.write_scene(&path),
+                None => Ok(()),
+            };
+            self.exit = Some(saved);
         }
     }
 

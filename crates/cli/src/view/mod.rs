@@ -47,6 +47,10 @@ pub struct ViewArgs {
     /// included, to this PNG.
     #[arg(long, value_name = "FILE", requires = "frames")]
     pub screenshot_ui: Option<PathBuf>,
+    /// With --frames: after the last frame, save the scene with its
+    /// settings as a scene file (.toml), as the panel's "Save scene…" does.
+    #[arg(long, value_name = "FILE", requires = "frames")]
+    pub save_scene: Option<PathBuf>,
     /// Start with vsync off (present as fast as the surface allows).
     #[arg(long)]
     pub no_vsync: bool,
@@ -83,6 +87,11 @@ pub fn run(a: ViewArgs) -> Result<()> {
             bail!("{}: the folder {} does not exist", p.display(), d.display());
         }
     }
+    if let Some(p) = &a.save_scene
+        && p.extension().and_then(|e| e.to_str()) != Some("toml")
+    {
+        bail!("{}: a scene file ends in .toml", p.display());
+    }
     if a.frames == Some(0) {
         bail!("--frames must be at least 1");
     }
@@ -107,5 +116,6 @@ pub fn run(a: ViewArgs) -> Result<()> {
         show_panel: !a.no_panel,
         resize_script: script,
         drops: a.test_drop,
+        save_scene: a.save_scene,
     })
 }

@@ -5,8 +5,9 @@
 //! Objects are only ever written faithfully: a scene file's `[[objects]]`
 //! are copied through (relative paths re-anchored at the new file's folder),
 //! a mesh file becomes one `mesh` object framed exactly as opening the mesh
-//! frames it, plus its floor. Built-in scenes are generated in code and have
-//! no file form, so they cannot be saved.
+//! frames it, plus its floor, and the built-in scenes (boxes, planes and a
+//! sphere) are written as those primitives. Before a file replaces anything,
+//! [`same_objects`] checks that it loads back to the objects on screen.
 
 use std::path::{Component, Path, PathBuf};
 
@@ -46,8 +47,8 @@ impl SceneSource {
     /// Why this scene cannot be saved, if it cannot.
     pub fn unsavable(&self) -> Option<String> {
         match self {
-            SceneSource::Builtin(name) => Some(format!(
-                "the built-in scene '{name}' is generated in code and cannot be saved as a file \
+            SceneSource::Builtin(name) if builtin_objects(name).is_none() => Some(format!(
+                "the built-in scene '{name}' has no scene-file form and cannot be saved \
                  (open a .toml scene or a mesh to save one)"
             )),
             _ => None,
@@ -134,7 +135,7 @@ pub fn scene_toml(input: &SaveInput<'_>, target: &Path) -> Result<String, String
     let objects = match input.source {
         SceneSource::File(path) => objects_of_scene_file(path, &target_dir)?,
         SceneSource::Mesh(path) => framed_mesh_objects(path, &target_dir)?,
-        SceneSource::Builtin(_) => unreachable!("refused above"),
+        SceneSource::Builtin(name) => builtin_objects(name).expect("refused above"),
     };
     doc.insert("objects".into(), Value::Array(objects));
     doc.insert("ssdo".into(), Value::Table(settings_table(input.settings)));
@@ -230,6 +231,188 @@ fn framed_mesh_objects(path: &Path, target_dir: &Path) -> Result<Vec<Value>, Str
     );
     floor.insert("albedo".into(), vec3(Vec3::splat(FLOOR_ALBEDO)));
     Ok(vec![Value::Table(mesh), Value::Table(floor)])
+}
+
+/// What a primitive of a built-in scene is.
+enum Shape {
+    Plane(f32, f32),
+    Box(Vec3),
+    Sphere(f32, u32),
+}
+
+/// One object of a built-in scene: shape, albedo, then a turn about Y
+/// (radians) and a translation, as `ssdo_scene::builtin` builds it.
+struct Primitive {
+    name: &'static str,
+    shape: Shape,
+    albedo: Vec3,
+    rotate_y: f32,
+    translate: Vec3,
+}
+
+fn primitive(
+    name: &'static str,
+    shape: Shape,
+    albedo: Vec3,
+    rotate_y: f32,
+    translate: [f32; 3],
+) -> Primitive {
+    Primitive {
+        name,
+        shape,
+        albedo,
+        rotate_y,
+        translate: Vec3::from(translate),
+    }
+}
+
+/// The objects of a built-in scene as scene-file primitives; `None` for a
+/// name without a file form. [`same_objects`] guards against drift from
+/// `ssdo_scene::builtin` whenever a scene is saved.
+pub fn builtin_objects(name: &str) -> Option<Vec<Value>> {
+    use Shape::{Box, Plane, Sphere};
+    let list = match name {
+        "default" => {
+            let white = Vec3::new(0.75, 0.75, 0.72);
+            let red = Vec3::new(0.80, 0.12, 0.08);
+            let green = Vec3::new(0.12, 0.65, 0.15);
+            let blue = Vec3::new(0.20, 0.30, 0.75);
+            let b = |x, y, z| Box(Vec3::new(x, y, z));
+            vec![
+                primitive("floor", Plane(14.0, 14.0), white, 0.0, [0.0; 3]),
+                primitive("back wall", b(7.0, 3.0, 0.2), white, 0.0, [0.0, 1.5, -2.6]),
+                primitive("red wall", b(0.2, 3.0, 5.0), red, 0.0, [-3.2, 1.5, -0.2]),
+                primitive(
+                    "green block",
+                    b(0.9, 1.6, 0.9),
+                    green,
+                    0.35,
+                    [1.9, 0.8, -1.6],
+                ),
+                primitive("box", b(0.9, 0.9, 0.9), white, -0.3, [-1.9, 0.45, -1.7]),
+                primitive("sphere", Sphere(0.55, 64), blue, 0.0, [-0.4, 0.55, 0.2]),
+                primitive("step 1", b(1.2, 0.3, 0.9), white, 0.0, [0.9, 0.15, 0.9]),
+                primitive("step 2", b(0.8, 0.3, 0.9), white, 0.0, [1.1, 0.45, 0.9]),
+                primitive("step 3", b(0.4, 0.3, 0.9), white, 0.0, [1.3, 0.75, 0.9]),
+            ]
+        }
+        "cornell" => {
+            let white = Vec3::splat(0.73);
+            let red = Vec3::new(0.63, 0.065, 0.05);
+            let green = Vec3::new(0.14, 0.45, 0.091);
+            let t = 0.1;
+            let b = |x, y, z| Box(Vec3::new(x, y, z));
+            vec![
+                primitive(
+                    "floor",
+                    b(2.0 + 2.0 * t, t, 2.0),
+                    white,
+                    0.0,
+                    [0.0, -t / 2.0, 0.0],
+                ),
+                primitive(
+                    "ceiling",
+                    b(2.0 + 2.0 * t, t, 2.0),
+                    white,
+                    0.0,
+                    [0.0, 2.0 + t / 2.0, 0.0],
+                ),
+                primitive(
+                    "back",
+                    b(2.0 + 2.0 * t, 2.0 + 2.0 * t, t),
+                    white,
+                    0.0,
+                    [0.0, 1.0, -1.0 - t / 2.0],
+                ),
+                primitive("left", b(t, 2.0, 2.0), red, 0.0, [-1.0 - t / 2.0, 1.0, 0.0]),
+                primitive(
+                    "right",
+                    b(t, 2.0, 2.0),
+                    green,
+                    0.0,
+                    [1.0 + t / 2.0, 1.0, 0.0],
+                ),
+                primitive(
+                    "tall box",
+                    b(0.6, 1.2, 0.6),
+                    white,
+                    0.3,
+                    [-0.35, 0.6, -0.35],
+                ),
+                primitive("short box", b(0.6, 0.6, 0.6), white, -0.3, [0.35, 0.3, 0.3]),
+            ]
+        }
+        _ => return None,
+    };
+    Some(
+        list.into_iter()
+            .map(|p| {
+                let mut t = Table::new();
+                t.insert("name".into(), Value::String(p.name.into()));
+                match p.shape {
+                    Shape::Plane(w, d) => {
+                        t.insert("shape".into(), Value::String("plane".into()));
+                        t.insert("size".into(), Value::Array(vec![float(w), float(d)]));
+                    }
+                    Shape::Box(size) => {
+                        t.insert("shape".into(), Value::String("box".into()));
+                        t.insert("size".into(), vec3(size));
+                    }
+                    Shape::Sphere(r, segments) => {
+                        t.insert("shape".into(), Value::String("sphere".into()));
+                        t.insert("radius".into(), float(r));
+                        t.insert("segments".into(), Value::Integer(segments as i64));
+                    }
+                }
+                t.insert("albedo".into(), vec3(p.albedo));
+                if p.rotate_y != 0.0 {
+                    t.insert(
+                        "rotate_deg".into(),
+                        vec3(Vec3::new(0.0, p.rotate_y.to_degrees(), 0.0)),
+                    );
+                }
+                if p.translate != Vec3::ZERO {
+                    t.insert("translate".into(), vec3(p.translate));
+                }
+                Value::Table(t)
+            })
+            .collect(),
+    )
+}
+
+/// Whether `saved` (a written file loaded back) holds the same objects as
+/// `shown`, in order: materials, triangles (degenerate ones aside) and
+/// bounds within `tolerance` world units. Names are not compared: a scene
+/// file names the parts of a mesh file its own way.
+pub fn same_objects(
+    saved: &[ssdo_scene::Object],
+    shown: &[ssdo_scene::Object],
+    tolerance: f32,
+) -> Result<(), String> {
+    if saved.len() != shown.len() {
+        return Err(format!(
+            "it holds {} objects instead of {}",
+            saved.len(),
+            shown.len()
+        ));
+    }
+    for (a, b) in saved.iter().zip(shown) {
+        let triangles = |o: &ssdo_scene::Object| o.mesh.clone().sanitized().0.triangle_count();
+        let (ba, bb) = (a.mesh.bounds(), b.mesh.bounds());
+        let close = (ba.min - bb.min).abs().max_element() <= tolerance
+            && (ba.max - bb.max).abs().max_element() <= tolerance;
+        let same_material = (a.material.albedo - b.material.albedo).abs().max_element() <= 1e-6
+            && a.material.specular == b.material.specular
+            && a.material.shininess == b.material.shininess
+            && a.material.albedo_texture.is_some() == b.material.albedo_texture.is_some();
+        if triangles(a) != triangles(b) || !close || !same_material {
+            return Err(format!(
+                "its object '{}' differs from '{}' on screen",
+                a.name, b.name
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// An f32 as the TOML float that prints as the same shortest decimal, so
