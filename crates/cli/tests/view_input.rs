@@ -314,6 +314,13 @@ fn the_help_lists_every_bound_key() {
 }
 
 #[test]
+fn the_help_text_has_a_line_per_binding() {
+    let text = input::help_text();
+    assert_eq!(text.lines().count(), input::HELP.len() + 1);
+    assert!(text.contains("F12") && text.contains("PageUp / PageDown"));
+}
+
+#[test]
 fn presets_set_the_sample_count() {
     let names: Vec<_> = tuning::PRESETS
         .iter()

@@ -112,8 +112,10 @@ pub const HELP: &[(&str, &str)] = &[
         "left drag",
         "orbit: rotate around the target / fly: look around",
     ),
-    ("middle drag, shift + left drag", "pan (orbit mode)"),
-    ("wheel", "zoom towards the target (orbit mode)"),
+    ("right drag", "orbit: pan / fly: look around"),
+    ("middle drag", "pan"),
+    ("shift + left drag", "pan (orbit mode)"),
+    ("wheel", "zoom towards the target"),
     ("F", "toggle orbit / fly mode"),
     ("W A S D", "fly: forward, left, back, right"),
     ("Q / E", "fly: down / up"),
@@ -140,3 +142,13 @@ pub const HELP: &[(&str, &str)] = &[
         ".toml/.obj/.gltf/.glb/.ply/.off: open; .hdr/.exr/folder: environment",
     ),
 ];
+
+/// The key list as plain text, for `ssdo view --help`.
+pub fn help_text() -> String {
+    let width = HELP.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
+    let mut text = String::from("Keys and mouse (H or F1 in the window shows them too):\n");
+    for (keys, what) in HELP {
+        text.push_str(&format!("  {keys:width$}  {what}\n"));
+    }
+    text
+}

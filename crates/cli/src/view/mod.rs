@@ -24,6 +24,7 @@ use clap::Args;
 use crate::args::{self, ParamArgs, SceneArgs, SizeArgs};
 
 #[derive(Args, Debug)]
+#[command(after_long_help = input::help_text())]
 pub struct ViewArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
