@@ -3,8 +3,9 @@
 //! not upset it.
 //!
 //! These tests need a display. Without DISPLAY or WAYLAND_DISPLAY they print
-//! a note and pass; on a headless machine run them under Xvfb with a 24-bit
-//! screen, e.g. `xvfb-run -a -s "-screen 0 1920x1080x24" cargo test ...`.
+//! a note and pass; on a headless machine run them under Xvfb (24-bit, as
+//! xvfb-run's default 1280x1024x24 screen is): `xvfb-run -a cargo test -p ssdo
+//! --release --test view_window`, with WGPU_BACKEND=vulkan for lavapipe.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
