@@ -387,11 +387,12 @@ impl Viewer {
             .iter()
             .any(|m| matches!(m, wgpu::PresentMode::Immediate | wgpu::PresentMode::Mailbox));
         let size = window.inner_size();
+        let max = gpu.device.limits().max_texture_dimension_2d;
         let config = wgpu::SurfaceConfiguration {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
             format,
-            width: size.width.max(1),
-            height: size.height.max(1),
+            width: size.width.clamp(1, max),
+            height: size.height.clamp(1, max),
             present_mode: present_mode(o.vsync),
             desired_maximum_frame_latency: 2,
             alpha_mode: caps.alpha_modes[0],
@@ -1068,7 +1069,8 @@ impl Viewer {
                 (t, true)
             }
             wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
-                self.redraw_wanted = true;
+                // Try again a little later rather than spinning while hidden.
+                self.egui_repaint_at = Some(Instant::now() + Duration::from_millis(100));
                 return;
             }
             wgpu::CurrentSurfaceTexture::Outdated => {
