@@ -240,8 +240,8 @@ struct Viewer {
     window: Arc<Window>,
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
-    /// Present modes this surface offers besides Fifo.
-    can_skip_vsync: bool,
+    /// Present modes this surface offers.
+    present_modes: Vec<wgpu::PresentMode>,
     gpu: Gpu,
     renderer: Renderer,
     egui_ctx: egui::Context,
@@ -315,6 +315,22 @@ fn present_mode(vsync: bool) -> wgpu::PresentMode {
     }
 }
 
+/// The mode wgpu picks for an automatic one among those `offered`: vsync is
+/// FifoRelaxed or Fifo, no vsync is Immediate, Mailbox or else Fifo.
+fn resolved_present_mode(vsync: bool, offered: &[wgpu::PresentMode]) -> wgpu::PresentMode {
+    use wgpu::PresentMode as P;
+    let order: &[P] = if vsync {
+        &[P::FifoRelaxed, P::Fifo]
+    } else {
+        &[P::Immediate, P::Mailbox, P::Fifo]
+    };
+    order
+        .iter()
+        .copied()
+        .find(|m| offered.contains(m))
+        .unwrap_or(P::Fifo)
+}
+
 /// The environment as a choice the panel and the scene file know.
 fn env_choice_of(env: &Environment) -> EnvChoice {
     if let Some(sky) = env.sky {
@@ -382,10 +398,6 @@ impl Viewer {
             );
         }
         let format = pick_format(&caps.formats);
-        let can_skip_vsync = caps
-            .present_modes
-            .iter()
-            .any(|m| matches!(m, wgpu::PresentMode::Immediate | wgpu::PresentMode::Mailbox));
         let size = window.inner_size();
         let max = gpu.device.limits().max_texture_dimension_2d;
         let config = wgpu::SurfaceConfiguration {
@@ -439,7 +451,7 @@ impl Viewer {
             window,
             surface,
             config,
-            can_skip_vsync,
+            present_modes: caps.present_modes.clone(),
             gpu,
             renderer,
             egui_ctx,
@@ -996,8 +1008,9 @@ impl Viewer {
                 mode: self.camera.mode,
                 frame_ms: self.stats.smooth_ms,
                 passes: &self.stats.passes,
-                present_mode: self.config.present_mode,
-                vsync_choice_matters: self.can_skip_vsync,
+                present_mode: resolved_present_mode(self.panel.vsync, &self.present_modes),
+                vsync_choice_matters: resolved_present_mode(false, &self.present_modes)
+                    != resolved_present_mode(true, &self.present_modes),
                 unsavable: unsavable.as_deref(),
                 loading: loading.as_deref(),
                 light,
