@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::Args;
 use plotters::prelude::*;
 use serde::Serialize;
@@ -85,7 +85,9 @@ fn parse_list<T>(text: &str, what: &str, parse: impl Fn(&str) -> Result<T>) -> R
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32)> {
-    let (w, h) = s.split_once(['x', 'X']).with_context(|| format!("'{s}': expected WIDTHxHEIGHT"))?;
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .with_context(|| format!("'{s}': expected WIDTHxHEIGHT"))?;
     Ok((
         w.parse().with_context(|| format!("'{s}': bad width"))?,
         h.parse().with_context(|| format!("'{s}': bad height"))?,
@@ -95,7 +97,11 @@ fn parse_size(s: &str) -> Result<(u32, u32)> {
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
     let n = v.len();
-    if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) }
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
 }
 
 fn min(v: &[f64]) -> f64 {
@@ -105,20 +111,27 @@ fn min(v: &[f64]) -> f64 {
 pub fn run(a: BenchArgs) -> Result<()> {
     let sizes = parse_list(&a.sizes, "sizes", parse_size)?;
     let counts = parse_list(&a.sample_counts, "samples", |s| Ok(s.parse::<u32>()?))?;
-    let methods = parse_list(&a.methods, "methods", |s| s.parse::<Method>().map_err(anyhow::Error::msg))?;
+    let methods = parse_list(&a.methods, "methods", |s| {
+        s.parse::<Method>().map_err(anyhow::Error::msg)
+    })?;
     if a.frames == 0 {
         bail!("--frames must be at least 1");
     }
     let scene = args::load_scene(&a.scene)?;
     let base = args::resolve_settings(&scene, &a.params)?;
     for &n in &counts {
-        Settings::default().set("samples", &n.to_string()).map_err(anyhow::Error::msg)?;
+        Settings::default()
+            .set("samples", &n.to_string())
+            .map_err(anyhow::Error::msg)?;
     }
     let gpu = Gpu::headless()?;
     for &(w, h) in &sizes {
         ssdo_render::frame::check_size(&gpu.device, w, h)?;
     }
-    let has_timestamps = gpu.device.features().contains(wgpu::Features::TIMESTAMP_QUERY);
+    let has_timestamps = gpu
+        .device
+        .features()
+        .contains(wgpu::Features::TIMESTAMP_QUERY);
     let timing = match a.timing.as_str() {
         "auto" if !gpu.is_cpu() && has_timestamps => Timing::Timestamps,
         "auto" | "wall" => Timing::WallClock,
@@ -126,15 +139,27 @@ pub fn run(a: BenchArgs) -> Result<()> {
         "timestamps" => bail!("this adapter has no timestamp queries; use --timing wall"),
         other => bail!("unknown timing '{other}' (known: auto, wall, timestamps)"),
     };
-    let timing_name = if timing == Timing::Timestamps { "timestamp queries" } else { "wall clock per submission" };
-    eprintln!("bench on {} ({timing_name}), scene '{}'", gpu.adapter_description(), scene.name);
+    let timing_name = if timing == Timing::Timestamps {
+        "timestamp queries"
+    } else {
+        "wall clock per submission"
+    };
+    eprintln!(
+        "bench on {} ({timing_name}), scene '{}'",
+        gpu.adapter_description(),
+        scene.name
+    );
 
     let mut rows = Vec::new();
     for &(w, h) in &sizes {
         let mut frame: Option<Headless> = None;
         for &n in &counts {
             for &method in &methods {
-                let settings = Settings { method, samples: n, ..base };
+                let settings = Settings {
+                    method,
+                    samples: n,
+                    ..base
+                };
                 let frame = match &mut frame {
                     Some(f) => {
                         f.renderer.set_settings(&gpu, &settings);
@@ -203,7 +228,9 @@ fn samples_pass(pass: &str) -> bool {
 
 fn ms(rows: &[BenchRow], w: u32, h: u32, n: u32, method: &str, pass: &str) -> Option<f64> {
     rows.iter()
-        .find(|r| (r.width, r.height, r.samples) == (w, h, n) && r.method == method && r.pass == pass)
+        .find(|r| {
+            (r.width, r.height, r.samples) == (w, h, n) && r.method == method && r.pass == pass
+        })
         .map(|r| r.ms_median)
 }
 
@@ -214,7 +241,10 @@ fn print_table(rows: &[BenchRow]) {
     );
     for r in rows {
         let per = if samples_pass(&r.pass) {
-            format!("{:.2}", r.ms_median * 1e6 / (r.width as f64 * r.height as f64 * r.samples as f64))
+            format!(
+                "{:.2}",
+                r.ms_median * 1e6 / (r.width as f64 * r.height as f64 * r.samples as f64)
+            )
         } else {
             String::new()
         };
@@ -229,16 +259,24 @@ fn print_table(rows: &[BenchRow]) {
             per
         );
     }
-    let mut configs: Vec<(u32, u32, u32)> = rows.iter().map(|r| (r.width, r.height, r.samples)).collect();
+    let mut configs: Vec<(u32, u32, u32)> = rows
+        .iter()
+        .map(|r| (r.width, r.height, r.samples))
+        .collect();
     configs.dedup();
     for (w, h, n) in configs {
         let direct = ms(rows, w, h, n, "ssdo", "ssdo-direct");
         let ssao = ms(rows, w, h, n, "ssao", "ssao");
         let ssao_blur = ms(rows, w, h, n, "ssao", "blur-ssao");
-        let full: Option<f64> = ["ssdo-direct", "blur-direct", "ssdo-indirect", "blur-indirect"]
-            .iter()
-            .map(|p| ms(rows, w, h, n, "ssdo", p))
-            .sum();
+        let full: Option<f64> = [
+            "ssdo-direct",
+            "blur-direct",
+            "ssdo-indirect",
+            "blur-indirect",
+        ]
+        .iter()
+        .map(|p| ms(rows, w, h, n, "ssdo", p))
+        .sum();
         if let (Some(d), Some(s)) = (direct, ssao) {
             println!("{w}x{h} N={n}: ssdo-direct / ssao = {:.3}", d / s);
         }
@@ -254,8 +292,12 @@ fn print_table(rows: &[BenchRow]) {
 
 /// Stacked bars of pass medians, one bar per configuration and method.
 fn draw_chart(path: &std::path::Path, rows: &[BenchRow], adapter: &str) -> Result<()> {
-    plotters::style::register_font("sans-serif", FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT)
-        .map_err(|_| anyhow::anyhow!("cannot load the chart font"))?;
+    plotters::style::register_font(
+        "sans-serif",
+        FontStyle::Normal,
+        epaint_default_fonts::UBUNTU_LIGHT,
+    )
+    .map_err(|_| anyhow::anyhow!("cannot load the chart font"))?;
     let mut bars: Vec<(String, Vec<(String, f64)>)> = Vec::new();
     for r in rows.iter().filter(|r| r.pass != "total") {
         let label = format!("{} {}x{} N={}", r.method, r.width, r.height, r.samples);
@@ -283,7 +325,10 @@ fn draw_chart(path: &std::path::Path, rows: &[BenchRow], adapter: &str) -> Resul
         let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
         let mut chart = ChartBuilder::on(&root)
-            .caption(format!("ssdo bench: median ms per pass, {adapter}"), ("sans-serif", 22))
+            .caption(
+                format!("ssdo bench: median ms per pass, {adapter}"),
+                ("sans-serif", 22),
+            )
             .margin(12)
             .x_label_area_size(130)
             .y_label_area_size(60)
@@ -296,9 +341,17 @@ fn draw_chart(path: &std::path::Path, rows: &[BenchRow], adapter: &str) -> Resul
             .x_labels(bars.len() * 2 + 1)
             .x_label_formatter(&|x| {
                 let i = x.floor() as usize;
-                if (x - i as f64 - 0.5).abs() < 0.26 { labels.get(i).cloned().unwrap_or_default() } else { String::new() }
+                if (x - i as f64 - 0.5).abs() < 0.26 {
+                    labels.get(i).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
             })
-            .x_label_style(("sans-serif", 13).into_font().transform(FontTransform::Rotate90))
+            .x_label_style(
+                ("sans-serif", 13)
+                    .into_font()
+                    .transform(FontTransform::Rotate90),
+            )
             .y_desc("ms")
             .draw()
             .map_err(|e| anyhow::anyhow!("{e}"))?;
@@ -308,9 +361,16 @@ fn draw_chart(path: &std::path::Path, rows: &[BenchRow], adapter: &str) -> Resul
                 .iter()
                 .enumerate()
                 .filter_map(|(i, (_, passes))| {
-                    let below: f64 = passes.iter().take_while(|(p, _)| p != name).map(|(_, v)| v).sum();
+                    let below: f64 = passes
+                        .iter()
+                        .take_while(|(p, _)| p != name)
+                        .map(|(_, v)| v)
+                        .sum();
                     passes.iter().find(|(p, _)| p == name).map(|(_, v)| {
-                        Rectangle::new([(i as f64 + 0.15, below), (i as f64 + 0.85, below + v)], colour.filled())
+                        Rectangle::new(
+                            [(i as f64 + 0.15, below), (i as f64 + 0.85, below + v)],
+                            colour.filled(),
+                        )
                     })
                 })
                 .collect();
@@ -318,7 +378,9 @@ fn draw_chart(path: &std::path::Path, rows: &[BenchRow], adapter: &str) -> Resul
                 .draw_series(rects)
                 .map_err(|e| anyhow::anyhow!("{e}"))?
                 .label(name.clone())
-                .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 12, y + 6)], colour.filled()));
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 6), (x + 12, y + 6)], colour.filled())
+                });
         }
         chart
             .configure_series_labels()
@@ -330,6 +392,9 @@ fn draw_chart(path: &std::path::Path, rows: &[BenchRow], adapter: &str) -> Resul
             .map_err(|e| anyhow::anyhow!("{e}"))?;
         root.present().map_err(|e| anyhow::anyhow!("{e}"))?;
     }
-    let rgba: Vec<u8> = buffer.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect();
+    let rgba: Vec<u8> = buffer
+        .chunks_exact(3)
+        .flat_map(|p| [p[0], p[1], p[2], 255])
+        .collect();
     output::write_png(path, w, h, &rgba)
 }

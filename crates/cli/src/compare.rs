@@ -91,14 +91,21 @@ struct Report {
     results: Vec<Row>,
 }
 
-const TERMS: [(&str, View); 3] = [("direct", View::Direct), ("indirect", View::Indirect), ("final", View::Final)];
+const TERMS: [(&str, View); 3] = [
+    ("direct", View::Direct),
+    ("indirect", View::Indirect),
+    ("final", View::Final),
+];
+
+/// One term's name and its linear image.
+pub type TermImage = (String, Vec<[f32; 3]>);
 
 /// Everything a comparison measured, for callers (the tuning search, tests).
 pub struct Comparison {
     pub rows: Vec<Row>,
     pub reference: ReferenceImage,
     /// method → term → linear image.
-    pub images: Vec<(Method, Vec<(String, Vec<[f32; 3]>)>)>,
+    pub images: Vec<(Method, Vec<TermImage>)>,
 }
 
 pub fn run(a: CompareArgs) -> Result<()> {
@@ -106,9 +113,16 @@ pub fn run(a: CompareArgs) -> Result<()> {
     let visibility = reference::parse_visibility(&a.visibility)?;
     let scene = args::load_scene(&a.scene)?;
     let settings = args::resolve_settings(&scene, &a.params)?;
-    let out_dir = a.out_dir.clone().unwrap_or_else(|| PathBuf::from(format!("compare-{}", scene.name)));
-    std::fs::create_dir_all(&out_dir).with_context(|| format!("cannot create {}", out_dir.display()))?;
-    let json_path = a.json.clone().unwrap_or_else(|| out_dir.join("compare.json"));
+    let out_dir = a
+        .out_dir
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("compare-{}", scene.name)));
+    std::fs::create_dir_all(&out_dir)
+        .with_context(|| format!("cannot create {}", out_dir.display()))?;
+    let json_path = a
+        .json
+        .clone()
+        .unwrap_or_else(|| out_dir.join("compare.json"));
     let gpu = Gpu::headless()?;
     ssdo_render::frame::check_size(&gpu.device, a.width, a.height)?;
 
@@ -140,9 +154,15 @@ pub fn run(a: CompareArgs) -> Result<()> {
     let json = serde_json::to_string_pretty(&report)?;
     output::write_atomically(&json_path, |tmp| Ok(std::fs::write(tmp, json.as_bytes())?))?;
 
-    println!("{:<6} {:<9} {:>9} {:>9} {:>9}", "method", "term", "FLIP", "RMSE", "rel MAE");
+    println!(
+        "{:<6} {:<9} {:>9} {:>9} {:>9}",
+        "method", "term", "FLIP", "RMSE", "rel MAE"
+    );
     for r in &cmp.rows {
-        println!("{:<6} {:<9} {:>9.4} {:>9.4} {:>9.4}", r.method, r.term, r.flip_mean, r.rmse, r.rel_mae);
+        println!(
+            "{:<6} {:<9} {:>9.4} {:>9.4} {:>9.4}",
+            r.method, r.term, r.flip_mean, r.rmse, r.rel_mae
+        );
     }
     eprintln!(
         "wrote {} and {} ({}x{}, reference {} spp {visibility}, standard error {:.2} % direct / {:.2} % final) in {:.1} s",
@@ -159,13 +179,21 @@ pub fn run(a: CompareArgs) -> Result<()> {
 }
 
 /// Renders every method at the reference's size and measures each term.
-pub fn compare(gpu: &Gpu, scene: &Scene, settings: &Settings, reference: &ReferenceImage) -> Result<Comparison> {
+pub fn compare(
+    gpu: &Gpu,
+    scene: &Scene,
+    settings: &Settings,
+    reference: &ReferenceImage,
+) -> Result<Comparison> {
     let (w, h) = (reference.width, reference.height);
     let mut frame = Headless::new(gpu, scene, settings, w, h)?;
     let mut rows = Vec::new();
     let mut images = Vec::new();
     for method in Method::ALL {
-        let s = Settings { method, ..*settings };
+        let s = Settings {
+            method,
+            ..*settings
+        };
         frame.renderer.set_settings(gpu, &s);
         let mut terms = Vec::new();
         let mut gpu_geometry = Vec::new();
@@ -173,13 +201,21 @@ pub fn compare(gpu: &Gpu, scene: &Scene, settings: &Settings, reference: &Refere
             frame.render(gpu, &scene.camera, view, Timing::Off);
             let hdr = frame.read_hdr(gpu);
             if gpu_geometry.is_empty() {
-                gpu_geometry = ssdo_render::readback::read_depth(gpu, &frame.renderer.targets().gbuffer.depth.texture)
-                    .iter()
-                    .map(|d| *d != ssdo_render::uniforms::CLEAR_DEPTH)
-                    .collect();
+                gpu_geometry = ssdo_render::readback::read_depth(
+                    gpu,
+                    &frame.renderer.targets().gbuffer.depth.texture,
+                )
+                .iter()
+                .map(|d| *d != ssdo_render::uniforms::CLEAR_DEPTH)
+                .collect();
             }
             let test: Vec<[f32; 3]> = hdr.iter().map(|p| [p[0], p[1], p[2]]).collect();
-            let mask: Vec<bool> = reference.geometry.iter().zip(&gpu_geometry).map(|(a, b)| *a && *b).collect();
+            let mask: Vec<bool> = reference
+                .geometry
+                .iter()
+                .zip(&gpu_geometry)
+                .map(|(a, b)| *a && *b)
+                .collect();
             let reference_term = reference_term(reference, name);
             let m = metrics(reference_term, &test, &mask, w, h, settings.exposure);
             rows.push(Row {
@@ -219,7 +255,14 @@ pub struct Metrics {
     pub rel_mae: f32,
 }
 
-pub fn metrics(reference: &[[f32; 3]], test: &[[f32; 3]], mask: &[bool], width: u32, height: u32, exposure: f32) -> Metrics {
+pub fn metrics(
+    reference: &[[f32; 3]],
+    test: &[[f32; 3]],
+    mask: &[bool],
+    width: u32,
+    height: u32,
+    exposure: f32,
+) -> Metrics {
     let map = flip_map(reference, test, width, height, exposure);
     let (mut flip, mut sq, mut abs, mut norm, mut n) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0usize);
     for i in 0..mask.len() {
@@ -264,14 +307,23 @@ fn display_rgb8(linear: &[[f32; 3]], exposure: f32) -> Vec<u8> {
 }
 
 /// Per-pixel FLIP error in [0, 1].
-pub fn flip_map(reference: &[[f32; 3]], test: &[[f32; 3]], width: u32, height: u32, exposure: f32) -> Vec<f32> {
+pub fn flip_map(
+    reference: &[[f32; 3]],
+    test: &[[f32; 3]],
+    width: u32,
+    height: u32,
+    exposure: f32,
+) -> Vec<f32> {
     let r = nv_flip::FlipImageRgb8::with_data(width, height, &display_rgb8(reference, exposure));
     let t = nv_flip::FlipImageRgb8::with_data(width, height, &display_rgb8(test, exposure));
     nv_flip::flip(r, t, nv_flip::DEFAULT_PIXELS_PER_DEGREE).to_vec()
 }
 
 fn to_rgba(rgb8: &[u8], width: u32, height: u32) -> RgbaImage {
-    let data: Vec<u8> = rgb8.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect();
+    let data: Vec<u8> = rgb8
+        .chunks_exact(3)
+        .flat_map(|p| [p[0], p[1], p[2], 255])
+        .collect();
     RgbaImage::from_raw(width, height, data).expect("sized buffer")
 }
 
@@ -308,7 +360,11 @@ fn write_images(dir: &Path, settings: &Settings, cmp: &Comparison) -> Result<()>
         })];
         let mut errors = vec![None];
         for (method, terms) in &cmp.images {
-            let test = &terms.iter().find(|(n, _)| n == term).expect("term rendered").1;
+            let test = &terms
+                .iter()
+                .find(|(n, _)| n == term)
+                .expect("term rendered")
+                .1;
             let img = picture(test);
             save(&format!("{method}-{term}.png"), &img)?;
             let row = cmp
@@ -317,7 +373,12 @@ fn write_images(dir: &Path, settings: &Settings, cmp: &Comparison) -> Result<()>
                 .find(|x| x.method == method.name() && x.term == term)
                 .expect("measured");
             let mask: Vec<bool> = r.geometry.clone();
-            let err = flip_picture(&flip_map(reference_term(r, term), test, w, h, settings.exposure), &mask, w, h);
+            let err = flip_picture(
+                &flip_map(reference_term(r, term), test, w, h, settings.exposure),
+                &mask,
+                w,
+                h,
+            );
             save(&format!("flip-{method}-{term}.png"), &err)?;
             images.push(Some(Cell {
                 image: img,
@@ -356,7 +417,10 @@ pub fn reference_key(scene: &Scene, rs: &ssdo_reference::ReferenceSettings) -> u
         for p in o.mesh.positions.iter().chain(&o.mesh.normals) {
             p.to_array().iter().for_each(|v| f(&mut h, *v));
         }
-        o.mesh.uvs.iter().for_each(|v| v.to_array().iter().for_each(|x| f(&mut h, *x)));
+        o.mesh
+            .uvs
+            .iter()
+            .for_each(|v| v.to_array().iter().for_each(|x| f(&mut h, *x)));
         o.mesh.indices.hash(&mut h);
         let m = &o.material;
         m.albedo.to_array().iter().for_each(|v| f(&mut h, *v));
@@ -399,13 +463,17 @@ const CACHE_MAGIC: &[u8; 8] = b"SSDOREF1";
 
 /// The reference from the cache, or rendered (with a progress bar) and
 /// cached.
-pub fn cached_reference(scene: &Scene, rs: &ssdo_reference::ReferenceSettings, cache_dir: &Path) -> Result<ReferenceImage> {
+pub fn cached_reference(
+    scene: &Scene,
+    rs: &ssdo_reference::ReferenceSettings,
+    cache_dir: &Path,
+) -> Result<ReferenceImage> {
     let path = cache_dir.join(format!("reference-{:016x}.bin", reference_key(scene, rs)));
-    if let Ok(bytes) = std::fs::read(&path) {
-        if let Some(image) = decode_cache(&bytes, rs.width, rs.height) {
-            eprintln!("reference: cached in {}", path.display());
-            return Ok(image);
-        }
+    if let Ok(bytes) = std::fs::read(&path)
+        && let Some(image) = decode_cache(&bytes, rs.width, rs.height)
+    {
+        eprintln!("reference: cached in {}", path.display());
+        return Ok(image);
     }
     let (image, rays_per_second) = reference::render_with_progress(scene, rs)?;
     eprintln!("reference: {:.1} Mrays/s", rays_per_second * 1e-6);
@@ -424,7 +492,11 @@ fn encode_cache(r: &ReferenceImage) -> Vec<u8> {
     for v in [r.width, r.height] {
         out.extend_from_slice(&v.to_le_bytes());
     }
-    for v in [r.standard_error.direct, r.standard_error.indirect, r.standard_error.final_] {
+    for v in [
+        r.standard_error.direct,
+        r.standard_error.indirect,
+        r.standard_error.final_,
+    ] {
         out.extend_from_slice(&v.to_le_bytes());
     }
     for term in [&r.light, &r.direct, &r.indirect, &r.final_] {
@@ -449,7 +521,9 @@ fn decode_cache(bytes: &[u8], width: u32, height: u32) -> Option<ReferenceImage>
     }
     let term = |k: usize| -> Vec<[f32; 3]> {
         let base = 28 + k * 12 * n;
-        (0..n).map(|i| std::array::from_fn(|c| f32_at(base + 12 * i + 4 * c))).collect()
+        (0..n)
+            .map(|i| std::array::from_fn(|c| f32_at(base + 12 * i + 4 * c)))
+            .collect()
     };
     let geometry = bytes[28 + 48 * n..].iter().map(|b| *b != 0).collect();
     Some(ReferenceImage {
@@ -473,7 +547,9 @@ mod tests {
     use super::*;
 
     fn ramp(n: usize, scale: f32) -> Vec<[f32; 3]> {
-        (0..n).map(|i| [scale * (i % 17) as f32 / 17.0 + 0.1; 3]).collect()
+        (0..n)
+            .map(|i| [scale * (i % 17) as f32 / 17.0 + 0.1; 3])
+            .collect()
     }
 
     #[test]
@@ -483,19 +559,33 @@ mod tests {
         let r = ramp(n, 1.0);
         let mask = vec![true; n];
         let same = metrics(&r, &r, &mask, w, h, 0.0);
-        assert_eq!(same, Metrics { flip_mean: 0.0, rmse: 0.0, rel_mae: 0.0 });
+        assert_eq!(
+            same,
+            Metrics {
+                flip_mean: 0.0,
+                rmse: 0.0,
+                rel_mae: 0.0
+            }
+        );
         let mut last = same;
         for amplitude in [0.02f32, 0.1, 0.3] {
             let noisy: Vec<[f32; 3]> = r
                 .iter()
                 .enumerate()
                 .map(|(i, p)| {
-                    let s = if (i * 7919) % 13 < 6 { amplitude } else { -amplitude };
+                    let s = if (i * 7919) % 13 < 6 {
+                        amplitude
+                    } else {
+                        -amplitude
+                    };
                     p.map(|v| (v + s).max(0.0))
                 })
                 .collect();
             let m = metrics(&r, &noisy, &mask, w, h, 0.0);
-            assert!(m.flip_mean > last.flip_mean && m.rmse > last.rmse && m.rel_mae > last.rel_mae, "{m:?} after {last:?}");
+            assert!(
+                m.flip_mean > last.flip_mean && m.rmse > last.rmse && m.rel_mae > last.rel_mae,
+                "{m:?} after {last:?}"
+            );
             last = m;
         }
     }
@@ -511,7 +601,11 @@ mod tests {
             indirect: ramp(n, 3.0),
             final_: ramp(n, 4.0),
             geometry: vec![true, false, true, true, false, true],
-            standard_error: TermErrors { direct: 0.01, indirect: 0.02, final_: 0.03 },
+            standard_error: TermErrors {
+                direct: 0.01,
+                indirect: 0.02,
+                final_: 0.03,
+            },
         };
         let bytes = encode_cache(&image);
         let back = decode_cache(&bytes, 3, 2).unwrap();
@@ -531,6 +625,9 @@ mod tests {
         let mut moved = scene.clone();
         moved.lights[0].position.x += 0.01;
         assert_ne!(k, reference_key(&moved, &rs));
-        assert_ne!(k, reference_key(&scene, &ssdo_reference::ReferenceSettings { spp: 17, ..rs }));
+        assert_ne!(
+            k,
+            reference_key(&scene, &ssdo_reference::ReferenceSettings { spp: 17, ..rs })
+        );
     }
 }

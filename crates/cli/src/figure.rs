@@ -29,8 +29,8 @@ pub fn draw_text(img: &mut RgbaImage, x: i32, y: i32, text: &str, size: f32, col
                 let (px, py) = (b.min.x as i32 + gx as i32, b.min.y as i32 + gy as i32);
                 if px >= 0 && py >= 0 && (px as u32) < img.width() && (py as u32) < img.height() {
                     let dst = img.get_pixel_mut(px as u32, py as u32);
-                    for c in 0..3 {
-                        dst.0[c] = (dst.0[c] as f32 * (1.0 - coverage) + color[c] as f32 * coverage) as u8;
+                    for (d, &c) in dst.0.iter_mut().zip(color.iter()).take(3) {
+                        *d = (*d as f32 * (1.0 - coverage) + c as f32 * coverage) as u8;
                     }
                 }
             });
@@ -65,7 +65,14 @@ pub fn grid(title: &str, rows: &[Vec<Option<Cell>>]) -> RgbaImage {
             let Some(cell) = cell else { continue };
             let x = pad + c as u32 * (cw + pad);
             let y = title_h + r as u32 * (ch + caption_h + pad);
-            draw_text(&mut img, x as i32, y as i32 + 2, &cell.caption, 16.0, [220, 220, 220]);
+            draw_text(
+                &mut img,
+                x as i32,
+                y as i32 + 2,
+                &cell.caption,
+                16.0,
+                [220, 220, 220],
+            );
             image::imageops::overlay(&mut img, &cell.image, x as i64, (y + caption_h) as i64);
         }
     }
@@ -80,7 +87,12 @@ mod tests {
     fn text_is_drawn_where_asked() {
         let mut img = RgbaImage::from_pixel(120, 40, Rgba([0, 0, 0, 255]));
         draw_text(&mut img, 10, 5, "SSDO", 24.0, [255, 255, 255]);
-        let lit = |x0: u32, x1: u32| (x0..x1).flat_map(|x| (0..40).map(move |y| (x, y))).filter(|&(x, y)| img.get_pixel(x, y).0[0] > 128).count();
+        let lit = |x0: u32, x1: u32| {
+            (x0..x1)
+                .flat_map(|x| (0..40).map(move |y| (x, y)))
+                .filter(|&(x, y)| img.get_pixel(x, y).0[0] > 128)
+                .count()
+        };
         assert!(lit(10, 80) > 50, "the word is drawn");
         assert_eq!(lit(0, 9), 0, "nothing left of the pen");
     }

@@ -42,7 +42,14 @@ pub struct ReferenceArgs {
 }
 
 /// Reference settings that match a renderer configuration.
-pub fn reference_settings(settings: &Settings, width: u32, height: u32, spp: u32, visibility: Visibility, seed: u64) -> ReferenceSettings {
+pub fn reference_settings(
+    settings: &Settings,
+    width: u32,
+    height: u32,
+    spp: u32,
+    visibility: Visibility,
+    seed: u64,
+) -> ReferenceSettings {
     ReferenceSettings {
         width,
         height,
@@ -58,13 +65,18 @@ pub fn reference_settings(settings: &Settings, width: u32, height: u32, spp: u32
 
 /// Renders the reference with a progress bar; returns it with the rays
 /// traced per second.
-pub fn render_with_progress(scene: &Scene, rs: &ReferenceSettings) -> Result<(ReferenceImage, f64)> {
+pub fn render_with_progress(
+    scene: &Scene,
+    rs: &ReferenceSettings,
+) -> Result<(ReferenceImage, f64)> {
     rs.validate().map_err(anyhow::Error::msg)?;
     let tracer = Tracer::new(scene);
     let bar = ProgressBar::new(rs.height as u64);
     bar.set_style(
-        ProgressStyle::with_template("reference {bar:40} {pos}/{len} rows, {elapsed} elapsed, ETA {eta}")
-            .expect("valid template"),
+        ProgressStyle::with_template(
+            "reference {bar:40} {pos}/{len} rows, {elapsed} elapsed, ETA {eta}",
+        )
+        .expect("valid template"),
     );
     let start = Instant::now();
     let image = ssdo_reference::render_with(&tracer, scene, rs, &|done, _| bar.set_position(done))
@@ -85,7 +97,14 @@ pub fn run(a: ReferenceArgs) -> Result<()> {
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}-reference-{term}.exr", scene.name)));
     let kind = ImageKind::of(&out)?;
-    let rs = reference_settings(&settings, a.size.width, a.size.height, a.spp, visibility, a.seed);
+    let rs = reference_settings(
+        &settings,
+        a.size.width,
+        a.size.height,
+        a.spp,
+        visibility,
+        a.seed,
+    );
     let (image, rays_per_second) = render_with_progress(&scene, &rs)?;
     let pixels = image.term(term);
     match kind {
@@ -123,5 +142,7 @@ pub fn run(a: ReferenceArgs) -> Result<()> {
 
 /// Parses "near" / "full" for other commands.
 pub fn parse_visibility(s: &str) -> Result<Visibility> {
-    s.parse().map_err(anyhow::Error::msg).context("--visibility")
+    s.parse()
+        .map_err(anyhow::Error::msg)
+        .context("--visibility")
 }

@@ -23,22 +23,47 @@ fn temp_dir(name: &str) -> PathBuf {
 #[test]
 fn renders_png_and_exr_of_the_default_scene() {
     let dir = temp_dir("ok");
-    let out = ssdo(&["render", "--width", "96", "--height", "64", "-o", "a.png"], &dir);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = ssdo(
+        &["render", "--width", "96", "--height", "64", "-o", "a.png"],
+        &dir,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let img = image::open(dir.join("a.png")).unwrap().to_rgba8();
     assert_eq!(img.dimensions(), (96, 64));
-    let out = ssdo(&["render", "cornell", "--width", "48", "--height", "32", "--view", "direct", "-o", "b.exr"], &dir);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = ssdo(
+        &[
+            "render", "cornell", "--width", "48", "--height", "32", "--view", "direct", "-o",
+            "b.exr",
+        ],
+        &dir,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let exr = exr::prelude::read_first_rgba_layer_from_file(
         dir.join("b.exr"),
         |res, _| vec![[0.0f32; 4]; res.width() * res.height()],
-        |px: &mut Vec<[f32; 4]>, p, (r, g, b, a): (f32, f32, f32, f32)| px[p.y() * 48 + p.x()] = [r, g, b, a],
+        |px: &mut Vec<[f32; 4]>, p, (r, g, b, a): (f32, f32, f32, f32)| {
+            px[p.y() * 48 + p.x()] = [r, g, b, a]
+        },
     )
     .unwrap();
     let pixels = &exr.layer_data.channel_data.pixels;
-    assert!(pixels.iter().any(|p| p[0] > 0.01), "direct light in the Cornell box");
+    assert!(
+        pixels.iter().any(|p| p[0] > 0.01),
+        "direct light in the Cornell box"
+    );
     // No temporary files are left behind.
-    let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(names.len(), 2, "{names:?}");
 }
 
@@ -46,8 +71,16 @@ fn renders_png_and_exr_of_the_default_scene() {
 fn bad_input_is_one_line_a_failure_and_no_file() {
     let dir = temp_dir("bad");
     std::fs::write(dir.join("broken.toml"), "[camera\nposition = 1").unwrap();
-    std::fs::write(dir.join("unknown.toml"), "[[objects]]\nshape = \"box\"\ncolour = [1, 0, 0]\n").unwrap();
-    std::fs::write(dir.join("ssdo.toml"), "[[objects]]\nshape = \"box\"\n[ssdo]\nsamples = 0\n").unwrap();
+    std::fs::write(
+        dir.join("unknown.toml"),
+        "[[objects]]\nshape = \"box\"\ncolour = [1, 0, 0]\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("ssdo.toml"),
+        "[[objects]]\nshape = \"box\"\n[ssdo]\nsamples = 0\n",
+    )
+    .unwrap();
     std::fs::write(dir.join("garbage.obj"), [0xffu8, 0xfe, 0x00, 0x12, 0x34]).unwrap();
     let cases: &[(&[&str], &str)] = &[
         (&["render", "missing.toml"], "missing.toml"),
@@ -64,7 +97,10 @@ fn bad_input_is_one_line_a_failure_and_no_file() {
         (&["render", "--samples", "0"], "samples"),
         (&["render", "--env", "nothere.hdr"], "nothere.hdr"),
         (&["render", "-o", "out.jpg"], "png or .exr"),
-        (&["render", "-o", "no/such/folder/out.png"], "does not exist"),
+        (
+            &["render", "-o", "no/such/folder/out.png"],
+            "does not exist",
+        ),
         (&["render", "garbage.obj"], "garbage.obj"),
     ];
     std::fs::write(dir.join("out.png"), b"earlier result").unwrap();
@@ -73,19 +109,43 @@ fn bad_input_is_one_line_a_failure_and_no_file() {
         if !full.contains(&"-o") {
             full.extend(["-o", "out.png"]);
         }
-        full.extend(["--width", "32", "--height", "32"].iter().filter(|_| !args.contains(&"--width")));
+        full.extend(
+            ["--width", "32", "--height", "32"]
+                .iter()
+                .filter(|_| !args.contains(&"--width")),
+        );
         let out = ssdo(&full, &dir);
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success(), "{args:?} succeeded");
-        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: not one line: {err}");
-        assert!(err.contains(needle), "{args:?}: {err:?} does not mention {needle:?}");
+        assert_eq!(
+            err.trim_end().lines().count(),
+            1,
+            "{args:?}: not one line: {err}"
+        );
+        assert!(
+            err.contains(needle),
+            "{args:?}: {err:?} does not mention {needle:?}"
+        );
         assert!(!err.contains("panicked"), "{args:?}: {err}");
-        assert_eq!(std::fs::read(dir.join("out.png")).unwrap(), b"earlier result", "{args:?} touched the output");
+        assert_eq!(
+            std::fs::read(dir.join("out.png")).unwrap(),
+            b"earlier result",
+            "{args:?} touched the output"
+        );
     }
     let mut names: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())
         .collect();
     names.sort();
-    assert_eq!(names, ["broken.toml", "garbage.obj", "out.png", "ssdo.toml", "unknown.toml"]);
+    assert_eq!(
+        names,
+        [
+            "broken.toml",
+            "garbage.obj",
+            "out.png",
+            "ssdo.toml",
+            "unknown.toml"
+        ]
+    );
 }

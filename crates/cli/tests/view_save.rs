@@ -90,6 +90,7 @@ fn tuned_settings() -> Settings {
         environment_intensity: 1.7,
         light_intensity: 3.0,
         exposure: -0.5,
+        lookup: ssdo_render::Lookup::Cube,
     }
 }
 

@@ -8,12 +8,13 @@ use crate::blur::{BlurBindings, BlurGeometry, BlurPass};
 use crate::composite::CompositePass;
 use crate::device::Gpu;
 use crate::env::EnvironmentGpu;
+use crate::env::sample_map::SampleMap;
 use crate::gbuffer::GeometryPass;
 use crate::lighting::LightingPass;
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::samples;
 use crate::scene_gpu::{self, SceneGpu};
-use crate::settings::{Method, Settings, View};
+use crate::settings::{Lookup, Method, Settings, View};
 use crate::shared::{self, FrameBindings};
 use crate::sky::SkyPass;
 use crate::ssao::AmbientPasses;
@@ -72,12 +73,15 @@ pub struct Renderer {
     composite: CompositePass,
     scene: SceneGpu,
     env: EnvironmentGpu,
+    sample_map: SampleMap,
     frame: FrameBindings,
     targets: FrameTargets,
     binds: PassBindings,
     settings: Settings,
     lights: Vec<ssdo_scene::PointLight>,
     bounds: ssdo_scene::Aabb,
+    /// The adapter is a CPU rasteriser (resolves `Lookup::Auto`).
+    cpu_adapter: bool,
 }
 
 impl Renderer {
@@ -96,10 +100,12 @@ impl Renderer {
         let frame_layout = shared::frame_layout(device);
         let material_layout = scene_gpu::material_layout(device);
         let env = EnvironmentGpu::new(device, &gpu.queue, &scene.environment);
+        let sample_map = SampleMap::new(device, &gpu.queue, &env, settings.samples);
         let frame = FrameBindings::new(
             device,
             &frame_layout,
             &env,
+            &sample_map,
             &samples::sample_sets(settings.samples),
             &light_buffer(&scene.lights),
         );
@@ -123,12 +129,14 @@ impl Renderer {
             sky,
             composite,
             env,
+            sample_map,
             frame,
             targets,
             binds,
             settings: *settings,
             lights: scene.lights.clone(),
             bounds: scene.bounds(),
+            cpu_adapter: gpu.is_cpu(),
             frame_layout,
             material_layout,
         })
@@ -155,10 +163,15 @@ impl Renderer {
         }
     }
 
-    /// Replaces the environment (cube map, mips and SH).
+    /// Replaces the environment (cube map, mips, sample map and SH).
     pub fn set_environment(&mut self, gpu: &Gpu, env: &Environment) {
         self.env = EnvironmentGpu::new(&gpu.device, &gpu.queue, env);
         self.rebuild_frame_bindings(gpu);
+    }
+
+    /// The environment's sample map for the current N.
+    pub fn sample_map(&self) -> &SampleMap {
+        &self.sample_map
     }
 
     /// Replaces the scene's geometry, lights and environment.
@@ -169,11 +182,15 @@ impl Renderer {
         self.set_environment(gpu, &scene.environment);
     }
 
+    /// Rebuilds what depends on N and the environment: the sample sets, the
+    /// sample map and group 0.
     fn rebuild_frame_bindings(&mut self, gpu: &Gpu) {
+        self.sample_map = SampleMap::new(&gpu.device, &gpu.queue, &self.env, self.settings.samples);
         self.frame = FrameBindings::new(
             &gpu.device,
             &self.frame_layout,
             &self.env,
+            &self.sample_map,
             &samples::sample_sets(self.settings.samples),
             &light_buffer(&self.lights),
         );
@@ -222,10 +239,21 @@ impl Renderer {
         let u = self.frame_uniforms(camera, view);
         gpu.queue
             .write_buffer(&self.frame.uniforms, 0, bytemuck::bytes_of(&u));
+        self.sample_map
+            .update(&gpu.queue, glam::Mat3::from_mat4(camera.camera_to_world()));
         if !self.lights.is_empty() {
             let lights = uniforms::lights_in_view(&self.lights, camera.view_matrix());
             gpu.queue
                 .write_buffer(&self.frame.lights, 0, bytemuck::cast_slice(&lights));
+        }
+    }
+
+    /// Whether occluded directions read the sample map rather than the cube.
+    pub fn map_lookup(&self) -> bool {
+        match self.settings.lookup {
+            Lookup::Map => true,
+            Lookup::Cube => false,
+            Lookup::Auto => self.cpu_adapter,
         }
     }
 
@@ -243,6 +271,7 @@ impl Renderer {
             settings: &self.settings,
             view,
             irradiance: &self.env.irradiance,
+            map_lookup: self.map_lookup(),
             env_face_size: self.env.face_size,
             env_mip_levels: self.env.mip_levels,
             light_count: self.lights.len() as u32,
@@ -252,8 +281,18 @@ impl Renderer {
     }
 
     /// The pass table of DESIGN.md section 1, in order.
-    fn record_frame(&self, rec: &mut Recorder, display: &wgpu::TextureView, hdr: Option<&wgpu::TextureView>) {
-        let (f, b, s, t) = (&self.frame.bind_group, &self.binds, &self.settings, &self.targets);
+    fn record_frame(
+        &self,
+        rec: &mut Recorder,
+        display: &wgpu::TextureView,
+        hdr: Option<&wgpu::TextureView>,
+    ) {
+        let (f, b, s, t) = (
+            &self.frame.bind_group,
+            &self.binds,
+            &self.settings,
+            &self.targets,
+        );
 
         // 1 geometry: meshes → depth, normal, albedo
         self.geometry.record(rec, f, &self.scene, &t.gbuffer);
@@ -262,24 +301,33 @@ impl Renderer {
         match s.method {
             Method::Ssdo => {
                 // 3 SSDO direct: G-buffer, environment → direct-raw
+                if self.map_lookup() {
+                    self.sample_map.record(rec, "ssdo-direct");
+                }
                 self.ssdo.record_direct(rec, f, &b.ssdo, &t.direct_raw.view);
                 // 4 blur direct: direct-raw, G-buffer → direct
-                self.blur.record(rec, "blur-direct", f, &b.blur_direct, s.blur);
+                self.blur
+                    .record(rec, "blur-direct", f, &b.blur_direct, s.blur);
                 if s.indirect {
                     // 5 SSDO indirect: G-buffer, light + direct → indirect-raw
-                    self.ssdo.record_indirect(rec, f, &b.ssdo, &t.indirect_raw.view);
+                    self.ssdo
+                        .record_indirect(rec, f, &b.ssdo, &t.indirect_raw.view);
                     // 6 blur indirect: indirect-raw, G-buffer → indirect
-                    self.blur.record(rec, "blur-indirect", f, &b.blur_indirect, s.blur);
+                    self.blur
+                        .record(rec, "blur-indirect", f, &b.blur_indirect, s.blur);
                 }
             }
             Method::Ssao => {
                 // 3-6 replaced: SSAO × irradiance → direct-raw, blurred → direct
-                self.ambient.record_ssao(rec, f, &b.ambient, &t.direct_raw.view);
-                self.blur.record(rec, "blur-ssao", f, &b.blur_direct, s.blur);
+                self.ambient
+                    .record_ssao(rec, f, &b.ambient, &t.direct_raw.view);
+                self.blur
+                    .record(rec, "blur-ssao", f, &b.blur_direct, s.blur);
             }
             Method::None => {
                 // 3-6 replaced: unoccluded irradiance → direct-raw → direct
-                self.ambient.record_unoccluded(rec, f, &b.ambient, &t.direct_raw.view);
+                self.ambient
+                    .record_unoccluded(rec, f, &b.ambient, &t.direct_raw.view);
                 self.blur.record(rec, "modulate", f, &b.blur_direct, false);
             }
         }

@@ -31,4 +31,4 @@ pub use device::{Gpu, GpuError};
 pub use frame::{FrameError, Renderer};
 pub use headless::Headless;
 pub use recorder::{PassTime, Timing};
-pub use settings::{Method, Settings, View};
+pub use settings::{Lookup, Method, Settings, View};

@@ -44,6 +44,47 @@ impl fmt::Display for Method {
     }
 }
 
+/// How SSDO reads the environment radiance of an occluded direction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Lookup {
+    /// `cube` on GPUs, `map` on CPU rasterisers (lavapipe), where a filtered
+    /// cube-map read costs several times a plain texel read.
+    Auto,
+    /// The prefiltered cube-map level whose texel solid angle is 2π/N,
+    /// filtered (trilinear, seamless) at each lookup.
+    Cube,
+    /// The same level resampled into a 64 x 64 octahedral map over world
+    /// directions, read at the nearest texel: one plain texel read.
+    Map,
+}
+
+impl Lookup {
+    pub const ALL: [Lookup; 3] = [Lookup::Auto, Lookup::Cube, Lookup::Map];
+    pub fn name(self) -> &'static str {
+        match self {
+            Lookup::Auto => "auto",
+            Lookup::Cube => "cube",
+            Lookup::Map => "map",
+        }
+    }
+}
+
+impl FromStr for Lookup {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Lookup::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| format!("unknown lookup '{s}' (known: auto, cube, map)"))
+    }
+}
+
+impl fmt::Display for Lookup {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// What the composite pass shows (DESIGN.md section 4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum View {
@@ -161,6 +202,8 @@ pub struct Settings {
     /// Blur normal tolerance: neighbours whose normal makes a cosine below
     /// this with the centre's get no weight. In [-1, 1). Default 0.8.
     pub blur_normal: f32,
+    /// How occluded directions read the environment. Default `auto`.
+    pub lookup: Lookup,
     /// Run the geometry-aware blur (passes 4 and 6). Default true.
     pub blur: bool,
     /// Run the one-bounce indirect pass (5 and 6). Default true.
@@ -187,6 +230,7 @@ impl Default for Settings {
             distance_clamp: 0.1,
             blur_depth: 0.02,
             blur_normal: 0.8,
+            lookup: Lookup::Auto,
             blur: true,
             indirect: true,
             environment_intensity: 1.0,
@@ -197,7 +241,7 @@ impl Default for Settings {
 }
 
 /// The names [`Settings::set`] accepts, with a one-line description each.
-pub const SETTING_KEYS: [(&str, &str); 14] = [
+pub const SETTING_KEYS: [(&str, &str); 15] = [
     ("method", "ssdo | ssao | none"),
     ("samples", "samples per pixel N, 1..256"),
     ("radius", "sampling radius r, world units, > 0"),
@@ -213,6 +257,10 @@ pub const SETTING_KEYS: [(&str, &str); 14] = [
         "blur tangent-plane tolerance, x view depth, (0, 1]",
     ),
     ("blur_normal", "blur normal cosine threshold, [-1, 1)"),
+    (
+        "lookup",
+        "environment lookup of occluded directions, auto | cube | map",
+    ),
     ("blur", "run the geometry-aware blur, true | false"),
     ("indirect", "run the one-bounce pass, true | false"),
     (
@@ -251,6 +299,7 @@ impl Settings {
         };
         match key {
             "method" => self.method = value.parse()?,
+            "lookup" => self.lookup = value.parse()?,
             "samples" => {
                 let n: u32 = value
                     .parse()
@@ -320,6 +369,7 @@ mod tests {
         for (key, _) in SETTING_KEYS {
             let good = match key {
                 "method" => "ssao",
+                "lookup" => "map",
                 "blur" | "indirect" => "false",
                 "samples" => "64",
                 _ => "0.5",

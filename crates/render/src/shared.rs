@@ -1,9 +1,10 @@
 //! Bind group 0, seen by every pass: the frame uniforms, the interleaved
-//! sample sets, the point lights and the environment cube.
+//! sample sets, the point lights, the environment cube and its sample map.
 
 use wgpu::util::DeviceExt;
 
 use crate::env::EnvironmentGpu;
+use crate::env::sample_map::SampleMap;
 use crate::uniforms::{FrameUniforms, PointLightGpu};
 
 pub fn frame_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
@@ -50,6 +51,16 @@ pub fn frame_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
                 ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
                 count: None,
             },
+            wgpu::BindGroupLayoutEntry {
+                binding: 5,
+                visibility: all,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            },
         ],
     })
 }
@@ -67,6 +78,7 @@ impl FrameBindings {
         device: &wgpu::Device,
         layout: &wgpu::BindGroupLayout,
         env: &EnvironmentGpu,
+        sample_map: &SampleMap,
         samples: &[glam::Vec4],
         lights: &[PointLightGpu],
     ) -> FrameBindings {
@@ -116,6 +128,10 @@ impl FrameBindings {
                 wgpu::BindGroupEntry {
                     binding: 4,
                     resource: wgpu::BindingResource::Sampler(&sampler),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 5,
+                    resource: wgpu::BindingResource::TextureView(&sample_map.view),
                 },
             ],
         });

@@ -21,6 +21,7 @@ pub struct FrameUniforms {
     pub scale: [f32; 4],
     pub counts: [u32; 4],
     pub sh: [[f32; 4]; 9],
+    pub flags: [u32; 4],
 }
 
 #[repr(C)]
@@ -38,6 +39,8 @@ pub struct FrameInputs<'a> {
     pub settings: &'a Settings,
     pub view: View,
     pub irradiance: &'a IrradianceSh,
+    /// Occluded directions read the sample map (true) or the cube (false).
+    pub map_lookup: bool,
     /// Face size of the environment cube's level 0.
     pub env_face_size: u32,
     pub env_mip_levels: u32,
@@ -100,6 +103,7 @@ impl FrameUniforms {
                 method_index(s.method),
             ],
             sh,
+            flags: [f.map_lookup as u32, 0, 0, 0],
         }
     }
 }

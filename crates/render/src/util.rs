@@ -83,7 +83,8 @@ pub fn fullscreen_pipeline(
         bind_group_layouts: &[Some(frame_layout), Some(pass_layout)],
         ..Default::default()
     });
-    let targets: Vec<Option<wgpu::ColorTargetState>> = targets.iter().map(|f| Some((*f).into())).collect();
+    let targets: Vec<Option<wgpu::ColorTargetState>> =
+        targets.iter().map(|f| Some((*f).into())).collect();
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
         layout: Some(&layout),

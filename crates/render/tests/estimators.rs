@@ -374,7 +374,10 @@ fn the_blur_removes_the_interleaving_pattern_on_flat_regions() {
     let raw = pattern_strength(&f, &flat, |i| f.direct_raw[i].x);
     let blurred = pattern_strength(&f, &flat, |i| f.direct[i].x);
     eprintln!("4x4 pattern on the floor by a wall: raw {raw:.2e}, blurred {blurred:.2e}");
-    assert!(raw > 0.01, "the raw buffer should show the 4x4 pattern: {raw}");
+    assert!(
+        raw > 0.01,
+        "the raw buffer should show the 4x4 pattern: {raw}"
+    );
     assert!(blurred < raw / 10.0, "blurred {blurred} vs raw {raw}");
     // The raw pattern repeats every 4 pixels: pixels 4 apart (same sample
     // set) differ much less than neighbours.
@@ -461,14 +464,21 @@ fn relative_agreement(gpu_values: &[Vec3], cpu_values: &[Vec3]) -> (f32, f32) {
 
 #[test]
 fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
+    // Under the default sky with sample-map lookups, the CPU port reads the
+    // same texels from the read-back map.
     let gpu = gpu();
-    let mut s = ssdo_scene::builtin::default_scene();
-    s.environment = Environment::uniform(Vec3::splat(L));
-    let st = settings(Method::Ssdo, 16);
+    let s = ssdo_scene::builtin::default_scene();
+    let st = Settings {
+        lookup: ssdo_render::Lookup::Map,
+        ..settings(Method::Ssdo, 16)
+    };
     let f = render(&gpu, &s, &st, 128, 80, View::Final);
     let sets = samples::sample_sets(st.samples);
     let g = f.cpu_gbuffer();
-    let direct = cpu::direct_raw(&g, &f.uniforms, &sets, |_| Vec3::splat(L));
+    let u = f.uniforms;
+    let size = ssdo_render::env::sample_map::MAP_SIZE;
+    let map = &f.sample_map;
+    let direct = cpu::direct_raw(&g, &u, &sets, |d| cpu::sample_map_radiance(map, size, d));
     let (share, mean_rel) = relative_agreement(&f.direct_raw, &direct);
     eprintln!(
         "gpu vs cpu direct: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
@@ -490,4 +500,72 @@ fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
         indirect.iter().any(|c| c.max_element() > 1e-3),
         "the scene has a bounce"
     );
+}
+
+#[test]
+fn cube_lookups_agree_with_the_cpu_port_under_a_uniform_environment() {
+    // A uniform environment fills every cube texel with the same radiance,
+    // so the CPU port knows each prefiltered cube read exactly.
+    let gpu = gpu();
+    let mut s = ssdo_scene::builtin::default_scene();
+    s.environment = Environment::uniform(Vec3::splat(L));
+    let st = Settings {
+        lookup: ssdo_render::Lookup::Cube,
+        ..settings(Method::Ssdo, 16)
+    };
+    let f = render(&gpu, &s, &st, 128, 80, View::Final);
+    let direct = cpu::direct_raw(
+        &f.cpu_gbuffer(),
+        &f.uniforms,
+        &samples::sample_sets(16),
+        |_| Vec3::splat(L),
+    );
+    let (share, mean_rel) = relative_agreement(&f.direct_raw, &direct);
+    eprintln!(
+        "gpu vs cpu direct, cube lookups: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
+    );
+    assert!(share > 0.995 && mean_rel < 1e-3, "{share} {mean_rel}");
+}
+
+#[test]
+fn the_sample_map_holds_the_prefiltered_environment_in_view_space() {
+    // A panorama coloured by direction, (d + 1) / 2: prefiltering keeps it
+    // linear in d, so the map's opposite texels differ along each world axis.
+    let (w, h) = (256, 128);
+    let pixels = (0..w * h)
+        .map(|i| {
+            let uv = Vec2::new(
+                ((i % w) as f32 + 0.5) / w as f32,
+                ((i / w) as f32 + 0.5) / h as f32,
+            );
+            ((equirect_to_dir(uv) + 1.0) * 0.5).to_array()
+        })
+        .collect();
+    let mut s = ssdo_scene::builtin::default_scene();
+    s.environment = Environment {
+        source: EnvironmentSource::Equirect(Arc::new(HdrImage::new(w, h, pixels))),
+        sky: None,
+        intensity: 1.0,
+        description: "direction-coloured".into(),
+    };
+    let gpu = gpu();
+    let st = Settings {
+        lookup: ssdo_render::Lookup::Map,
+        ..settings(Method::Ssdo, 16)
+    };
+    let f = render(&gpu, &s, &st, 64, 48, View::Final);
+    let view_from_world = glam::Mat3::from_mat4(s.camera.view_matrix());
+    let size = ssdo_render::env::sample_map::MAP_SIZE;
+    for (axis, channel) in [(Vec3::X, 0), (Vec3::Y, 1), (Vec3::Z, 2)] {
+        let plus = cpu::sample_map_radiance(&f.sample_map, size, view_from_world * axis);
+        let minus = cpu::sample_map_radiance(&f.sample_map, size, view_from_world * -axis);
+        let d = plus - minus;
+        for c in 0..3 {
+            if c == channel {
+                assert!(d[c] > 0.5, "axis {axis}: {d}");
+            } else {
+                assert!(d[c].abs() < 0.1, "axis {axis}: {d}");
+            }
+        }
+    }
 }

@@ -12,15 +12,16 @@
 @group(1) @binding(3) var input_tex: texture_2d<f32>;
 
 fn blur_along(p: vec2<i32>, axis: vec2<i32>) -> vec4<f32> {
+    let sc = load_screen();
     let depth = textureLoad(depth_tex, p, 0);
-    if !has_geometry(depth) {
+    if !has_geometry(sc, depth) {
         return vec4<f32>(0.0);
     }
-    let pos = view_position(p, depth);
+    let pos = view_position(sc, p, depth);
     let n = textureLoad(normal_tex, p, 0).xyz;
     let plane_tolerance = frame.blur.x * -pos.z;
     let normal_threshold = frame.blur.y;
-    let max_pixel = vec2<i32>(frame.size.xy) - 1;
+    let max_pixel = sc.max_pixel;
     var sum = textureLoad(input_tex, p, 0);
     var weight = 1.0;
     for (var k = -2; k <= 2; k++) {
@@ -32,10 +33,10 @@ fn blur_along(p: vec2<i32>, axis: vec2<i32>) -> vec4<f32> {
             continue;
         }
         let q_depth = textureLoad(depth_tex, q, 0);
-        if !has_geometry(q_depth) {
+        if !has_geometry(sc, q_depth) {
             continue;
         }
-        let plane_distance = abs(dot(n, view_position(q, q_depth) - pos));
+        let plane_distance = abs(dot(n, view_position(sc, q, q_depth) - pos));
         let w_depth = max(1.0 - plane_distance / plane_tolerance, 0.0);
         let cos_n = dot(n, textureLoad(normal_tex, q, 0).xyz);
         let w_normal = clamp((cos_n - normal_threshold) / (1.0 - normal_threshold), 0.0, 1.0);

@@ -39,7 +39,17 @@ impl BlurPass {
             ],
         });
         let module = util::shader(device, "blur", include_str!("blur.wgsl"));
-        let p = |entry| util::fullscreen_pipeline(device, "blur", &module, entry, frame_layout, &layout, &[HDR_FORMAT]);
+        let p = |entry| {
+            util::fullscreen_pipeline(
+                device,
+                "blur",
+                &module,
+                entry,
+                frame_layout,
+                &layout,
+                &[HDR_FORMAT],
+            )
+        };
         BlurPass {
             horizontal: p("horizontal"),
             vertical_modulate: p("vertical_modulate"),
@@ -56,7 +66,14 @@ impl BlurPass {
         scratch: &wgpu::TextureView,
         output: &wgpu::TextureView,
     ) -> BlurBindings {
-        let group = |src| util::texture_bind_group(device, "blur", &self.layout, &[g.depth, g.normal, g.albedo, src]);
+        let group = |src| {
+            util::texture_bind_group(
+                device,
+                "blur",
+                &self.layout,
+                &[g.depth, g.normal, g.albedo, src],
+            )
+        };
         BlurBindings {
             horizontal: group(input),
             vertical: group(scratch),
@@ -66,12 +83,40 @@ impl BlurPass {
     }
 
     /// Blurs (or, with `blur` off, only modulates) as the pass named `name`.
-    pub fn record(&self, rec: &mut Recorder, name: &'static str, frame: &wgpu::BindGroup, b: &BlurBindings, blur: bool) {
+    pub fn record(
+        &self,
+        rec: &mut Recorder,
+        name: &'static str,
+        frame: &wgpu::BindGroup,
+        b: &BlurBindings,
+        blur: bool,
+    ) {
         if blur {
-            util::draw_fullscreen(rec, name, &[&b.scratch], &self.horizontal, frame, &b.horizontal);
-            util::draw_fullscreen(rec, name, &[&b.output], &self.vertical_modulate, frame, &b.vertical);
+            util::draw_fullscreen(
+                rec,
+                name,
+                &[&b.scratch],
+                &self.horizontal,
+                frame,
+                &b.horizontal,
+            );
+            util::draw_fullscreen(
+                rec,
+                name,
+                &[&b.output],
+                &self.vertical_modulate,
+                frame,
+                &b.vertical,
+            );
         } else {
-            util::draw_fullscreen(rec, name, &[&b.output], &self.modulate, frame, &b.horizontal);
+            util::draw_fullscreen(
+                rec,
+                name,
+                &[&b.output],
+                &self.modulate,
+                frame,
+                &b.horizontal,
+            );
         }
     }
 }

@@ -31,8 +31,9 @@ fn indirect_enabled() -> bool {
 
 // The linear value of the chosen view at pixel p.
 fn view_value(p: vec2<i32>) -> vec3<f32> {
+    let sc = load_screen();
     let depth = textureLoad(depth_tex, p, 0);
-    let geometry = has_geometry(depth);
+    let geometry = has_geometry(sc, depth);
     let view = frame.counts.z;
     if view == VIEW_SKY {
         return textureLoad(sky_tex, p, 0).rgb;
@@ -53,7 +54,7 @@ fn view_value(p: vec2<i32>) -> vec3<f32> {
     switch view {
         case VIEW_ALBEDO: { return albedo; }
         case VIEW_NORMAL: { return textureLoad(normal_tex, p, 0).xyz; }
-        case VIEW_DEPTH: { return vec3<f32>(-view_z_from_depth(depth)); }
+        case VIEW_DEPTH: { return vec3<f32>(-view_z_from_depth(sc, depth)); }
         case VIEW_LIGHT: { return light; }
         case VIEW_DIRECT: { return direct; }
         case VIEW_DIRECT_RAW: { return textureLoad(direct_raw_tex, p, 0).rgb * albedo; }
@@ -92,7 +93,7 @@ fn display_value(p: vec2<i32>, v: vec3<f32>) -> vec3<f32> {
     } else if view == VIEW_NORMAL {
         // Stored bytes are n · ½ + ½, so undo the sRGB encode to come.
         shown = srgb_to_linear(clamp(v * 0.5 + 0.5, vec3<f32>(0.0), vec3<f32>(1.0)));
-        if !has_geometry(textureLoad(depth_tex, p, 0)) {
+        if !has_geometry(load_screen(), textureLoad(depth_tex, p, 0)) {
             shown = vec3<f32>(0.0);
         }
     } else if view == VIEW_DEPTH {

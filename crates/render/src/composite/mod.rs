@@ -130,7 +130,11 @@ pub fn display_srgb8(linear: [f32; 3], exposure: f32) -> [u8; 3] {
     linear.map(|c| {
         let x = (c * scale).max(0.0);
         let t = ((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0);
-        let s = if t <= 0.003_130_8 { t * 12.92 } else { 1.055 * t.powf(1.0 / 2.4) - 0.055 };
+        let s = if t <= 0.003_130_8 {
+            t * 12.92
+        } else {
+            1.055 * t.powf(1.0 / 2.4) - 0.055
+        };
         (s * 255.0 + 0.5) as u8
     })
 }

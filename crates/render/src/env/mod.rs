@@ -2,6 +2,8 @@
 //! SSDO direct pass reads the level matching one sample's solid angle) and
 //! its order-2 SH irradiance (SSAO and `none`).
 
+pub mod sample_map;
+
 use bytemuck::{Pod, Zeroable};
 use ssdo_scene::{Environment, EnvironmentSource, HdrImage, IrradianceSh};
 use wgpu::util::DeviceExt;

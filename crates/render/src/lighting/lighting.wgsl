@@ -14,11 +14,12 @@ struct LightOut {
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
     let p = vec2<i32>(frag.xy);
+    let sc = load_screen();
     let depth = textureLoad(depth_tex, p, 0);
     var diffuse = vec3<f32>(0.0);
     var specular = vec3<f32>(0.0);
-    if has_geometry(depth) {
-        let pos = view_position(p, depth);
+    if has_geometry(sc, depth) {
+        let pos = view_position(sc, p, depth);
         let ns = textureLoad(normal_tex, p, 0);
         let n = ns.xyz;
         let shininess = ns.w;

@@ -14,7 +14,11 @@ impl LightingPass {
     pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("lighting"),
-            entries: &[util::depth_texture(0), util::float_texture(1), util::float_texture(2)],
+            entries: &[
+                util::depth_texture(0),
+                util::float_texture(1),
+                util::float_texture(2),
+            ],
         });
         let module = util::shader(device, "lighting", include_str!("lighting.wgsl"));
         let pipeline = util::fullscreen_pipeline(
@@ -31,11 +35,22 @@ impl LightingPass {
 
     pub fn bind(&self, device: &wgpu::Device, t: &FrameTargets) -> wgpu::BindGroup {
         let g = &t.gbuffer;
-        util::texture_bind_group(device, "lighting", &self.layout, &[&g.depth.view, &g.normal.view, &g.albedo.view])
+        util::texture_bind_group(
+            device,
+            "lighting",
+            &self.layout,
+            &[&g.depth.view, &g.normal.view, &g.albedo.view],
+        )
     }
 
     /// G-buffer → `light` (diffuse, specular).
-    pub fn record(&self, rec: &mut Recorder, frame: &wgpu::BindGroup, bind: &wgpu::BindGroup, t: &FrameTargets) {
+    pub fn record(
+        &self,
+        rec: &mut Recorder,
+        frame: &wgpu::BindGroup,
+        bind: &wgpu::BindGroup,
+        t: &FrameTargets,
+    ) {
         util::draw_fullscreen(
             rec,
             "lighting",

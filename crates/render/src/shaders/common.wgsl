@@ -24,6 +24,8 @@ struct Frame {
     counts: vec4<u32>,
     // order-2 SH irradiance of the environment (unscaled), xyz used
     sh: array<vec4<f32>, 9>,
+    // occluded directions read the sample map (1) or the cube (0), unused x3
+    flags: vec4<u32>,
 };
 
 struct PointLight {
@@ -41,6 +43,9 @@ struct PointLight {
 @group(0) @binding(2) var<storage, read> lights: array<PointLight>;
 @group(0) @binding(3) var env_cube: texture_cube<f32>;
 @group(0) @binding(4) var env_sampler: sampler;
+// The cube level for N samples as an octahedral map over view-space
+// directions (env/sample_map.rs).
+@group(0) @binding(5) var env_sample_map: texture_2d<f32>;
 
 const PI: f32 = 3.14159265358979;
 
@@ -54,36 +59,57 @@ fn fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
     return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
 }
 
-fn has_geometry(depth: f32) -> bool {
-    return depth != frame.depth.z;
+// The frame constants of reconstruction and projection, read from the
+// uniform block once per pixel and passed by value: on CPU rasterisers a
+// uniform read inside a per-sample loop is a bounds-checked load per sample.
+struct Screen {
+    // width, height, 1 / width, 1 / height
+    size: vec4<f32>,
+    // P00, P11, P20, P21
+    proj: vec4<f32>,
+    // A, B of view z = -B / (depth + A), depth of empty pixels
+    depth: vec3<f32>,
+    max_pixel: vec2<i32>,
+};
+
+fn load_screen() -> Screen {
+    return Screen(frame.size, frame.proj, frame.depth.xyz, vec2<i32>(frame.size.xy) - 1);
+}
+
+fn has_geometry(sc: Screen, depth: f32) -> bool {
+    return depth != sc.depth.z;
 }
 
 // View-space z (negative in front of the camera) from a depth-buffer value.
-fn view_z_from_depth(depth: f32) -> f32 {
-    return -frame.depth.y / (depth + frame.depth.x);
+fn view_z_from_depth(sc: Screen, depth: f32) -> f32 {
+    return -sc.depth.y / (depth + sc.depth.x);
 }
 
 // View-space position of the surface seen at the centre of pixel `p`.
-fn view_position(p: vec2<i32>, depth: f32) -> vec3<f32> {
-    let z = view_z_from_depth(depth);
+fn view_position(sc: Screen, p: vec2<i32>, depth: f32) -> vec3<f32> {
+    let z = view_z_from_depth(sc, depth);
     let ndc = vec2<f32>(
-        (f32(p.x) + 0.5) * frame.size.z * 2.0 - 1.0,
-        1.0 - (f32(p.y) + 0.5) * frame.size.w * 2.0,
+        (f32(p.x) + 0.5) * sc.size.z * 2.0 - 1.0,
+        1.0 - (f32(p.y) + 0.5) * sc.size.w * 2.0,
     );
-    let x = (ndc.x * -z - frame.proj.z * z) / frame.proj.x;
-    let y = (ndc.y * -z - frame.proj.w * z) / frame.proj.y;
+    let x = (ndc.x * -z - sc.proj.z * z) / sc.proj.x;
+    let y = (ndc.y * -z - sc.proj.w * z) / sc.proj.y;
     return vec3<f32>(x, y, z);
 }
 
-// Pixel coordinates (continuous, origin top-left) of a view-space point in
-// front of the camera.
-fn project_to_pixel(s: vec3<f32>) -> vec2<f32> {
+// The pixel holding a view-space point in front of the camera (origin
+// top-left), or (-1, -1) when it projects off screen.
+fn project_to_pixel(sc: Screen, s: vec3<f32>) -> vec2<i32> {
     let w = -s.z;
     let ndc = vec2<f32>(
-        (frame.proj.x * s.x + frame.proj.z * s.z) / w,
-        (frame.proj.y * s.y + frame.proj.w * s.z) / w,
+        (sc.proj.x * s.x + sc.proj.z * s.z) / w,
+        (sc.proj.y * s.y + sc.proj.w * s.z) / w,
     );
-    return vec2<f32>((ndc.x * 0.5 + 0.5) * frame.size.x, (0.5 - ndc.y * 0.5) * frame.size.y);
+    let q = vec2<i32>(floor(vec2<f32>((ndc.x * 0.5 + 0.5) * sc.size.x, (0.5 - ndc.y * 0.5) * sc.size.y)));
+    if any(q < vec2<i32>(0)) || any(q > sc.max_pixel) {
+        return vec2<i32>(-1);
+    }
+    return q;
 }
 
 // Orthonormal tangent frame around unit `n` without a branch on a threshold
@@ -110,6 +136,42 @@ fn environment(d_view: vec3<f32>, lod: f32) -> vec3<f32> {
     return textureSampleLevel(env_cube, env_sampler, vec3<f32>(w.x, w.y, -w.z), lod).rgb;
 }
 
+// Octahedral map coordinates in [0, 1]² of a unit direction.
+fn oct_encode(d: vec3<f32>) -> vec2<f32> {
+    var e = d.xy / (abs(d.x) + abs(d.y) + abs(d.z));
+    if d.z < 0.0 {
+        let s = select(vec2<f32>(-1.0), vec2<f32>(1.0), e >= vec2<f32>(0.0));
+        e = (1.0 - abs(e.yx)) * s;
+    }
+    return e * 0.5 + 0.5;
+}
+
+// The environment as occluded SSDO samples read it, with the choice of
+// lookup held in locals (see Screen).
+struct SampleEnvironment {
+    world_from_view: mat3x3<f32>,
+    lod: f32,
+    use_map: bool,
+};
+
+fn load_sample_environment() -> SampleEnvironment {
+    let m = frame.world_from_view;
+    return SampleEnvironment(mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz), frame.ssdo2.y, frame.flags.x != 0u);
+}
+
+// Radiance (unscaled) towards view-space `d` at the prefilter of one
+// sample: the nearest texel of the view-space sample map, or the filtered
+// cube level.
+fn sample_radiance(e: SampleEnvironment, d_view: vec3<f32>) -> vec3<f32> {
+    if e.use_map {
+        let size = textureDimensions(env_sample_map);
+        let t = min(vec2<u32>(oct_encode(d_view) * vec2<f32>(size)), size - 1u);
+        return textureLoad(env_sample_map, t, 0).rgb;
+    }
+    let d = e.world_from_view * d_view;
+    return textureSampleLevel(env_cube, env_sampler, vec3<f32>(d.x, d.y, -d.z), e.lod).rgb;
+}
+
 // Irradiance E(n) (unscaled) around view-space normal `n`, from SH.
 fn irradiance(n_view: vec3<f32>) -> vec3<f32> {
     let n = (frame.world_from_view * vec4<f32>(n_view, 0.0)).xyz;
@@ -125,6 +187,17 @@ fn irradiance(n_view: vec3<f32>) -> vec3<f32> {
     return max(e, vec3<f32>(0.0));
 }
 
+// The occlusion rule's constants, read once per pixel like Screen.
+struct Occlusion {
+    bias: f32,
+    inv_bias: f32,
+    inv_thickness: f32,
+};
+
+fn load_occlusion() -> Occlusion {
+    return Occlusion(frame.ssdo.y, 1.0 / max(frame.ssdo.y, 1e-20), 1.0 / frame.ssdo.z);
+}
+
 // Occlusion weight of sample S for the receiver at P (normal n), given the
 // surface point Q seen at S's pixel (all view space). S occludes when it lies
 // behind Q (gap along the view axis) and Q rises above P's tangent plane;
@@ -135,14 +208,11 @@ fn irradiance(n_view: vec3<f32>) -> vec3<f32> {
 // the pixel's edge. A surface far in front of S is a separate foreground
 // object, not an occluder (no halos): the weight fades linearly from 1 at a
 // gap of `thickness` to 0 at twice that.
-fn occlusion_weight(p: vec3<f32>, n: vec3<f32>, s: vec3<f32>, q: vec3<f32>) -> f32 {
-    let bias = frame.ssdo.y;
-    let thickness = frame.ssdo.z;
-    let inv_bias = 1.0 / max(bias, 1e-20);
+fn occlusion_weight(o: Occlusion, p: vec3<f32>, n: vec3<f32>, s: vec3<f32>, q: vec3<f32>) -> f32 {
     let gap = q.z - s.z;
     let height = dot(n, q - p);
-    let behind = clamp((gap - bias) * inv_bias, 0.0, 1.0);
-    let above = clamp((height - bias) * inv_bias, 0.0, 1.0);
-    let fade_out = clamp(2.0 - gap / thickness, 0.0, 1.0);
+    let behind = clamp((gap - o.bias) * o.inv_bias, 0.0, 1.0);
+    let above = clamp((height - o.bias) * o.inv_bias, 0.0, 1.0);
+    let fade_out = clamp(2.0 - gap * o.inv_thickness, 0.0, 1.0);
     return behind * above * fade_out;
 }

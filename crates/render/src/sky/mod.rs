@@ -15,7 +15,15 @@ impl SkyPass {
             entries: &[util::depth_texture(0)],
         });
         let module = util::shader(device, "sky", include_str!("sky.wgsl"));
-        let pipeline = util::fullscreen_pipeline(device, "sky", &module, "main", frame_layout, &layout, &[HDR_FORMAT]);
+        let pipeline = util::fullscreen_pipeline(
+            device,
+            "sky",
+            &module,
+            "main",
+            frame_layout,
+            &layout,
+            &[HDR_FORMAT],
+        );
         SkyPass { layout, pipeline }
     }
 
@@ -24,7 +32,13 @@ impl SkyPass {
     }
 
     /// Depth, environment → `sky`.
-    pub fn record(&self, rec: &mut Recorder, frame: &wgpu::BindGroup, bind: &wgpu::BindGroup, sky: &wgpu::TextureView) {
+    pub fn record(
+        &self,
+        rec: &mut Recorder,
+        frame: &wgpu::BindGroup,
+        bind: &wgpu::BindGroup,
+        sky: &wgpu::TextureView,
+    ) {
         util::draw_fullscreen(rec, "sky", &[sky], &self.pipeline, frame, bind);
     }
 }

@@ -6,9 +6,10 @@
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(frag.xy);
     var sky = vec3<f32>(0.0);
-    if !has_geometry(textureLoad(depth_tex, p, 0)) {
+    let sc = load_screen();
+    if !has_geometry(sc, textureLoad(depth_tex, p, 0)) {
         // The view ray through the pixel centre, at view depth 1.
-        let dir = normalize(view_position(p, frame.depth.y - frame.depth.x));
+        let dir = normalize(view_position(sc, p, sc.depth.y - sc.depth.x));
         sky = environment(dir, 0.0) * frame.scale.x;
     }
     return vec4<f32>(sky, 1.0);

@@ -18,7 +18,17 @@ impl AmbientPasses {
             entries: &[util::depth_texture(0), util::float_texture(1)],
         });
         let module = util::shader(device, "ssao", include_str!("ssao.wgsl"));
-        let pipeline = |entry| util::fullscreen_pipeline(device, "ssao", &module, entry, frame_layout, &layout, &[HDR_FORMAT]);
+        let pipeline = |entry| {
+            util::fullscreen_pipeline(
+                device,
+                "ssao",
+                &module,
+                entry,
+                frame_layout,
+                &layout,
+                &[HDR_FORMAT],
+            )
+        };
         AmbientPasses {
             ssao: pipeline("main"),
             unoccluded: pipeline("unoccluded"),
@@ -27,17 +37,34 @@ impl AmbientPasses {
     }
 
     /// Reads depth and normal.
-    pub fn bind(&self, device: &wgpu::Device, depth: &wgpu::TextureView, normal: &wgpu::TextureView) -> wgpu::BindGroup {
+    pub fn bind(
+        &self,
+        device: &wgpu::Device,
+        depth: &wgpu::TextureView,
+        normal: &wgpu::TextureView,
+    ) -> wgpu::BindGroup {
         util::texture_bind_group(device, "ssao", &self.layout, &[depth, normal])
     }
 
     /// SSAO × irradiance → `output` (the raw ambient term).
-    pub fn record_ssao(&self, rec: &mut Recorder, frame: &wgpu::BindGroup, bind: &wgpu::BindGroup, output: &wgpu::TextureView) {
+    pub fn record_ssao(
+        &self,
+        rec: &mut Recorder,
+        frame: &wgpu::BindGroup,
+        bind: &wgpu::BindGroup,
+        output: &wgpu::TextureView,
+    ) {
         util::draw_fullscreen(rec, "ssao", &[output], &self.ssao, frame, bind);
     }
 
     /// Unoccluded irradiance → `output`.
-    pub fn record_unoccluded(&self, rec: &mut Recorder, frame: &wgpu::BindGroup, bind: &wgpu::BindGroup, output: &wgpu::TextureView) {
+    pub fn record_unoccluded(
+        &self,
+        rec: &mut Recorder,
+        frame: &wgpu::BindGroup,
+        bind: &wgpu::BindGroup,
+        output: &wgpu::TextureView,
+    ) {
         util::draw_fullscreen(rec, "unoccluded", &[output], &self.unoccluded, frame, bind);
     }
 }

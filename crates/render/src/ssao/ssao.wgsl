@@ -12,30 +12,33 @@
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(frag.xy);
+    let sc = load_screen();
     let depth = textureLoad(depth_tex, p, 0);
-    if !has_geometry(depth) {
+    if !has_geometry(sc, depth) {
         return vec4<f32>(0.0);
     }
-    let pos = view_position(p, depth);
+    let pos = view_position(sc, p, depth);
     let n = textureLoad(normal_tex, p, 0).xyz;
     let basis = tangent_frame(n);
     let n_samples = frame.counts.x;
     let first = sample_set(p) * n_samples;
     let radius = frame.ssdo.x;
-    let max_pixel = vec2<i32>(frame.size.xy) - 1;
+    let occ = load_occlusion();
 
     var occluded = 0.0;
     for (var i = 0u; i < n_samples; i++) {
         let smp = sample_sets[first + i];
         let s = pos + (basis * smp.xyz) * (smp.w * radius);
-        if s.z < 0.0 {
-            let qi = vec2<i32>(floor(project_to_pixel(s)));
-            if all(qi >= vec2<i32>(0)) && all(qi <= max_pixel) {
-                let q_depth = textureLoad(depth_tex, qi, 0);
-                if has_geometry(q_depth) {
-                    occluded += occlusion_weight(pos, n, s, view_position(qi, q_depth));
-                }
-            }
+        if s.z >= 0.0 {
+            continue;
+        }
+        let qi = project_to_pixel(sc, s);
+        if qi.x < 0 {
+            continue;
+        }
+        let q_depth = textureLoad(depth_tex, qi, 0);
+        if has_geometry(sc, q_depth) {
+            occluded += occlusion_weight(occ, pos, n, s, view_position(sc, qi, q_depth));
         }
     }
     let a = 1.0 - occluded / f32(n_samples);
@@ -47,9 +50,8 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
 @fragment
 fn unoccluded(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(frag.xy);
-    let depth = textureLoad(depth_tex, p, 0);
     var ambient = vec3<f32>(0.0);
-    if has_geometry(depth) {
+    if has_geometry(load_screen(), textureLoad(depth_tex, p, 0)) {
         ambient = irradiance(textureLoad(normal_tex, p, 0).xyz) * (frame.scale.x / PI);
     }
     return vec4<f32>(ambient, 1.0);

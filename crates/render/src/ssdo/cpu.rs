@@ -92,12 +92,29 @@ pub fn tangent_frame(n: Vec3) -> Mat3 {
 pub fn irradiance(u: &FrameUniforms, n_view: Vec3) -> Vec3 {
     let w = glam::Mat4::from_cols_array_2d(&u.world_from_view).transform_vector3(n_view);
     let basis = ssdo_scene::environment::sh9_basis(w);
-    let e = u
-        .sh
-        .iter()
-        .zip(basis)
-        .fold(Vec3::ZERO, |acc, (c, b)| acc + Vec3::new(c[0], c[1], c[2]) * b);
+    let e = u.sh.iter().zip(basis).fold(Vec3::ZERO, |acc, (c, b)| {
+        acc + Vec3::new(c[0], c[1], c[2]) * b
+    });
     e.max(Vec3::ZERO)
+}
+
+/// The nearest-texel lookup of `sample_radiance` in common.wgsl (sample-map
+/// mode), in a read-back `size` x `size` map, towards view-space `d`.
+pub fn sample_map_radiance(map: &[[f32; 4]], size: u32, d: Vec3) -> Vec3 {
+    let mut e = Vec2::new(d.x, d.y) / (d.x.abs() + d.y.abs() + d.z.abs());
+    if d.z < 0.0 {
+        let s = Vec2::new(
+            if e.x >= 0.0 { 1.0 } else { -1.0 },
+            if e.y >= 0.0 { 1.0 } else { -1.0 },
+        );
+        e = (Vec2::ONE - Vec2::new(e.y, e.x).abs()) * s;
+    }
+    let e = e * 0.5 + Vec2::splat(0.5);
+    let t = (e * size as f32)
+        .as_ivec2()
+        .min(IVec2::splat(size as i32 - 1));
+    let texel = map[(t.y as u32 * size + t.x as u32) as usize];
+    Vec3::new(texel[0], texel[1], texel[2])
 }
 
 /// `direct-raw` (before albedo): max(E(n)/π − (1/N) Σ L_in(ω_i) (1 − V_i), 0)
@@ -142,7 +159,8 @@ pub fn direct_raw(
                     taken += environment(dir) * occlusion;
                 }
             }
-            (irradiance(u, n) / std::f32::consts::PI - taken / f.n() as f32).max(Vec3::ZERO) * u.scale[0]
+            (irradiance(u, n) / std::f32::consts::PI - taken / f.n() as f32).max(Vec3::ZERO)
+                * u.scale[0]
         })
         .collect()
 }

@@ -5,7 +5,7 @@
 // Sample S_i = P + λ_i ω_i is projected to the screen; it is occluded when it
 // lies behind the surface seen there, which rises above P's tangent plane
 // (occlusion_weight in common.wgsl). L_in comes from the prefiltered cube
-// level whose texel solid angle matches one sample's 2π/N.
+// level whose texel solid angle matches one sample's 2π/N (sample_radiance).
 //
 // The sum is evaluated as the unoccluded light minus what the occluders
 // take away, with the unoccluded part exact (the SH irradiance E(n)/π, the
@@ -25,18 +25,19 @@
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(frag.xy);
+    let sc = load_screen();
     let depth = textureLoad(depth_tex, p, 0);
-    if !has_geometry(depth) {
+    if !has_geometry(sc, depth) {
         return vec4<f32>(0.0);
     }
-    let pos = view_position(p, depth);
+    let pos = view_position(sc, p, depth);
     let n = textureLoad(normal_tex, p, 0).xyz;
     let basis = tangent_frame(n);
     let n_samples = frame.counts.x;
     let first = sample_set(p) * n_samples;
     let radius = frame.ssdo.x;
-    let lod = frame.ssdo2.y;
-    let max_pixel = vec2<i32>(frame.size.xy) - 1;
+    let occ = load_occlusion();
+    let env = load_sample_environment();
 
     var taken = vec3<f32>(0.0);
     for (var i = 0u; i < n_samples; i++) {
@@ -46,17 +47,17 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         if s.z >= 0.0 {
             continue;
         }
-        let qi = vec2<i32>(floor(project_to_pixel(s)));
-        if any(qi < vec2<i32>(0)) || any(qi > max_pixel) {
+        let qi = project_to_pixel(sc, s);
+        if qi.x < 0 {
             continue;
         }
         let q_depth = textureLoad(depth_tex, qi, 0);
-        if !has_geometry(q_depth) {
+        if !has_geometry(sc, q_depth) {
             continue;
         }
-        let occlusion = occlusion_weight(pos, n, s, view_position(qi, q_depth));
+        let occlusion = occlusion_weight(occ, pos, n, s, view_position(sc, qi, q_depth));
         if occlusion > 0.0 {
-            taken += environment(dir, lod) * occlusion;
+            taken += sample_radiance(env, dir) * occlusion;
         }
     }
     let l_dir = max(irradiance(n) / PI - taken / f32(n_samples), vec3<f32>(0.0)) * frame.scale.x;

@@ -17,18 +17,19 @@
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(frag.xy);
+    let sc = load_screen();
     let depth = textureLoad(depth_tex, p, 0);
-    if !has_geometry(depth) {
+    if !has_geometry(sc, depth) {
         return vec4<f32>(0.0);
     }
-    let pos = view_position(p, depth);
+    let pos = view_position(sc, p, depth);
     let n = textureLoad(normal_tex, p, 0).xyz;
     let basis = tangent_frame(n);
     let n_samples = frame.counts.x;
     let first = sample_set(p) * n_samples;
     let radius = frame.ssdo.x;
     let min_distance = frame.ssdo.w;
-    let max_pixel = vec2<i32>(frame.size.xy) - 1;
+    let occ = load_occlusion();
 
     var sum = vec3<f32>(0.0);
     for (var i = 0u; i < n_samples; i++) {
@@ -37,16 +38,16 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         if s.z >= 0.0 {
             continue;
         }
-        let qi = vec2<i32>(floor(project_to_pixel(s)));
-        if any(qi < vec2<i32>(0)) || any(qi > max_pixel) {
+        let qi = project_to_pixel(sc, s);
+        if qi.x < 0 {
             continue;
         }
         let q_depth = textureLoad(depth_tex, qi, 0);
-        if !has_geometry(q_depth) {
+        if !has_geometry(sc, q_depth) {
             continue;
         }
-        let q = view_position(qi, q_depth);
-        let occlusion = occlusion_weight(pos, n, s, q);
+        let q = view_position(sc, qi, q_depth);
+        let occlusion = occlusion_weight(occ, pos, n, s, q);
         if occlusion <= 0.0 {
             continue;
         }

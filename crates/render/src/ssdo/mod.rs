@@ -79,7 +79,12 @@ impl SsdoPasses {
 
     pub fn bind(&self, device: &wgpu::Device, i: &SsdoInputs) -> SsdoBindings {
         SsdoBindings {
-            direct: util::texture_bind_group(device, "ssdo direct", &self.direct_layout, &[i.depth, i.normal]),
+            direct: util::texture_bind_group(
+                device,
+                "ssdo direct",
+                &self.direct_layout,
+                &[i.depth, i.normal],
+            ),
             indirect: util::texture_bind_group(
                 device,
                 "ssdo indirect",
@@ -90,12 +95,38 @@ impl SsdoPasses {
     }
 
     /// Pass 3: G-buffer, environment → `direct_raw`.
-    pub fn record_direct(&self, rec: &mut Recorder, frame: &wgpu::BindGroup, b: &SsdoBindings, direct_raw: &wgpu::TextureView) {
-        util::draw_fullscreen(rec, "ssdo-direct", &[direct_raw], &self.direct, frame, &b.direct);
+    pub fn record_direct(
+        &self,
+        rec: &mut Recorder,
+        frame: &wgpu::BindGroup,
+        b: &SsdoBindings,
+        direct_raw: &wgpu::TextureView,
+    ) {
+        util::draw_fullscreen(
+            rec,
+            "ssdo-direct",
+            &[direct_raw],
+            &self.direct,
+            frame,
+            &b.direct,
+        );
     }
 
     /// Pass 5: G-buffer, light + direct → `indirect_raw`.
-    pub fn record_indirect(&self, rec: &mut Recorder, frame: &wgpu::BindGroup, b: &SsdoBindings, indirect_raw: &wgpu::TextureView) {
-        util::draw_fullscreen(rec, "ssdo-indirect", &[indirect_raw], &self.indirect, frame, &b.indirect);
+    pub fn record_indirect(
+        &self,
+        rec: &mut Recorder,
+        frame: &wgpu::BindGroup,
+        b: &SsdoBindings,
+        indirect_raw: &wgpu::TextureView,
+    ) {
+        util::draw_fullscreen(
+            rec,
+            "ssdo-indirect",
+            &[indirect_raw],
+            &self.indirect,
+            frame,
+            &b.indirect,
+        );
     }
 }

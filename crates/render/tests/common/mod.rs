@@ -84,6 +84,8 @@ pub struct Frame {
     pub view: Vec<Vec3>,
     pub display: Vec<u8>,
     pub camera: Camera,
+    /// The environment's sample map (RGBA, row-major).
+    pub sample_map: Vec<[f32; 4]>,
 }
 
 pub fn render(
@@ -133,6 +135,7 @@ pub fn render(
             .collect(),
         display: h.read_display(gpu),
         camera: scene.camera,
+        sample_map: readback::read_float_texture(gpu, &h.renderer.sample_map().texture),
     }
 }
 
