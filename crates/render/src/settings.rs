@@ -53,8 +53,8 @@ pub enum Lookup {
     /// The prefiltered cube-map level whose texel solid angle is 2π/N,
     /// filtered (trilinear, seamless) at each lookup.
     Cube,
-    /// The same level resampled into a 64 x 64 octahedral map over world
-    /// directions, read at the nearest texel: one plain texel read.
+    /// The same level resampled into a 64 x 64 octahedral map over view-space
+    /// directions (rebuilt each frame), read at the nearest texel: one plain texel read.
     Map,
 }
 
