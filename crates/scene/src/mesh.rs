@@ -142,6 +142,8 @@ pub struct Mesh {
 #[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
 pub struct SanitizeReport {
     pub dropped_triangles: usize,
+    /// Vertices that were not finite, zeroed once no triangle used them.
+    pub cleared_vertices: usize,
     pub recomputed_normals: bool,
     pub dropped_uvs: bool,
 }
@@ -160,8 +162,9 @@ impl Mesh {
     }
 
     /// The documented policy for bad geometry: triangles with an index out of
-    /// range, a non-finite corner or zero area are dropped; normals that are
-    /// missing, of the wrong count or not finite are recomputed as smooth
+    /// range, a non-finite corner or zero area are dropped (and non-finite
+    /// vertices, then unused, are set to zero); normals that are
+    /// missing, of the wrong count, zero or not finite are recomputed as smooth
     /// (area-weighted) vertex normals; texture coordinates of the wrong count
     /// or not finite are dropped. An empty result is an error of the caller's
     /// (`triangle_count() == 0`).
@@ -190,16 +193,22 @@ impl Mesh {
             report.dropped_triangles += 1;
         }
         self.indices = kept;
-
-        let normals_ok = self.normals.len() == n
-            && self
-                .normals
-                .iter()
-                .all(|v| v.is_finite() && v.length_squared() > 1e-20);
-        if normals_ok {
-            for v in &mut self.normals {
-                *v = v.normalize();
+        // A vertex that is not finite is no triangle's corner any more; zero
+        // it so that every position is finite, as documented.
+        for p in &mut self.positions {
+            if !p.is_finite() {
+                *p = Vec3::ZERO;
+                report.cleared_vertices += 1;
             }
+        }
+
+        let unit_normals: Option<Vec<Vec3>> = if self.normals.len() == n {
+            self.normals.iter().map(|&v| unit(v)).collect()
+        } else {
+            None
+        };
+        if let Some(normals) = unit_normals {
+            self.normals = normals;
         } else {
             self.normals = smooth_normals(&self.positions, &self.indices);
             report.recomputed_normals = true;
@@ -233,7 +242,7 @@ impl Mesh {
             normals: self
                 .normals
                 .iter()
-                .map(|&v| (normal_matrix * v).normalize_or(Vec3::Y))
+                .map(|&v| unit(normal_matrix * v).unwrap_or(Vec3::Y))
                 .collect(),
             uvs: self.uvs.clone(),
             indices,
@@ -269,8 +278,23 @@ pub fn smooth_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
     }
     normals
         .into_iter()
-        .map(|n| n.normalize_or(Vec3::Y))
+        .map(|n| unit(n).unwrap_or(Vec3::Y))
         .collect()
+}
+
+/// `v` scaled to unit length, or `None` if it is zero or not finite. Scaled
+/// by its largest component first, so that the squared length of a large
+/// (or tiny) but finite vector cannot overflow (or vanish) on the way.
+pub fn unit(v: Vec3) -> Option<Vec3> {
+    if !v.is_finite() {
+        return None;
+    }
+    let m = v.abs().max_element();
+    if m > 0.0 {
+        Some((v / m).normalize())
+    } else {
+        None
+    }
 }
 
 /// One drawable object: a world-space mesh with one material.
@@ -306,6 +330,23 @@ mod tests {
         for n in &m.normals {
             assert!((*n - Vec3::Y).length() < 1e-6, "{n}");
         }
+    }
+
+    #[test]
+    fn huge_and_tiny_normals_are_kept_unit_length() {
+        let mut m = quad();
+        m.normals = vec![
+            Vec3::new(0.0, 7.7e34, 0.0),
+            Vec3::new(0.0, 1e-30, 0.0),
+            Vec3::new(0.0, f32::MAX, f32::MAX),
+            Vec3::Y,
+        ];
+        let (m, r) = m.sanitized();
+        assert!(!r.recomputed_normals);
+        for n in &m.normals {
+            assert!((n.length() - 1.0).abs() < 1e-6, "{n}");
+        }
+        assert!((m.normals[2] - Vec3::new(0.0, 1.0, 1.0).normalize()).length() < 1e-6);
     }
 
     #[test]
