@@ -208,20 +208,47 @@ pub fn cornell_box() -> Scene {
 
 /// A bare mesh file as a scene: scaled to fit a 2-unit cube, standing on a
 /// large floor at y = 0, under the default sky, framed by the camera.
-pub fn framed(name: String, mut objects: Vec<Object>) -> Scene {
+/// Triangles that the scaling makes degenerate are dropped, and objects left
+/// empty with them; the floor is always the last object.
+pub fn framed(name: String, objects: Vec<Object>) -> Scene {
+    let (objects, camera) = fit(objects);
+    Scene {
+        name,
+        camera,
+        environment: Environment::sky(SkyParams::default()),
+        lights: vec![PointLight {
+            position: Vec3::new(2.0, 3.5, 2.5),
+            color: Vec3::ONE,
+            intensity: 8.0,
+        }],
+        objects,
+        parameters: vec![],
+    }
+}
+
+/// The geometry of [`framed`]: the objects fitted, the floor added, and the
+/// camera that frames them.
+pub(crate) fn fit(mut objects: Vec<Object>) -> (Vec<Object>, Camera) {
     let mut bounds = crate::Aabb::empty();
     for o in &objects {
         bounds = bounds.union(&o.mesh.bounds());
     }
-    let size = bounds.size();
-    let scale = 2.0 / size.max_element().max(1e-20);
-    let offset = Vec3::new(-bounds.center().x, -bounds.min.y, -bounds.center().z);
-    let fit = Mat4::from_scale(Vec3::splat(scale)) * Mat4::from_translation(offset);
+    // Halves, so that neither the size nor the centre of a mesh spanning
+    // most of the float range overflows; the scale is applied before the
+    // (scaled) offset for the same reason.
+    let half = bounds.max * 0.5 - bounds.min * 0.5;
+    let center = bounds.max * 0.5 + bounds.min * 0.5;
+    let scale = 1.0 / half.max_element().max(1e-20);
+    let offset = Vec3::new(-center.x, -bounds.min.y, -center.z) * scale;
+    let fit = Mat4::from_translation(offset) * Mat4::from_scale(Vec3::splat(scale));
     for o in &mut objects {
-        o.mesh = o.mesh.transformed(fit);
+        // Triangles far smaller than the whole may collapse to nothing
+        // once scaled; the sanitizer drops them (and then empty objects).
+        o.mesh = o.mesh.transformed(fit).sanitized().0;
     }
-    let height = size.y * scale;
-    let radius = (size * scale).length() * 0.5;
+    objects.retain(|o| o.mesh.triangle_count() > 0);
+    let height = half.y * scale * 2.0;
+    let radius = (half * scale * 2.0).length() * 0.5;
     objects.push(object(
         "floor",
         primitives::plane(40.0, 40.0),
@@ -237,18 +264,7 @@ pub fn framed(name: String, mut objects: Vec<Object>) -> Scene {
         fov_y_deg: 45.0,
         near: 0.02,
     };
-    Scene {
-        name,
-        camera,
-        environment: Environment::sky(SkyParams::default()),
-        lights: vec![PointLight {
-            position: Vec3::new(2.0, 3.5, 2.5),
-            color: Vec3::ONE,
-            intensity: 8.0,
-        }],
-        objects,
-        parameters: vec![],
-    }
+    (objects, camera)
 }
 
 #[cfg(test)]

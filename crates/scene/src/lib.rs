@@ -12,6 +12,49 @@ pub mod mesh;
 pub mod primitives;
 pub mod scene_file;
 
+/// In-memory entry points to the loaders, for the fuzz targets in `fuzz/`.
+/// Not part of the supported interface: use [`Scene::load`] and
+/// [`loaders`].
+#[doc(hidden)]
+pub mod fuzzing {
+    use std::path::{Path, PathBuf};
+
+    use crate::{EnvironmentSource, Material, Object, SceneError};
+
+    /// [`crate::loaders::load_mesh_file`] on `bytes` as if read from `path`
+    /// (whose extension picks the format); files the mesh refers to (an MTL,
+    /// textures, glTF buffers) are still looked up beside `path`.
+    pub fn load_mesh(path: &Path, bytes: &[u8]) -> Result<Vec<Object>, SceneError> {
+        crate::loaders::load_mesh_bytes(path, bytes, &Material::default())
+    }
+
+    /// The objects and camera [`crate::builtin::framed`] makes of a bare
+    /// mesh file (without generating its sky).
+    pub fn frame(objects: Vec<Object>) -> (Vec<Object>, crate::Camera) {
+        crate::builtin::fit(objects)
+    }
+
+    /// An `.hdr` or `.exr` panorama, as [`crate::loaders::load_environment`]
+    /// decodes it, from `bytes` as if read from `path`.
+    pub fn load_panorama(path: &Path, bytes: &[u8]) -> Result<EnvironmentSource, SceneError> {
+        crate::loaders::decode_panorama(path, bytes)
+    }
+
+    /// A cube-face folder from six (file name, bytes) pairs in the order of
+    /// [`crate::environment::CUBE_FACE_NAMES`], as if the files were in `dir`;
+    /// each name's extension picks its face's format.
+    pub fn load_cube_faces(
+        dir: &Path,
+        faces: &[(String, Vec<u8>)],
+    ) -> Result<EnvironmentSource, SceneError> {
+        let files: Vec<PathBuf> = faces.iter().map(|(name, _)| dir.join(name)).collect();
+        let mut next = faces.iter().map(|(_, bytes)| bytes.clone());
+        crate::loaders::images::decode_cube_faces(dir, &files, &mut |_| {
+            Ok(next.next().unwrap_or_default())
+        })
+    }
+}
+
 use std::path::Path;
 
 pub use camera::Camera;
@@ -66,7 +109,16 @@ impl Scene {
             "toml" => scene_file::load(path),
             "obj" | "gltf" | "glb" | "ply" | "off" => {
                 let objects = loaders::load_mesh_file(path, &Material::default())?;
-                Ok(builtin::framed(file_stem(path), objects))
+                let scene = builtin::framed(file_stem(path), objects);
+                if scene.objects.len() < 2 {
+                    // Only the floor is left.
+                    return Err(SceneError::invalid(
+                        path,
+                        "no triangle is left once the mesh is scaled to fit \
+                         (its sizes span too many orders of magnitude)",
+                    ));
+                }
+                Ok(scene)
             }
             _ if !path.exists() && !spec.contains(['/', '\\', '.']) => {
                 Err(SceneError::UnknownBuiltin {

@@ -85,11 +85,7 @@ struct ObjectDesc {
 
 /// Loads a scene file; paths inside it are relative to its folder.
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
-    let meta = std::fs::metadata(path).map_err(|e| SceneError::io(path, e))?;
-    if meta.len() > 16 << 20 {
-        return Err(SceneError::too_large(path, "scene file is over 16 MiB"));
-    }
-    let bytes = std::fs::read(path).map_err(|e| SceneError::io(path, e))?;
+    let bytes = loaders::read_limited(path, limits::MAX_SCENE_FILE_BYTES)?;
     let text = String::from_utf8(bytes)
         .map_err(|_| SceneError::parse(path, "scene file is not UTF-8 text"))?;
     parse(&text, path)
@@ -119,22 +115,32 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let bad = |message: String| SceneError::invalid(path, message);
 
+    // The budgets are checked as objects are added (a sphere's size before
+    // it is built), so that many large objects fail before they are all held.
+    let mut budget = Budget::default();
     let mut objects = Vec::new();
     for (i, desc) in file.objects.iter().enumerate() {
-        objects.extend(build_object(desc, i, &dir, path)?);
+        if let Some(size) = primitive_size(desc) {
+            budget.add(path, size)?;
+        }
+        for o in build_object(desc, i, &dir, path)? {
+            if primitive_size(desc).is_none() {
+                budget.add(path, (o.mesh.positions.len(), o.mesh.triangle_count()))?;
+            }
+            if objects.len() == limits::MAX_OBJECTS {
+                return Err(SceneError::too_large(
+                    path,
+                    format!(
+                        "more than {} objects, over the limit for a scene",
+                        limits::MAX_OBJECTS
+                    ),
+                ));
+            }
+            objects.push(o);
+        }
     }
     if objects.is_empty() {
         return Err(bad("the scene has no objects ([[objects]])".into()));
-    }
-    let triangles: usize = objects.iter().map(|o| o.mesh.triangle_count()).sum();
-    if triangles > limits::MAX_TRIANGLES {
-        return Err(SceneError::too_large(
-            path,
-            format!(
-                "{triangles} triangles is over the budget of {}",
-                limits::MAX_TRIANGLES
-            ),
-        ));
     }
 
     let mut lights = Vec::new();
@@ -210,6 +216,60 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
         }
     }
     Ok(scene)
+}
+
+/// Vertices and triangles of the objects so far, against the scene budgets.
+#[derive(Default)]
+struct Budget {
+    vertices: usize,
+    triangles: usize,
+}
+
+impl Budget {
+    fn add(
+        &mut self,
+        path: &Path,
+        (vertices, triangles): (usize, usize),
+    ) -> Result<(), SceneError> {
+        self.vertices = self.vertices.saturating_add(vertices);
+        self.triangles = self.triangles.saturating_add(triangles);
+        if self.triangles > limits::MAX_TRIANGLES {
+            return Err(SceneError::too_large(
+                path,
+                format!(
+                    "{} triangles or more, over the budget of {}",
+                    self.triangles,
+                    limits::MAX_TRIANGLES
+                ),
+            ));
+        }
+        if self.vertices > limits::MAX_SCENE_VERTICES {
+            return Err(SceneError::too_large(
+                path,
+                format!(
+                    "{} vertices or more, over the budget of {}",
+                    self.vertices,
+                    limits::MAX_SCENE_VERTICES
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// (vertices, triangles) of a primitive shape before it is built (an upper
+/// bound), or `None` for a mesh file, which is counted once loaded.
+fn primitive_size(desc: &ObjectDesc) -> Option<(usize, usize)> {
+    match desc.shape.as_str() {
+        "plane" => Some((4, 2)),
+        "box" => Some((24, 12)),
+        "sphere" => {
+            let segments = desc.segments.unwrap_or(64).clamp(3, 1024) as usize;
+            let (slices, stacks) = (segments, (segments / 2).max(2));
+            Some(((slices + 1) * (stacks + 1), 2 * slices * stacks))
+        }
+        _ => None,
+    }
 }
 
 fn build_environment(
@@ -368,16 +428,29 @@ fn build_object(
     }
     .into_iter()
     .enumerate()
-    .map(|(k, (mesh, material))| Object {
-        name: if k == 0 {
-            name.clone()
-        } else {
-            format!("{name} #{k}")
-        },
-        mesh: mesh.transformed(transform),
-        material,
+    .map(|(k, (mesh, material))| {
+        // In world space every triangle must still be usable: a transform
+        // that overflows the float range, or shrinks triangles to nothing,
+        // is refused rather than drawn as infinities.
+        let (mesh, report) = mesh.transformed(transform).sanitized();
+        if report.dropped_triangles > 0 {
+            return Err(bad(format!(
+                "scale, rotate_deg and translate make {} of its triangles degenerate or not finite \
+                 (values too large or too small)",
+                report.dropped_triangles
+            )));
+        }
+        Ok(Object {
+            name: if k == 0 {
+                name.clone()
+            } else {
+                format!("{name} #{k}")
+            },
+            mesh,
+            material,
+        })
     })
-    .collect();
+    .collect::<Result<_, _>>()?;
     meshes.retain(|o| o.mesh.triangle_count() > 0);
     if meshes.is_empty() {
         return Err(bad("the mesh has no triangles".into()));

@@ -11,7 +11,11 @@
 //! (linear) and base colour texture (PNG or JPEG, sRGB). Specular terms come
 //! from the default material. A node reached again while still on the path
 //! from its root is a cycle, and more than [`MAX_GLTF_NODE_VISITS`] node
-//! visits in all (deep or heavily instanced graphs) is an error too.
+//! visits in all (deep or heavily instanced graphs) is an error too, and so
+//! are files over the scene budgets of [`crate::limits`] (triangles and
+//! vertices of all instances, objects, texels of all textures), checked
+//! from the accessors' counts and the images' headers before decoding. An
+//! attribute whose count differs from POSITION's is ignored as if missing.
 
 use std::borrow::Cow;
 use std::collections::HashMap;
@@ -23,9 +27,15 @@ use ::gltf::mesh::{Mode, Semantic};
 use ::gltf::{Accessor, Document, Gltf};
 use glam::{Mat4, Vec2, Vec3};
 
-use super::{guard, images, object_name, one_line, read_file, too_many_triangles};
+use super::{
+    guard, images, object_name, one_line, read_file, too_many_objects, too_many_triangles,
+    too_many_vertices,
+};
 use crate::SceneError;
-use crate::limits::{MAX_GLTF_NODE_VISITS, MAX_TRIANGLES, MAX_VERTICES};
+use crate::limits::{
+    MAX_GLTF_NODE_VISITS, MAX_OBJECTS, MAX_SCENE_VERTICES, MAX_TEXTURE_PIXELS, MAX_TRIANGLES,
+    MAX_VERTICES,
+};
 use crate::mesh::{Material, Mesh, Object, Texture};
 
 pub(crate) fn load(
@@ -43,6 +53,9 @@ pub(crate) fn load(
             default_material,
             textures: HashMap::new(),
             meshes: HashMap::new(),
+            decoded_vertices: 0,
+            decoded_indices: 0,
+            texture_budget: MAX_TEXTURE_PIXELS,
         };
         loader.buffers = load_buffers(path, &loader.dir, &gltf.document, gltf.blob.as_deref())?;
         loader.walk()
@@ -88,6 +101,12 @@ struct Loader<'a> {
     textures: HashMap<usize, Arc<Texture>>,
     /// Each mesh's triangle primitives in the mesh's own frame, by mesh index.
     meshes: HashMap<usize, Arc<Vec<(Mesh, Material)>>>,
+    /// Vertices and indices decoded so far, over all meshes, held to the
+    /// scene budgets before each accessor is read.
+    decoded_vertices: usize,
+    decoded_indices: usize,
+    /// Texels the textures decoded so far leave of [`MAX_TEXTURE_PIXELS`].
+    texture_budget: u64,
 }
 
 fn load_buffers<'a>(
@@ -454,9 +473,16 @@ impl<'a> Loader<'a> {
             let Some(pos) = primitive.get(&Semantic::Positions) else {
                 continue;
             };
+            self.decoded_vertices = self.decoded_vertices.saturating_add(pos.count());
+            if self.decoded_vertices > MAX_SCENE_VERTICES {
+                return Err(too_many_vertices(self.path, self.decoded_vertices));
+            }
             let p = self.read_floats(&pos, "POSITION", Dimensions::Vec3)?;
             let positions: Vec<Vec3> = p.chunks_exact(3).map(Vec3::from_slice).collect();
-            let normals: Vec<Vec3> = match primitive.get(&Semantic::Normals) {
+            // Every attribute of a primitive has the POSITION count; one that
+            // has not is ignored, as if missing (normals are then recomputed).
+            let same_count = |a: &Accessor| a.count() == pos.count();
+            let normals: Vec<Vec3> = match primitive.get(&Semantic::Normals).filter(same_count) {
                 Some(a) => self
                     .read_floats(&a, "NORMAL", Dimensions::Vec3)?
                     .chunks_exact(3)
@@ -471,7 +497,7 @@ impl<'a> Loader<'a> {
                 .base_color_texture()
                 .map(|t| t.tex_coord())
                 .unwrap_or(0);
-            let uvs: Vec<Vec2> = match primitive.get(&Semantic::TexCoords(set)) {
+            let uvs: Vec<Vec2> = match primitive.get(&Semantic::TexCoords(set)).filter(same_count) {
                 Some(a) => self
                     .read_floats(&a, "TEXCOORD", Dimensions::Vec2)?
                     .chunks_exact(2)
@@ -479,6 +505,11 @@ impl<'a> Loader<'a> {
                     .collect(),
                 None => Vec::new(),
             };
+            let index_count = primitive.indices().map_or(pos.count(), |a| a.count());
+            self.decoded_indices = self.decoded_indices.saturating_add(index_count);
+            if self.decoded_indices / 3 > MAX_TRIANGLES {
+                return Err(too_many_triangles(self.path, self.decoded_indices / 3));
+            }
             let indices: Vec<u32> = match primitive.indices() {
                 Some(a) => {
                     if !matches!(a.data_type(), DataType::U8 | DataType::U16 | DataType::U32) {
@@ -552,23 +583,26 @@ impl<'a> Loader<'a> {
                 .nth(view.value())
                 .ok_or_else(|| self.err(format!("{what}: no buffer view {}", view.value())))?;
             let bytes = self.view_bytes(&view)?;
-            images::decode_texture(self.path, bytes)
+            images::decode_texture(self.path, bytes, self.texture_budget)
                 .map_err(|e| self.err(format!("{what}: {}", message_of(&e))))?
         } else if let Some(uri) = &json.uri {
             if uri.starts_with("data:") {
                 let bytes = read_uri(self.path, &self.dir, uri, &what)?;
-                images::decode_texture(self.path, &bytes)
+                images::decode_texture(self.path, &bytes, self.texture_budget)
                     .map_err(|e| self.err(format!("{what}: {}", message_of(&e))))?
             } else {
                 let file = self.dir.join(
                     percent_decode(uri)
                         .ok_or_else(|| self.err(format!("{what}: malformed URI")))?,
                 );
-                images::decode_texture(&file, &read_file(&file)?)?
+                images::decode_texture(&file, &read_file(&file)?, self.texture_budget)?
             }
         } else {
             return Err(self.err(format!("{what} has neither a URI nor a buffer view")));
         };
+        self.texture_budget = self
+            .texture_budget
+            .saturating_sub(u64::from(texture.width) * u64::from(texture.height));
         let texture = Arc::new(texture);
         self.textures.insert(image, texture.clone());
         Ok(texture)
@@ -610,6 +644,7 @@ impl<'a> Loader<'a> {
         let mut on_path = vec![false; nodes.len()];
         let mut visits = 0usize;
         let mut triangles = 0usize;
+        let mut vertices = 0usize;
         let mut objects = Vec::new();
         while let Some(step) = stack.pop() {
             let (index, parent) = match step {
@@ -652,9 +687,20 @@ impl<'a> Loader<'a> {
                     .map(str::to_string)
                     .unwrap_or_else(|| format!("mesh {}", mesh.index()));
                 for (k, (local, material)) in primitives.iter().enumerate() {
+                    if local.indices.len() < 3 {
+                        // Nothing to draw: the sanitizer would drop it.
+                        continue;
+                    }
                     triangles = triangles.saturating_add(local.indices.len() / 3);
                     if triangles > MAX_TRIANGLES {
                         return Err(too_many_triangles(self.path, triangles));
+                    }
+                    vertices = vertices.saturating_add(local.positions.len());
+                    if vertices > MAX_SCENE_VERTICES {
+                        return Err(too_many_vertices(self.path, vertices));
+                    }
+                    if objects.len() == MAX_OBJECTS {
+                        return Err(too_many_objects(self.path));
                     }
                     let name = if primitives.len() > 1 {
                         format!("{base} #{k}")

@@ -159,16 +159,21 @@ pub(crate) fn decode_ldr(
     Ok(to_hdr_image(&image, srgb_decode))
 }
 
-/// A PNG or JPEG texture as RGBA8, colour channels left sRGB-encoded.
-pub(crate) fn decode_texture(path: &Path, bytes: &[u8]) -> Result<Texture, SceneError> {
+/// A PNG or JPEG texture as RGBA8, colour channels left sRGB-encoded, of
+/// at most `pixel_budget` (and [`MAX_IMAGE_PIXELS`]) pixels.
+pub(crate) fn decode_texture(
+    path: &Path,
+    bytes: &[u8],
+    pixel_budget: u64,
+) -> Result<Texture, SceneError> {
     let image = decode_image(
         path,
         bytes,
         &[ImageFormat::Png, ImageFormat::Jpeg],
         None,
-        MAX_IMAGE_PIXELS,
+        pixel_budget.min(MAX_IMAGE_PIXELS),
     )?;
-    let rgba = image.to_rgba8();
+    let rgba = image.into_rgba8();
     let (width, height) = rgba.dimensions();
     Ok(Texture {
         width,
@@ -328,11 +333,25 @@ pub(crate) fn load_cube_folder(dir: &Path) -> Result<EnvironmentSource, SceneErr
         }
     }
 
+    decode_cube_faces(dir, &files, &mut |file| read_file(file))
+}
+
+/// Decodes six cube faces, in the order of [`CUBE_FACE_NAMES`], reading each
+/// file's bytes through `read` only when its turn comes (so that at most one
+/// encoded face is held at a time). The format follows each file's extension.
+pub(crate) fn decode_cube_faces(
+    dir: &Path,
+    files: &[PathBuf],
+    read: &mut dyn FnMut(&Path) -> Result<Vec<u8>, SceneError>,
+) -> Result<EnvironmentSource, SceneError> {
+    if files.len() != CUBE_FACE_NAMES.len() {
+        return Err(SceneError::invalid(dir, "expected six cube faces"));
+    }
     // The six faces together get the budget of one panorama.
     let mut budget = MAX_IMAGE_PIXELS;
     let mut faces: Vec<HdrImage> = Vec::with_capacity(6);
-    for (name, file) in CUBE_FACE_NAMES.iter().zip(&files) {
-        let bytes = read_file(file)?;
+    for (name, file) in CUBE_FACE_NAMES.iter().zip(files) {
+        let bytes = read(file)?;
         let face = match super::extension(file).as_str() {
             "hdr" => decode_hdr(file, &bytes, budget)?,
             "exr" => decode_exr(file, &bytes, budget)?,

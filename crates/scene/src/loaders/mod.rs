@@ -8,21 +8,27 @@
 //! an index out of range, a non-finite corner or zero area are dropped;
 //! missing or broken normals become smooth normals; broken texture
 //! coordinates are dropped). An object with no triangles left is dropped, and
-//! a file whose every object is empty is an error.
+//! a file whose every object is empty is an error. A file over a budget of
+//! [`crate::limits`] (vertices of one mesh, triangles, vertices and objects
+//! of a scene) is an error too.
 
 mod gltf;
-mod images;
+pub(crate) mod images;
 mod obj;
 mod off;
 mod ply;
 
+use std::cell::Cell;
 use std::fmt::Display;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::Path;
+use std::sync::Once;
 
 use crate::SceneError;
 use crate::environment::EnvironmentSource;
-use crate::limits::{MAX_FILE_BYTES, MAX_TRIANGLES, MAX_VERTICES};
+use crate::limits::{
+    MAX_FILE_BYTES, MAX_IMAGE_PIXELS, MAX_OBJECTS, MAX_SCENE_VERTICES, MAX_TRIANGLES, MAX_VERTICES,
+};
 use crate::mesh::{Material, Object};
 
 /// Mesh file extensions [`load_mesh_file`] understands (lower case).
@@ -36,12 +42,30 @@ const MESH_EXTENSIONS: &str = ".obj, .gltf, .glb, .ply or .off";
 /// Objects are named after the file stem and, where the file names them, the
 /// mesh (`stem/name`).
 pub fn load_mesh_file(path: &Path, default_material: &Material) -> Result<Vec<Object>, SceneError> {
-    let ext = extension(path);
-    let objects = match ext.as_str() {
-        "obj" => obj::load(path, &read_file(path)?, default_material)?,
-        "gltf" | "glb" => gltf::load(path, &read_file(path)?, default_material)?,
-        "ply" => ply::load(path, &read_file(path)?, default_material)?,
-        "off" => off::load(path, &read_file(path)?, default_material)?,
+    if !matches!(
+        extension(path).as_str(),
+        "obj" | "gltf" | "glb" | "ply" | "off"
+    ) {
+        return Err(SceneError::invalid(
+            path,
+            format!("not a mesh file (expected {MESH_EXTENSIONS})"),
+        ));
+    }
+    load_mesh_bytes(path, &read_file(path)?, default_material)
+}
+
+/// [`load_mesh_file`] on bytes already read: `path` picks the format, names
+/// the file in messages and anchors the files it refers to.
+pub(crate) fn load_mesh_bytes(
+    path: &Path,
+    bytes: &[u8],
+    default_material: &Material,
+) -> Result<Vec<Object>, SceneError> {
+    let objects = match extension(path).as_str() {
+        "obj" => obj::load(path, bytes, default_material)?,
+        "gltf" | "glb" => gltf::load(path, bytes, default_material)?,
+        "ply" => ply::load(path, bytes, default_material)?,
+        "off" => off::load(path, bytes, default_material)?,
         _ => {
             return Err(SceneError::invalid(
                 path,
@@ -65,22 +89,28 @@ pub fn load_environment(path: &Path) -> Result<EnvironmentSource, SceneError> {
     if meta.is_dir() {
         return images::load_cube_folder(path);
     }
-    let ext = extension(path);
-    match ext.as_str() {
-        "hdr" | "exr" => {
-            let bytes = read_file(path)?;
-            let image = if ext == "hdr" {
-                images::decode_hdr(path, &bytes, crate::limits::MAX_IMAGE_PIXELS)?
-            } else {
-                images::decode_exr(path, &bytes, crate::limits::MAX_IMAGE_PIXELS)?
-            };
-            Ok(EnvironmentSource::Equirect(std::sync::Arc::new(image)))
-        }
+    match extension(path).as_str() {
+        "hdr" | "exr" => decode_panorama(path, &read_file(path)?),
         _ => Err(SceneError::invalid(
             path,
             "not an environment (expected an .hdr or .exr panorama, or a folder of six cube faces)",
         )),
     }
+}
+
+/// An `.hdr` or `.exr` panorama (by the extension of `path`) from its bytes.
+pub(crate) fn decode_panorama(path: &Path, bytes: &[u8]) -> Result<EnvironmentSource, SceneError> {
+    let image = match extension(path).as_str() {
+        "hdr" => images::decode_hdr(path, bytes, MAX_IMAGE_PIXELS)?,
+        "exr" => images::decode_exr(path, bytes, MAX_IMAGE_PIXELS)?,
+        _ => {
+            return Err(SceneError::invalid(
+                path,
+                "not a panorama (expected .hdr or .exr)",
+            ));
+        }
+    };
+    Ok(EnvironmentSource::Equirect(std::sync::Arc::new(image)))
 }
 
 /// The lower-case extension of `path`, or an empty string.
@@ -94,6 +124,16 @@ fn extension(path: &Path) -> String {
 /// Reads a whole regular file after checking its size against
 /// [`MAX_FILE_BYTES`]. Directories, devices and pipes are refused.
 pub(crate) fn read_file(path: &Path) -> Result<Vec<u8>, SceneError> {
+    read_limited(path, MAX_FILE_BYTES)
+}
+
+/// Reads a whole regular file of at most `limit` bytes. The size is checked
+/// before reading, and the read stops past `limit` all the same, should the
+/// file grow meanwhile. Directories, devices and pipes (which could never
+/// end, like `/dev/zero`, or block, like a FIFO) are refused.
+pub(crate) fn read_limited(path: &Path, limit: u64) -> Result<Vec<u8>, SceneError> {
+    use std::io::Read;
+
     let meta = std::fs::metadata(path).map_err(|e| SceneError::io(path, e))?;
     if meta.is_dir() {
         return Err(SceneError::invalid(path, "is a directory, not a file"));
@@ -101,16 +141,24 @@ pub(crate) fn read_file(path: &Path) -> Result<Vec<u8>, SceneError> {
     if !meta.is_file() {
         return Err(SceneError::invalid(path, "is not a regular file"));
     }
-    if meta.len() > MAX_FILE_BYTES {
-        return Err(SceneError::too_large(
+    let too_large = |len: u64| {
+        SceneError::too_large(
             path,
-            format!(
-                "file is {} bytes, more than the limit of {MAX_FILE_BYTES}",
-                meta.len()
-            ),
-        ));
+            format!("file is {len} bytes or more, more than the limit of {limit}"),
+        )
+    };
+    if meta.len() > limit {
+        return Err(too_large(meta.len()));
     }
-    std::fs::read(path).map_err(|e| SceneError::io(path, e))
+    let file = std::fs::File::open(path).map_err(|e| SceneError::io(path, e))?;
+    let mut bytes = Vec::with_capacity(usize::try_from(meta.len()).unwrap_or(0));
+    file.take(limit.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(|e| SceneError::io(path, e))?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large(bytes.len() as u64));
+    }
+    Ok(bytes)
 }
 
 /// A message from a decoder, folded onto one line.
@@ -122,14 +170,39 @@ pub(crate) fn one_line(message: impl Display) -> String {
         .join(" ")
 }
 
+thread_local! {
+    /// How many [`guard`]s this thread is inside.
+    static GUARDED: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Wraps the panic hook, once, so that a panic inside [`guard`] on this
+/// thread is not printed: it becomes the one-line error instead. Panics
+/// anywhere else still reach the hook that was there before.
+fn quiet_panics_in_guards() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if GUARDED.with(Cell::get) == 0 {
+                previous(info);
+            }
+        }));
+    });
+}
+
 /// Runs a third-party decoder so that a panic inside it becomes an error
-/// naming `path` instead of unwinding through the caller.
+/// naming `path` instead of unwinding through the caller (and is not
+/// printed, so that the error stays the only line).
 pub(crate) fn guard<T>(
     path: &Path,
     what: &str,
     f: impl FnOnce() -> Result<T, SceneError>,
 ) -> Result<T, SceneError> {
-    match catch_unwind(AssertUnwindSafe(f)) {
+    quiet_panics_in_guards();
+    GUARDED.with(|g| g.set(g.get() + 1));
+    let result = catch_unwind(AssertUnwindSafe(f));
+    GUARDED.with(|g| g.set(g.get() - 1));
+    match result {
         Ok(result) => result,
         Err(payload) => {
             let detail = payload
@@ -157,10 +230,11 @@ pub(crate) fn object_name(path: &Path, name: &str) -> String {
 }
 
 /// The policy of the module documentation: sanitize every object, drop the
-/// empty ones, and enforce the vertex and triangle budgets.
+/// empty ones, and enforce the vertex, triangle and object budgets.
 fn finish_objects(path: &Path, objects: Vec<Object>) -> Result<Vec<Object>, SceneError> {
-    let mut kept = Vec::with_capacity(objects.len());
+    let mut kept = Vec::with_capacity(objects.len().min(MAX_OBJECTS));
     let mut triangles = 0usize;
+    let mut vertices = 0usize;
     for object in objects {
         if object.mesh.positions.len() > MAX_VERTICES {
             return Err(SceneError::too_large(
@@ -180,6 +254,13 @@ fn finish_objects(path: &Path, objects: Vec<Object>) -> Result<Vec<Object>, Scen
         if triangles > MAX_TRIANGLES {
             return Err(too_many_triangles(path, triangles));
         }
+        vertices = vertices.saturating_add(mesh.positions.len());
+        if vertices > MAX_SCENE_VERTICES {
+            return Err(too_many_vertices(path, vertices));
+        }
+        if kept.len() == MAX_OBJECTS {
+            return Err(too_many_objects(path));
+        }
         kept.push(Object {
             name: object.name,
             mesh,
@@ -197,6 +278,24 @@ pub(crate) fn too_many_triangles(path: &Path, count: impl Display) -> SceneError
     SceneError::too_large(
         path,
         format!("{count} triangles or more, over the limit of {MAX_TRIANGLES}"),
+    )
+}
+
+/// The error for a file over [`MAX_SCENE_VERTICES`].
+pub(crate) fn too_many_vertices(path: &Path, count: impl Display) -> SceneError {
+    SceneError::too_large(
+        path,
+        format!(
+            "{count} vertices or more in all, over the limit of {MAX_SCENE_VERTICES} for a scene"
+        ),
+    )
+}
+
+/// The error for a file over [`MAX_OBJECTS`].
+pub(crate) fn too_many_objects(path: &Path) -> SceneError {
+    SceneError::too_large(
+        path,
+        format!("more than {MAX_OBJECTS} objects, over the limit for a scene"),
     )
 }
 

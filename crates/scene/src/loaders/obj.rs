@@ -18,6 +18,7 @@ use glam::{Vec2, Vec3};
 
 use super::{guard, images, object_name, one_line, read_file};
 use crate::SceneError;
+use crate::limits::MAX_TEXTURE_PIXELS;
 use crate::mesh::{Material, Mesh, Object, Texture};
 
 pub(crate) fn load(
@@ -62,7 +63,10 @@ pub(crate) fn load(
     }
     let materials = materials.unwrap_or_default();
 
-    let mut textures: HashMap<String, Option<Arc<Texture>>> = HashMap::new();
+    let mut textures = Textures {
+        by_name: HashMap::new(),
+        budget: MAX_TEXTURE_PIXELS,
+    };
     let mut resolved: Vec<Option<Material>> = vec![None; materials.len()];
     let mut objects = Vec::with_capacity(models.len());
     for model in models {
@@ -112,12 +116,19 @@ pub(crate) fn load(
     Ok(objects)
 }
 
+/// The textures decoded so far (`None` for a file that is not there), and
+/// the texels they leave of [`MAX_TEXTURE_PIXELS`].
+struct Textures {
+    by_name: HashMap<String, Option<Arc<Texture>>>,
+    budget: u64,
+}
+
 /// An MTL material on top of the default one: `Kd` and `map_Kd`.
 fn convert_material(
     dir: &Path,
     mtl: &tobj::Material,
     default_material: &Material,
-    textures: &mut HashMap<String, Option<Arc<Texture>>>,
+    textures: &mut Textures,
 ) -> Result<Material, SceneError> {
     let mut material = default_material.clone();
     if let Some(kd) = mtl.diffuse {
@@ -132,16 +143,20 @@ fn convert_material(
         .map(str::trim)
         .filter(|n| !n.is_empty())
     {
-        let texture = match textures.get(name) {
+        let texture = match textures.by_name.get(name) {
             Some(t) => t.clone(),
             None => {
                 let file = dir.join(name);
                 let t = if file.is_file() {
-                    Some(Arc::new(images::decode_texture(&file, &read_file(&file)?)?))
+                    let t = images::decode_texture(&file, &read_file(&file)?, textures.budget)?;
+                    textures.budget = textures
+                        .budget
+                        .saturating_sub(u64::from(t.width) * u64::from(t.height));
+                    Some(Arc::new(t))
                 } else {
                     None
                 };
-                textures.insert(name.to_string(), t.clone());
+                textures.by_name.insert(name.to_string(), t.clone());
                 t
             }
         };
