@@ -57,12 +57,11 @@ fn mesh_objects_count_against_the_scene_budget_as_they_are_added() {
     for v in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
         ply.extend_from_slice(&v.to_le_bytes());
     }
-    for _ in 0..faces {
-        ply.push(3);
-        for i in [0i32, 1, 2] {
-            ply.extend_from_slice(&i.to_le_bytes());
-        }
+    let mut face = vec![3u8];
+    for i in [0i32, 1, 2] {
+        face.extend_from_slice(&i.to_le_bytes());
     }
+    ply.extend(face.repeat(faces));
     write(&dir, "million.ply", ply);
     // Seven large spheres (7.3 million triangles), then the mesh.
     let mut text = "[[objects]]\nshape = \"sphere\"\nsegments = 1024\n".repeat(7);

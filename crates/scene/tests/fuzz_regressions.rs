@@ -75,7 +75,20 @@ fn mesh_ok(objects: Vec<ssdo_scene::Object>) {
         assert!(m.indices.iter().all(|&i| (i as usize) < m.positions.len()));
         assert!(m.positions.iter().all(|p| p.is_finite()));
         assert_eq!(m.normals.len(), m.positions.len());
+        assert!(
+            m.normals.iter().all(|n| (n.length() - 1.0).abs() < 1e-4),
+            "a normal that is not unit length"
+        );
     }
+}
+
+#[test]
+fn the_inputs_are_there() {
+    let all: usize = ["scene_file", "obj", "ply", "gltf", "off", "hdr", "exr", "cube_faces"]
+        .iter()
+        .map(|t| inputs(t).len())
+        .sum();
+    assert!(all > 0, "no regression inputs found");
 }
 
 fn env_ok(env: EnvironmentSource) {
