@@ -400,6 +400,19 @@ mod tests {
     }
 
     #[test]
+    fn textures_are_held_to_the_budget_they_are_given() {
+        let img = image::RgbaImage::from_pixel(8, 4, image::Rgba([1, 2, 3, 255]));
+        let mut png = std::io::Cursor::new(Vec::new());
+        img.write_to(&mut png, ImageFormat::Png).unwrap();
+        let png = png.into_inner();
+        let p = Path::new("t.png");
+        let t = decode_texture(p, &png, 32).unwrap();
+        assert_eq!((t.width, t.height, t.rgba8.len()), (8, 4, 128));
+        let msg = decode_texture(p, &png, 31).unwrap_err().to_string();
+        assert!(msg.contains("t.png") && msg.contains("limit"), "{msg}");
+    }
+
+    #[test]
     fn srgb_decode_matches_the_texture_table() {
         for v in [0u8, 10, 128, 200, 255] {
             let a = srgb_decode(f32::from(v) / 255.0);
