@@ -51,6 +51,22 @@ fn check_dimensions(
     Ok(())
 }
 
+/// The most pixels `len` bytes of `format` can encode, far above what real
+/// files reach: a header that claims more belongs to a truncated or forged
+/// file, refused before a decoder spends seconds filling the missing rest.
+/// Deflate (PNG) expands at most about 1032:1, and a 1-bit PNG holds 8
+/// pixels a byte; a JPEG spends at least one bit on every 8x8 block even
+/// when progressive; Radiance RLE repeats a byte at most 127 times.
+fn most_pixels_in(format: ImageFormat, len: usize) -> u64 {
+    let per_byte = match format {
+        ImageFormat::Png => 8 * 1040,
+        ImageFormat::Jpeg => 64 * 8,
+        ImageFormat::Hdr => 4 * 127,
+        _ => return u64::MAX,
+    };
+    (len as u64).saturating_mul(per_byte)
+}
+
 /// Radiance may be any non-negative finite number; anything else becomes 0.
 fn clean(v: f32) -> f32 {
     if v.is_finite() && v > 0.0 { v } else { 0.0 }
@@ -87,15 +103,15 @@ fn decode_image(
                 .map_err(|e| SceneError::io(path, e))?;
         }
     }
-    match reader.format() {
-        Some(f) if formats.contains(&f) => {}
+    let format = match reader.format() {
+        Some(f) if formats.contains(&f) => f,
         _ => {
             return Err(SceneError::parse(
                 path,
                 format!("not a {} image", names.join(" or ")),
             ));
         }
-    }
+    };
     // The decoded image has at most `pixel_budget` pixels of at most 16 bytes
     // (RGBA, 32-bit float); leave room for the decoders' own buffers.
     let mut limits = Limits::default();
@@ -108,6 +124,16 @@ fn decode_image(
         let decoder = reader.into_decoder().map_err(bad)?;
         let (w, h) = decoder.dimensions();
         check_dimensions(path, u64::from(w), u64::from(h), pixel_budget)?;
+        let most = most_pixels_in(format, bytes.len());
+        if u64::from(w) * u64::from(h) > most {
+            return Err(SceneError::invalid(
+                path,
+                format!(
+                    "the header claims {w}x{h} pixels, more than {} bytes can hold (truncated?)",
+                    bytes.len()
+                ),
+            ));
+        }
         DynamicImage::from_decoder(decoder).map_err(bad)
     })
 }
@@ -410,6 +436,25 @@ mod tests {
         assert_eq!((t.width, t.height, t.rgba8.len()), (8, 4, 128));
         let msg = decode_texture(p, &png, 31).unwrap_err().to_string();
         assert!(msg.contains("t.png") && msg.contains("limit"), "{msg}");
+    }
+
+    #[test]
+    fn a_small_file_claiming_a_huge_image_is_refused_before_decoding() {
+        let img = image::RgbImage::from_pixel(16, 16, image::Rgb([90, 60, 30]));
+        let mut jpeg = std::io::Cursor::new(Vec::new());
+        img.write_to(&mut jpeg, ImageFormat::Jpeg).unwrap();
+        let mut jpeg = jpeg.into_inner();
+        // Rewrite the frame header (SOF0: FF C0, length, precision, height,
+        // width) to claim 4000 x 4000 pixels.
+        let sof = jpeg.windows(2).position(|w| w == [0xff, 0xc0]).unwrap();
+        jpeg[sof + 5..sof + 9].copy_from_slice(&[0x0f, 0xa0, 0x0f, 0xa0]);
+        let p = Path::new("face.jpg");
+        let msg = decode_texture(p, &jpeg, MAX_IMAGE_PIXELS)
+            .unwrap_err()
+            .to_string();
+        assert!(msg.contains("4000x4000") && msg.contains("can hold"), "{msg}");
+        // The same file at its real size decodes.
+        assert!(most_pixels_in(ImageFormat::Jpeg, jpeg.len()) >= 256);
     }
 
     #[test]
