@@ -452,8 +452,11 @@ mod tests {
         let msg = decode_texture(p, &jpeg, MAX_IMAGE_PIXELS)
             .unwrap_err()
             .to_string();
-        assert!(msg.contains("4000x4000") && msg.contains("can hold"), "{msg}");
-        // The same file at its real size decodes.
+        assert!(
+            msg.contains("4000x4000") && msg.contains("can hold"),
+            "{msg}"
+        );
+        // Its true 16 x 16 pixels are well within what its bytes can hold.
         assert!(most_pixels_in(ImageFormat::Jpeg, jpeg.len()) >= 256);
     }
 
