@@ -45,9 +45,16 @@ pub struct BenchArgs {
     /// Draw the results as a PNG chart.
     #[arg(long)]
     pub chart: Option<PathBuf>,
-    /// Other parameters (the method and sample count are swept).
-    #[command(flatten)]
-    pub params: ParamArgs,
+    /// Sampling radius r in world units.
+    #[arg(long)]
+    pub radius: Option<f32>,
+    /// Strength of the one-bounce indirect light.
+    #[arg(long)]
+    pub bounce: Option<f32>,
+    /// Set any other parameter by name, e.g. --set bias=0.05 (repeatable;
+    /// the method and sample count are swept).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -118,7 +125,13 @@ pub fn run(a: BenchArgs) -> Result<()> {
         bail!("--frames must be at least 1");
     }
     let scene = args::load_scene(&a.scene)?;
-    let base = args::resolve_settings(&scene, &a.params)?;
+    let params = ParamArgs {
+        radius: a.radius,
+        bounce: a.bounce,
+        set: a.set.clone(),
+        ..ParamArgs::default()
+    };
+    let base = args::resolve_settings(&scene, &params)?;
     for &n in &counts {
         Settings::default()
             .set("samples", &n.to_string())
