@@ -3,11 +3,13 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::Result;
+use anyhow::{Result, bail};
 use clap::Args;
-use ssdo_render::{Gpu, Headless, Timing};
+use ssdo_render::{Gpu, Headless, Method, Settings, Timing, View};
+use ssdo_scene::Scene;
 
 use crate::args::{self, ParamArgs, SceneArgs, SizeArgs};
+use crate::figure::{self, Cell};
 use crate::output::{self, ImageKind};
 
 #[derive(Args, Debug)]
@@ -21,23 +23,48 @@ pub struct RenderArgs {
     #[command(flatten)]
     pub size: SizeArgs,
     /// What to show: final, albedo, normal, depth, light, direct, direct-raw,
-    /// indirect, indirect-raw, ambient, sky.
+    /// indirect, indirect-raw, ambient, sky. A comma-separated list (and/or
+    /// several methods, `--method ssdo,ssao`) writes one labelled PNG
+    /// figure: a row per method, a column per view.
     #[arg(long, default_value = "final")]
     pub view: String,
     #[command(flatten)]
     pub params: ParamArgs,
 }
 
-pub fn run(a: RenderArgs) -> Result<()> {
+pub fn run(mut a: RenderArgs) -> Result<()> {
     let start = Instant::now();
-    let view = args::parse_view(&a.view)?;
+    let views = a
+        .view
+        .split(',')
+        .map(|v| args::parse_view(v.trim()))
+        .collect::<Result<Vec<View>>>()?;
+    let methods = match a.params.method.take() {
+        Some(list) => list
+            .split(',')
+            .map(|m| m.trim().parse::<Method>().map_err(anyhow::Error::msg))
+            .collect::<Result<Vec<Method>>>()
+            .map(Some)?,
+        None => None,
+    };
     let scene = args::load_scene(&a.scene)?;
-    let settings = args::resolve_settings(&scene, &a.params)?;
+    let mut settings = args::resolve_settings(&scene, &a.params)?;
     let out = a
         .output
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}.png", scene.name)));
     let kind = ImageKind::of(&out)?;
+    if views.len() > 1 || methods.as_ref().is_some_and(|m| m.len() > 1) {
+        if kind != ImageKind::Png {
+            bail!("a figure of several views or methods is written as .png only");
+        }
+        let methods = methods.unwrap_or_else(|| vec![settings.method]);
+        return render_figure(&a, &scene, &settings, &methods, &views, &out, start);
+    }
+    if let Some(m) = methods {
+        settings.method = m[0];
+    }
+    let view = views[0];
     let gpu = Gpu::headless()?;
     let mut frame = Headless::new(&gpu, &scene, &settings, a.size.width, a.size.height)?;
     frame.render(&gpu, &scene.camera, view, Timing::Off);
@@ -62,6 +89,55 @@ pub fn run(a: RenderArgs) -> Result<()> {
         scene.name,
         settings.method,
         settings.samples,
+        start.elapsed().as_secs_f64(),
+        gpu.adapter_description()
+    );
+    Ok(())
+}
+
+/// A labelled grid: a row per method, a column per view.
+fn render_figure(
+    a: &RenderArgs,
+    scene: &Scene,
+    settings: &Settings,
+    methods: &[Method],
+    views: &[View],
+    out: &std::path::Path,
+    start: Instant,
+) -> Result<()> {
+    let gpu = Gpu::headless()?;
+    let mut rows = Vec::with_capacity(methods.len());
+    for &method in methods {
+        let settings = Settings {
+            method,
+            ..settings.clone()
+        };
+        let mut frame = Headless::new(&gpu, scene, &settings, a.size.width, a.size.height)?;
+        let mut row = Vec::with_capacity(views.len());
+        for &view in views {
+            frame.render(&gpu, &scene.camera, view, Timing::Off);
+            let (w, h) = (frame.width(), frame.height());
+            let image = image::RgbaImage::from_raw(w, h, frame.read_display(&gpu))
+                .expect("a read-back frame holds width x height RGBA8 pixels");
+            row.push(Some(Cell {
+                image,
+                caption: format!("{method}: {view}"),
+            }));
+        }
+        rows.push(row);
+    }
+    let title = format!(
+        "'{}', {}x{}, N={}",
+        scene.name, a.size.width, a.size.height, settings.samples
+    );
+    let picture = figure::grid(&title, &rows);
+    output::write_png(out, picture.width(), picture.height(), picture.as_raw())?;
+    eprintln!(
+        "wrote {} ({} views x {} methods of '{}') in {:.2} s on {}",
+        out.display(),
+        views.len(),
+        methods.len(),
+        scene.name,
         start.elapsed().as_secs_f64(),
         gpu.adapter_description()
     );

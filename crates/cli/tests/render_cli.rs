@@ -68,6 +68,50 @@ fn renders_png_and_exr_of_the_default_scene() {
 }
 
 #[test]
+fn several_views_and_methods_make_one_labelled_figure() {
+    let dir = temp_dir("figure");
+    let args = [
+        "render",
+        "--width",
+        "48",
+        "--height",
+        "32",
+        "--view",
+        "final,direct",
+        "--method",
+        "ssdo,ssao",
+    ];
+    let out = ssdo(&[&args[..], &["-o", "fig.png"]].concat(), &dir);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let fig = image::open(dir.join("fig.png")).unwrap().to_rgba8();
+    // Two columns and two rows of 48 x 32 tiles with captions and a title.
+    assert!(
+        fig.width() > 2 * 48 && fig.width() < 2 * 48 + 40,
+        "{:?}",
+        fig.dimensions()
+    );
+    assert!(fig.height() > 2 * 32 + 40, "{:?}", fig.dimensions());
+    // The ssdo and ssao rows differ: they are two renders, not one twice.
+    let row_bytes = |y0: u32| -> Vec<u8> {
+        (0..32)
+            .flat_map(|y| (0..fig.width()).map(move |x| (x, y)))
+            .flat_map(|(x, y)| fig.get_pixel(x, y0 + y).0)
+            .collect()
+    };
+    let tile_h = (fig.height() - 30 - 6) / 2;
+    assert_ne!(row_bytes(30 + 22), row_bytes(30 + tile_h + 22));
+    // A figure is PNG only; nothing is written otherwise.
+    let out = ssdo(&[&args[..], &["-o", "fig.exr"]].concat(), &dir);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains(".png only"));
+    assert!(!dir.join("fig.exr").exists());
+}
+
+#[test]
 fn bad_input_is_one_line_a_failure_and_no_file() {
     let dir = temp_dir("bad");
     std::fs::write(dir.join("broken.toml"), "[camera\nposition = 1").unwrap();
@@ -90,6 +134,8 @@ fn bad_input_is_one_line_a_failure_and_no_file() {
         (&["render", "nosuchscene"], "unknown built-in scene"),
         (&["render", "--view", "diffuse"], "unknown view"),
         (&["render", "--method", "hbao"], "unknown method"),
+        (&["render", "--method", "ssdo,hbao"], "unknown method"),
+        (&["render", "--view", "final,diffuse"], "unknown view"),
         (&["render", "--width", "0"], "size"),
         (&["render", "--width", "1000000", "--height", "10"], "size"),
         (&["render", "--set", "radiuss=2"], "unknown parameter"),

@@ -120,7 +120,9 @@ pub fn default_scene() -> Scene {
             intensity: 6.0,
         }],
         objects,
-        parameters: vec![],
+        // The sky is bright everywhere; a stop down keeps the creases and
+        // the bleeding visible instead of tonemapped towards white.
+        parameters: vec![("exposure".into(), "-1.0".into())],
     }
 }
 
