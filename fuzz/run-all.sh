@@ -9,6 +9,7 @@
 # stable toolchain accept its nightly flags. Logs go to fuzz/fuzz-<target>.log.
 set -u
 cd "$(dirname "$0")"
+here=$(pwd)
 seconds=${1:-600}
 shift || true
 targets=("$@")
@@ -26,8 +27,9 @@ for t in "${targets[@]}"; do
   mkdir -p "corpus/$t" "artifacts/$t"
   log="fuzz-$t.log"
   start=$(date +%s)
-  cargo fuzz run --sanitizer none "$t" "corpus/$t" -- \
-    -jobs=1 -workers=1 -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 \
+  # Absolute paths: the targets work in a folder of their own.
+  cargo fuzz run --sanitizer none "$t" "$here/corpus/$t" -- \
+    -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 \
     -max_len="$(max_len "$t")" -print_final_stats=1 >"$log" 2>&1
   rc=$?
   took=$(( $(date +%s) - start ))
