@@ -75,7 +75,16 @@ struct BenchReport {
     timing: String,
     scene: String,
     frames: usize,
+    /// GPU memory of the frame's render targets per size.
+    targets: Vec<TargetMemory>,
     results: Vec<BenchRow>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+struct TargetMemory {
+    width: u32,
+    height: u32,
+    bytes: u64,
 }
 
 fn parse_list<T>(text: &str, what: &str, parse: impl Fn(&str) -> Result<T>) -> Result<Vec<T>> {
@@ -164,6 +173,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
     );
 
     let mut rows = Vec::new();
+    let mut targets = Vec::new();
     for &(w, h) in &sizes {
         let mut frame: Option<Headless> = None;
         for &n in &counts {
@@ -212,6 +222,18 @@ pub fn run(a: BenchArgs) -> Result<()> {
                 }
             }
         }
+        if let Some(f) = &frame {
+            let bytes = f.renderer.target_bytes();
+            eprintln!(
+                "{w}x{h}: render targets {:.1} MiB",
+                bytes as f64 / f64::from(1 << 20)
+            );
+            targets.push(TargetMemory {
+                width: w,
+                height: h,
+                bytes,
+            });
+        }
     }
     print_table(&rows);
     if let Some(path) = &a.json {
@@ -221,6 +243,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
             timing: timing_name.to_string(),
             scene: scene.name.clone(),
             frames: a.frames,
+            targets,
             results: rows.clone(),
         };
         let json = serde_json::to_string_pretty(&report)?;
