@@ -12,9 +12,8 @@ use crate::env::sample_map::SampleMap;
 use crate::gbuffer::GeometryPass;
 use crate::lighting::LightingPass;
 use crate::recorder::{PassTime, Recorder, Timing};
-use crate::samples;
 use crate::scene_gpu::{self, SceneGpu};
-use crate::settings::{Lookup, Method, Settings, View};
+use crate::settings::{Method, Settings, View};
 use crate::shared::{self, FrameBindings};
 use crate::sky::SkyPass;
 use crate::ssao::AmbientPasses;
@@ -100,14 +99,13 @@ impl Renderer {
         let frame_layout = shared::frame_layout(device);
         let material_layout = scene_gpu::material_layout(device);
         let env = EnvironmentGpu::new(device, &gpu.queue, &scene.environment);
-        let sample_map = SampleMap::new(device, &gpu.queue, &env, settings.samples);
-        let frame = FrameBindings::new(
+        let (sample_map, frame) = shared::frame_group(
             device,
+            &gpu.queue,
             &frame_layout,
             &env,
-            &sample_map,
-            &samples::sample_sets(settings.samples),
-            &light_buffer(&scene.lights),
+            settings.samples,
+            &scene.lights,
         );
         let targets = FrameTargets::new(device, width, height);
         let lighting = LightingPass::new(device, &frame_layout);
@@ -185,14 +183,13 @@ impl Renderer {
     /// Rebuilds what depends on N and the environment: the sample sets, the
     /// sample map and group 0.
     fn rebuild_frame_bindings(&mut self, gpu: &Gpu) {
-        self.sample_map = SampleMap::new(&gpu.device, &gpu.queue, &self.env, self.settings.samples);
-        self.frame = FrameBindings::new(
+        (self.sample_map, self.frame) = shared::frame_group(
             &gpu.device,
+            &gpu.queue,
             &self.frame_layout,
             &self.env,
-            &self.sample_map,
-            &samples::sample_sets(self.settings.samples),
-            &light_buffer(&self.lights),
+            self.settings.samples,
+            &self.lights,
         );
     }
 
@@ -250,11 +247,7 @@ impl Renderer {
 
     /// Whether occluded directions read the sample map rather than the cube.
     pub fn map_lookup(&self) -> bool {
-        match self.settings.lookup {
-            Lookup::Map => true,
-            Lookup::Cube => false,
-            Lookup::Auto => self.cpu_adapter,
-        }
+        self.settings.lookup.uses_map(self.cpu_adapter)
     }
 
     /// The uniforms a frame seen by `camera` gets (for CPU ports of passes).
@@ -355,49 +348,93 @@ fn bind_passes(
     composite: &CompositePass,
 ) -> PassBindings {
     let g = &t.gbuffer;
-    let geometry = BlurGeometry {
-        depth: &g.depth.view,
-        normal: &g.normal.view,
-        albedo: &g.albedo.view,
-    };
+    let AmbientBindings {
+        ssdo,
+        ambient,
+        blur_direct,
+        blur_indirect,
+    } = bind_ambient(
+        device,
+        ssdo,
+        ambient,
+        blur,
+        &AmbientViews {
+            depth: &g.depth.view,
+            normal: &g.normal.view,
+            albedo: &g.albedo.view,
+            light_diffuse: &t.light_diffuse.view,
+            direct_raw: &t.direct_raw.view,
+            direct: &t.direct.view,
+            indirect_raw: &t.indirect_raw.view,
+            indirect: &t.indirect.view,
+            blur_scratch: &t.blur_scratch.view,
+        },
+    );
     PassBindings {
         lighting: lighting.bind(device, t),
-        ssdo: ssdo.bind(
-            device,
-            &SsdoInputs {
-                depth: &g.depth.view,
-                normal: &g.normal.view,
-                light_diffuse: &t.light_diffuse.view,
-                direct: &t.direct.view,
-            },
-        ),
-        ambient: ambient.bind(device, &g.depth.view, &g.normal.view),
-        blur_direct: blur.bind(
-            device,
-            &geometry,
-            &t.direct_raw.view,
-            &t.blur_scratch.view,
-            &t.direct.view,
-        ),
-        blur_indirect: blur.bind(
-            device,
-            &geometry,
-            &t.indirect_raw.view,
-            &t.blur_scratch.view,
-            &t.indirect.view,
-        ),
+        ssdo,
+        ambient,
+        blur_direct,
+        blur_indirect,
         sky: sky.bind(device, &g.depth.view),
         composite: composite.bind(device, t),
     }
 }
 
-/// Initial contents of the light buffer (positions are rewritten each frame
-/// in view space); never empty, as wgpu refuses empty storage buffers.
-fn light_buffer(lights: &[ssdo_scene::PointLight]) -> Vec<uniforms::PointLightGpu> {
-    if lights.is_empty() {
-        vec![uniforms::no_light()]
-    } else {
-        uniforms::lights_in_view(lights, glam::Mat4::IDENTITY)
+/// What passes 3 to 6 read (the G-buffer and the senders' point light) and
+/// write.
+pub(crate) struct AmbientViews<'a> {
+    pub depth: &'a wgpu::TextureView,
+    pub normal: &'a wgpu::TextureView,
+    pub albedo: &'a wgpu::TextureView,
+    pub light_diffuse: &'a wgpu::TextureView,
+    pub direct_raw: &'a wgpu::TextureView,
+    pub direct: &'a wgpu::TextureView,
+    pub indirect_raw: &'a wgpu::TextureView,
+    pub indirect: &'a wgpu::TextureView,
+    pub blur_scratch: &'a wgpu::TextureView,
+}
+
+/// The bind groups of passes 3 to 6: SSDO direct and indirect, their SSAO /
+/// unoccluded replacement, and both blurs.
+pub(crate) struct AmbientBindings {
+    pub ssdo: SsdoBindings,
+    pub ambient: wgpu::BindGroup,
+    pub blur_direct: BlurBindings,
+    pub blur_indirect: BlurBindings,
+}
+
+pub(crate) fn bind_ambient(
+    device: &wgpu::Device,
+    ssdo: &SsdoPasses,
+    ambient: &AmbientPasses,
+    blur: &BlurPass,
+    v: &AmbientViews,
+) -> AmbientBindings {
+    let geometry = BlurGeometry {
+        depth: v.depth,
+        normal: v.normal,
+        albedo: v.albedo,
+    };
+    AmbientBindings {
+        ssdo: ssdo.bind(
+            device,
+            &SsdoInputs {
+                depth: v.depth,
+                normal: v.normal,
+                light_diffuse: v.light_diffuse,
+                direct: v.direct,
+            },
+        ),
+        ambient: ambient.bind(device, v.depth, v.normal),
+        blur_direct: blur.bind(device, &geometry, v.direct_raw, v.blur_scratch, v.direct),
+        blur_indirect: blur.bind(
+            device,
+            &geometry,
+            v.indirect_raw,
+            v.blur_scratch,
+            v.indirect,
+        ),
     }
 }
 

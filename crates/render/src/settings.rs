@@ -67,6 +67,15 @@ impl Lookup {
             Lookup::Map => "map",
         }
     }
+    /// Whether occluded directions read the sample map, on an adapter that
+    /// is (`cpu_adapter`) or is not a CPU rasteriser.
+    pub fn uses_map(self, cpu_adapter: bool) -> bool {
+        match self {
+            Lookup::Map => true,
+            Lookup::Cube => false,
+            Lookup::Auto => cpu_adapter,
+        }
+    }
 }
 
 impl FromStr for Lookup {

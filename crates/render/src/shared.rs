@@ -5,7 +5,8 @@ use wgpu::util::DeviceExt;
 
 use crate::env::EnvironmentGpu;
 use crate::env::sample_map::SampleMap;
-use crate::uniforms::{FrameUniforms, PointLightGpu};
+use crate::samples;
+use crate::uniforms::{self, FrameUniforms, PointLightGpu};
 
 pub fn frame_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
     let all =
@@ -141,5 +142,38 @@ impl FrameBindings {
             lights,
             bind_group,
         }
+    }
+}
+
+/// Group 0 for `env` at N = `samples_per_set`: the environment's sample map
+/// for N and the frame bindings over it, the light buffer sized for `lights`
+/// (their view-space positions are written each frame).
+pub fn frame_group(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    layout: &wgpu::BindGroupLayout,
+    env: &EnvironmentGpu,
+    samples_per_set: u32,
+    lights: &[ssdo_scene::PointLight],
+) -> (SampleMap, FrameBindings) {
+    let sample_map = SampleMap::new(device, queue, env, samples_per_set);
+    let frame = FrameBindings::new(
+        device,
+        layout,
+        env,
+        &sample_map,
+        &samples::sample_sets(samples_per_set),
+        &light_buffer(lights),
+    );
+    (sample_map, frame)
+}
+
+/// Initial contents of the light buffer (positions are rewritten each frame
+/// in view space); never empty, as wgpu refuses empty storage buffers.
+fn light_buffer(lights: &[ssdo_scene::PointLight]) -> Vec<PointLightGpu> {
+    if lights.is_empty() {
+        vec![uniforms::no_light()]
+    } else {
+        uniforms::lights_in_view(lights, glam::Mat4::IDENTITY)
     }
 }
