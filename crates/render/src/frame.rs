@@ -382,7 +382,8 @@ fn bind_passes(
 }
 
 /// What passes 3 to 6 read (the G-buffer and the senders' point light) and
-/// write.
+/// write; the renderer's targets or an embedding application's
+/// ([`crate::embed::SsdoEffect`]).
 pub(crate) struct AmbientViews<'a> {
     pub depth: &'a wgpu::TextureView,
     pub normal: &'a wgpu::TextureView,

@@ -5,10 +5,14 @@
 //! [`frame::Renderer`]: geometry, lighting, SSDO direct, blur, SSDO
 //! indirect, blur, sky, composite. Each pass lives in its own module beside
 //! its `.wgsl`; every parameter is in [`Settings`].
+//!
+//! An application with its own G-buffer runs passes 3 to 6 alone through
+//! [`embed::SsdoEffect`] (`examples/embed.rs`).
 
 pub mod blur;
 pub mod composite;
 pub mod device;
+pub mod embed;
 pub mod env;
 pub mod frame;
 pub mod gbuffer;
@@ -28,6 +32,7 @@ pub mod uniforms;
 pub mod util;
 
 pub use device::{Gpu, GpuError};
+pub use embed::{EffectError, EffectInputs, EffectOutputs, SsdoEffect};
 pub use frame::{FrameError, Renderer};
 pub use headless::Headless;
 pub use recorder::{PassTime, Timing};

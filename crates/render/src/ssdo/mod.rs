@@ -4,7 +4,8 @@
 //! that the tests hold the shaders to.
 //!
 //! Inputs are plain textures, so an application with its own G-buffer can
-//! run these passes: see [`SsdoInputs`] and `examples/embed.rs`.
+//! run these passes: [`crate::embed::SsdoEffect`] wires them with the
+//! environment, sample sets and blur they need (`examples/embed.rs`).
 
 pub mod cpu;
 
