@@ -102,3 +102,33 @@ fn obj_with_a_broken_mtl_is_an_error_naming_the_mtl() {
     );
     assert_one_line_error(load_mesh_file(&path, &default_material()), &mtl);
 }
+
+#[test]
+fn face_indices_beyond_the_elements_are_errors_not_other_elements_data() {
+    let dir = TempDir::new().unwrap();
+    let head = "v 0 0 0\nv 1 0 0\nv 0 0 -1\nvt 0 0\nvt 1 0\nvt 0 1\nvn 0 1 0\n";
+    // Relative and absolute indices within range load.
+    let ok = write(
+        &dir,
+        "ok.obj",
+        format!("{head}f -3/-3/-1 -2/-2/-1 -1/-1/-1\nf 1/1/1 2/2/1 3/3/1\n"),
+    );
+    assert_eq!(load(&ok)[0].mesh.triangle_count(), 2);
+    // An index whose offset overflows in tobj (2^63 / 3 wraps to a small
+    // offset) must not load some other element's data.
+    for (name, face, what) in [
+        (
+            "rel.obj",
+            "f 1/-9223372036854775807 2/2 3/3",
+            "texture coordinate",
+        ),
+        ("abs.obj", "f 1//6148914691236517206 2//1 3//1", "normal"),
+        ("early.obj", "f -4 -2 -1", "vertex"),
+    ] {
+        let path = write(&dir, name, format!("{head}{face}\n"));
+        let msg = load_mesh_file(&path, &Default::default())
+            .unwrap_err()
+            .to_string();
+        assert!(msg.contains(name) && msg.contains(what), "{msg}");
+    }
+}

@@ -21,6 +21,64 @@ use crate::SceneError;
 use crate::limits::MAX_TEXTURE_PIXELS;
 use crate::mesh::{Material, Mesh, Object, Texture};
 
+/// Holds every face index to an element that exists: a relative (negative)
+/// index to one defined before its line, an absolute one to one in the file.
+/// `tobj` turns an index beyond them into an offset that overflows, so it
+/// reads another element's data (or panics where overflow is checked).
+fn check_face_indices(bytes: &[u8]) -> Result<(), String> {
+    const KINDS: [(&str, &str); 3] = [
+        ("v", "vertex"),
+        ("vt", "texture coordinate"),
+        ("vn", "normal"),
+    ];
+    let lines = || {
+        bytes
+            .split(|&b| b == b'\n')
+            .map(|l| std::str::from_utf8(l).unwrap_or(""))
+    };
+    let kind_of = |line: &str| {
+        let first = line.split_whitespace().next()?;
+        KINDS.iter().position(|(k, _)| *k == first)
+    };
+    let mut total = [0i64; 3];
+    for line in lines() {
+        if let Some(k) = kind_of(line) {
+            total[k] += 1;
+        }
+    }
+    let mut before = [0i64; 3];
+    for (number, line) in lines().enumerate() {
+        if let Some(k) = kind_of(line) {
+            before[k] += 1;
+            continue;
+        }
+        let mut words = line.split_whitespace();
+        if !matches!(words.next(), Some("f" | "l")) {
+            continue;
+        }
+        for corner in words {
+            for (k, index) in corner.split('/').take(3).enumerate() {
+                let Ok(x) = index.parse::<i64>() else {
+                    continue;
+                };
+                let (available, which) = if x < 0 {
+                    (before[k], "before it")
+                } else {
+                    (total[k], "in the file")
+                };
+                if x.unsigned_abs() > available as u64 {
+                    return Err(format!(
+                        "line {}: a face refers to {} {x}, but there are {available} {which}",
+                        number + 1,
+                        KINDS[k].1
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 pub(crate) fn load(
     path: &Path,
     bytes: &[u8],
@@ -54,6 +112,7 @@ pub(crate) fn load(
             tobj::LoadError::GenericFailure
         })
     };
+    check_face_indices(bytes).map_err(|e| SceneError::parse(path, e))?;
     let (models, materials) = guard(path, "OBJ parser", || {
         tobj::load_obj_buf(&mut Cursor::new(bytes), &options, load_mtl)
             .map_err(|e| SceneError::parse(path, one_line(format!("not a valid OBJ file: {e}"))))
