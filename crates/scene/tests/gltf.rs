@@ -201,3 +201,20 @@ fn gltf_bad_accessors_and_buffers_are_errors() {
         .to_string();
     assert!(err.contains("nowhere.bin") && !err.contains('\n'), "{err}");
 }
+
+#[test]
+fn a_glb_header_shorter_than_itself_is_an_error() {
+    let dir = TempDir::new().unwrap();
+    let mut glb = b"glTF".to_vec();
+    glb.extend_from_slice(&2u32.to_le_bytes());
+    glb.extend_from_slice(&0u32.to_le_bytes());
+    glb.extend_from_slice(&[0; 32]);
+    let path = write(&dir, "short.glb", glb);
+    let msg = load_mesh_file(&path, &Default::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("short.glb") && msg.contains("length of 0 bytes"),
+        "{msg}"
+    );
+}

@@ -67,6 +67,21 @@ pub(crate) fn load(
 fn parse(path: &Path, bytes: &[u8]) -> Result<Gltf, SceneError> {
     let invalid =
         |e: ::gltf::Error| SceneError::parse(path, one_line(format!("not a valid glTF file: {e}")));
+    // A GLB header's length counts the 12 header bytes; gltf subtracts them
+    // unchecked (wrapping to a huge length, or panicking in checked builds).
+    if let Some(length) = bytes
+        .strip_prefix(b"glTF")
+        .and_then(|rest| rest.get(4..8))
+        .map(|l| u32::from_le_bytes([l[0], l[1], l[2], l[3]]))
+        && length < 12
+    {
+        return Err(SceneError::parse(
+            path,
+            format!(
+                "not a valid GLB file: its header declares a length of {length} bytes, less than the header's 12"
+            ),
+        ));
+    }
     let Gltf { document, blob } = Gltf::from_slice_without_validation(bytes).map_err(invalid)?;
     let json = document.into_json();
     for (m, mesh) in json.meshes.iter().enumerate() {
