@@ -188,6 +188,35 @@ fn two_renders_are_bit_identical() {
     );
 }
 
+/// The reference and `compare` tonemap CPU images with `display_srgb8`;
+/// it must be the composite pass's transform, or errors would be measured
+/// between two display curves.
+#[test]
+fn the_cpu_display_transform_is_the_composite_pass() {
+    let gpu = gpu();
+    let s = ssdo_scene::builtin::default_scene();
+    for exposure in [-1.5, 0.0, 1.0] {
+        let settings = Settings {
+            exposure,
+            ..Settings::default()
+        };
+        let f = render(&gpu, &s, &settings, 96, 64, View::Final);
+        let mut worst = 0;
+        let mut bright = 0;
+        for (i, p) in f.view.iter().enumerate() {
+            let cpu = ssdo_render::composite::display_srgb8(p.to_array(), exposure);
+            let gpu_bytes = &f.display[i * 4..i * 4 + 3];
+            for (a, b) in cpu.iter().zip(gpu_bytes) {
+                worst = worst.max(a.abs_diff(*b));
+            }
+            bright += usize::from(cpu[1] > 128);
+        }
+        // One step of 8-bit rounding between float paths.
+        assert!(worst <= 1, "exposure {exposure}: off by {worst}");
+        assert!(bright > 0, "exposure {exposure}: a test of black pixels");
+    }
+}
+
 #[test]
 fn sky_pixels_show_the_environment_and_geometry_pixels_do_not() {
     let gpu = gpu();
