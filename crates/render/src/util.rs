@@ -83,11 +83,24 @@ pub fn fullscreen_pipeline(
         bind_group_layouts: &[Some(frame_layout), Some(pass_layout)],
         ..Default::default()
     });
+    fullscreen_pipeline_with(device, label, module, entry_point, Some(&layout), targets)
+}
+
+/// [`fullscreen_pipeline`] with any pipeline layout (`None`: derived from
+/// the shader), for passes outside the frame's bind groups.
+pub fn fullscreen_pipeline_with(
+    device: &wgpu::Device,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    entry_point: &str,
+    layout: Option<&wgpu::PipelineLayout>,
+    targets: &[wgpu::TextureFormat],
+) -> wgpu::RenderPipeline {
     let targets: Vec<Option<wgpu::ColorTargetState>> =
         targets.iter().map(|f| Some((*f).into())).collect();
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
-        layout: Some(&layout),
+        layout,
         vertex: wgpu::VertexState {
             module,
             entry_point: Some("fullscreen"),

@@ -25,40 +25,20 @@ impl CompositePass {
             entries: &entries,
         });
         let module = util::shader(device, "composite", include_str!("composite.wgsl"));
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("composite"),
-            bind_group_layouts: &[Some(frame_layout), Some(&layout)],
-            ..Default::default()
-        });
-        let pipeline = |entry: &str, targets: &[Option<wgpu::ColorTargetState>]| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("composite"),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("fullscreen"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: Default::default(),
-                depth_stencil: None,
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some(entry),
-                    compilation_options: Default::default(),
-                    targets,
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+        let pipeline = |entry: &str, targets: &[wgpu::TextureFormat]| {
+            util::fullscreen_pipeline(
+                device,
+                "composite",
+                &module,
+                entry,
+                frame_layout,
+                &layout,
+                targets,
+            )
         };
         CompositePass {
-            display: pipeline("fs_display", &[Some(display_format.into())]),
-            display_hdr: pipeline(
-                "fs_display_hdr",
-                &[Some(display_format.into()), Some(HDR_OUTPUT_FORMAT.into())],
-            ),
+            display: pipeline("fs_display", &[display_format]),
+            display_hdr: pipeline("fs_display_hdr", &[display_format, HDR_OUTPUT_FORMAT]),
             layout,
             display_format,
         }

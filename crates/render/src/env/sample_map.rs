@@ -10,6 +10,7 @@ use bytemuck::{Pod, Zeroable};
 use crate::env::EnvironmentGpu;
 use crate::recorder::Recorder;
 use crate::uniforms::environment_lod;
+use crate::util;
 
 /// Texels along each side of the map.
 pub const MAP_SIZE: u32 = 64;
@@ -59,27 +60,14 @@ impl SampleMap {
             label: Some("environment sample map"),
             source: wgpu::ShaderSource::Wgsl(include_str!("sample_map.wgsl").into()),
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("environment sample map"),
-            layout: None,
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("fullscreen"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("main"),
-                compilation_options: Default::default(),
-                targets: &[Some(MAP_FORMAT.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline = util::fullscreen_pipeline_with(
+            device,
+            "environment sample map",
+            &module,
+            "main",
+            None,
+            &[MAP_FORMAT],
+        );
         let params = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("environment sample map"),
             size: std::mem::size_of::<Params>() as u64,
