@@ -37,6 +37,13 @@ pub struct ParamArgs {
     /// Samples per pixel N (1 to 256).
     #[arg(long)]
     pub samples: Option<u32>,
+    #[command(flatten)]
+    pub tuning: TuningArgs,
+}
+
+/// The parameters `bench` takes as they are (it sweeps method and N).
+#[derive(Args, Debug, Clone, Default)]
+pub struct TuningArgs {
     /// Sampling radius r in world units.
     #[arg(long)]
     pub radius: Option<f32>,
@@ -74,13 +81,13 @@ pub fn resolve_settings(scene: &Scene, p: &ParamArgs) -> Result<Settings> {
     if let Some(n) = p.samples {
         set("samples", n.to_string())?;
     }
-    if let Some(r) = p.radius {
+    if let Some(r) = p.tuning.radius {
         set("radius", r.to_string())?;
     }
-    if let Some(b) = p.bounce {
+    if let Some(b) = p.tuning.bounce {
         set("bounce", b.to_string())?;
     }
-    for pair in &p.set {
+    for pair in &p.tuning.set {
         s.set_pair(pair)
             .map_err(anyhow::Error::msg)
             .context("--set")?;

@@ -13,7 +13,7 @@ use plotters::prelude::*;
 use serde::Serialize;
 use ssdo_render::{Gpu, Headless, Method, Settings, Timing, View};
 
-use crate::args::{self, ParamArgs, SceneArgs};
+use crate::args::{self, ParamArgs, SceneArgs, TuningArgs};
 use crate::output;
 
 #[derive(Args, Debug)]
@@ -45,16 +45,9 @@ pub struct BenchArgs {
     /// Draw the results as a PNG chart.
     #[arg(long)]
     pub chart: Option<PathBuf>,
-    /// Sampling radius r in world units.
-    #[arg(long)]
-    pub radius: Option<f32>,
-    /// Strength of the one-bounce indirect light.
-    #[arg(long)]
-    pub bounce: Option<f32>,
-    /// Set any other parameter by name, e.g. --set bias=0.05 (repeatable;
-    /// the method and sample count are swept).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+    /// Other parameters (the method and sample count are swept).
+    #[command(flatten)]
+    pub params: TuningArgs,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -135,9 +128,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
     }
     let scene = args::load_scene(&a.scene)?;
     let params = ParamArgs {
-        radius: a.radius,
-        bounce: a.bounce,
-        set: a.set.clone(),
+        tuning: a.params.clone(),
         ..ParamArgs::default()
     };
     let base = args::resolve_settings(&scene, &params)?;

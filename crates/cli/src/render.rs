@@ -110,7 +110,7 @@ fn render_figure(
     for &method in methods {
         let settings = Settings {
             method,
-            ..settings.clone()
+            ..*settings
         };
         let mut frame = Headless::new(&gpu, scene, &settings, a.size.width, a.size.height)?;
         let mut row = Vec::with_capacity(views.len());
