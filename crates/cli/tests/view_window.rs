@@ -288,3 +288,33 @@ fn bad_input_is_one_line_and_a_failure_before_any_window() {
     }
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
 }
+
+#[test]
+fn a_lost_device_ends_the_run_with_one_line_and_no_screenshot() {
+    if !has_display() {
+        return;
+    }
+    let dir = temp_dir("lost");
+    let out = ssdo(
+        &[
+            "view",
+            "--width",
+            "160",
+            "--height",
+            "120",
+            "--frames",
+            "8",
+            "--test-lose-device",
+            "3",
+            "--screenshot",
+            "never.png",
+        ],
+        &dir,
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "a lost device is a failure");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let last = stderr.lines().last().unwrap_or("");
+    assert!(last.contains("GPU device was lost"), "{stderr}");
+    assert!(!dir.join("never.png").exists());
+}

@@ -49,6 +49,8 @@ pub struct Options {
     pub drops: Vec<PathBuf>,
     /// Scene file to save after the last frame of a scripted run.
     pub save_scene: Option<PathBuf>,
+    /// Redraw tick at which to destroy the device (testing device loss).
+    pub lose_device_at: Option<u32>,
 }
 
 /// A scripted resize: at redraw tick `tick`, make the window `width` x
@@ -281,6 +283,7 @@ struct Viewer {
     drops: Vec<PathBuf>,
     save_at_exit: Option<PathBuf>,
     screenshot_counter: u32,
+    lose_device_at: Option<u32>,
 
     /// A device loss or GPU error reported by wgpu's callbacks.
     fatal: Arc<Mutex<Option<String>>>,
@@ -484,6 +487,7 @@ impl Viewer {
             drops: o.drops,
             save_at_exit: o.save_scene,
             screenshot_counter: 0,
+            lose_device_at: o.lose_device_at,
             fatal,
             exit: None,
         })
@@ -1031,6 +1035,9 @@ impl Viewer {
     fn redraw(&mut self) {
         self.ticks += 1;
         self.apply_script();
+        if self.lose_device_at == Some(self.ticks) {
+            self.gpu.device.destroy();
+        }
         // Scripted drops go one at a time: each waits for the last load.
         if self.loader.is_none() && !self.drops.is_empty() {
             let path = self.drops.remove(0);
@@ -1103,9 +1110,16 @@ impl Viewer {
                 return;
             }
             wgpu::CurrentSurfaceTexture::Validation => {
-                self.exit = Some(Err(anyhow!(
-                    "the window's surface could not be acquired (validation error)"
-                )));
+                // A lost device shows first as a surface that cannot be
+                // acquired; polling delivers the loss, the better message.
+                let _ = self.gpu.device.poll(wgpu::PollType::Poll);
+                let lost = self.fatal.lock().unwrap().take();
+                self.exit = Some(Err(match lost {
+                    Some(reason) => anyhow!(reason),
+                    None => {
+                        anyhow!("the window's surface could not be acquired (validation error)")
+                    }
+                }));
                 return;
             }
         };

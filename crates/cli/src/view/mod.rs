@@ -66,6 +66,10 @@ pub struct ViewArgs {
     /// (repeatable). With --frames the run waits for the loads.
     #[arg(long, hide = true, value_name = "PATH")]
     pub test_drop: Vec<PathBuf>,
+    /// Testing aid: destroys the GPU device at redraw tick TICK, as a
+    /// driver reset or a removed GPU would.
+    #[arg(long, hide = true, value_name = "TICK")]
+    pub test_lose_device: Option<u32>,
 }
 
 pub fn run(a: ViewArgs) -> Result<()> {
@@ -118,5 +122,6 @@ pub fn run(a: ViewArgs) -> Result<()> {
         resize_script: script,
         drops: a.test_drop,
         save_scene: a.save_scene,
+        lose_device_at: a.test_lose_device,
     })
 }
