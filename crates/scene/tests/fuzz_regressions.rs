@@ -84,10 +84,19 @@ fn mesh_ok(objects: Vec<ssdo_scene::Object>) {
 
 #[test]
 fn the_inputs_are_there() {
-    let all: usize = ["scene_file", "obj", "ply", "gltf", "off", "hdr", "exr", "cube_faces"]
-        .iter()
-        .map(|t| inputs(t).len())
-        .sum();
+    let all: usize = [
+        "scene_file",
+        "obj",
+        "ply",
+        "gltf",
+        "off",
+        "hdr",
+        "exr",
+        "cube_faces",
+    ]
+    .iter()
+    .map(|t| inputs(t).len())
+    .sum();
     assert!(all > 0, "no regression inputs found");
 }
 

@@ -452,7 +452,10 @@ mod tests {
         let msg = decode_texture(p, &jpeg, MAX_IMAGE_PIXELS)
             .unwrap_err()
             .to_string();
-        assert!(msg.contains("4000x4000") && msg.contains("can hold"), "{msg}");
+        assert!(
+            msg.contains("4000x4000") && msg.contains("can hold"),
+            "{msg}"
+        );
         // The same file at its real size decodes.
         assert!(most_pixels_in(ImageFormat::Jpeg, jpeg.len()) >= 256);
     }
