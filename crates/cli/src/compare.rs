@@ -397,7 +397,7 @@ fn write_images(dir: &Path, settings: &Settings, cmp: &Comparison) -> Result<()>
     output::write_png(&dir.join("grid.png"), g.width(), g.height(), g.as_raw())
 }
 
-fn default_cache_dir() -> PathBuf {
+pub fn default_cache_dir() -> PathBuf {
     if let Some(x) = std::env::var_os("XDG_CACHE_HOME") {
         return PathBuf::from(x).join("ssdo");
     }

@@ -7,6 +7,7 @@ mod figure;
 mod output;
 mod reference;
 mod render;
+mod tune;
 mod view;
 
 use std::process::ExitCode;
@@ -36,6 +37,9 @@ enum Command {
     Compare(compare::CompareArgs),
     /// Time every pass over sizes, sample counts and methods.
     Bench(bench::BenchArgs),
+    /// Search the SSDO defaults against the reference (docs/quality.md).
+    #[command(hide = true)]
+    Tune(tune::TuneArgs),
 }
 
 fn main() -> ExitCode {
@@ -46,6 +50,7 @@ fn main() -> ExitCode {
         Command::Reference(a) => reference::run(a),
         Command::Compare(a) => compare::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Tune(a) => tune::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

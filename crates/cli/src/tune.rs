@@ -1,0 +1,533 @@
+//! `ssdo tune` (hidden): the search that chose the defaults of `bias`,
+//! `thickness`, `bounce`, `distance_clamp` and `radius`, repeatable
+//! (docs/quality.md records its run).
+//!
+//! The objective is the mean over the scenes of the FLIP error of SSDO's
+//! ambient light (`direct` + `indirect`) against the reference's, on the
+//! pixels that hold geometry in both. Point lights are left out on purpose:
+//! the rasteriser has no shadows and no parameter changes that.
+//!
+//! Three stages, each a coordinate search: one parameter at a time, every
+//! candidate value is tried with the others held. A value replaces the one
+//! held only if it lowers the objective by more than `--margin` (a fraction
+//! of it) and raises no scene's error by more than that fraction: better
+//! across the scenes, not a trade of one scene for another. Of such values
+//! the lowest objective wins; with none, the held value stays.
+//! 1. `near`: against the reference with near visibility at the starting
+//!    radius (only hits within r: what screen space can see; the defaults
+//!    unless `--set radius=...`), bias, thickness, bounce and
+//!    distance clamp, for `--rounds` rounds or until a round changes
+//!    nothing. This isolates the screen-space approximation.
+//! 2. `full`: against the reference with full visibility (any hit, what a
+//!    path tracer shows), the radius. A near reference cannot choose r,
+//!    since it changes with r. The stage-1 lengths are fractions of r, so
+//!    they carry over.
+//! 3. `near-r`: if the radius changed, one more round of stage 1 against
+//!    near visibility at the new radius, to check that its winners still
+//!    hold there.
+//!
+//! Before stage 1 the objective at the starting values is also measured
+//! against references with another seed: the difference is how much of a
+//! change reference noise alone makes, which the margin should exceed.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use serde::Serialize;
+use ssdo_reference::{ReferenceImage, Visibility};
+use ssdo_render::{Gpu, Headless, Method, Settings, Timing, View};
+use ssdo_scene::Scene;
+
+use crate::args::{self, SceneArgs};
+use crate::compare;
+use crate::output;
+use crate::reference;
+
+#[derive(Args, Debug)]
+pub struct TuneArgs {
+    /// Scenes to tune over (files or built-in names).
+    #[arg(default_values_t = [
+        "default".to_string(),
+        "cornell".to_string(),
+        "assets/scenes/dragon.toml".to_string(),
+    ])]
+    pub scenes: Vec<String>,
+    /// Image width in pixels.
+    #[arg(long, default_value_t = 256)]
+    pub width: u32,
+    /// Image height in pixels.
+    #[arg(long, default_value_t = 192)]
+    pub height: u32,
+    /// Reference samples per pixel.
+    #[arg(long, default_value_t = 1024)]
+    pub spp: u32,
+    /// Rounds of the stage-1 coordinate search (it stops early when a round
+    /// changes nothing).
+    #[arg(long, default_value_t = 3)]
+    pub rounds: u32,
+    /// A value is taken only if it lowers the objective by more than this
+    /// fraction and raises no scene's error by more.
+    #[arg(long, default_value_t = 0.01)]
+    pub margin: f32,
+    /// Folder of cached references (as for compare).
+    #[arg(long)]
+    pub cache_dir: Option<PathBuf>,
+    /// Where to write every evaluation as JSON.
+    #[arg(long, default_value = "tune.json")]
+    pub json: PathBuf,
+    /// Where to write the tables of the search as Markdown.
+    #[arg(long)]
+    pub markdown: Option<PathBuf>,
+    /// Start from these values instead of the defaults, e.g. --set
+    /// radius=0.5 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub start: Vec<String>,
+}
+
+/// The parameters stages 1 and 3 move, with their candidates.
+const CANDIDATES: [(&str, &[f32]); 4] = [
+    ("bias", &[0.0, 0.0025, 0.005, 0.01, 0.02, 0.04]),
+    ("thickness", &[0.25, 0.5, 1.0, 2.0, 4.0, 8.0]),
+    ("bounce", &[0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0]),
+    ("distance_clamp", &[0.05, 0.1, 0.2, 0.3, 0.5, 1.0]),
+];
+const RADII: (&str, &[f32]) = ("radius", &[0.25, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0]);
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+struct Params {
+    bias: f32,
+    thickness: f32,
+    bounce: f32,
+    distance_clamp: f32,
+    radius: f32,
+}
+
+impl Params {
+    fn of(s: &Settings) -> Params {
+        Params {
+            bias: s.bias,
+            thickness: s.thickness,
+            bounce: s.bounce,
+            distance_clamp: s.distance_clamp,
+            radius: s.radius,
+        }
+    }
+    fn get(&self, key: &str) -> f32 {
+        match key {
+            "bias" => self.bias,
+            "thickness" => self.thickness,
+            "bounce" => self.bounce,
+            "distance_clamp" => self.distance_clamp,
+            _ => self.radius,
+        }
+    }
+    fn with(mut self, key: &str, v: f32) -> Params {
+        match key {
+            "bias" => self.bias = v,
+            "thickness" => self.thickness = v,
+            "bounce" => self.bounce = v,
+            "distance_clamp" => self.distance_clamp = v,
+            _ => self.radius = v,
+        }
+        self
+    }
+    fn apply(&self, s: &Settings) -> Settings {
+        Settings {
+            bias: self.bias,
+            thickness: self.thickness,
+            bounce: self.bounce,
+            distance_clamp: self.distance_clamp,
+            radius: self.radius,
+            method: Method::Ssdo,
+            ..*s
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize)]
+struct SceneScore {
+    scene: String,
+    flip_ambient: f32,
+    rel_mae_ambient: f32,
+    flip_final: f32,
+}
+
+#[derive(Debug, Clone, Serialize)]
+struct Evaluation {
+    stage: String,
+    params: Params,
+    /// Mean over the scenes of FLIP(direct + indirect): the objective.
+    objective: f32,
+    rel_mae_ambient: f32,
+    flip_final: f32,
+    scenes: Vec<SceneScore>,
+}
+
+/// One parameter's sweep: every value tried, which one was held, which
+/// one won.
+#[derive(Debug, Clone, Serialize)]
+struct Sweep {
+    stage: String,
+    key: String,
+    held: f32,
+    taken: f32,
+    tried: Vec<Evaluation>,
+}
+
+/// One scene, its renderer and the reference of the current stage.
+struct Case {
+    scene: Scene,
+    base: Settings,
+    frame: Headless,
+    gpu_geometry: Vec<bool>,
+    reference: Option<ReferenceImage>,
+    mask: Vec<bool>,
+    ambient: Vec<[f32; 3]>,
+}
+
+fn read_rgb(frame: &Headless, gpu: &Gpu) -> Vec<[f32; 3]> {
+    frame
+        .read_hdr(gpu)
+        .iter()
+        .map(|p| [p[0], p[1], p[2]])
+        .collect()
+}
+
+fn add(a: &[[f32; 3]], b: &[[f32; 3]]) -> Vec<[f32; 3]> {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| std::array::from_fn(|c| x[c] + y[c]))
+        .collect()
+}
+
+impl Case {
+    fn new(gpu: &Gpu, scene: Scene, base: Settings, w: u32, h: u32) -> Result<Case> {
+        let mut frame = Headless::new(gpu, &scene, &base, w, h)?;
+        frame.render(gpu, &scene.camera, View::Depth, Timing::Off);
+        let gpu_geometry =
+            ssdo_render::readback::read_depth(gpu, &frame.renderer.targets().gbuffer.depth.texture)
+                .iter()
+                .map(|d| *d != ssdo_render::uniforms::CLEAR_DEPTH)
+                .collect();
+        Ok(Case {
+            scene,
+            base,
+            frame,
+            gpu_geometry,
+            reference: None,
+            mask: vec![],
+            ambient: vec![],
+        })
+    }
+
+    fn set_reference(&mut self, reference: ReferenceImage) {
+        self.ambient = add(&reference.direct, &reference.indirect);
+        // Geometry in both images (the primary hits can differ at a
+        // silhouette's edge).
+        self.mask = self
+            .gpu_geometry
+            .iter()
+            .zip(&reference.geometry)
+            .map(|(a, b)| *a && *b)
+            .collect();
+        self.reference = Some(reference);
+    }
+
+    fn score(&mut self, gpu: &Gpu, p: &Params) -> SceneScore {
+        let s = p.apply(&self.base);
+        self.frame.renderer.set_settings(gpu, &s);
+        let cam = self.scene.camera;
+        let mut term = |view| {
+            self.frame.render(gpu, &cam, view, Timing::Off);
+            read_rgb(&self.frame, gpu)
+        };
+        let direct = term(View::Direct);
+        let indirect = term(View::Indirect);
+        let final_ = term(View::Final);
+        let ambient = add(&direct, &indirect);
+        let r = self.reference.as_ref().expect("a reference is set");
+        let (w, h) = (r.width, r.height);
+        let a = compare::metrics(&self.ambient, &ambient, &self.mask, w, h, s.exposure);
+        let f = compare::metrics(&r.final_, &final_, &self.mask, w, h, s.exposure);
+        SceneScore {
+            scene: self.scene.name.clone(),
+            flip_ambient: a.flip_mean,
+            rel_mae_ambient: a.rel_mae,
+            flip_final: f.flip_mean,
+        }
+    }
+}
+
+struct Search<'a> {
+    gpu: &'a Gpu,
+    cases: Vec<Case>,
+    margin: f32,
+    evaluations: Vec<Evaluation>,
+    sweeps: Vec<Sweep>,
+}
+
+impl Search<'_> {
+    fn evaluate(&mut self, stage: &str, p: Params) -> Evaluation {
+        let gpu = self.gpu;
+        let scenes: Vec<SceneScore> = self.cases.iter_mut().map(|c| c.score(gpu, &p)).collect();
+        let mean =
+            |f: fn(&SceneScore) -> f32| scenes.iter().map(f).sum::<f32>() / scenes.len() as f32;
+        let e = Evaluation {
+            stage: stage.to_string(),
+            params: p,
+            objective: mean(|s| s.flip_ambient),
+            rel_mae_ambient: mean(|s| s.rel_mae_ambient),
+            flip_final: mean(|s| s.flip_final),
+            scenes,
+        };
+        let per_scene: Vec<String> = e
+            .scenes
+            .iter()
+            .map(|s| format!("{} {:.4}", s.scene, s.flip_ambient))
+            .collect();
+        println!(
+            "{stage:<6} bias {:<6} thickness {:<4} bounce {:<4} clamp {:<4} radius {:<4} | FLIP {:.4} relMAE {:.4} final {:.4} | {}",
+            p.bias,
+            p.thickness,
+            p.bounce,
+            p.distance_clamp,
+            p.radius,
+            e.objective,
+            e.rel_mae_ambient,
+            e.flip_final,
+            per_scene.join(", ")
+        );
+        self.evaluations.push(e.clone());
+        e
+    }
+
+    /// Sweeps one parameter from `held`; returns the parameters after it.
+    fn sweep(&mut self, stage: &str, held: Params, key: &str, values: &[f32]) -> Params {
+        let mut tried = Vec::new();
+        for &v in values {
+            tried.push(self.evaluate(stage, held.with(key, v)));
+        }
+        let current = held.get(key);
+        let held_eval = match tried.iter().find(|e| e.params.get(key) == current) {
+            Some(e) => e.clone(),
+            None => self.evaluate(stage, held),
+        };
+        // Better by more than the margin on the mean, and worse by no more
+        // than the margin on any one scene.
+        let m = self.margin;
+        let taken = tried
+            .iter()
+            .filter(|e| {
+                e.objective < held_eval.objective * (1.0 - m)
+                    && e.scenes
+                        .iter()
+                        .zip(&held_eval.scenes)
+                        .all(|(x, h)| x.flip_ambient <= h.flip_ambient * (1.0 + m))
+            })
+            .min_by(|a, b| a.objective.total_cmp(&b.objective))
+            .map_or(current, |e| e.params.get(key));
+        println!("{stage}: {key} held {current}, taken {taken}");
+        self.sweeps.push(Sweep {
+            stage: stage.to_string(),
+            key: key.to_string(),
+            held: current,
+            taken,
+            tried,
+        });
+        held.with(key, taken)
+    }
+
+    fn rounds(&mut self, stage: &str, start: Params, rounds: u32) -> Params {
+        let mut p = start;
+        for round in 0..rounds {
+            let before = p;
+            for (key, values) in CANDIDATES {
+                p = self.sweep(stage, p, key, values);
+            }
+            println!("{stage} round {}: {p:?}", round + 1);
+            if p == before {
+                break;
+            }
+        }
+        p
+    }
+
+    fn set_references(
+        &mut self,
+        cache_dir: &std::path::Path,
+        a: &TuneArgs,
+        visibility: Visibility,
+        radius: f32,
+        seed: u64,
+    ) -> Result<()> {
+        // Full visibility does not depend on the radius: one cache entry.
+        let radius = match visibility {
+            Visibility::Full => ssdo_reference::ReferenceSettings::default().radius,
+            Visibility::Near => radius,
+        };
+        for c in self.cases.iter_mut() {
+            let s = Settings { radius, ..c.base };
+            let rs = reference::reference_settings(&s, a.width, a.height, a.spp, visibility, seed);
+            let r = compare::cached_reference(&c.scene, &rs, cache_dir)?;
+            c.set_reference(r);
+        }
+        Ok(())
+    }
+}
+
+fn scene_header(e: &Evaluation) -> (String, String) {
+    let names: Vec<&str> = e.scenes.iter().map(|s| s.scene.as_str()).collect();
+    (
+        names.join(" | "),
+        names.iter().map(|_| "---:").collect::<Vec<_>>().join("|"),
+    )
+}
+
+fn markdown(sweeps: &[Sweep], noise: &[(String, f32)]) -> String {
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "Objective: mean over the scenes of FLIP(direct + indirect). Noise: the objective at the starting values against references of another seed differs by {}.\n",
+        noise
+            .iter()
+            .map(|(k, v)| format!("{v:.4} ({k})"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    for s in sweeps {
+        let (names, align) = scene_header(&s.tried[0]);
+        let _ = writeln!(
+            md,
+            "**{} `{}`** (held {}, taken {})\n\n| {} | mean FLIP | rel MAE | FLIP final | {names} |\n|---:|---:|---:|---:|{align}|",
+            s.stage, s.key, s.held, s.taken, s.key
+        );
+        for e in &s.tried {
+            let v = e.params.get(&s.key);
+            let mark = if v == s.taken { " **←**" } else { "" };
+            let per: Vec<String> = e
+                .scenes
+                .iter()
+                .map(|x| format!("{:.4}", x.flip_ambient))
+                .collect();
+            let _ = writeln!(
+                md,
+                "| {v}{mark} | {:.4} | {:.4} | {:.4} | {} |",
+                e.objective,
+                e.rel_mae_ambient,
+                e.flip_final,
+                per.join(" | ")
+            );
+        }
+        md.push('\n');
+    }
+    md
+}
+
+pub fn run(a: TuneArgs) -> Result<()> {
+    let start = Instant::now();
+    let gpu = Gpu::headless()?;
+    ssdo_render::frame::check_size(&gpu.device, a.width, a.height)?;
+    let cache_dir = a
+        .cache_dir
+        .clone()
+        .unwrap_or_else(compare::default_cache_dir);
+    let defaults = Settings::default();
+    let mut cases = Vec::new();
+    for name in &a.scenes {
+        let scene = args::load_scene(&SceneArgs {
+            scene: name.clone(),
+            env: None,
+        })
+        .with_context(|| {
+            format!("scene '{name}' (the dragon scene needs scripts/fetch-assets.sh first)")
+        })?;
+        let base = Settings::for_scene(&scene).map_err(anyhow::Error::msg)?;
+        if Params::of(&base) != Params::of(&defaults) {
+            bail!("scene '{name}' sets tuned parameters itself; tune on scenes that do not");
+        }
+        cases.push(Case::new(&gpu, scene, base, a.width, a.height)?);
+    }
+    let mut search = Search {
+        gpu: &gpu,
+        cases,
+        margin: a.margin,
+        evaluations: vec![],
+        sweeps: vec![],
+    };
+    let mut start_settings = defaults;
+    for pair in &a.start {
+        start_settings
+            .set_pair(pair)
+            .map_err(anyhow::Error::msg)
+            .context("--set")?;
+    }
+    let start_params = Params::of(&start_settings);
+    let r0 = start_params.radius;
+
+    // Reference noise: the starting values against a second seed.
+    let mut noise = Vec::new();
+    for visibility in [Visibility::Near, Visibility::Full] {
+        search.set_references(&cache_dir, &a, visibility, r0, 2)?;
+        let other = search.evaluate("seed-2", start_params).objective;
+        search.set_references(&cache_dir, &a, visibility, r0, 1)?;
+        let this = search.evaluate("seed-1", start_params).objective;
+        noise.push((visibility.to_string(), (other - this).abs()));
+    }
+
+    // Stage 1.
+    search.set_references(&cache_dir, &a, Visibility::Near, r0, 1)?;
+    let near = search.rounds("near", start_params, a.rounds);
+
+    // Stage 2.
+    search.set_references(&cache_dir, &a, Visibility::Full, r0, 1)?;
+    let full = search.sweep("full", near, RADII.0, RADII.1);
+
+    // Stage 3.
+    let winner = if full.radius != near.radius {
+        search.set_references(&cache_dir, &a, Visibility::Near, full.radius, 1)?;
+        search.rounds("near-r", full, 1)
+    } else {
+        full
+    };
+
+    #[derive(Serialize)]
+    struct Out<'a> {
+        scenes: &'a [String],
+        size: [u32; 2],
+        spp: u32,
+        margin: f32,
+        reference_noise: &'a [(String, f32)],
+        start: Params,
+        winner: Params,
+        sweeps: &'a [Sweep],
+        evaluations: &'a [Evaluation],
+    }
+    let out = Out {
+        scenes: &a.scenes,
+        size: [a.width, a.height],
+        spp: a.spp,
+        margin: a.margin,
+        reference_noise: &noise,
+        start: start_params,
+        winner,
+        sweeps: &search.sweeps,
+        evaluations: &search.evaluations,
+    };
+    let json = serde_json::to_string_pretty(&out)?;
+    output::write_atomically(&a.json, |tmp| Ok(std::fs::write(tmp, json.as_bytes())?))?;
+    if let Some(path) = &a.markdown {
+        let md = markdown(&search.sweeps, &noise);
+        output::write_atomically(path, |tmp| Ok(std::fs::write(tmp, md.as_bytes())?))?;
+    }
+    println!("start:  {start_params:?}\nwinner: {winner:?}");
+    eprintln!(
+        "{} evaluations, wrote {} in {:.1} s",
+        search.evaluations.len(),
+        a.json.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
