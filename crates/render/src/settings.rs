@@ -175,8 +175,9 @@ pub struct Settings {
     pub method: Method,
     /// Samples per pixel N, in [1, 256]. Default 16.
     pub samples: u32,
-    /// Sampling radius r, world units, > 0. Default 0.5 (built-in scenes and
-    /// framed meshes are a few units across).
+    /// Sampling radius r, world units, > 0. Default 0.7 (built-in scenes and
+    /// framed meshes are a few units across; chosen against the reference,
+    /// docs/quality.md).
     pub radius: f32,
     /// Bias of the occlusion test, × radius, in [0, 1]. A sample starts to
     /// occlude when it lies more than this behind the visible surface and
@@ -223,7 +224,7 @@ impl Default for Settings {
         Settings {
             method: Method::Ssdo,
             samples: 16,
-            radius: 0.5,
+            radius: 0.7,
             bias: 0.005,
             thickness: 1.0,
             bounce: 1.0,
