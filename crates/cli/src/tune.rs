@@ -393,7 +393,7 @@ fn markdown(sweeps: &[Sweep], noise: &[(String, f32)]) -> String {
         "Objective: mean over the scenes of FLIP(direct + indirect). Noise: the objective at the starting values against references of another seed differs by {}.\n",
         noise
             .iter()
-            .map(|(k, v)| format!("{v:.4} ({k})"))
+            .map(|(k, v)| format!("{v:.1e} ({k})"))
             .collect::<Vec<_>>()
             .join(", ")
     );
