@@ -345,7 +345,8 @@ fn draw_chart(path: &std::path::Path, rows: &[BenchRow], adapter: &str) -> Resul
         .iter()
         .map(|(_, p)| p.iter().map(|(_, v)| v).sum::<f64>())
         .fold(0.0, f64::max)
-        * 1.1;
+        // Headroom above the tallest bar for the legend.
+        * 1.7;
     let (w, h) = (1200u32, 700u32);
     let mut buffer = vec![0u8; (w * h * 3) as usize];
     {
@@ -369,7 +370,12 @@ fn draw_chart(path: &std::path::Path, rows: &[BenchRow], adapter: &str) -> Resul
             .x_label_formatter(&|x| {
                 let i = x.floor() as usize;
                 if (x - i as f64 - 0.5).abs() < 0.26 {
-                    labels.get(i).cloned().unwrap_or_default()
+                    // Plotters centres a rotated label on its tick, half of
+                    // it behind the plot: trailing spaces (about half a
+                    // character wide) push the words below the axis.
+                    let label = labels.get(i).cloned().unwrap_or_default();
+                    let pad = " ".repeat(2 * label.chars().count() + 2);
+                    format!("{label}{pad}")
                 } else {
                     String::new()
                 }
@@ -377,7 +383,7 @@ fn draw_chart(path: &std::path::Path, rows: &[BenchRow], adapter: &str) -> Resul
             .x_label_style(
                 ("sans-serif", 13)
                     .into_font()
-                    .transform(FontTransform::Rotate90),
+                    .transform(FontTransform::Rotate270),
             )
             .y_desc("ms")
             .draw()
@@ -413,7 +419,7 @@ fn draw_chart(path: &std::path::Path, rows: &[BenchRow], adapter: &str) -> Resul
             .configure_series_labels()
             .background_style(WHITE.mix(0.9))
             .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
+            .position(SeriesLabelPosition::UpperRight)
             .label_font(("sans-serif", 14))
             .draw()
             .map_err(|e| anyhow::anyhow!("{e}"))?;
