@@ -106,13 +106,16 @@ fn render_figure(
     start: Instant,
 ) -> Result<()> {
     let gpu = Gpu::headless()?;
+    // One frame for every row: scene, environment and pipelines are made
+    // once, and each method is a change of settings.
+    let mut frame = Headless::new(&gpu, scene, settings, a.size.width, a.size.height)?;
     let mut rows = Vec::with_capacity(methods.len());
     for &method in methods {
         let settings = Settings {
             method,
             ..*settings
         };
-        let mut frame = Headless::new(&gpu, scene, &settings, a.size.width, a.size.height)?;
+        frame.renderer.set_settings(&gpu, &settings);
         let mut row = Vec::with_capacity(views.len());
         for &view in views {
             frame.render(&gpu, &scene.camera, view, Timing::Off);
