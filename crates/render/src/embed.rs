@@ -16,7 +16,7 @@ use crate::env::EnvironmentGpu;
 use crate::env::sample_map::SampleMap;
 use crate::frame::{self, AmbientBindings, AmbientViews, FrameError};
 use crate::recorder::{Recorder, Timing};
-use crate::settings::{MAX_SAMPLES, Method, Settings, View};
+use crate::settings::{Lookup, MAX_SAMPLES, Method, Settings, View};
 use crate::shared::{self, FrameBindings};
 use crate::ssao::AmbientPasses;
 use crate::ssdo::SsdoPasses;
@@ -359,9 +359,9 @@ impl SsdoEffect {
         }
     }
 
-    /// Whether occluded directions read the sample map rather than the cube.
-    pub fn map_lookup(&self) -> bool {
-        self.settings.lookup.uses_map(self.cpu_adapter)
+    /// How occluded directions read the environment on this adapter.
+    pub fn lookup(&self) -> Lookup {
+        self.settings.lookup.resolve(self.cpu_adapter)
     }
 
     /// The uniforms a frame seen by `camera` gets (those of
@@ -376,7 +376,7 @@ impl SsdoEffect {
             // lighting and composite passes, which the effect does not run.
             view: View::Direct,
             irradiance: &self.env.irradiance,
-            map_lookup: self.map_lookup(),
+            lookup: self.lookup(),
             env_face_size: self.env.face_size,
             env_mip_levels: self.env.mip_levels,
             light_count: 0,
@@ -392,10 +392,11 @@ impl SsdoEffect {
         match s.method {
             Method::Ssdo => {
                 // 3 SSDO direct: G-buffer, environment → direct-raw
-                if self.map_lookup() {
+                if self.lookup() == Lookup::Map {
                     self.sample_map.record(rec, "ssdo-direct");
                 }
-                self.ssdo.record_direct(rec, f, &b.ssdo, &t.direct_raw.view);
+                self.ssdo
+                    .record_direct(rec, f, &b.ssdo, self.lookup(), &t.direct_raw.view);
                 // 4 blur direct: direct-raw, G-buffer → direct
                 self.blur
                     .record(rec, "blur-direct", f, &b.blur_direct, s.blur);

@@ -13,7 +13,7 @@ use crate::gbuffer::GeometryPass;
 use crate::lighting::LightingPass;
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::scene_gpu::{self, SceneGpu};
-use crate::settings::{Method, Settings, View};
+use crate::settings::{Lookup, Method, Settings, View};
 use crate::shared::{self, FrameBindings};
 use crate::sky::SkyPass;
 use crate::ssao::AmbientPasses;
@@ -245,9 +245,9 @@ impl Renderer {
         }
     }
 
-    /// Whether occluded directions read the sample map rather than the cube.
-    pub fn map_lookup(&self) -> bool {
-        self.settings.lookup.uses_map(self.cpu_adapter)
+    /// How occluded directions read the environment on this adapter.
+    pub fn lookup(&self) -> Lookup {
+        self.settings.lookup.resolve(self.cpu_adapter)
     }
 
     /// The uniforms a frame seen by `camera` gets (for CPU ports of passes).
@@ -264,7 +264,7 @@ impl Renderer {
             settings: &self.settings,
             view,
             irradiance: &self.env.irradiance,
-            map_lookup: self.map_lookup(),
+            lookup: self.lookup(),
             env_face_size: self.env.face_size,
             env_mip_levels: self.env.mip_levels,
             light_count: self.lights.len() as u32,
@@ -294,10 +294,11 @@ impl Renderer {
         match s.method {
             Method::Ssdo => {
                 // 3 SSDO direct: G-buffer, environment → direct-raw
-                if self.map_lookup() {
+                if self.lookup() == Lookup::Map {
                     self.sample_map.record(rec, "ssdo-direct");
                 }
-                self.ssdo.record_direct(rec, f, &b.ssdo, &t.direct_raw.view);
+                self.ssdo
+                    .record_direct(rec, f, &b.ssdo, self.lookup(), &t.direct_raw.view);
                 // 4 blur direct: direct-raw, G-buffer → direct
                 self.blur
                     .record(rec, "blur-direct", f, &b.blur_direct, s.blur);

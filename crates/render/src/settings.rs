@@ -47,8 +47,8 @@ impl fmt::Display for Method {
 /// How SSDO reads the environment radiance of an occluded direction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Lookup {
-    /// `cube` on GPUs, `map` on CPU rasterisers (lavapipe), where a filtered
-    /// cube-map read costs several times a plain texel read.
+    /// `cube` on GPUs, `sh` on CPU rasterisers (lavapipe), where every
+    /// per-sample texture read costs about as much as a whole SSAO sample.
     Auto,
     /// The prefiltered cube-map level whose texel solid angle is 2π/N,
     /// filtered (trilinear, seamless) at each lookup.
@@ -56,24 +56,40 @@ pub enum Lookup {
     /// The same level resampled into a 64 x 64 octahedral map over view-space
     /// directions (rebuilt each frame), read at the nearest texel: one plain texel read.
     Map,
+    /// The environment's order-2 spherical-harmonic radiance, the same
+    /// projection the unoccluded part E(n)/π comes from. It is a quadratic
+    /// polynomial in the direction, so the occluded sum needs only the
+    /// occlusion-weighted moments of the sample directions, evaluated once
+    /// per pixel: no texture read per sample. Smoother than the cube level
+    /// (lobes of about 90 degrees instead of the 2π/N cone).
+    Sh,
 }
 
 impl Lookup {
-    pub const ALL: [Lookup; 3] = [Lookup::Auto, Lookup::Cube, Lookup::Map];
+    pub const ALL: [Lookup; 4] = [Lookup::Auto, Lookup::Cube, Lookup::Map, Lookup::Sh];
     pub fn name(self) -> &'static str {
         match self {
             Lookup::Auto => "auto",
             Lookup::Cube => "cube",
             Lookup::Map => "map",
+            Lookup::Sh => "sh",
         }
     }
-    /// Whether occluded directions read the sample map, on an adapter that
-    /// is (`cpu_adapter`) or is not a CPU rasteriser.
-    pub fn uses_map(self, cpu_adapter: bool) -> bool {
+    /// The lookup used on an adapter that is (`cpu_adapter`) or is not a
+    /// CPU rasteriser: never `Auto`.
+    pub fn resolve(self, cpu_adapter: bool) -> Lookup {
         match self {
-            Lookup::Map => true,
-            Lookup::Cube => false,
-            Lookup::Auto => cpu_adapter,
+            Lookup::Auto if cpu_adapter => Lookup::Sh,
+            Lookup::Auto => Lookup::Cube,
+            other => other,
+        }
+    }
+    /// Its index in the shaders (`flags.x` of the frame uniforms).
+    pub fn shader_index(self) -> u32 {
+        match self {
+            Lookup::Auto | Lookup::Cube => 0,
+            Lookup::Map => 1,
+            Lookup::Sh => 2,
         }
     }
 }
@@ -84,7 +100,7 @@ impl FromStr for Lookup {
         Lookup::ALL
             .into_iter()
             .find(|m| m.name() == s)
-            .ok_or_else(|| format!("unknown lookup '{s}' (known: auto, cube, map)"))
+            .ok_or_else(|| format!("unknown lookup '{s}' (known: auto, cube, map, sh)"))
     }
 }
 
@@ -269,7 +285,7 @@ pub const SETTING_KEYS: [(&str, &str); 15] = [
     ("blur_normal", "blur normal cosine threshold, [-1, 1)"),
     (
         "lookup",
-        "environment lookup of occluded directions, auto | cube | map",
+        "environment lookup of occluded directions, auto | cube | map | sh",
     ),
     ("blur", "run the geometry-aware blur, true | false"),
     ("indirect", "run the one-bounce pass, true | false"),

@@ -1,10 +1,10 @@
 //! The frame uniforms every pass reads (`Frame` in shaders/common.wgsl).
 
 use bytemuck::{Pod, Zeroable};
-use glam::{Mat4, Vec3};
+use glam::{Mat3, Mat4, Vec3};
 use ssdo_scene::{Camera, IrradianceSh, PointLight};
 
-use crate::settings::{Method, Settings, View};
+use crate::settings::{Lookup, Method, Settings, View};
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
@@ -22,6 +22,7 @@ pub struct FrameUniforms {
     pub counts: [u32; 4],
     pub sh: [[f32; 4]; 9],
     pub flags: [u32; 4],
+    pub radiance: [[f32; 4]; 10],
 }
 
 #[repr(C)]
@@ -39,8 +40,8 @@ pub struct FrameInputs<'a> {
     pub settings: &'a Settings,
     pub view: View,
     pub irradiance: &'a IrradianceSh,
-    /// Occluded directions read the sample map (true) or the cube (false).
-    pub map_lookup: bool,
+    /// How occluded directions read the environment (resolved, never `Auto`).
+    pub lookup: Lookup,
     /// Face size of the environment cube's level 0.
     pub env_face_size: u32,
     pub env_mip_levels: u32,
@@ -103,9 +104,56 @@ impl FrameUniforms {
                 method_index(s.method),
             ],
             sh,
-            flags: [f.map_lookup as u32, 0, 0, 0],
+            flags: [f.lookup.shader_index(), 0, 0, 0],
+            radiance: radiance_polynomial(f.irradiance, view.inverse()),
         }
     }
+}
+
+/// The environment's order-2 SH radiance as a quadratic polynomial in the
+/// VIEW-space direction v, per colour channel:
+///
+///   L(v) = c0 + c·v + vᵀ Q v
+///
+/// packed as [c0, cx, cy, cz, Qxx, Qyy, Qzz, 2Qxy, 2Qxz, 2Qyz] (rgb each), so
+/// that Σ_i o_i L(v_i) is the dot product of these with the moments
+/// [Σo, Σo v, Σo v², Σo (vx vy, vx vz, vy vz)] (`sh_radiance_sum` in
+/// common.wgsl). World direction w = R v with R = world_from_view; in world
+/// space c = 0.488603 (l3, l1, l2) and Q holds the band-2 terms.
+pub fn radiance_polynomial(irradiance: &IrradianceSh, world_from_view: Mat4) -> [[f32; 4]; 10] {
+    let l = irradiance.radiance_coefficients();
+    let r = Mat3::from_mat4(world_from_view);
+    let mut out = [[0.0; 4]; 10];
+    for ch in 0..3 {
+        let k: [f32; 9] = std::array::from_fn(|i| l[i][ch]);
+        let c0 = 0.282_095 * k[0] - 0.315_392 * k[6];
+        let c = Vec3::new(k[3], k[1], k[2]) * 0.488_603;
+        let (diag, off) = (0.546_274 * k[8], 0.546_274);
+        let q = Mat3::from_cols(
+            Vec3::new(diag, off * k[4], off * k[7]),
+            Vec3::new(off * k[4], -diag, off * k[5]),
+            Vec3::new(off * k[7], off * k[5], 3.0 * 0.315_392 * k[6]),
+        );
+        // v-space: c·(R v) = (Rᵀc)·v, (Rv)ᵀQ(Rv) = vᵀ(RᵀQR)v.
+        let cv = r.transpose() * c;
+        let qv = r.transpose() * q * r;
+        let terms = [
+            c0,
+            cv.x,
+            cv.y,
+            cv.z,
+            qv.x_axis.x,
+            qv.y_axis.y,
+            qv.z_axis.z,
+            2.0 * qv.y_axis.x,
+            2.0 * qv.z_axis.x,
+            2.0 * qv.z_axis.y,
+        ];
+        for (o, t) in out.iter_mut().zip(terms) {
+            o[ch] = t;
+        }
+    }
+    out
 }
 
 fn method_index(m: Method) -> u32 {
@@ -141,5 +189,38 @@ pub fn no_light() -> PointLightGpu {
     PointLightGpu {
         position: [0.0; 4],
         intensity: Vec3::ZERO.extend(0.0).to_array(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::{Quat, Vec3};
+    use ssdo_scene::IrradianceSh;
+
+    use super::*;
+
+    #[test]
+    fn the_view_space_polynomial_is_the_world_space_sh_radiance() {
+        let coefficients: [Vec3; 9] = std::array::from_fn(|i| {
+            let t = i as f32;
+            Vec3::new(1.0 - 0.1 * t, (0.7 * t).sin(), (1.3 * t).cos())
+        });
+        let sh = IrradianceSh { coefficients };
+        let world_from_view = Mat4::from_rotation_translation(
+            Quat::from_euler(glam::EulerRot::YXZ, 0.7, -0.4, 0.2),
+            Vec3::new(1.0, 2.0, 3.0),
+        );
+        let mut u = FrameUniforms::zeroed();
+        u.radiance = radiance_polynomial(&sh, world_from_view);
+        for i in 0..50 {
+            let t = i as f32;
+            let v = Vec3::new((2.1 * t).sin(), (3.7 * t).cos(), (0.9 * t).sin() - 0.3).normalize();
+            let want = sh.radiance(world_from_view.transform_vector3(v));
+            let got = crate::ssdo::cpu::sh_radiance(&u, v);
+            assert!(
+                (got - want).abs().max_element() < 1e-4,
+                "{v}: {got} vs {want}"
+            );
+        }
     }
 }

@@ -503,6 +503,42 @@ fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
 }
 
 #[test]
+fn sh_lookups_agree_with_the_cpu_port_per_sample() {
+    // The shader sums the SH polynomial through occlusion-weighted moments;
+    // the CPU port evaluates it per sample, under the default sky.
+    let gpu = gpu();
+    let s = ssdo_scene::builtin::default_scene();
+    let st = Settings {
+        lookup: ssdo_render::Lookup::Sh,
+        ..settings(Method::Ssdo, 16)
+    };
+    let f = render(&gpu, &s, &st, 128, 80, View::Final);
+    let u = f.uniforms;
+    let direct = cpu::direct_raw(&f.cpu_gbuffer(), &u, &samples::sample_sets(16), |d| {
+        cpu::sh_radiance(&u, d)
+    });
+    let (share, mean_rel) = relative_agreement(&f.direct_raw, &direct);
+    eprintln!(
+        "gpu vs cpu direct, sh lookups: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
+    );
+    assert!(share > 0.995 && mean_rel < 1e-3, "{share} {mean_rel}");
+    // Occlusion takes light away: somewhere the result is well below E(n)/π.
+    let open: Vec<Vec3> = f
+        .cpu_gbuffer()
+        .normal
+        .iter()
+        .map(|n| cpu::irradiance(&u, *n) / std::f32::consts::PI)
+        .collect();
+    assert!(
+        direct
+            .iter()
+            .zip(&open)
+            .any(|(d, o)| d.max_element() < 0.8 * o.max_element()),
+        "no pixel is occluded"
+    );
+}
+
+#[test]
 fn cube_lookups_agree_with_the_cpu_port_under_a_uniform_environment() {
     // A uniform environment fills every cube texel with the same radiance,
     // so the CPU port knows each prefiltered cube read exactly.

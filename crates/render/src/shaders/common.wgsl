@@ -24,8 +24,12 @@ struct Frame {
     counts: vec4<u32>,
     // order-2 SH irradiance of the environment (unscaled), xyz used
     sh: array<vec4<f32>, 9>,
-    // occluded directions read the sample map (1) or the cube (0), unused x3
+    // how occluded directions read the environment: 0 cube, 1 sample map,
+    // 2 SH polynomial; unused x3
     flags: vec4<u32>,
+    // the environment's order-2 SH radiance as a quadratic polynomial in the
+    // view-space direction (uniforms.rs radiance_polynomial), rgb used
+    radiance: array<vec4<f32>, 10>,
 };
 
 struct PointLight {
@@ -151,25 +155,53 @@ fn oct_encode(d: vec3<f32>) -> vec2<f32> {
 struct SampleEnvironment {
     world_from_view: mat3x3<f32>,
     lod: f32,
-    use_map: bool,
+    lookup: u32,
 };
+
+const LOOKUP_MAP: u32 = 1u;
 
 fn load_sample_environment() -> SampleEnvironment {
     let m = frame.world_from_view;
-    return SampleEnvironment(mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz), frame.ssdo2.y, frame.flags.x != 0u);
+    return SampleEnvironment(mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz), frame.ssdo2.y, frame.flags.x);
 }
 
 // Radiance (unscaled) towards view-space `d` at the prefilter of one
 // sample: the nearest texel of the view-space sample map, or the filtered
-// cube level.
+// cube level (`lookup = sh` sums DirectionMoments instead).
 fn sample_radiance(e: SampleEnvironment, d_view: vec3<f32>) -> vec3<f32> {
-    if e.use_map {
+    if e.lookup == LOOKUP_MAP {
         let size = textureDimensions(env_sample_map);
         let t = min(vec2<u32>(oct_encode(d_view) * vec2<f32>(size)), size - 1u);
         return textureLoad(env_sample_map, t, 0).rgb;
     }
     let d = e.world_from_view * d_view;
     return textureSampleLevel(env_cube, env_sampler, vec3<f32>(d.x, d.y, -d.z), e.lod).rgb;
+}
+
+// Occlusion-weighted moments of sample directions, up to second order: the
+// SH radiance is quadratic in the direction, so its occlusion-weighted sum
+// over the samples is a dot product with these.
+struct DirectionMoments {
+    // Σ o v (xyz), Σ o (w)
+    first: vec4<f32>,
+    // Σ o (vx², vy², vz²)
+    squares: vec3<f32>,
+    // Σ o (vx vy, vx vz, vy vz)
+    products: vec3<f32>,
+};
+
+fn add_moments(m: ptr<function, DirectionMoments>, v: vec3<f32>, o: f32) {
+    (*m).first += vec4<f32>(v, 1.0) * o;
+    (*m).squares += v * v * o;
+    (*m).products += v.xxy * v.yzz * o;
+}
+
+// Σ o_i L_SH(v_i) (unscaled) from the moments.
+fn sh_radiance_sum(m: DirectionMoments) -> vec3<f32> {
+    let c = frame.radiance;
+    return c[0].xyz * m.first.w + c[1].xyz * m.first.x + c[2].xyz * m.first.y + c[3].xyz * m.first.z
+        + c[4].xyz * m.squares.x + c[5].xyz * m.squares.y + c[6].xyz * m.squares.z
+        + c[7].xyz * m.products.x + c[8].xyz * m.products.y + c[9].xyz * m.products.z;
 }
 
 // Irradiance E(n) (unscaled) around view-space normal `n`, from SH.

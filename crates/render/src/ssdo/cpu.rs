@@ -117,7 +117,32 @@ pub fn sample_map_radiance(map: &[[f32; 4]], size: u32, d: Vec3) -> Vec3 {
     Vec3::new(texel[0], texel[1], texel[2])
 }
 
-/// `direct-raw` (before albedo): max(E(n)/π − (1/N) Σ L_in(ω_i) (1 − V_i), 0)
+/// The order-2 SH radiance (unscaled) towards view-space `d` from the
+/// uniforms' polynomial (`lookup = sh`). The shader sums the same polynomial
+/// over the occluded samples through their moments, which is the same sum
+/// rearranged.
+pub fn sh_radiance(u: &FrameUniforms, d: Vec3) -> Vec3 {
+    let monomials = [
+        1.0,
+        d.x,
+        d.y,
+        d.z,
+        d.x * d.x,
+        d.y * d.y,
+        d.z * d.z,
+        d.x * d.y,
+        d.x * d.z,
+        d.y * d.z,
+    ];
+    u.radiance
+        .iter()
+        .zip(monomials)
+        .fold(Vec3::ZERO, |acc, (c, m)| {
+            acc + Vec3::new(c[0], c[1], c[2]) * m
+        })
+}
+
+/// `direct-raw` (before albedo): max(E(n)/π − max((1/N) Σ L_in(ω_i) (1 − V_i), 0), 0)
 /// · intensity, where `environment` gives the unscaled radiance towards a
 /// view-space direction.
 pub fn direct_raw(
@@ -159,6 +184,7 @@ pub fn direct_raw(
                     taken += environment(dir) * occlusion;
                 }
             }
+            let taken = taken.max(Vec3::ZERO);
             (irradiance(u, n) / std::f32::consts::PI - taken / f.n() as f32).max(Vec3::ZERO)
                 * u.scale[0]
         })

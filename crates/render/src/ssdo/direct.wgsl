@@ -15,15 +15,32 @@
 //
 // a control variate: the same expectation, no noise on open surfaces, and
 // the environment is read only for occluded samples, so directional
-// occlusion costs SSAO's sampling plus one lookup per occluder. Written
+// occlusion costs SSAO's sampling plus one lookup per occluder. With
+// `lookup = sh` not even that: L_in is the SH radiance, quadratic in ω, so
+// the loop only adds up occlusion-weighted moments of ω_i and the sum is
+// evaluated once (sh_radiance_sum). The occluded sum is clamped at 0, which
+// SH ringing could undercut, so L_dir stays within [0, E(n)/π]. Written
 // without the receiver's albedo ρ: the blur multiplies it in after
 // filtering, so texture detail is not blurred.
 
 @group(1) @binding(0) var depth_tex: texture_depth_2d;
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
 
+// `lookup = cube | map`: an environment read per occluded sample.
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    return direct_light(frag, false);
+}
+
+// `lookup = sh`: moments only. A separate entry point, not a uniform branch:
+// CPU rasterisers run both sides of a branch under a mask, so the per-sample
+// read would still be paid.
+@fragment
+fn main_sh(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    return direct_light(frag, true);
+}
+
+fn direct_light(frag: vec4<f32>, sh_lookup: bool) -> vec4<f32> {
     let p = vec2<i32>(frag.xy);
     let sc = load_screen();
     let depth = textureLoad(depth_tex, p, 0);
@@ -40,6 +57,7 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let env = load_sample_environment();
 
     var taken = vec3<f32>(0.0);
+    var moments = DirectionMoments(vec4<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
     for (var i = 0u; i < n_samples; i++) {
         let smp = sample_sets[first + i];
         let dir = basis * smp.xyz;
@@ -56,10 +74,16 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
             continue;
         }
         let occlusion = occlusion_weight(occ, pos, n, s, view_position(sc, qi, q_depth));
-        if occlusion > 0.0 {
+        if sh_lookup {
+            add_moments(&moments, dir, occlusion);
+        } else if occlusion > 0.0 {
             taken += sample_radiance(env, dir) * occlusion;
         }
     }
+    if sh_lookup {
+        taken = sh_radiance_sum(moments);
+    }
+    taken = max(taken, vec3<f32>(0.0));
     let l_dir = max(irradiance(n) / PI - taken / f32(n_samples), vec3<f32>(0.0)) * frame.scale.x;
     return vec4<f32>(l_dir, 1.0);
 }

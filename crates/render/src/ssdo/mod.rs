@@ -10,6 +10,7 @@
 pub mod cpu;
 
 use crate::recorder::Recorder;
+use crate::settings::Lookup;
 use crate::util::{self, HDR_FORMAT};
 
 /// What the SSDO passes read. Depth: a perspective depth buffer
@@ -29,6 +30,8 @@ pub struct SsdoPasses {
     direct_layout: wgpu::BindGroupLayout,
     indirect_layout: wgpu::BindGroupLayout,
     direct: wgpu::RenderPipeline,
+    /// `direct` for `lookup = sh` (entry point `main_sh`).
+    direct_sh: wgpu::RenderPipeline,
     indirect: wgpu::RenderPipeline,
 }
 
@@ -54,16 +57,20 @@ impl SsdoPasses {
         });
         let direct_module = util::shader(device, "ssdo direct", include_str!("direct.wgsl"));
         let indirect_module = util::shader(device, "ssdo indirect", include_str!("indirect.wgsl"));
-        SsdoPasses {
-            direct: util::fullscreen_pipeline(
+        let direct = |entry| {
+            util::fullscreen_pipeline(
                 device,
                 "ssdo direct",
                 &direct_module,
-                "main",
+                entry,
                 frame_layout,
                 &direct_layout,
                 &[HDR_FORMAT],
-            ),
+            )
+        };
+        SsdoPasses {
+            direct: direct("main"),
+            direct_sh: direct("main_sh"),
             indirect: util::fullscreen_pipeline(
                 device,
                 "ssdo indirect",
@@ -101,13 +108,19 @@ impl SsdoPasses {
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
         b: &SsdoBindings,
+        lookup: Lookup,
         direct_raw: &wgpu::TextureView,
     ) {
+        let pipeline = if lookup == Lookup::Sh {
+            &self.direct_sh
+        } else {
+            &self.direct
+        };
         util::draw_fullscreen(
             rec,
             "ssdo-direct",
             &[direct_raw],
-            &self.direct,
+            pipeline,
             frame,
             &b.direct,
         );

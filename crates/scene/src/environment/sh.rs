@@ -39,6 +39,25 @@ impl IrradianceSh {
             .zip(y)
             .fold(Vec3::ZERO, |acc, (c, b)| acc + *c * b)
     }
+
+    /// The radiance's own order-2 projection, `L(ω) ≈ Σ l_i Y_i(ω)`: the
+    /// coefficients with the cosine convolution undone. Its cosine-weighted
+    /// mean over the hemisphere around n is exactly E(n)/π.
+    pub fn radiance_coefficients(&self) -> [Vec3; 9] {
+        let mut l = self.coefficients;
+        for (c, w) in l.iter_mut().zip(BAND_WEIGHT) {
+            *c /= w;
+        }
+        l
+    }
+
+    /// Radiance towards unit direction `d` from [`Self::radiance_coefficients`].
+    pub fn radiance(&self, d: Vec3) -> Vec3 {
+        self.radiance_coefficients()
+            .iter()
+            .zip(sh9_basis(d))
+            .fold(Vec3::ZERO, |acc, (c, b)| acc + *c * b)
+    }
 }
 
 /// Cosine-lobe convolution weights per band.
@@ -125,6 +144,49 @@ mod tests {
             sky: None,
             intensity: 1.0,
             description: String::new(),
+        }
+    }
+
+    #[test]
+    fn sh_radiance_averages_to_the_irradiance_over_the_cosine_lobe() {
+        // A panorama coloured by direction plus a quadratic term: the
+        // cosine-weighted hemisphere mean of the projected radiance is E(n)/π.
+        let (w, h) = (128, 64);
+        let pixels = (0..w * h)
+            .map(|i| {
+                let uv = Vec2::new(
+                    ((i % w) as f32 + 0.5) / w as f32,
+                    ((i / w) as f32 + 0.5) / h as f32,
+                );
+                let d = equirect_to_dir(uv);
+                [1.0 + d.x, 1.0 + d.y * d.z, 1.0 + d.z * d.z]
+            })
+            .collect();
+        let sh = env(EnvironmentSource::Equirect(Arc::new(HdrImage::new(
+            w, h, pixels,
+        ))))
+        .irradiance_sh();
+        for n in [Vec3::Y, Vec3::X, Vec3::new(0.3, -0.5, 0.8).normalize()] {
+            // Midpoint quadrature over the hemisphere in (cos θ, φ).
+            let t = if n.z.abs() < 0.9 { Vec3::Z } else { Vec3::X };
+            let (t, b) = (n.cross(t).normalize(), n.cross(n.cross(t).normalize()));
+            let (nu, nphi) = (200, 400);
+            let mut sum = Vec3::ZERO;
+            for i in 0..nu {
+                let mu = (i as f32 + 0.5) / nu as f32;
+                let st = (1.0 - mu * mu).sqrt();
+                for j in 0..nphi {
+                    let phi = (j as f32 + 0.5) / nphi as f32 * std::f32::consts::TAU;
+                    let d = n * mu + t * (st * phi.cos()) + b * (st * phi.sin());
+                    sum += sh.radiance(d) * mu;
+                }
+            }
+            let mean = sum * (std::f32::consts::TAU / (nu * nphi) as f32) / PI;
+            let e = sh.irradiance(n) / PI;
+            assert!(
+                (mean - e).abs().max_element() < 1e-3 * e.max_element(),
+                "{n}: {mean} vs {e}"
+            );
         }
     }
 
