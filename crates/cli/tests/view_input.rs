@@ -351,7 +351,10 @@ fn every_numeric_setting_has_a_slider_inside_its_documented_range() {
         .filter(|s| tuning::field(&mut Settings::default(), s.key).is_some())
         .collect();
     for (key, _) in SETTING_KEYS {
-        if matches!(key, "method" | "samples" | "lookup" | "blur" | "indirect") {
+        if matches!(
+            key,
+            "method" | "samples" | "lookup" | "blur" | "indirect" | "indirect_resolution"
+        ) {
             continue;
         }
         let s = sliders
@@ -367,5 +370,5 @@ fn every_numeric_setting_has_a_slider_inside_its_documented_range() {
             assert_eq!(*tuning::field(&mut settings, key).unwrap(), v);
         }
     }
-    assert_eq!(sliders.len(), SETTING_KEYS.len() - 5);
+    assert_eq!(sliders.len(), SETTING_KEYS.len() - 6);
 }

@@ -91,6 +91,7 @@ fn tuned_settings() -> Settings {
         light_intensity: 3.0,
         exposure: -0.5,
         lookup: ssdo_render::Lookup::Cube,
+        indirect_resolution: ssdo_render::Resolution::Full,
     }
 }
 

@@ -116,6 +116,7 @@ struct EffectTargets {
     indirect_raw: Target,
     indirect: Target,
     blur_scratch: Target,
+    indirect_half: Target,
     /// Black sender light for applications without point lights; made on
     /// first use.
     no_light: Option<Target>,
@@ -134,6 +135,7 @@ impl EffectTargets {
             indirect_raw: t("indirect-raw"),
             indirect: t("indirect"),
             blur_scratch: t("blur scratch"),
+            indirect_half: crate::targets::half_target(device, "indirect half", width, height),
             no_light: None,
         }
     }
@@ -343,6 +345,7 @@ impl SsdoEffect {
                 indirect_raw: &t.indirect_raw.view,
                 indirect: &t.indirect.view,
                 blur_scratch: &t.blur_scratch.view,
+                indirect_half: &t.indirect_half.view,
             },
         );
         let mut rec = Recorder::new(device, queue, Timing::Off);
@@ -402,11 +405,21 @@ impl SsdoEffect {
                     .record(rec, "blur-direct", f, &b.blur_direct, s.blur);
                 if s.indirect {
                     // 5 SSDO indirect: G-buffer, light + direct → indirect-raw
-                    self.ssdo
-                        .record_indirect(rec, f, &b.ssdo, &t.indirect_raw.view);
                     // 6 blur indirect: indirect-raw, G-buffer → indirect
-                    self.blur
-                        .record(rec, "blur-indirect", f, &b.blur_indirect, s.blur);
+                    frame::record_bounce(
+                        rec,
+                        &frame::Bounce {
+                            ssdo: &self.ssdo,
+                            blur: &self.blur,
+                            ssdo_bindings: &b.ssdo,
+                            blur_bindings: &b.blur_indirect,
+                            half_bindings: &b.blur_indirect_half,
+                        },
+                        f,
+                        s,
+                        &t.indirect_raw.view,
+                        (t.width, t.height),
+                    );
                     bounced = true;
                 }
             }

@@ -4,7 +4,7 @@
 use glam::Vec3;
 use ssdo_scene::{Camera, Environment, Scene};
 
-use crate::blur::{BlurBindings, BlurGeometry, BlurPass};
+use crate::blur::{BlurBindings, BlurGeometry, BlurPass, HalfBindings};
 use crate::composite::CompositePass;
 use crate::device::Gpu;
 use crate::env::EnvironmentGpu;
@@ -13,12 +13,12 @@ use crate::gbuffer::GeometryPass;
 use crate::lighting::LightingPass;
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::scene_gpu::{self, SceneGpu};
-use crate::settings::{Lookup, Method, Settings, View};
+use crate::settings::{Lookup, Method, Resolution, Settings, View};
 use crate::shared::{self, FrameBindings};
 use crate::sky::SkyPass;
 use crate::ssao::AmbientPasses;
 use crate::ssdo::{SsdoBindings, SsdoInputs, SsdoPasses};
-use crate::targets::FrameTargets;
+use crate::targets::{FrameTargets, half_size};
 use crate::uniforms::{self, FrameInputs, FrameUniforms};
 
 /// Why a frame cannot be set up.
@@ -56,6 +56,7 @@ struct PassBindings {
     ambient: wgpu::BindGroup,
     blur_direct: BlurBindings,
     blur_indirect: BlurBindings,
+    blur_indirect_half: HalfBindings,
     sky: wgpu::BindGroup,
     composite: wgpu::BindGroup,
 }
@@ -304,11 +305,21 @@ impl Renderer {
                     .record(rec, "blur-direct", f, &b.blur_direct, s.blur);
                 if s.indirect {
                     // 5 SSDO indirect: G-buffer, light + direct → indirect-raw
-                    self.ssdo
-                        .record_indirect(rec, f, &b.ssdo, &t.indirect_raw.view);
                     // 6 blur indirect: indirect-raw, G-buffer → indirect
-                    self.blur
-                        .record(rec, "blur-indirect", f, &b.blur_indirect, s.blur);
+                    record_bounce(
+                        rec,
+                        &Bounce {
+                            ssdo: &self.ssdo,
+                            blur: &self.blur,
+                            ssdo_bindings: &b.ssdo,
+                            blur_bindings: &b.blur_indirect,
+                            half_bindings: &b.blur_indirect_half,
+                        },
+                        f,
+                        s,
+                        &t.indirect_raw.view,
+                        (t.width, t.height),
+                    );
                 }
             }
             Method::Ssao => {
@@ -354,6 +365,7 @@ fn bind_passes(
         ambient,
         blur_direct,
         blur_indirect,
+        blur_indirect_half,
     } = bind_ambient(
         device,
         ssdo,
@@ -369,6 +381,7 @@ fn bind_passes(
             indirect_raw: &t.indirect_raw.view,
             indirect: &t.indirect.view,
             blur_scratch: &t.blur_scratch.view,
+            indirect_half: &t.indirect_half.view,
         },
     );
     PassBindings {
@@ -377,6 +390,7 @@ fn bind_passes(
         ambient,
         blur_direct,
         blur_indirect,
+        blur_indirect_half,
         sky: sky.bind(device, &g.depth.view),
         composite: composite.bind(device, t),
     }
@@ -395,6 +409,8 @@ pub(crate) struct AmbientViews<'a> {
     pub indirect_raw: &'a wgpu::TextureView,
     pub indirect: &'a wgpu::TextureView,
     pub blur_scratch: &'a wgpu::TextureView,
+    /// The blurred bounce at half resolution ([`crate::targets::half_size`]).
+    pub indirect_half: &'a wgpu::TextureView,
 }
 
 /// The bind groups of passes 3 to 6: SSDO direct and indirect, their SSAO /
@@ -404,6 +420,7 @@ pub(crate) struct AmbientBindings {
     pub ambient: wgpu::BindGroup,
     pub blur_direct: BlurBindings,
     pub blur_indirect: BlurBindings,
+    pub blur_indirect_half: HalfBindings,
 }
 
 pub(crate) fn bind_ambient(
@@ -437,6 +454,47 @@ pub(crate) fn bind_ambient(
             v.blur_scratch,
             v.indirect,
         ),
+        blur_indirect_half: blur.bind_half(device, &geometry, v.indirect_half),
+    }
+}
+
+/// The passes and bind groups of rows 5 and 6.
+pub(crate) struct Bounce<'a> {
+    pub ssdo: &'a SsdoPasses,
+    pub blur: &'a BlurPass,
+    pub ssdo_bindings: &'a SsdoBindings,
+    pub blur_bindings: &'a BlurBindings,
+    pub half_bindings: &'a HalfBindings,
+}
+
+/// Rows 5 and 6 of the pass table, for the renderer and the embedded effect
+/// alike: the bounce into indirect-raw, at full resolution or into its
+/// top-left quarter at half, then blurred (and upsampled) into indirect.
+pub(crate) fn record_bounce(
+    rec: &mut Recorder,
+    p: &Bounce,
+    frame: &wgpu::BindGroup,
+    s: &Settings,
+    indirect_raw: &wgpu::TextureView,
+    (width, height): (u32, u32),
+) {
+    let half = s.indirect_resolution == Resolution::Half;
+    let area = half.then(|| half_size(width, height));
+    p.ssdo
+        .record_indirect(rec, frame, p.ssdo_bindings, indirect_raw, area);
+    match area {
+        Some(area) => p.blur.record_half(
+            rec,
+            "blur-indirect",
+            frame,
+            p.blur_bindings,
+            p.half_bindings,
+            area,
+            s.blur,
+        ),
+        None => p
+            .blur
+            .record(rec, "blur-indirect", frame, p.blur_bindings, s.blur),
     }
 }
 

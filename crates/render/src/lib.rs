@@ -36,4 +36,4 @@ pub use embed::{EffectError, EffectInputs, EffectOutputs, SsdoEffect};
 pub use frame::{FrameError, Renderer};
 pub use headless::Headless;
 pub use recorder::{PassTime, Timing};
-pub use settings::{Lookup, Method, Settings, View};
+pub use settings::{Lookup, Method, Resolution, Settings, View};

@@ -110,6 +110,50 @@ impl fmt::Display for Lookup {
     }
 }
 
+/// The resolution the one-bounce pass samples at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Resolution {
+    /// Every pixel.
+    Full,
+    /// One pixel of each 2 x 2 block (its top-left one), blurred at that
+    /// resolution and brought back to every pixel by a geometry-aware 2 x 2
+    /// upsampling: a quarter of the samples for a term that varies slowly.
+    Half,
+}
+
+impl Resolution {
+    pub const ALL: [Resolution; 2] = [Resolution::Full, Resolution::Half];
+    pub fn name(self) -> &'static str {
+        match self {
+            Resolution::Full => "full",
+            Resolution::Half => "half",
+        }
+    }
+    /// Full-resolution pixels per sampled pixel along each axis.
+    pub fn stride(self) -> u32 {
+        match self {
+            Resolution::Full => 1,
+            Resolution::Half => 2,
+        }
+    }
+}
+
+impl FromStr for Resolution {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Resolution::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| format!("unknown resolution '{s}' (known: full, half)"))
+    }
+}
+
+impl fmt::Display for Resolution {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// What the composite pass shows (DESIGN.md section 4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum View {
@@ -234,6 +278,8 @@ pub struct Settings {
     pub blur: bool,
     /// Run the one-bounce indirect pass (5 and 6). Default true.
     pub indirect: bool,
+    /// Resolution of the one-bounce pass. Default `half`.
+    pub indirect_resolution: Resolution,
     /// Environment radiance scale, in [0, 1000]. Default 1, or the scene
     /// file's `[environment] intensity`.
     pub environment_intensity: f32,
@@ -259,6 +305,7 @@ impl Default for Settings {
             lookup: Lookup::Auto,
             blur: true,
             indirect: true,
+            indirect_resolution: Resolution::Half,
             environment_intensity: 1.0,
             light_intensity: 1.0,
             exposure: 0.0,
@@ -267,7 +314,7 @@ impl Default for Settings {
 }
 
 /// The names [`Settings::set`] accepts, with a one-line description each.
-pub const SETTING_KEYS: [(&str, &str); 15] = [
+pub const SETTING_KEYS: [(&str, &str); 16] = [
     ("method", "ssdo | ssao | none"),
     ("samples", "samples per pixel N, 1..256"),
     ("radius", "sampling radius r, world units, > 0"),
@@ -289,6 +336,10 @@ pub const SETTING_KEYS: [(&str, &str); 15] = [
     ),
     ("blur", "run the geometry-aware blur, true | false"),
     ("indirect", "run the one-bounce pass, true | false"),
+    (
+        "indirect_resolution",
+        "resolution of the one-bounce pass, full | half",
+    ),
     (
         "environment_intensity",
         "environment radiance scale, 0..1000",
@@ -326,6 +377,7 @@ impl Settings {
         match key {
             "method" => self.method = value.parse()?,
             "lookup" => self.lookup = value.parse()?,
+            "indirect_resolution" => self.indirect_resolution = value.parse()?,
             "samples" => {
                 let n: u32 = value
                     .parse()
@@ -396,6 +448,7 @@ mod tests {
             let good = match key {
                 "method" => "ssao",
                 "lookup" => "map",
+                "indirect_resolution" => "full",
                 "blur" | "indirect" => "false",
                 "samples" => "64",
                 _ => "0.5",

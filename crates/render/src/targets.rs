@@ -59,6 +59,22 @@ pub struct GBuffer {
     pub albedo: Target,
 }
 
+/// Size of a half-resolution image: one texel per 2 x 2 block of pixels,
+/// partial blocks at the right and bottom included.
+pub fn half_size(width: u32, height: u32) -> (u32, u32) {
+    (width.div_ceil(2), height.div_ceil(2))
+}
+
+/// An HDR target of [`half_size`]. The half-resolution bounce itself is drawn
+/// into the top-left corner of the full-size `indirect-raw` (one target for
+/// both resolutions, so switching needs no new bind groups).
+pub fn half_target(device: &wgpu::Device, label: &str, width: u32, height: u32) -> Target {
+    use wgpu::TextureUsages as U;
+    let (w, h) = half_size(width, height);
+    let usage = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
+    Target::new(device, label, w, h, HDR_FORMAT, usage)
+}
+
 /// All targets of a frame.
 pub struct FrameTargets {
     pub width: u32,
@@ -72,6 +88,8 @@ pub struct FrameTargets {
     pub indirect: Target,
     /// Between the horizontal and the vertical blur.
     pub blur_scratch: Target,
+    /// The blurred bounce at half resolution, before its upsampling.
+    pub indirect_half: Target,
     pub sky: Target,
     pub hdr: Target,
 }
@@ -97,6 +115,7 @@ impl FrameTargets {
             indirect_raw: t("indirect-raw", HDR_FORMAT, intermediate),
             indirect: t("indirect", HDR_FORMAT, intermediate),
             blur_scratch: t("blur scratch", HDR_FORMAT, intermediate),
+            indirect_half: half_target(device, "indirect half", width, height),
             sky: t("sky", HDR_FORMAT, intermediate),
             hdr: t(
                 "hdr output",
@@ -119,6 +138,7 @@ impl FrameTargets {
             &self.indirect_raw,
             &self.indirect,
             &self.blur_scratch,
+            &self.indirect_half,
             &self.sky,
             &self.hdr,
         ]

@@ -104,7 +104,12 @@ impl FrameUniforms {
                 method_index(s.method),
             ],
             sh,
-            flags: [f.lookup.shader_index(), 0, 0, 0],
+            flags: [
+                f.lookup.shader_index(),
+                s.indirect_resolution.stride(),
+                0,
+                0,
+            ],
             radiance: radiance_polynomial(f.irradiance, view.inverse()),
         }
     }

@@ -131,6 +131,21 @@ pub fn draw_fullscreen(
     frame: &wgpu::BindGroup,
     bind: &wgpu::BindGroup,
 ) {
+    draw_fullscreen_in(rec, name, targets, pipeline, frame, bind, None);
+}
+
+/// [`draw_fullscreen`] shading only the top-left `area` (width, height) of
+/// the targets, when given: how half-resolution images live in full-size
+/// targets.
+pub fn draw_fullscreen_in(
+    rec: &mut Recorder,
+    name: &'static str,
+    targets: &[&wgpu::TextureView],
+    pipeline: &wgpu::RenderPipeline,
+    frame: &wgpu::BindGroup,
+    bind: &wgpu::BindGroup,
+    area: Option<(u32, u32)>,
+) {
     let attachments: Vec<_> = targets
         .iter()
         .map(|view| {
@@ -146,6 +161,9 @@ pub fn draw_fullscreen(
         })
         .collect();
     rec.render(name, &attachments, None, |pass| {
+        if let Some((w, h)) = area {
+            pass.set_viewport(0.0, 0.0, w as f32, h as f32, 0.0, 1.0);
+        }
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, frame, &[]);
         pass.set_bind_group(1, bind, &[]);

@@ -8,7 +8,7 @@ use std::sync::Arc;
 use common::*;
 use glam::{Mat4, Vec2, Vec3};
 use ssdo_render::ssdo::cpu;
-use ssdo_render::{Method, Settings, View, samples};
+use ssdo_render::{Method, Resolution, Settings, View, samples};
 use ssdo_scene::environment::equirect_to_dir;
 use ssdo_scene::{Environment, EnvironmentSource, HdrImage, PointLight, primitives};
 
@@ -462,43 +462,115 @@ fn relative_agreement(gpu_values: &[Vec3], cpu_values: &[Vec3]) -> (f32, f32) {
     (within as f32 / gpu_values.len() as f32, mean_rel)
 }
 
+/// The texels of the top-left `stride`-th of a `width` x `height` image (the
+/// half-resolution bounce's part of indirect-raw).
+fn sampled_area(values: &[Vec3], width: u32, height: u32, stride: u32) -> Vec<Vec3> {
+    let (w, h) = (width.div_ceil(stride), height.div_ceil(stride));
+    (0..h)
+        .flat_map(|y| (0..w).map(move |x| values[(y * width + x) as usize]))
+        .collect()
+}
+
 #[test]
 fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
     // Under the default sky with sample-map lookups, the CPU port reads the
-    // same texels from the read-back map.
+    // same texels from the read-back map. The bounce at both resolutions.
     let gpu = gpu();
     let s = ssdo_scene::builtin::default_scene();
-    let st = Settings {
-        lookup: ssdo_render::Lookup::Map,
-        ..settings(Method::Ssdo, 16)
+    for resolution in Resolution::ALL {
+        let st = Settings {
+            lookup: ssdo_render::Lookup::Map,
+            indirect_resolution: resolution,
+            ..settings(Method::Ssdo, 16)
+        };
+        let (w, h) = (128, 80);
+        let f = render(&gpu, &s, &st, w, h, View::Final);
+        let sets = samples::sample_sets(st.samples);
+        let g = f.cpu_gbuffer();
+        let u = f.uniforms;
+        let size = ssdo_render::env::sample_map::MAP_SIZE;
+        let map = &f.sample_map;
+        let direct = cpu::direct_raw(&g, &u, &sets, |d| cpu::sample_map_radiance(map, size, d));
+        let (share, mean_rel) = relative_agreement(&f.direct_raw, &direct);
+        eprintln!(
+            "gpu vs cpu direct: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
+        );
+        assert!(
+            share > 0.995 && mean_rel < 1e-3,
+            "direct: {share} of pixels within 1e-3, mean relative error {mean_rel}"
+        );
+        let stride = resolution.stride();
+        let indirect = sampled_area(&cpu::indirect_raw(&g, &f.uniforms, &sets), w, h, stride);
+        let gpu_indirect = sampled_area(&f.indirect_raw, w, h, stride);
+        let (share, mean_rel) = relative_agreement(&gpu_indirect, &indirect);
+        eprintln!(
+            "gpu vs cpu indirect at {resolution} resolution: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
+        );
+        assert!(
+            share > 0.995 && mean_rel < 1e-3,
+            "indirect at {resolution} resolution: {share} of pixels within 1e-3, mean relative error {mean_rel}"
+        );
+        assert!(
+            indirect.iter().any(|c| c.max_element() > 1e-3),
+            "the scene has a bounce"
+        );
+    }
+}
+
+#[test]
+fn the_half_resolution_bounce_matches_the_full_one_after_filtering() {
+    // A quarter of the samples, blurred and upsampled by geometry, against
+    // the full-resolution bounce: the same red light on the floor beside the
+    // red wall and the same total on the default scene, and none of it
+    // spilled onto pixels the full-resolution bounce leaves dark.
+    let gpu = gpu();
+    let at = |scene: &ssdo_scene::Scene, resolution, w, h| {
+        let st = Settings {
+            indirect_resolution: resolution,
+            ..settings(Method::Ssdo, 16)
+        };
+        render(&gpu, scene, &st, w, h, View::Indirect)
     };
-    let f = render(&gpu, &s, &st, 128, 80, View::Final);
-    let sets = samples::sample_sets(st.samples);
-    let g = f.cpu_gbuffer();
-    let u = f.uniforms;
-    let size = ssdo_render::env::sample_map::MAP_SIZE;
-    let map = &f.sample_map;
-    let direct = cpu::direct_raw(&g, &u, &sets, |d| cpu::sample_map_radiance(map, size, d));
-    let (share, mean_rel) = relative_agreement(&f.direct_raw, &direct);
+    // At 256 x 192: the half-resolution blur spans twice the pixels, so next
+    // to the crease, where the bounce falls off within a few pixels, it
+    // averages over more of the dimmer floor (-17 % in this strip at
+    // 128 x 96, -4 % here).
+    let wall = bounce_scene(Vec3::new(0.8, 0.05, 0.05), Vec3::new(0.5, 1.6, 3.0));
+    let (full, half) = (
+        at(&wall, Resolution::Full, 256, 192),
+        at(&wall, Resolution::Half, 256, 192),
+    );
+    let near = floor_near_wall(&full, true);
+    let red = |f: &Frame| mean(near.iter().map(|&i| f.indirect[i].x));
+    let green = |f: &Frame| mean(near.iter().map(|&i| f.indirect[i].y));
     eprintln!(
-        "gpu vs cpu direct: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
+        "floor beside a red wall: red {} at full, {} at half resolution",
+        red(&full),
+        red(&half)
     );
-    assert!(
-        share > 0.995 && mean_rel < 1e-3,
-        "direct: {share} of pixels within 1e-3, mean relative error {mean_rel}"
+    assert!(red(&full) > 0.01, "no bounce");
+    assert!((red(&half) / red(&full) - 1.0).abs() < 0.1);
+    assert!(red(&half) > 4.0 * green(&half));
+
+    let s = ssdo_scene::builtin::default_scene();
+    let (full, half) = (
+        at(&s, Resolution::Full, 192, 120).indirect,
+        at(&s, Resolution::Half, 192, 120).indirect,
     );
-    let indirect = cpu::indirect_raw(&g, &f.uniforms, &sets);
-    let (share, mean_rel) = relative_agreement(&f.indirect_raw, &indirect);
-    eprintln!(
-        "gpu vs cpu indirect: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
-    );
-    assert!(
-        share > 0.995 && mean_rel < 1e-3,
-        "indirect: {share} of pixels within 1e-3, mean relative error {mean_rel}"
-    );
-    assert!(
-        indirect.iter().any(|c| c.max_element() > 1e-3),
-        "the scene has a bounce"
+    let total = |v: &[Vec3]| v.iter().map(|c| c.element_sum()).sum::<f32>();
+    let energy = total(&half) / total(&full);
+    eprintln!("default scene: half / full resolution bounce {energy:.3}");
+    assert!(total(&full) > 1.0, "the scene has a bounce");
+    assert!((energy - 1.0).abs() < 0.1, "energy ratio {energy}");
+    let peak = full.iter().map(|c| c.max_element()).fold(0.0, f32::max);
+    let spilled = full
+        .iter()
+        .zip(&half)
+        .filter(|(a, b)| a.max_element() < 1e-4 && b.max_element() > 0.2 * peak)
+        .count();
+    assert_eq!(
+        spilled, 0,
+        "bright half-resolution bounce where the full one has none"
     );
 }
 

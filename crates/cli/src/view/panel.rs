@@ -4,7 +4,7 @@
 
 use egui::{Color32, RichText, SliderClamping, Ui};
 use ssdo_render::settings::MAX_SAMPLES;
-use ssdo_render::{Method, PassTime, Settings, View};
+use ssdo_render::{Method, PassTime, Resolution, Settings, View};
 use ssdo_scene::SkyParams;
 
 use super::camera_control::Mode;
@@ -263,6 +263,14 @@ fn contents(ui: &mut Ui, p: &mut PanelState, info: &PanelInfo<'_>, requests: &mu
         ui.horizontal(|ui| {
             ui.checkbox(&mut p.settings.blur, "blur");
             ui.checkbox(&mut p.settings.indirect, "indirect (bounce)");
+            let mut half = p.settings.indirect_resolution == Resolution::Half;
+            if ui.checkbox(&mut half, "at half resolution").changed() {
+                p.settings.indirect_resolution = if half {
+                    Resolution::Half
+                } else {
+                    Resolution::Full
+                };
+            }
         });
         if ui.button("defaults").clicked() {
             let d = Settings::default();

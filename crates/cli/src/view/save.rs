@@ -172,6 +172,10 @@ pub fn settings_table(s: &Settings) -> Table {
     t.insert("blur".into(), Value::Boolean(s.blur));
     t.insert("indirect".into(), Value::Boolean(s.indirect));
     t.insert("lookup".into(), Value::String(s.lookup.name().into()));
+    t.insert(
+        "indirect_resolution".into(),
+        Value::String(s.indirect_resolution.name().into()),
+    );
     t
 }
 

@@ -9,6 +9,9 @@ pub struct BlurPass {
     horizontal: wgpu::RenderPipeline,
     vertical_modulate: wgpu::RenderPipeline,
     modulate: wgpu::RenderPipeline,
+    horizontal_half: wgpu::RenderPipeline,
+    vertical_half: wgpu::RenderPipeline,
+    upsample_modulate: wgpu::RenderPipeline,
 }
 
 /// Bind groups and targets of one blurred signal: input → scratch →
@@ -18,6 +21,14 @@ pub struct BlurBindings {
     vertical: wgpu::BindGroup,
     scratch: wgpu::TextureView,
     output: wgpu::TextureView,
+}
+
+/// What a half-resolution signal adds to its [`BlurBindings`]: the
+/// half-size target between the vertical blur and the upsampling, and the
+/// upsampling's bind group reading it.
+pub struct HalfBindings {
+    half: wgpu::TextureView,
+    upsample: wgpu::BindGroup,
 }
 
 /// The G-buffer views the blur weighs by.
@@ -54,6 +65,9 @@ impl BlurPass {
             horizontal: p("horizontal"),
             vertical_modulate: p("vertical_modulate"),
             modulate: p("modulate"),
+            horizontal_half: p("horizontal_half"),
+            vertical_half: p("vertical_half"),
+            upsample_modulate: p("upsample_modulate"),
             layout,
         }
     }
@@ -80,6 +94,71 @@ impl BlurPass {
             scratch: scratch.clone(),
             output: output.clone(),
         }
+    }
+
+    /// [`HalfBindings`] for a signal bound with [`Self::bind`], whose blurred
+    /// half-resolution image goes to `half` (of [`crate::targets::half_size`]).
+    pub fn bind_half(
+        &self,
+        device: &wgpu::Device,
+        g: &BlurGeometry,
+        half: &wgpu::TextureView,
+    ) -> HalfBindings {
+        HalfBindings {
+            half: half.clone(),
+            upsample: util::texture_bind_group(
+                device,
+                "blur upsample",
+                &self.layout,
+                &[g.depth, g.normal, g.albedo, half],
+            ),
+        }
+    }
+
+    /// For a signal drawn at half resolution into the top-left `area` of
+    /// its input: blurs it there (with `blur` on) and upsamples it to the
+    /// output, times the albedo, all as the pass named `name`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record_half(
+        &self,
+        rec: &mut Recorder,
+        name: &'static str,
+        frame: &wgpu::BindGroup,
+        b: &BlurBindings,
+        h: &HalfBindings,
+        area: (u32, u32),
+        blur: bool,
+    ) {
+        let upsample_from = if blur {
+            util::draw_fullscreen_in(
+                rec,
+                name,
+                &[&b.scratch],
+                &self.horizontal_half,
+                frame,
+                &b.horizontal,
+                Some(area),
+            );
+            util::draw_fullscreen(
+                rec,
+                name,
+                &[&h.half],
+                &self.vertical_half,
+                frame,
+                &b.vertical,
+            );
+            &h.upsample
+        } else {
+            &b.horizontal
+        };
+        util::draw_fullscreen(
+            rec,
+            name,
+            &[&b.output],
+            &self.upsample_modulate,
+            frame,
+            upsample_from,
+        );
     }
 
     /// Blurs (or, with `blur` off, only modulates) as the pass named `name`.

@@ -61,7 +61,8 @@ fn view_value(p: vec2<i32>) -> vec3<f32> {
         case VIEW_INDIRECT: { return indirect; }
         case VIEW_INDIRECT_RAW: {
             if indirect_enabled() {
-                return textureLoad(indirect_raw_tex, p, 0).rgb * albedo;
+                // At half resolution, the texel standing for p's 2 x 2 block.
+                return textureLoad(indirect_raw_tex, p / i32(frame.flags.y), 0).rgb * albedo;
             }
             return vec3<f32>(0.0);
         }

@@ -25,7 +25,8 @@ struct Frame {
     // order-2 SH irradiance of the environment (unscaled), xyz used
     sh: array<vec4<f32>, 9>,
     // how occluded directions read the environment: 0 cube, 1 sample map,
-    // 2 SH polynomial; unused x3
+    // 2 SH polynomial; pixels per bounce sample along each axis (1 full
+    // resolution, 2 half); unused x2
     flags: vec4<u32>,
     // the environment's order-2 SH radiance as a quadratic polynomial in the
     // view-space direction (uniforms.rs radiance_polynomial), rgb used

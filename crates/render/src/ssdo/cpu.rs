@@ -191,12 +191,21 @@ pub fn direct_raw(
         .collect()
 }
 
-/// `indirect-raw` (before albedo): the sender-patch sum of indirect.wgsl.
+/// `indirect-raw` (before albedo): the sender-patch sum of indirect.wgsl,
+/// laid out as the target holds it. At half resolution (stride 2 in the
+/// uniforms) texel t of the top-left quarter is pixel 2t's bounce, with t's
+/// sample set, and the rest is 0.
 pub fn indirect_raw(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<Vec3> {
     let f = Frame { u, samples };
     let max_pixel = IVec2::new(g.width as i32 - 1, g.height as i32 - 1);
+    let stride = u.flags[1] as i32;
+    let area = (IVec2::new(g.width as i32, g.height as i32) + stride - 1) / stride;
     pixels(g)
-        .map(|p| {
+        .map(|t| {
+            if t.cmpge(area).any() {
+                return Vec3::ZERO;
+            }
+            let p = t * stride;
             let i = index(g, p);
             let depth = g.depth[i];
             if !f.has_geometry(depth) {
@@ -205,7 +214,7 @@ pub fn indirect_raw(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
             let pos = f.view_position(p, depth);
             let n = g.normal[i];
             let basis = tangent_frame(n);
-            let first = f.set(p) * f.n();
+            let first = f.set(t) * f.n();
             let mut sum = Vec3::ZERO;
             for smp in &f.samples[first..first + f.n()] {
                 let s = pos + (basis * smp.truncate()) * (smp.w * u.ssdo[0]);

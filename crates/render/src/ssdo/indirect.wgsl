@@ -8,6 +8,12 @@
 // there. d_i = |P − Q_i| clamped from below; both cosines clamped at 0, so
 // back-facing senders and senders below P's tangent plane add nothing.
 // Written without the receiver's albedo ρ (the blur multiplies it in).
+//
+// At half resolution (`indirect_resolution = half`) the pass is drawn into
+// the top-left quarter of its target: texel t stands for the full-resolution
+// pixel 2t, whose G-buffer it reads, and takes its interleaved sample set
+// from t, so the pattern repeats every 4 texels as at full resolution.
+// Senders are still read at full resolution.
 
 @group(1) @binding(0) var depth_tex: texture_depth_2d;
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
@@ -16,7 +22,8 @@
 
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    let p = vec2<i32>(frag.xy);
+    let t = vec2<i32>(frag.xy);
+    let p = t * i32(frame.flags.y);
     let sc = load_screen();
     let depth = textureLoad(depth_tex, p, 0);
     if !has_geometry(sc, depth) {
@@ -26,7 +33,7 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let n = textureLoad(normal_tex, p, 0).xyz;
     let basis = tangent_frame(n);
     let n_samples = frame.counts.x;
-    let first = sample_set(p) * n_samples;
+    let first = sample_set(t) * n_samples;
     let radius = frame.ssdo.x;
     let min_distance = frame.ssdo.w;
     let occ = load_occlusion();

@@ -126,21 +126,24 @@ impl SsdoPasses {
         );
     }
 
-    /// Pass 5: G-buffer, light + direct → `indirect_raw`.
+    /// Pass 5: G-buffer, light + direct → `indirect_raw` (into its top-left
+    /// `area` at half resolution).
     pub fn record_indirect(
         &self,
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
         b: &SsdoBindings,
         indirect_raw: &wgpu::TextureView,
+        area: Option<(u32, u32)>,
     ) {
-        util::draw_fullscreen(
+        util::draw_fullscreen_in(
             rec,
             "ssdo-indirect",
             &[indirect_raw],
             &self.indirect,
             frame,
             &b.indirect,
+            area,
         );
     }
 }
