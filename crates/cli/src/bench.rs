@@ -68,6 +68,10 @@ struct BenchReport {
     timing: String,
     scene: String,
     frames: usize,
+    /// How occluded directions read the environment (resolved for the
+    /// adapter) and where the bounce is sampled.
+    lookup: String,
+    indirect_resolution: String,
     /// GPU memory of the frame's render targets per size.
     targets: Vec<TargetMemory>,
     results: Vec<BenchRow>,
@@ -157,10 +161,12 @@ pub fn run(a: BenchArgs) -> Result<()> {
     } else {
         "wall clock per submission"
     };
+    let lookup = base.lookup.resolve(gpu.is_cpu());
     eprintln!(
-        "bench on {} ({timing_name}), scene '{}'",
+        "bench on {} ({timing_name}), scene '{}', lookup {lookup}, bounce at {} resolution",
         gpu.adapter_description(),
-        scene.name
+        scene.name,
+        base.indirect_resolution
     );
 
     let mut rows = Vec::new();
@@ -234,6 +240,8 @@ pub fn run(a: BenchArgs) -> Result<()> {
             timing: timing_name.to_string(),
             scene: scene.name.clone(),
             frames: a.frames,
+            lookup: lookup.to_string(),
+            indirect_resolution: base.indirect_resolution.to_string(),
             targets,
             results: rows.clone(),
         };

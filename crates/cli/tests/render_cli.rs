@@ -195,3 +195,101 @@ fn bad_input_is_one_line_a_failure_and_no_file() {
         ]
     );
 }
+
+#[test]
+fn bench_writes_every_pass_of_every_method_to_json_and_a_chart() {
+    let dir = temp_dir("bench");
+    let out = ssdo(
+        &[
+            "bench",
+            "--sizes",
+            "64x48,32x32",
+            "--samples",
+            "4",
+            "--frames",
+            "3",
+            "--warmup",
+            "1",
+            "--json",
+            "b.json",
+            "--chart",
+            "b.png",
+        ],
+        &dir,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("b.json")).unwrap()).unwrap();
+    for key in [
+        "adapter",
+        "backend",
+        "timing",
+        "lookup",
+        "indirect_resolution",
+    ] {
+        assert!(report[key].as_str().is_some_and(|s| !s.is_empty()), "{key}");
+    }
+    let rows = report["results"].as_array().unwrap();
+    let passes = |method: &str, w: u64| -> Vec<String> {
+        rows.iter()
+            .filter(|r| r["method"] == method && r["width"] == w)
+            .map(|r| r["pass"].as_str().unwrap().to_string())
+            .collect()
+    };
+    let wanted: [(&str, &[&str]); 3] = [
+        (
+            "ssdo",
+            &[
+                "geometry",
+                "lighting",
+                "ssdo-direct",
+                "blur-direct",
+                "ssdo-indirect",
+                "blur-indirect",
+                "sky",
+                "composite",
+                "total",
+            ],
+        ),
+        (
+            "ssao",
+            &[
+                "geometry",
+                "lighting",
+                "ssao",
+                "blur-ssao",
+                "sky",
+                "composite",
+                "total",
+            ],
+        ),
+        (
+            "none",
+            &["geometry", "lighting", "sky", "composite", "total"],
+        ),
+    ];
+    for w in [64, 32] {
+        for (method, names) in wanted {
+            let got = passes(method, w);
+            for name in names {
+                assert!(
+                    got.iter().any(|g| g == name),
+                    "{method} at width {w}: no {name} in {got:?}"
+                );
+            }
+        }
+    }
+    for r in rows {
+        let (median, min) = (
+            r["ms_median"].as_f64().unwrap(),
+            r["ms_min"].as_f64().unwrap(),
+        );
+        assert!(min > 0.0 && min <= median, "{r}");
+    }
+    let chart = image::open(dir.join("b.png")).unwrap();
+    assert!(chart.width() > 200 && chart.height() > 100);
+}
