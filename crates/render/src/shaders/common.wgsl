@@ -192,9 +192,10 @@ struct DirectionMoments {
 };
 
 fn add_moments(m: ptr<function, DirectionMoments>, v: vec3<f32>, o: f32) {
-    (*m).first += vec4<f32>(v, 1.0) * o;
-    (*m).squares += v * v * o;
-    (*m).products += v.xxy * v.yzz * o;
+    let vo = v * o;
+    (*m).first += vec4<f32>(vo, o);
+    (*m).squares += vo * v;
+    (*m).products += vo.xxy * v.yzz;
 }
 
 // Σ o_i L_SH(v_i) (unscaled) from the moments.
