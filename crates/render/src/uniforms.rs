@@ -124,7 +124,10 @@ impl FrameUniforms {
 /// that Σ_i o_i L(v_i) is the dot product of these with the moments
 /// [Σo, Σo v, Σo v², Σo (vx vy, vx vz, vy vz)] (`sh_radiance_sum` in
 /// common.wgsl). World direction w = R v with R = world_from_view; in world
-/// space c = 0.488603 (l3, l1, l2) and Q holds the band-2 terms.
+/// space c = 0.488603 (l3, l1, l2) and Q holds the band-2 terms. The
+/// constant c0 takes the −1 of Y20's 3z² − 1, which assumes unit directions:
+/// the sample directions are unit vectors in a frame built from the normal,
+/// so a slightly denormalised normal (8-bit input) shifts L by well under 1 %.
 pub fn radiance_polynomial(irradiance: &IrradianceSh, world_from_view: Mat4) -> [[f32; 4]; 10] {
     let l = irradiance.radiance_coefficients();
     let r = Mat3::from_mat4(world_from_view);

@@ -7,7 +7,7 @@ use common::*;
 use glam::Vec3;
 use ssdo_render::embed::{EffectError, EffectInputs, SsdoEffect};
 use ssdo_render::targets::FrameTargets;
-use ssdo_render::{Gpu, Headless, Lookup, Method, Settings, Timing, View, readback};
+use ssdo_render::{Gpu, Headless, Lookup, Method, Resolution, Settings, Timing, View, readback};
 
 const W: u32 = 96;
 const H: u32 = 64;
@@ -78,6 +78,10 @@ fn effect_on_the_renderers_gbuffer_gives_the_renderers_direct_and_indirect() {
             lookup: Lookup::Map,
             blur: false,
             radius: 0.8,
+            ..base
+        },
+        Settings {
+            indirect_resolution: Resolution::Full,
             ..base
         },
         Settings {

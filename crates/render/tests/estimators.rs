@@ -474,16 +474,21 @@ fn sampled_area(values: &[Vec3], width: u32, height: u32, stride: u32) -> Vec<Ve
 #[test]
 fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
     // Under the default sky with sample-map lookups, the CPU port reads the
-    // same texels from the read-back map. The bounce at both resolutions.
+    // same texels from the read-back map. The bounce at both resolutions,
+    // and at half resolution on an odd size too (the last row and column of
+    // sampled pixels cover one pixel, not two).
     let gpu = gpu();
     let s = ssdo_scene::builtin::default_scene();
-    for resolution in Resolution::ALL {
+    for (resolution, (w, h)) in [
+        (Resolution::Full, (128, 80)),
+        (Resolution::Half, (128, 80)),
+        (Resolution::Half, (97, 61)),
+    ] {
         let st = Settings {
             lookup: ssdo_render::Lookup::Map,
             indirect_resolution: resolution,
             ..settings(Method::Ssdo, 16)
         };
-        let (w, h) = (128, 80);
         let f = render(&gpu, &s, &st, w, h, View::Final);
         let sets = samples::sample_sets(st.samples);
         let g = f.cpu_gbuffer();
