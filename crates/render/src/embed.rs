@@ -16,7 +16,7 @@ use crate::env::EnvironmentGpu;
 use crate::env::sample_map::SampleMap;
 use crate::frame::{self, AmbientBindings, AmbientViews, FrameError};
 use crate::recorder::{Recorder, Timing};
-use crate::settings::{Lookup, MAX_SAMPLES, Method, Settings, View};
+use crate::settings::{Lookup, MAX_SAMPLES, Settings, View};
 use crate::shared::{self, FrameBindings};
 use crate::ssao::AmbientPasses;
 use crate::ssdo::SsdoPasses;
@@ -391,52 +391,18 @@ impl SsdoEffect {
     /// Rows 3 to 6 of the pass table, as [`crate::Renderer`] records them.
     fn record(&self, rec: &mut Recorder, b: &AmbientBindings) {
         let (f, s, t) = (&self.frame.bind_group, &self.settings, &self.targets);
-        let mut bounced = false;
-        match s.method {
-            Method::Ssdo => {
-                // 3 SSDO direct: G-buffer, environment → direct-raw
-                if self.lookup() == Lookup::Map {
-                    self.sample_map.record(rec, "ssdo-direct");
-                }
-                self.ssdo
-                    .record_direct(rec, f, &b.ssdo, self.lookup(), &t.direct_raw.view);
-                // 4 blur direct: direct-raw, G-buffer → direct
-                self.blur
-                    .record(rec, "blur-direct", f, &b.blur_direct, s.blur);
-                if s.indirect {
-                    // 5 SSDO indirect: G-buffer, light + direct → indirect-raw
-                    // 6 blur indirect: indirect-raw, G-buffer → indirect
-                    frame::record_bounce(
-                        rec,
-                        &frame::Bounce {
-                            ssdo: &self.ssdo,
-                            blur: &self.blur,
-                            ssdo_bindings: &b.ssdo,
-                            blur_bindings: &b.blur_indirect,
-                            half_bindings: &b.blur_indirect_half,
-                        },
-                        f,
-                        s,
-                        &t.indirect_raw.view,
-                        (t.width, t.height),
-                    );
-                    bounced = true;
-                }
-            }
-            Method::Ssao => {
-                // 3-6 replaced: SSAO × irradiance → direct-raw, blurred → direct
-                self.ambient
-                    .record_ssao(rec, f, &b.ambient, &t.direct_raw.view);
-                self.blur
-                    .record(rec, "blur-ssao", f, &b.blur_direct, s.blur);
-            }
-            Method::None => {
-                // 3-6 replaced: unoccluded irradiance → direct-raw → direct
-                self.ambient
-                    .record_unoccluded(rec, f, &b.ambient, &t.direct_raw.view);
-                self.blur.record(rec, "modulate", f, &b.blur_direct, false);
-            }
-        }
+        let rows = frame::AmbientRows {
+            sample_map: &self.sample_map,
+            ssdo: &self.ssdo,
+            ambient: &self.ambient,
+            blur: &self.blur,
+        };
+        let out = frame::AmbientOutputs {
+            direct_raw: &t.direct_raw.view,
+            indirect_raw: &t.indirect_raw.view,
+            size: (t.width, t.height),
+        };
+        let bounced = rows.record(rec, f, b, s, self.lookup(), &out);
         if !bounced {
             // No bounce this frame: `indirect` holds zero, not a stale one.
             clear(rec, "clear-indirect", &t.indirect.view);

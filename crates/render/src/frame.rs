@@ -52,11 +52,7 @@ pub fn check_size(device: &wgpu::Device, width: u32, height: u32) -> Result<(), 
 /// Per-size bind groups of the passes.
 struct PassBindings {
     lighting: wgpu::BindGroup,
-    ssdo: SsdoBindings,
-    ambient: wgpu::BindGroup,
-    blur_direct: BlurBindings,
-    blur_indirect: BlurBindings,
-    blur_indirect_half: HalfBindings,
+    ambient: AmbientBindings,
     sky: wgpu::BindGroup,
     composite: wgpu::BindGroup,
 }
@@ -246,6 +242,15 @@ impl Renderer {
         }
     }
 
+    fn ambient_rows(&self) -> AmbientRows<'_> {
+        AmbientRows {
+            sample_map: &self.sample_map,
+            ssdo: &self.ssdo,
+            ambient: &self.ambient,
+            blur: &self.blur,
+        }
+    }
+
     /// How occluded directions read the environment on this adapter.
     pub fn lookup(&self) -> Lookup {
         self.settings.lookup.resolve(self.cpu_adapter)
@@ -292,50 +297,20 @@ impl Renderer {
         self.geometry.record(rec, f, &self.scene, &t.gbuffer);
         // 2 lighting: G-buffer, lights → light
         self.lighting.record(rec, f, &b.lighting, t);
-        match s.method {
-            Method::Ssdo => {
-                // 3 SSDO direct: G-buffer, environment → direct-raw
-                if self.lookup() == Lookup::Map {
-                    self.sample_map.record(rec, "ssdo-direct");
-                }
-                self.ssdo
-                    .record_direct(rec, f, &b.ssdo, self.lookup(), &t.direct_raw.view);
-                // 4 blur direct: direct-raw, G-buffer → direct
-                self.blur
-                    .record(rec, "blur-direct", f, &b.blur_direct, s.blur);
-                if s.indirect {
-                    // 5 SSDO indirect: G-buffer, light + direct → indirect-raw
-                    // 6 blur indirect: indirect-raw, G-buffer → indirect
-                    record_bounce(
-                        rec,
-                        &Bounce {
-                            ssdo: &self.ssdo,
-                            blur: &self.blur,
-                            ssdo_bindings: &b.ssdo,
-                            blur_bindings: &b.blur_indirect,
-                            half_bindings: &b.blur_indirect_half,
-                        },
-                        f,
-                        s,
-                        &t.indirect_raw.view,
-                        (t.width, t.height),
-                    );
-                }
-            }
-            Method::Ssao => {
-                // 3-6 replaced: SSAO × irradiance → direct-raw, blurred → direct
-                self.ambient
-                    .record_ssao(rec, f, &b.ambient, &t.direct_raw.view);
-                self.blur
-                    .record(rec, "blur-ssao", f, &b.blur_direct, s.blur);
-            }
-            Method::None => {
-                // 3-6 replaced: unoccluded irradiance → direct-raw → direct
-                self.ambient
-                    .record_unoccluded(rec, f, &b.ambient, &t.direct_raw.view);
-                self.blur.record(rec, "modulate", f, &b.blur_direct, false);
-            }
-        }
+        // 3-6 SSDO direct and indirect, each blurred (or their SSAO /
+        // unoccluded replacement) → direct, indirect
+        self.ambient_rows().record(
+            rec,
+            f,
+            &b.ambient,
+            s,
+            self.lookup(),
+            &AmbientOutputs {
+                direct_raw: &t.direct_raw.view,
+                indirect_raw: &t.indirect_raw.view,
+                size: (t.width, t.height),
+            },
+        );
         // 7 sky: environment where no geometry is → sky
         self.sky.record(rec, f, &b.sky, &t.sky.view);
         // 8 composite: everything → the chosen view, HDR and display
@@ -360,13 +335,7 @@ fn bind_passes(
     composite: &CompositePass,
 ) -> PassBindings {
     let g = &t.gbuffer;
-    let AmbientBindings {
-        ssdo,
-        ambient,
-        blur_direct,
-        blur_indirect,
-        blur_indirect_half,
-    } = bind_ambient(
+    let ambient = bind_ambient(
         device,
         ssdo,
         ambient,
@@ -386,11 +355,7 @@ fn bind_passes(
     );
     PassBindings {
         lighting: lighting.bind(device, t),
-        ssdo,
         ambient,
-        blur_direct,
-        blur_indirect,
-        blur_indirect_half,
         sky: sky.bind(device, &g.depth.view),
         composite: composite.bind(device, t),
     }
@@ -458,43 +423,86 @@ pub(crate) fn bind_ambient(
     }
 }
 
-/// The passes and bind groups of rows 5 and 6.
-pub(crate) struct Bounce<'a> {
+/// The passes of rows 3 to 6, the renderer's or the embedded effect's.
+pub(crate) struct AmbientRows<'a> {
+    pub sample_map: &'a SampleMap,
     pub ssdo: &'a SsdoPasses,
+    pub ambient: &'a AmbientPasses,
     pub blur: &'a BlurPass,
-    pub ssdo_bindings: &'a SsdoBindings,
-    pub blur_bindings: &'a BlurBindings,
-    pub half_bindings: &'a HalfBindings,
 }
 
-/// Rows 5 and 6 of the pass table, for the renderer and the embedded effect
-/// alike: the bounce into indirect-raw, at full resolution or into its
-/// top-left quarter at half, then blurred (and upsampled) into indirect.
-pub(crate) fn record_bounce(
-    rec: &mut Recorder,
-    p: &Bounce,
-    frame: &wgpu::BindGroup,
-    s: &Settings,
-    indirect_raw: &wgpu::TextureView,
-    (width, height): (u32, u32),
-) {
-    let half = s.indirect_resolution == Resolution::Half;
-    let area = half.then(|| half_size(width, height));
-    p.ssdo
-        .record_indirect(rec, frame, p.ssdo_bindings, indirect_raw, area);
-    match area {
-        Some(area) => p.blur.record_half(
-            rec,
-            "blur-indirect",
-            frame,
-            p.blur_bindings,
-            p.half_bindings,
-            area,
-            s.blur,
-        ),
-        None => p
-            .blur
-            .record(rec, "blur-indirect", frame, p.blur_bindings, s.blur),
+/// Where rows 3 to 6 draw before their blurs (which write `direct` and
+/// `indirect` through their bindings), and the frame size.
+pub(crate) struct AmbientOutputs<'a> {
+    pub direct_raw: &'a wgpu::TextureView,
+    pub indirect_raw: &'a wgpu::TextureView,
+    pub size: (u32, u32),
+}
+
+impl AmbientRows<'_> {
+    /// Rows 3 to 6 of the pass table for the method in `s`; returns whether
+    /// the bounce ran (otherwise `indirect` was not written).
+    pub fn record(
+        &self,
+        rec: &mut Recorder,
+        f: &wgpu::BindGroup,
+        b: &AmbientBindings,
+        s: &Settings,
+        lookup: Lookup,
+        out: &AmbientOutputs,
+    ) -> bool {
+        match s.method {
+            Method::Ssdo => {
+                // 3 SSDO direct: G-buffer, environment → direct-raw
+                if lookup == Lookup::Map {
+                    self.sample_map.record(rec, "ssdo-direct");
+                }
+                self.ssdo
+                    .record_direct(rec, f, &b.ssdo, lookup, out.direct_raw);
+                // 4 blur direct: direct-raw, G-buffer → direct
+                self.blur
+                    .record(rec, "blur-direct", f, &b.blur_direct, s.blur);
+                if !s.indirect {
+                    return false;
+                }
+                // 5 SSDO indirect: G-buffer, light + direct → indirect-raw,
+                // into its top-left quarter at half resolution
+                let half = s.indirect_resolution == Resolution::Half;
+                let area = half.then(|| half_size(out.size.0, out.size.1));
+                self.ssdo
+                    .record_indirect(rec, f, &b.ssdo, out.indirect_raw, area);
+                // 6 blur indirect: indirect-raw, G-buffer → indirect
+                match area {
+                    Some(area) => self.blur.record_half(
+                        rec,
+                        "blur-indirect",
+                        f,
+                        &b.blur_indirect,
+                        &b.blur_indirect_half,
+                        area,
+                        s.blur,
+                    ),
+                    None => self
+                        .blur
+                        .record(rec, "blur-indirect", f, &b.blur_indirect, s.blur),
+                }
+                true
+            }
+            Method::Ssao => {
+                // 3-6 replaced: SSAO × irradiance → direct-raw, blurred → direct
+                self.ambient.record_ssao(rec, f, &b.ambient, out.direct_raw);
+                self.blur
+                    .record(rec, "blur-ssao", f, &b.blur_direct, s.blur);
+                false
+            }
+            Method::None => {
+                // 3-6 replaced: unoccluded irradiance → direct-raw → direct
+                self.ambient
+                    .record_unoccluded(rec, f, &b.ambient, out.direct_raw);
+                self.blur.record(rec, "modulate", f, &b.blur_direct, false);
+                false
+            }
+        }
     }
 }
 
