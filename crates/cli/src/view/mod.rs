@@ -2,19 +2,39 @@
 //! rendered by the same frame code as `ssdo render` (the viewer adds only
 //! the window, the input and the egui panel).
 //!
-//! - [`app`]: the window, the surface, the frame loop, files and screenshots
-//! - [`camera_control`]: orbit and fly navigation (pure maths)
-//! - [`input`]: key bindings and the help text (pure)
+//! - [`app`]: the event loop and the frame as a sequence of steps
+//! - [`surface`]: the window's surface: format, present mode, resize,
+//!   acquire and present
+//! - [`device`]: device loss and GPU errors reported by wgpu
+//! - [`ui`]: running the egui panel, applying its requests, painting it
 //! - [`panel`]: the egui panel and help overlay
+//! - [`controls`]: held keys and buttons, what drags and actions do
+//! - [`input`]: key bindings and the help text (pure)
+//! - [`camera_control`]: orbit and fly navigation (pure maths)
+//! - [`scene_state`]: the scene on screen, its pending changes, saving it
+//! - [`loading`]: scenes and environments loaded on a worker thread,
+//!   dropped files
+//! - [`capture`]: screenshots of the window
+//! - [`script`]: scripted runs for tests (`--frames` and the testing aids)
+//! - [`stats`]: frame statistics and the report
 //! - [`tuning`]: quality presets and slider ranges
 //! - [`save`]: writing the current state back as a scene file
 
 mod app;
 pub mod camera_control;
+mod capture;
+mod controls;
+mod device;
 pub mod input;
+mod loading;
 mod panel;
 pub mod save;
+mod scene_state;
+mod script;
+mod stats;
+mod surface;
 pub mod tuning;
+mod ui;
 
 use std::path::PathBuf;
 
@@ -101,7 +121,7 @@ pub fn run(a: ViewArgs) -> Result<()> {
         bail!("--frames must be at least 1");
     }
     let script = match &a.test_resize_script {
-        Some(s) => app::parse_resize_script(s).map_err(anyhow::Error::msg)?,
+        Some(s) => script::parse_resize_script(s).map_err(anyhow::Error::msg)?,
         None => Vec::new(),
     };
     let scene = args::load_scene(&a.scene)?;
