@@ -208,6 +208,42 @@ fn dropped_files_open_and_bad_ones_are_reported_without_a_crash() {
 }
 
 #[test]
+fn an_opened_scene_shows_with_its_own_settings_not_the_ones_started_with() {
+    if !has_display() {
+        return;
+    }
+    let dir = temp_dir("open-settings");
+    // The file's own table applies; what the window was started with does
+    // not carry over (it would give a much darker image).
+    std::fs::write(
+        dir.join("room.toml"),
+        format!("{ROOM}\n[ssdo]\nsamples = 8\nbounce = 2.0\n"),
+    )
+    .unwrap();
+    let size = ["--width", "160", "--height", "120"];
+    let mut args = vec![
+        "view",
+        "default",
+        "--frames",
+        "2",
+        "--method",
+        "none",
+        "--set",
+        "exposure=0.25",
+        "--test-drop",
+        "room.toml",
+        "--screenshot",
+        "view.png",
+    ];
+    args.extend(size);
+    succeed(&ssdo(&args, &dir), "ssdo view, then open room.toml");
+    let mut args = vec!["render", "room.toml", "-o", "render.png"];
+    args.extend(size);
+    succeed(&ssdo(&args, &dir), "ssdo render room.toml");
+    assert_flip_close(&dir.join("render.png"), &dir.join("view.png"), (160, 120));
+}
+
+#[test]
 fn a_scene_saved_by_the_viewer_renders_like_what_it_showed() {
     if !has_display() {
         return;

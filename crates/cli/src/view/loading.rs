@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 
+use ssdo_render::Settings;
 use ssdo_scene::{EnvironmentSource, Scene};
 use winit::event_loop::EventLoopProxy;
 
@@ -176,17 +177,17 @@ impl Viewer {
         }
     }
 
-    /// Shows a newly loaded scene. The panel's settings stay, then the new
-    /// scene's environment intensity and `[ssdo]` table apply on top.
+    /// Shows a newly loaded scene with the settings `ssdo render` gives it
+    /// (`Settings::for_scene`: the defaults, its environment intensity, its
+    /// `[ssdo]` table), so the window shows what the file describes.
     fn show_scene(&mut self, scene: Scene, source: SceneSource) {
-        let mut settings = self.ui.panel.settings;
-        settings.environment_intensity = scene.environment.intensity;
-        for (k, v) in &scene.parameters {
-            if let Err(e) = settings.set(k, v) {
-                self.ui.panel.fail(format!("{}: [ssdo] {e}", scene.name));
+        let settings = match Settings::for_scene(&scene) {
+            Ok(s) => s,
+            Err(e) => {
+                self.ui.panel.fail(format!("{}: {e}", scene.name));
                 return;
             }
-        }
+        };
         self.ui.panel.settings = settings;
         self.renderer.set_scene(&self.gpu, &scene);
         self.surface
