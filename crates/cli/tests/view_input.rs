@@ -372,3 +372,42 @@ fn every_numeric_setting_has_a_slider_inside_its_documented_range() {
     }
     assert_eq!(sliders.len(), SETTING_KEYS.len() - 6);
 }
+
+#[test]
+fn number_keys_select_views_directly_and_v_still_cycles() {
+    let none = Mods::default();
+    let shift = Mods {
+        shift: true,
+        ..none
+    };
+    let digits = [
+        KeyCode::Digit1,
+        KeyCode::Digit2,
+        KeyCode::Digit3,
+        KeyCode::Digit4,
+        KeyCode::Digit5,
+        KeyCode::Digit6,
+        KeyCode::Digit7,
+        KeyCode::Digit8,
+        KeyCode::Digit9,
+        KeyCode::Digit0,
+    ];
+    for (key, view) in digits.into_iter().zip(ssdo_render::View::ALL) {
+        assert_eq!(
+            action_for_key(key, none),
+            Some(Action::SelectView(view)),
+            "{key:?}"
+        );
+    }
+    assert_eq!(
+        action_for_key(KeyCode::Digit0, none),
+        Some(Action::SelectView(ssdo_render::View::Ambient))
+    );
+    assert_eq!(action_for_key(KeyCode::KeyV, none), Some(Action::NextView));
+    assert_eq!(
+        action_for_key(KeyCode::KeyV, shift),
+        Some(Action::PreviousView)
+    );
+    let text = input::help_text();
+    assert!(text.contains("1 ... 9, 0"), "{text}");
+}

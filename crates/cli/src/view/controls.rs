@@ -174,6 +174,7 @@ impl Viewer {
             }
             Action::NextView => panel.view = view_after(panel.view, 1),
             Action::PreviousView => panel.view = view_after(panel.view, -1),
+            Action::SelectView(view) => panel.view = view,
             Action::ToggleVsync => panel.vsync = !panel.vsync,
             Action::MoveLight(m, fast) => {
                 if let Err(e) = self.shown.move_light(m, fast) {

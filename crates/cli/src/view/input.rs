@@ -3,6 +3,7 @@
 //! what the keys do. Keys are physical positions (WASD stays WASD on any
 //! layout).
 
+use ssdo_render::View;
 use winit::keyboard::KeyCode;
 
 use super::camera_control::{FlyInput, Mode};
@@ -39,6 +40,9 @@ pub enum Action {
     /// Next (or, with shift, previous) view of `View::ALL`.
     NextView,
     PreviousView,
+    /// Show this view (the number keys: 1 the first of `View::ALL`, ..., 0
+    /// the tenth).
+    SelectView(View),
     ToggleVsync,
     /// Move the first point light by one step (shift: five steps).
     MoveLight(LightMove, bool),
@@ -56,6 +60,9 @@ pub fn action_for_key(key: KeyCode, mods: Mods) -> Option<Action> {
             mods.shift,
         ))
     };
+    if let Some(view) = number_key(key).and_then(|n| View::ALL.get(n)) {
+        return Some(Action::SelectView(*view));
+    }
     match key {
         KeyCode::KeyQ if mods.ctrl => Some(Action::Quit),
         KeyCode::KeyF if !mods.ctrl => Some(Action::ToggleFly),
@@ -76,6 +83,24 @@ pub fn action_for_key(key: KeyCode, mods: Mods) -> Option<Action> {
         KeyCode::Escape => Some(Action::Escape),
         _ => None,
     }
+}
+
+/// The view index of a number key of the main row: 1 is 0, ..., 9 is 8 and
+/// 0 is 9, as the keys lie on the keyboard.
+fn number_key(key: KeyCode) -> Option<usize> {
+    const DIGITS: [KeyCode; 10] = [
+        KeyCode::Digit1,
+        KeyCode::Digit2,
+        KeyCode::Digit3,
+        KeyCode::Digit4,
+        KeyCode::Digit5,
+        KeyCode::Digit6,
+        KeyCode::Digit7,
+        KeyCode::Digit8,
+        KeyCode::Digit9,
+        KeyCode::Digit0,
+    ];
+    DIGITS.iter().position(|k| *k == key)
 }
 
 /// The fly movement from the keys currently held: W/S forward/back, A/D
@@ -131,6 +156,10 @@ pub const HELP: &[(&str, &str)] = &[
     ),
     ("M", "next method: ssdo, ssao, none"),
     ("V / shift + V", "next / previous view"),
+    (
+        "1 ... 9, 0",
+        "view: 1 final, 2 albedo, 3 normal, 4 depth, 5 light, 6 direct, 7 direct-raw, 8 indirect, 9 indirect-raw, 0 ambient",
+    ),
     ("Y", "vsync on / off"),
     ("F12", "screenshot of the scene (ssdo-screenshot-<n>.png)"),
     ("Tab", "hide / show the panel"),
@@ -151,4 +180,50 @@ pub fn help_text() -> String {
         text.push_str(&format!("  {keys:width$}  {what}\n"));
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn number_keys_select_the_views_in_keyboard_order() {
+        let none = Mods::default();
+        let expected = [
+            (KeyCode::Digit1, View::Final),
+            (KeyCode::Digit2, View::Albedo),
+            (KeyCode::Digit3, View::Normal),
+            (KeyCode::Digit4, View::Depth),
+            (KeyCode::Digit5, View::Light),
+            (KeyCode::Digit6, View::Direct),
+            (KeyCode::Digit7, View::DirectRaw),
+            (KeyCode::Digit8, View::Indirect),
+            (KeyCode::Digit9, View::IndirectRaw),
+            (KeyCode::Digit0, View::Ambient),
+        ];
+        for (key, view) in expected {
+            assert_eq!(
+                action_for_key(key, none),
+                Some(Action::SelectView(view)),
+                "{key:?}"
+            );
+        }
+        // V still cycles.
+        assert_eq!(action_for_key(KeyCode::KeyV, none), Some(Action::NextView));
+    }
+
+    #[test]
+    fn the_help_names_the_view_of_every_number_key() {
+        let (_, what) = HELP
+            .iter()
+            .find(|(k, _)| k.starts_with("1 "))
+            .expect("a help line for the number keys");
+        for (digit, view) in ["1", "2", "3", "4", "5", "6", "7", "8", "9", "0"]
+            .iter()
+            .zip(View::ALL)
+        {
+            let entry = format!("{digit} {}", view.name());
+            assert!(what.contains(&entry), "help lacks '{entry}': {what}");
+        }
+    }
 }
