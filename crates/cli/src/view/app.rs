@@ -292,6 +292,7 @@ impl Viewer {
         let ui = self.run_ui(start);
         self.apply_changes();
         let Some(frame) = self.acquire_frame() else {
+            self.ui.defer(ui);
             return;
         };
         let jobs = self.ui.upload(&self.gpu, ui, self.surface.size());

@@ -19,6 +19,8 @@ pub struct Ui {
     pub panel: PanelState,
     /// When egui wants to be run again (animations, tooltips).
     pub repaint_at: Option<Instant>,
+    /// Texture changes of frames that were not drawn, for the next one.
+    deferred: egui::TexturesDelta,
 }
 
 /// What a run of the panel produced, to be painted once a frame is
@@ -56,6 +58,7 @@ impl Ui {
             renderer,
             panel,
             repaint_at: None,
+            deferred: egui::TexturesDelta::default(),
         }
     }
 
@@ -98,10 +101,12 @@ impl Ui {
             .map(|v| v.repaint_delay)
             .filter(|d| *d < Duration::from_secs(3600))
             .map(|d| start + d);
+        let mut textures = std::mem::take(&mut self.deferred);
+        textures.append(output.textures_delta);
         let out = UiOutput {
             shapes: output.shapes,
             pixels_per_point: output.pixels_per_point,
-            textures: output.textures_delta,
+            textures,
         };
         (out, requests)
     }
@@ -164,11 +169,24 @@ impl Ui {
         gpu.queue.submit([encoder.finish()]);
     }
 
+    /// A run whose frame could not be acquired: its texture changes (the
+    /// font atlas is sent only once) wait for the next frame.
+    pub fn defer(&mut self, out: UiOutput) {
+        self.deferred.append(out.textures);
+    }
+
     /// Frees the textures egui no longer needs, once the frame is shown.
     pub fn finish(&mut self, jobs: PaintJobs) {
         for id in &jobs.free {
             self.renderer.free_texture(id);
         }
+    }
+}
+
+impl Drop for Ui {
+    fn drop(&mut self) {
+        // Changes never drawn because the window closed first.
+        self.deferred.clear();
     }
 }
 
