@@ -12,7 +12,7 @@ use super::app::Viewer;
 use super::ui::{PaintJobs, Ui};
 use crate::output;
 
-/// Screenshots to take of a frame.
+/// Screenshots to take of a source.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Shot {
     /// The scene view alone (what `ssdo render` makes).
@@ -72,7 +72,7 @@ impl Screenshots {
 
 /// What a screenshot renders: the frame's camera and view at the window's
 /// size and format.
-pub struct Frame<'a> {
+pub struct ShotSource<'a> {
     pub camera: Camera,
     pub view: View,
     pub size: (u32, u32),
@@ -81,9 +81,14 @@ pub struct Frame<'a> {
     pub jobs: &'a PaintJobs,
 }
 
-/// Renders `frame` again and writes the PNGs `shot` names.
-pub fn capture(gpu: &Gpu, renderer: &mut Renderer, frame: &Frame<'_>, shot: &Shot) -> Result<()> {
-    let (w, h) = frame.size;
+/// Renders `source` again and writes the PNGs `shot` names.
+pub fn capture(
+    gpu: &Gpu,
+    renderer: &mut Renderer,
+    source: &ShotSource<'_>,
+    shot: &Shot,
+) -> Result<()> {
+    let (w, h) = source.size;
     let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
         label: Some("screenshot"),
         size: wgpu::Extent3d {
@@ -94,18 +99,18 @@ pub fn capture(gpu: &Gpu, renderer: &mut Renderer, frame: &Frame<'_>, shot: &Sho
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
-        format: frame.format,
+        format: source.format,
         usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
         view_formats: &[],
     });
     let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-    renderer.render(gpu, &frame.camera, frame.view, &view, false, Timing::Off);
+    renderer.render(gpu, &source.camera, source.view, &view, false, Timing::Off);
     if let Some(path) = &shot.scene {
         let rgba = read_rgba(gpu, &texture)?;
         output::write_png(path, w, h, &rgba)?;
     }
     if let Some(path) = &shot.ui {
-        frame.ui.paint(gpu, &view, frame.jobs);
+        source.ui.paint(gpu, &view, source.jobs);
         let rgba = read_rgba(gpu, &texture)?;
         output::write_png(path, w, h, &rgba)?;
     }
@@ -125,7 +130,7 @@ impl Viewer {
         let Some(shot) = shot else {
             return;
         };
-        let frame = Frame {
+        let source = ShotSource {
             camera: self.shown.camera.camera(),
             view: self.ui.panel.view,
             size: self.surface.size(),
@@ -133,7 +138,7 @@ impl Viewer {
             ui: &self.ui,
             jobs,
         };
-        match capture(&self.gpu, &mut self.renderer, &frame, &shot) {
+        match capture(&self.gpu, &mut self.renderer, &source, &shot) {
             Err(e) if self.script.frames.is_some() => self.exit = Some(Err(e)),
             Err(e) => self.ui.panel.fail(format!("{e:#}")),
             Ok(()) if !last => self.ui.panel.note(format!("wrote {}", shot.names())),
