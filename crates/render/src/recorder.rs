@@ -27,10 +27,26 @@ pub struct PassTime {
     pub ms: f64,
 }
 
+/// Where the passes go: the recorder's own encoder, submitted by
+/// [`Recorder::finish`], or one the caller owns and submits.
+enum Encoder<'a> {
+    Own(wgpu::CommandEncoder),
+    Caller(&'a mut wgpu::CommandEncoder),
+}
+
+impl Encoder<'_> {
+    fn get(&mut self) -> &mut wgpu::CommandEncoder {
+        match self {
+            Encoder::Own(e) => e,
+            Encoder::Caller(e) => e,
+        }
+    }
+}
+
 pub struct Recorder<'a> {
     device: &'a wgpu::Device,
     queue: &'a wgpu::Queue,
-    encoder: Option<wgpu::CommandEncoder>,
+    encoder: Option<Encoder<'a>>,
     timing: Timing,
     names: Vec<&'static str>,
     wall_ms: Vec<f64>,
@@ -49,7 +65,9 @@ impl<'a> Recorder<'a> {
         Recorder {
             device,
             queue,
-            encoder: Some(device.create_command_encoder(&Default::default())),
+            encoder: Some(Encoder::Own(
+                device.create_command_encoder(&Default::default()),
+            )),
             timing,
             names: Vec::new(),
             wall_ms: Vec::new(),
@@ -57,8 +75,29 @@ impl<'a> Recorder<'a> {
         }
     }
 
+    /// Records into the caller's `encoder`, untimed; [`Recorder::finish`]
+    /// submits nothing (the caller does).
+    pub fn into_encoder(
+        device: &'a wgpu::Device,
+        queue: &'a wgpu::Queue,
+        encoder: &'a mut wgpu::CommandEncoder,
+    ) -> Recorder<'a> {
+        Recorder {
+            device,
+            queue,
+            encoder: Some(Encoder::Caller(encoder)),
+            timing: Timing::Off,
+            names: Vec::new(),
+            wall_ms: Vec::new(),
+            queries: None,
+        }
+    }
+
     pub fn encoder(&mut self) -> &mut wgpu::CommandEncoder {
-        self.encoder.as_mut().expect("recorder already finished")
+        self.encoder
+            .as_mut()
+            .expect("recorder already finished")
+            .get()
     }
 
     fn begin(&mut self, name: &'static str) -> Option<(u32, u32)> {
@@ -70,11 +109,12 @@ impl<'a> Recorder<'a> {
 
     fn end(&mut self) {
         if self.timing == Timing::WallClock {
-            let encoder = self
-                .encoder
-                .replace(self.device.create_command_encoder(&Default::default()));
+            let fresh = Encoder::Own(self.device.create_command_encoder(&Default::default()));
+            let Some(Encoder::Own(encoder)) = self.encoder.replace(fresh) else {
+                unreachable!("a caller's encoder is never timed")
+            };
             let start = Instant::now();
-            self.queue.submit([encoder.unwrap().finish()]);
+            self.queue.submit([encoder.finish()]);
             let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
             self.wall_ms.push(start.elapsed().as_secs_f64() * 1e3);
         }
@@ -89,14 +129,12 @@ impl<'a> Recorder<'a> {
                 beginning_of_pass_write_index: Some(b),
                 end_of_pass_write_index: Some(e),
             });
-            let mut pass =
-                self.encoder
-                    .as_mut()
-                    .unwrap()
-                    .begin_compute_pass(&wgpu::ComputePassDescriptor {
-                        label: Some(name),
-                        timestamp_writes,
-                    });
+            let mut pass = self.encoder.as_mut().unwrap().get().begin_compute_pass(
+                &wgpu::ComputePassDescriptor {
+                    label: Some(name),
+                    timestamp_writes,
+                },
+            );
             f(&mut pass);
         }
         self.end();
@@ -117,27 +155,29 @@ impl<'a> Recorder<'a> {
                 beginning_of_pass_write_index: Some(b),
                 end_of_pass_write_index: Some(e),
             });
-            let mut pass =
-                self.encoder
-                    .as_mut()
-                    .unwrap()
-                    .begin_render_pass(&wgpu::RenderPassDescriptor {
-                        label: Some(name),
-                        color_attachments,
-                        depth_stencil_attachment,
-                        timestamp_writes,
-                        occlusion_query_set: None,
-                        ..Default::default()
-                    });
+            let mut pass = self.encoder.as_mut().unwrap().get().begin_render_pass(
+                &wgpu::RenderPassDescriptor {
+                    label: Some(name),
+                    color_attachments,
+                    depth_stencil_attachment,
+                    timestamp_writes,
+                    occlusion_query_set: None,
+                    ..Default::default()
+                },
+            );
             f(&mut pass);
         }
         self.end();
     }
 
     /// Submits what is left and returns the pass times (empty when timing is
-    /// off). Blocks until the GPU is done when timing.
+    /// off). Blocks until the GPU is done when timing. With the caller's
+    /// encoder ([`Recorder::into_encoder`]) it submits nothing.
     pub fn finish(mut self) -> Vec<PassTime> {
-        let mut encoder = self.encoder.take().unwrap();
+        let mut encoder = match self.encoder.take().unwrap() {
+            Encoder::Own(e) => e,
+            Encoder::Caller(_) => return Vec::new(),
+        };
         let times = match self.timing {
             Timing::Off => {
                 self.queue.submit([encoder.finish()]);
