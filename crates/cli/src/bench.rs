@@ -143,7 +143,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
     }
     let gpu = Gpu::headless()?;
     for &(w, h) in &sizes {
-        ssdo_render::frame::check_size(&gpu.device, w, h)?;
+        ssdo_render::check_size(&gpu.device, w, h)?;
     }
     let has_timestamps = gpu
         .device

@@ -124,7 +124,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
         .clone()
         .unwrap_or_else(|| out_dir.join("compare.json"));
     let gpu = Gpu::headless()?;
-    ssdo_render::frame::check_size(&gpu.device, a.width, a.height)?;
+    ssdo_render::check_size(&gpu.device, a.width, a.height)?;
 
     let rs = reference::reference_settings(&settings, a.width, a.height, a.spp, visibility, a.seed);
     let cache_dir = a.cache_dir.clone().unwrap_or_else(default_cache_dir);
@@ -206,7 +206,7 @@ pub fn compare(
                     &frame.renderer.targets().gbuffer.depth.texture,
                 )
                 .iter()
-                .map(|d| *d != ssdo_render::uniforms::CLEAR_DEPTH)
+                .map(|d| *d != ssdo_render::CLEAR_DEPTH)
                 .collect();
             }
             let test: Vec<[f32; 3]> = hdr.iter().map(|p| [p[0], p[1], p[2]]).collect();
@@ -302,7 +302,7 @@ pub fn metrics(
 fn display_rgb8(linear: &[[f32; 3]], exposure: f32) -> Vec<u8> {
     linear
         .iter()
-        .flat_map(|p| ssdo_render::composite::display_srgb8(*p, exposure))
+        .flat_map(|p| ssdo_render::display_srgb8(*p, exposure))
         .collect()
 }
 

@@ -113,7 +113,7 @@ pub fn run(a: ReferenceArgs) -> Result<()> {
             let rgba: Vec<u8> = pixels
                 .iter()
                 .flat_map(|p| {
-                    let [r, g, b] = ssdo_render::composite::display_srgb8(*p, settings.exposure);
+                    let [r, g, b] = ssdo_render::display_srgb8(*p, settings.exposure);
                     [r, g, b, 255]
                 })
                 .collect();

@@ -210,7 +210,7 @@ impl Case {
         let gpu_geometry =
             ssdo_render::readback::read_depth(gpu, &frame.renderer.targets().gbuffer.depth.texture)
                 .iter()
-                .map(|d| *d != ssdo_render::uniforms::CLEAR_DEPTH)
+                .map(|d| *d != ssdo_render::CLEAR_DEPTH)
                 .collect();
         Ok(Case {
             scene,
@@ -429,7 +429,7 @@ fn markdown(sweeps: &[Sweep], noise: &[(String, f32)]) -> String {
 pub fn run(a: TuneArgs) -> Result<()> {
     let start = Instant::now();
     let gpu = Gpu::headless()?;
-    ssdo_render::frame::check_size(&gpu.device, a.width, a.height)?;
+    ssdo_render::check_size(&gpu.device, a.width, a.height)?;
     let cache_dir = a
         .cache_dir
         .clone()

@@ -1,21 +1,25 @@
 //! Passes 3 to 6 for an application's own G-buffer: a wgpu program that
 //! rasterises depth, normals and albedo itself hands them to [`SsdoEffect`]
-//! and gets the blurred `direct` and `indirect` textures back, the same
-//! content the full [`crate::Renderer`] puts in its targets of those names.
-//! Every parameter is in the plain [`Settings`] struct. See
-//! `examples/embed.rs` for a complete program.
+//! with its camera's matrices, and the effect records the passes into the
+//! program's command encoder; the blurred `direct` and `indirect` textures
+//! it leaves hold the same content the full [`crate::Renderer`] puts in its
+//! targets of those names. Every parameter is in the plain [`Settings`]
+//! struct. See `examples/embed.rs` for a complete program.
 //!
 //! The effect owns what the passes need besides the G-buffer: the
 //! environment cube and its prefiltered levels, the interleaved sample sets,
-//! the environment's sample map, the frame uniforms and its output targets.
+//! the environment's sample map, the frame uniforms, its output targets and
+//! the bind groups of the application's textures (built when those textures
+//! or the size change, not every frame).
 
+use glam::{Mat3, Mat4, Vec4};
 use ssdo_scene::{Camera, Environment};
 
 use crate::blur::BlurPass;
 use crate::env::EnvironmentGpu;
 use crate::env::sample_map::SampleMap;
 use crate::frame::{self, AmbientBindings, AmbientViews, FrameError};
-use crate::recorder::{Recorder, Timing};
+use crate::recorder::{PassTime, Recorder, Timing};
 use crate::settings::{Lookup, MAX_SAMPLES, Settings, View};
 use crate::shared::{self, FrameBindings};
 use crate::ssao::SsaoPasses;
@@ -24,19 +28,157 @@ use crate::targets::Target;
 use crate::uniforms::{FrameInputs, FrameUniforms};
 use crate::util::HDR_FORMAT;
 
+/// How the application's depth buffer orders distances, which fixes the
+/// value of pixels without geometry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DepthConvention {
+    /// Depth grows with distance: 0 at the near plane, 1 at the far plane
+    /// (or at infinity); cleared to 1, tested `Less`.
+    Standard,
+    /// Depth falls with distance: 1 at the near plane, 0 at the far plane
+    /// (or at infinity); cleared to 0, tested `Greater`. The renderer's own.
+    Reversed,
+}
+
+impl DepthConvention {
+    /// The depth value of pixels without geometry: what the application
+    /// clears its depth buffer to.
+    pub fn clear_depth(self) -> f32 {
+        match self {
+            DepthConvention::Standard => 1.0,
+            DepthConvention::Reversed => 0.0,
+        }
+    }
+
+    /// The depth test that keeps the nearest surface.
+    pub fn depth_compare(self) -> wgpu::CompareFunction {
+        match self {
+            DepthConvention::Standard => wgpu::CompareFunction::Less,
+            DepthConvention::Reversed => wgpu::CompareFunction::Greater,
+        }
+    }
+}
+
+/// The application's camera of one frame: the matrices its geometry pass
+/// drew the G-buffer with and its depth convention.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CameraMatrices {
+    /// World to view space: a rotation and translation (lengths such as
+    /// `Settings::radius` are in world units), right-handed, the camera at
+    /// the origin looking down -Z, +Y up.
+    pub view_from_world: Mat4,
+    /// View to clip space (glam's column-major `Mat4`): any perspective
+    /// projection with clip w = -z_view and wgpu's [0, 1] depth range,
+    /// standard or reversed Z, finite or infinite far plane, off-centre
+    /// (jittered) or not. The passes rebuild view z from a depth value d as
+    /// z = -P23 / (d + P22) (row, column), which holds for all of these.
+    pub clip_from_view: Mat4,
+    pub depth: DepthConvention,
+}
+
+impl CameraMatrices {
+    pub fn new(
+        view_from_world: Mat4,
+        clip_from_view: Mat4,
+        depth: DepthConvention,
+    ) -> CameraMatrices {
+        CameraMatrices {
+            view_from_world,
+            clip_from_view,
+            depth,
+        }
+    }
+
+    /// The matrices [`crate::Renderer`] draws its G-buffer with for
+    /// `camera` at `width` x `height`: reversed Z, infinite far plane.
+    pub fn from_camera(
+        camera: &Camera,
+        width: u32,
+        height: u32,
+    ) -> Result<CameraMatrices, EffectError> {
+        camera.validate().map_err(EffectError::Camera)?;
+        Ok(CameraMatrices {
+            view_from_world: camera.view_matrix(),
+            clip_from_view: camera.projection(width as f32 / height.max(1) as f32),
+            depth: DepthConvention::Reversed,
+        })
+    }
+
+    /// Checks that the depth reconstruction of the passes holds for these
+    /// matrices: a rigid view, a perspective projection with clip w =
+    /// -z_view whose depth runs the way `depth` says, finite numbers.
+    pub fn validate(&self) -> Result<(), EffectError> {
+        let fail = |m: String| Err(EffectError::Camera(m));
+        let (v, p) = (self.view_from_world, self.clip_from_view);
+        if !v.is_finite() {
+            return fail("view_from_world has a NaN or infinite entry".into());
+        }
+        if !p.is_finite() {
+            return fail("clip_from_view has a NaN or infinite entry".into());
+        }
+        // A rotation: orthonormal columns, no mirror; bottom row (0, 0, 0, 1).
+        let r = Mat3::from_mat4(v);
+        let off_orthonormal = (r.transpose() * r - Mat3::IDENTITY)
+            .to_cols_array()
+            .iter()
+            .fold(0.0f32, |m, x| m.max(x.abs()));
+        if off_orthonormal > 1e-3 || r.determinant() < 0.0 || v.row(3) != Vec4::W {
+            return fail(
+                "view_from_world is not a rotation and translation (the passes measure lengths in world units)"
+                    .into(),
+            );
+        }
+        let zero = |x: f32| x.abs() <= 1e-6;
+        let w_row = p.row(3);
+        if !(zero(w_row.x) && zero(w_row.y) && zero(w_row.z + 1.0) && zero(w_row.w)) {
+            return fail(format!(
+                "clip_from_view is not a perspective projection with clip w = -z_view: its bottom row is {:?}, not [0, 0, -1, 0]",
+                w_row.to_array()
+            ));
+        }
+        let (x_row, y_row, z_row) = (p.row(0), p.row(1), p.row(2));
+        let ignored = [x_row.y, x_row.w, y_row.x, y_row.w, z_row.x, z_row.y];
+        if !ignored.into_iter().all(zero) {
+            return fail(
+                "clip_from_view has skew or shear terms the depth reconstruction ignores (only P00, P02, P11, P12, P22, P23 and P32 may be non-zero)"
+                    .into(),
+            );
+        }
+        if zero(x_row.x) || zero(y_row.y) {
+            return fail("clip_from_view has a zero focal term (P00 or P11)".into());
+        }
+        // depth = -P22 - P23 / z: with z < 0 it grows with distance when
+        // P23 < 0 (standard) and falls when P23 > 0 (reversed).
+        let b = z_row.w;
+        let (want_positive, name) = match self.depth {
+            DepthConvention::Standard => (false, "Standard"),
+            DepthConvention::Reversed => (true, "Reversed"),
+        };
+        if zero(b) {
+            return fail("clip_from_view gives every distance the same depth (P23 = 0)".into());
+        }
+        if (b > 0.0) != want_positive {
+            let kind = if b > 0.0 { "reversed" } else { "standard" };
+            return fail(format!(
+                "clip_from_view is a {kind}-Z projection but the depth convention is {name}"
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// The application's G-buffer of one frame, all textures of the effect's
 /// size, single-sampled, 2-D, with [`wgpu::TextureUsages::TEXTURE_BINDING`];
 /// mip level 0 (array layer 0) is read, texel by texel (never filtered).
 /// These are the formats the renderer's own geometry pass writes
-/// (`targets::DEPTH_FORMAT`, `NORMAL_FORMAT`, `ALBEDO_FORMAT`).
+/// (`Depth32Float`, `Rgba16Float`, `Rgba8Unorm`). The effect keeps its bind
+/// groups for these textures (it holds a handle to each) until other
+/// textures come or the size changes.
 pub struct EffectInputs<'a> {
     /// `Depth32Float` (any format with a depth aspect is accepted, at its
-    /// precision), written through `camera.projection(width / height) *
-    /// camera.view_matrix()` of the [`Camera`] given to
-    /// [`SsdoEffect::render`]: reversed Z with an infinite far plane, so the
-    /// depth value is `near / distance along the view axis` (1 at the near
-    /// plane, towards 0 far away), and pixels without geometry hold exactly
-    /// 0.0 (clear to 0, compare `Greater`).
+    /// precision), written through `clip_from_view * view_from_world` of the
+    /// [`CameraMatrices`] given to [`SsdoEffect::record`], and holding
+    /// [`DepthConvention::clear_depth`] exactly where no geometry is.
     pub depth: &'a wgpu::Texture,
     /// The unit surface normal in view space (right-handed, the camera looks
     /// down -Z, +Y up), facing the camera, in rgb of a float-sampled colour
@@ -55,17 +197,18 @@ pub struct EffectInputs<'a> {
     pub light_diffuse: Option<&'a wgpu::Texture>,
 }
 
-/// The effect's outputs after [`SsdoEffect::render`]: `Rgba16Float` targets
-/// of the effect's size holding linear radiance in rgb (alpha 1 on geometry,
-/// 0 elsewhere), with `TEXTURE_BINDING | RENDER_ATTACHMENT | COPY_SRC`.
+/// The effect's outputs: `Rgba16Float` textures of the effect's size holding
+/// linear radiance in rgb (alpha 1 on geometry, 0 elsewhere), with
+/// `TEXTURE_BINDING | RENDER_ATTACHMENT | COPY_SRC`; the same textures every
+/// frame until a resize. `view.texture()` gives the texture.
 pub struct EffectOutputs<'a> {
     /// Blurred environment light with directional occlusion, albedo
     /// included: pass 4's output (or, with `method = ssao | none`, the
     /// blurred ambient term that replaces it). Zero where no geometry is.
-    pub direct: &'a Target,
+    pub direct: &'a wgpu::TextureView,
     /// Blurred one-bounce indirect light, albedo included: pass 6's output;
     /// all zero unless `method = ssdo` and `indirect` is on.
-    pub indirect: &'a Target,
+    pub indirect: &'a wgpu::TextureView,
 }
 
 /// Why the effect cannot be set up or run; `Display` gives one line.
@@ -75,7 +218,7 @@ pub enum EffectError {
     Size(FrameError),
     /// `Settings::samples` outside [1, [`MAX_SAMPLES`]].
     Samples(u32),
-    /// The camera cannot form an image.
+    /// The camera matrices cannot form an image the passes can rebuild.
     Camera(String),
     /// One of [`EffectInputs`] does not fit.
     Input {
@@ -141,28 +284,51 @@ impl EffectTargets {
     }
 }
 
-/// SSDO (passes 3 to 6 of the frame) on an application's G-buffer.
+/// The bind groups of passes 3 to 6 for one set of application textures,
+/// with handles to those textures: wgpu compares textures by identity, and
+/// holding them keeps a dropped texture's identity from being reused.
+struct BoundInputs {
+    depth: wgpu::Texture,
+    normal: wgpu::Texture,
+    albedo: wgpu::Texture,
+    light_diffuse: Option<wgpu::Texture>,
+    binds: AmbientBindings,
+}
+
+impl BoundInputs {
+    fn holds(&self, i: &EffectInputs) -> bool {
+        self.depth == *i.depth
+            && self.normal == *i.normal
+            && self.albedo == *i.albedo
+            && self.light_diffuse.as_ref() == i.light_diffuse
+    }
+}
+
+/// SSDO (passes 3 to 6 of the frame) on an application's G-buffer, recorded
+/// into the application's command encoder.
 ///
 /// ```no_run
-/// # fn demo(device: &wgpu::Device, queue: &wgpu::Queue, camera: &ssdo_scene::Camera,
+/// # fn demo(device: &wgpu::Device, queue: &wgpu::Queue, view: glam::Mat4, proj: glam::Mat4,
 /// #         depth: &wgpu::Texture, normal: &wgpu::Texture, albedo: &wgpu::Texture)
-/// #         -> Result<(), ssdo_render::embed::EffectError> {
-/// use ssdo_render::Settings;
-/// use ssdo_render::embed::{EffectInputs, SsdoEffect};
+/// #         -> Result<(), ssdo_render::EffectError> {
+/// use ssdo_render::{CameraMatrices, DepthConvention, EffectInputs, Settings, SsdoEffect};
 ///
 /// let env = ssdo_scene::Environment::uniform(glam::Vec3::ONE);
 /// let mut effect = SsdoEffect::new(device, queue, &env, &Settings::default(), 1280, 720)?;
-/// // Each frame, after submitting the G-buffer:
-/// let out = effect.render(device, queue, camera, &EffectInputs {
-///     depth, normal, albedo, light_diffuse: None,
-/// })?;
-/// // out.direct.view and out.indirect.view are ready to sample.
+/// // Each frame, after recording the G-buffer pass into `encoder`:
+/// # let mut encoder = device.create_command_encoder(&Default::default());
+/// let camera = CameraMatrices::new(view, proj, DepthConvention::Standard);
+/// let inputs = EffectInputs { depth, normal, albedo, light_diffuse: None };
+/// let out = effect.record(device, queue, &mut encoder, &camera, &inputs)?;
+/// // Passes recorded after this into `encoder` may sample out.direct and
+/// // out.indirect.
+/// queue.submit([encoder.finish()]);
 /// # Ok(()) }
 /// ```
 pub struct SsdoEffect {
     frame_layout: wgpu::BindGroupLayout,
     ssdo: SsdoPasses,
-    ambient: SsaoPasses,
+    ssao: SsaoPasses,
     blur: BlurPass,
     env: EnvironmentGpu,
     sample_map: SampleMap,
@@ -171,6 +337,10 @@ pub struct SsdoEffect {
     settings: Settings,
     /// The adapter is a CPU rasteriser (resolves `Lookup::Auto`).
     cpu_adapter: bool,
+    /// The bind groups of the last inputs; `None` after a resize.
+    bound: Option<BoundInputs>,
+    /// How many times input bind groups were built.
+    input_bindings_built: u64,
 }
 
 impl SsdoEffect {
@@ -197,7 +367,7 @@ impl SsdoEffect {
             shared::frame_group(device, queue, &frame_layout, &env, settings.samples, &[]);
         Ok(SsdoEffect {
             ssdo: SsdoPasses::new(device, &frame_layout),
-            ambient: SsaoPasses::new(device, &frame_layout),
+            ssao: SsaoPasses::new(device, &frame_layout),
             blur: BlurPass::new(device, &frame_layout),
             env,
             sample_map,
@@ -206,6 +376,8 @@ impl SsdoEffect {
             settings: *settings,
             cpu_adapter: device.adapter_info().device_type == wgpu::DeviceType::Cpu,
             frame_layout,
+            bound: None,
+            input_bindings_built: 0,
         })
     }
 
@@ -257,7 +429,8 @@ impl SsdoEffect {
         );
     }
 
-    /// Reallocates the outputs for `width` x `height` inputs.
+    /// Reallocates the outputs for `width` x `height` inputs (the input
+    /// bind groups are rebuilt on the next frame).
     pub fn resize(
         &mut self,
         device: &wgpu::Device,
@@ -267,22 +440,80 @@ impl SsdoEffect {
         frame::check_size(device, width, height)?;
         if (width, height) != self.size() {
             self.targets = EffectTargets::new(device, width, height);
+            self.bound = None;
         }
         Ok(())
     }
 
-    /// Runs passes 3 to 6 on `inputs`, seen by `camera`, and submits them on
-    /// `queue` as one command buffer (so after the application's earlier
-    /// submissions, such as its G-buffer). Binds the inputs anew each call,
-    /// so they may be different textures every frame.
-    pub fn render(
+    /// Records passes 3 to 6 on `inputs`, seen through `camera`, into
+    /// `encoder`, after whatever the application recorded there before (such
+    /// as its G-buffer); the application submits. Passes it records after
+    /// this may read the outputs.
+    ///
+    /// The frame's constants go through `queue.write_buffer`, which takes
+    /// effect at the next submission: record one frame per effect between
+    /// two submissions (an effect per view for several views).
+    pub fn record(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        camera: &Camera,
+        encoder: &mut wgpu::CommandEncoder,
+        camera: &CameraMatrices,
         inputs: &EffectInputs,
     ) -> Result<EffectOutputs<'_>, EffectError> {
-        camera.validate().map_err(EffectError::Camera)?;
+        self.prepare(device, queue, camera, inputs)?;
+        let mut rec = Recorder::into_encoder(device, queue, encoder);
+        self.record_rows(&mut rec);
+        rec.finish();
+        Ok(self.outputs())
+    }
+
+    /// Like [`SsdoEffect::record`], but submits the passes itself, timed by
+    /// `timing` as [`crate::Renderer::render`] times its passes, and returns
+    /// each pass's time (none with `Timing::Off`): for measuring, not for a
+    /// frame loop.
+    pub fn time(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        camera: &CameraMatrices,
+        inputs: &EffectInputs,
+        timing: Timing,
+    ) -> Result<Vec<PassTime>, EffectError> {
+        self.prepare(device, queue, camera, inputs)?;
+        let mut rec = Recorder::new(device, queue, timing);
+        self.record_rows(&mut rec);
+        Ok(rec.finish())
+    }
+
+    /// Checks the camera and inputs, writes the frame's constants and binds
+    /// the inputs when they are not the ones already bound.
+    fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        camera: &CameraMatrices,
+        inputs: &EffectInputs,
+    ) -> Result<(), EffectError> {
+        camera.validate()?;
+        if !self.bound.as_ref().is_some_and(|b| b.holds(inputs)) {
+            self.bound = None;
+            self.bind_inputs(device, inputs)?;
+        }
+        let u = self.frame_uniforms(camera);
+        queue.write_buffer(&self.frame.uniforms, 0, bytemuck::bytes_of(&u));
+        // world_from_view's rotation: the transpose of view_from_world's.
+        self.sample_map
+            .update(queue, Mat3::from_mat4(camera.view_from_world).transpose());
+        Ok(())
+    }
+
+    /// Checks `inputs` and builds the bind groups of passes 3 to 6 for them.
+    fn bind_inputs(
+        &mut self,
+        device: &wgpu::Device,
+        inputs: &EffectInputs,
+    ) -> Result<(), EffectError> {
         let size = self.size();
         check_input("depth", inputs.depth, size, true)?;
         check_input("normal", inputs.normal, size, false)?;
@@ -290,11 +521,6 @@ impl SsdoEffect {
         if let Some(light) = inputs.light_diffuse {
             check_input("light_diffuse", light, size, false)?;
         }
-
-        let u = self.frame_uniforms(camera);
-        queue.write_buffer(&self.frame.uniforms, 0, bytemuck::bytes_of(&u));
-        self.sample_map
-            .update(queue, glam::Mat3::from_mat4(camera.camera_to_world()));
 
         let view = |t: &wgpu::Texture, aspect| {
             t.create_view(&wgpu::TextureViewDescriptor {
@@ -333,7 +559,7 @@ impl SsdoEffect {
         let binds = frame::bind_ambient(
             device,
             &self.ssdo,
-            &self.ambient,
+            &self.ssao,
             &self.blur,
             &AmbientViews {
                 depth: &depth,
@@ -348,17 +574,28 @@ impl SsdoEffect {
                 indirect_half: &t.indirect_half.view,
             },
         );
-        let mut rec = Recorder::new(device, queue, Timing::Off);
-        self.record(&mut rec, &binds);
-        rec.finish();
-        Ok(self.outputs())
+        self.bound = Some(BoundInputs {
+            depth: inputs.depth.clone(),
+            normal: inputs.normal.clone(),
+            albedo: inputs.albedo.clone(),
+            light_diffuse: inputs.light_diffuse.cloned(),
+            binds,
+        });
+        self.input_bindings_built += 1;
+        Ok(())
     }
 
-    /// The outputs of the last [`SsdoEffect::render`].
+    /// How many times the effect has built bind groups for its inputs: once
+    /// for each new set of textures or size, not once a frame.
+    pub fn input_bindings_built(&self) -> u64 {
+        self.input_bindings_built
+    }
+
+    /// The outputs of the last frame recorded.
     pub fn outputs(&self) -> EffectOutputs<'_> {
         EffectOutputs {
-            direct: &self.targets.direct,
-            indirect: &self.targets.indirect,
+            direct: &self.targets.direct.view,
+            indirect: &self.targets.indirect.view,
         }
     }
 
@@ -367,14 +604,13 @@ impl SsdoEffect {
         self.settings.lookup.resolve(self.cpu_adapter)
     }
 
-    /// The uniforms a frame seen by `camera` gets (those of
+    /// The uniforms a frame seen through `camera` gets (those of
     /// [`crate::Renderer::frame_uniforms`] that passes 3 to 6 read).
-    pub fn frame_uniforms(&self, camera: &Camera) -> FrameUniforms {
-        let aspect = self.targets.width as f32 / self.targets.height as f32;
+    pub(crate) fn frame_uniforms(&self, camera: &CameraMatrices) -> FrameUniforms {
         FrameUniforms::new(&FrameInputs {
-            view_from_world: camera.view_matrix(),
-            clip_from_view: camera.projection(aspect),
-            clear_depth: crate::uniforms::CLEAR_DEPTH,
+            view_from_world: camera.view_from_world,
+            clip_from_view: camera.clip_from_view,
+            clear_depth: camera.depth.clear_depth(),
             width: self.targets.width,
             height: self.targets.height,
             settings: &self.settings,
@@ -391,13 +627,15 @@ impl SsdoEffect {
         })
     }
 
-    /// Rows 3 to 6 of the pass table, as [`crate::Renderer`] records them.
-    fn record(&self, rec: &mut Recorder, b: &AmbientBindings) {
+    /// Rows 3 to 6 of the pass table, as [`crate::Renderer`] records them,
+    /// on the bound inputs.
+    fn record_rows(&self, rec: &mut Recorder) {
+        let b = &self.bound.as_ref().expect("inputs bound").binds;
         let (f, s, t) = (&self.frame.bind_group, &self.settings, &self.targets);
         let rows = frame::EstimatorRows {
             sample_map: &self.sample_map,
             ssdo: &self.ssdo,
-            ssao: &self.ambient,
+            ssao: &self.ssao,
             blur: &self.blur,
         };
         let out = frame::AmbientOutputs {
@@ -479,4 +717,107 @@ fn clear(rec: &mut Recorder, name: &'static str, target: &wgpu::TextureView) {
         },
     });
     rec.render(name, &[attachment], None, |_| {});
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::camera::rh::proj::directx;
+
+    use super::*;
+
+    fn renderers() -> CameraMatrices {
+        CameraMatrices::from_camera(&Camera::default(), 16, 9).unwrap()
+    }
+
+    #[test]
+    fn the_four_perspective_forms_pass() {
+        let view = renderers().view_from_world;
+        let (fov, aspect, near, far) = (0.8, 1.5, 0.1, 50.0);
+        for (proj, depth) in [
+            (
+                directx::perspective(fov, aspect, near, far),
+                DepthConvention::Standard,
+            ),
+            (
+                directx::perspective_infinite(fov, aspect, near),
+                DepthConvention::Standard,
+            ),
+            (
+                directx::perspective(fov, aspect, far, near),
+                DepthConvention::Reversed,
+            ),
+            (
+                directx::perspective_infinite_reverse(fov, aspect, near),
+                DepthConvention::Reversed,
+            ),
+        ] {
+            assert_eq!(CameraMatrices::new(view, proj, depth).validate(), Ok(()));
+        }
+        assert_eq!(renderers().validate(), Ok(()));
+    }
+
+    #[test]
+    fn matrices_the_reconstruction_cannot_use_are_one_line_errors() {
+        let good = renderers();
+        let message = |c: CameraMatrices| match c.validate() {
+            Err(e) => e.to_string(),
+            Ok(()) => panic!("{c:?} passed"),
+        };
+        let ortho = directx::orthographic(-1.0, 1.0, -1.0, 1.0, 0.1, 10.0);
+        let cases = [
+            (
+                CameraMatrices {
+                    clip_from_view: ortho,
+                    ..good
+                },
+                "not a perspective projection",
+            ),
+            (
+                CameraMatrices {
+                    clip_from_view: good.clip_from_view * 2.0,
+                    ..good
+                },
+                "not a perspective projection",
+            ),
+            (
+                CameraMatrices {
+                    clip_from_view: Mat4::NAN,
+                    ..good
+                },
+                "clip_from_view has a NaN",
+            ),
+            (
+                CameraMatrices {
+                    view_from_world: Mat4::from_scale(glam::Vec3::splat(2.0)),
+                    ..good
+                },
+                "view_from_world is not a rotation",
+            ),
+            (
+                CameraMatrices {
+                    view_from_world: Mat4::from_scale(glam::Vec3::new(1.0, 1.0, -1.0)),
+                    ..good
+                },
+                "view_from_world is not a rotation",
+            ),
+            (
+                CameraMatrices {
+                    depth: DepthConvention::Standard,
+                    ..good
+                },
+                "reversed-Z projection but the depth convention is Standard",
+            ),
+            (
+                CameraMatrices {
+                    clip_from_view: directx::perspective(0.8, 1.0, 0.1, 10.0),
+                    ..good
+                },
+                "standard-Z projection but the depth convention is Reversed",
+            ),
+        ];
+        for (c, needle) in cases {
+            let m = message(c);
+            assert!(m.contains(needle) && !m.contains('\n'), "{m}");
+        }
+    }
 }

@@ -509,8 +509,7 @@ impl EstimatorRows<'_> {
             }
             Method::None => {
                 // 3-6 replaced: unoccluded irradiance → direct-raw → direct
-                self.ssao
-                    .record_unoccluded(rec, f, &b.ssao, out.direct_raw);
+                self.ssao.record_unoccluded(rec, f, &b.ssao, out.direct_raw);
                 self.blur.record(rec, "modulate", f, &b.blur_direct, false);
                 false
             }

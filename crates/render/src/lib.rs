@@ -1,39 +1,57 @@
 //! The GPU frame of ssdo: Screen Space Directional Occlusion (Ritschel et
 //! al., I3D 2009) on wgpu.
 //!
-//! One frame is the pass table of DESIGN.md section 1, recorded by
-//! [`frame::Renderer`]: geometry, lighting, SSDO direct, blur, SSDO
-//! indirect, blur, sky, composite. Each pass lives in its own module beside
-//! its `.wgsl`; every parameter is in [`Settings`].
+//! One frame is the pass table of docs/design.md, recorded by [`Renderer`]:
+//! geometry, lighting, SSDO direct, blur, SSDO indirect, blur, sky,
+//! composite. Each pass lives in its own module beside its `.wgsl`; every
+//! parameter is in [`Settings`].
 //!
-//! An application with its own G-buffer runs passes 3 to 6 alone through
-//! [`embed::SsdoEffect`] (`examples/embed.rs`).
+//! An application with its own G-buffer and camera runs passes 3 to 6 alone
+//! through [`SsdoEffect`], recorded into its own command encoder
+//! (`examples/embed.rs`).
+//!
+//! The public API is what this root re-exports, plus [`settings`] (the
+//! parameter table) and [`readback`] (reading textures back to the CPU).
 
-pub mod blur;
-pub mod composite;
-pub mod device;
-pub mod embed;
-pub mod env;
-pub mod frame;
-pub mod gbuffer;
-pub mod headless;
-pub mod lighting;
+mod blur;
+mod device;
+mod embed;
+mod frame;
+mod gbuffer;
+mod headless;
+mod lighting;
+mod recorder;
+mod scene_gpu;
+mod shared;
+mod sky;
+mod ssao;
+mod targets;
+mod util;
+
 pub mod readback;
-pub mod recorder;
-pub mod samples;
-pub mod scene_gpu;
 pub mod settings;
-pub mod shared;
-pub mod sky;
-pub mod ssao;
-pub mod ssdo;
-pub mod targets;
-pub mod uniforms;
-pub mod util;
 
+// Not API: the integration tests reach these to hold the shaders to their
+// CPU ports (the same uniforms, sample sets and estimators on the CPU).
+#[doc(hidden)]
+pub mod composite;
+#[doc(hidden)]
+pub mod env;
+#[doc(hidden)]
+pub mod samples;
+#[doc(hidden)]
+pub mod ssdo;
+#[doc(hidden)]
+pub mod uniforms;
+
+pub use composite::display_srgb8;
 pub use device::{Gpu, GpuError};
-pub use embed::{EffectError, EffectInputs, EffectOutputs, SsdoEffect};
-pub use frame::{FrameError, Renderer};
+pub use embed::{
+    CameraMatrices, DepthConvention, EffectError, EffectInputs, EffectOutputs, SsdoEffect,
+};
+pub use frame::{FrameError, Renderer, check_size};
 pub use headless::Headless;
 pub use recorder::{PassTime, Timing};
 pub use settings::{Lookup, Method, Resolution, Settings, View};
+pub use targets::{FrameTargets, GBuffer, Target};
+pub use uniforms::CLEAR_DEPTH;

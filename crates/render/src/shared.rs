@@ -66,10 +66,10 @@ pub fn frame_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
     })
 }
 
-/// The group-0 buffers and their bind group.
+/// The group-0 buffers written after creation and their bind group (which
+/// keeps the sample-set buffer alive).
 pub struct FrameBindings {
     pub uniforms: wgpu::Buffer,
-    pub samples: wgpu::Buffer,
     pub lights: wgpu::Buffer,
     pub bind_group: wgpu::BindGroup,
 }
@@ -138,7 +138,6 @@ impl FrameBindings {
         });
         FrameBindings {
             uniforms,
-            samples,
             lights,
             bind_group,
         }

@@ -1,13 +1,21 @@
-//! The embedding API against the full renderer: `SsdoEffect` fed with the
-//! renderer's own G-buffer must give the renderer's `direct` and `indirect`.
+//! The embedding API against the full renderer and against itself:
+//! `SsdoEffect` fed with the renderer's own G-buffer must give the
+//! renderer's `direct` and `indirect`; a host G-buffer drawn with standard
+//! or reversed Z, finite or infinite far plane, must give the same SSDO; and
+//! the effect binds a set of input textures once, not every frame.
 
 mod common;
+#[path = "../examples/embed/host.rs"]
+mod host;
 
 use common::*;
-use glam::Vec3;
-use ssdo_render::embed::{EffectError, EffectInputs, SsdoEffect};
-use ssdo_render::targets::FrameTargets;
-use ssdo_render::{Gpu, Headless, Lookup, Method, Resolution, Settings, Timing, View, readback};
+use glam::camera::rh::{proj::directx, view::look_at_mat4};
+use glam::{Mat4, Vec3};
+use host::HostGBuffer;
+use ssdo_render::{
+    CameraMatrices, DepthConvention, EffectError, EffectInputs, FrameTargets, Gpu, Headless,
+    Lookup, Method, Resolution, Settings, SsdoEffect, Timing, View, readback,
+};
 
 const W: u32 = 96;
 const H: u32 = 64;
@@ -26,6 +34,38 @@ fn inputs(t: &FrameTargets) -> EffectInputs<'_> {
         albedo: &t.gbuffer.albedo.texture,
         light_diffuse: Some(&t.light_diffuse.texture),
     }
+}
+
+fn host_inputs(g: &HostGBuffer) -> EffectInputs<'_> {
+    EffectInputs {
+        depth: &g.depth,
+        normal: &g.normal,
+        albedo: &g.albedo,
+        light_diffuse: None,
+    }
+}
+
+/// One frame of the effect recorded into an encoder of the test's own and
+/// submitted, as a host does; the `direct` and `indirect` read back.
+fn run(
+    gpu: &Gpu,
+    effect: &mut SsdoEffect,
+    camera: &CameraMatrices,
+    inputs: &EffectInputs,
+) -> Result<(Vec<Vec3>, Vec<Vec3>), EffectError> {
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    effect.record(&gpu.device, &gpu.queue, &mut encoder, camera, inputs)?;
+    gpu.queue.submit([encoder.finish()]);
+    let out = effect.outputs();
+    Ok((
+        rgb(gpu, out.direct.texture()),
+        rgb(gpu, out.indirect.texture()),
+    ))
+}
+
+/// The renderer's camera matrices for `camera` at the test size.
+fn matrices(camera: &ssdo_scene::Camera) -> CameraMatrices {
+    CameraMatrices::from_camera(camera, W, H).unwrap()
 }
 
 /// The largest difference beyond float tolerance (relative 1e-3 of the
@@ -56,6 +96,18 @@ fn assert_agree(term: &str, settings: &Settings, renderer: &[Vec3], effect: &[Ve
 
 fn mean_luminance(v: &[Vec3]) -> f32 {
     mean(v.iter().map(|c| luminance(*c)))
+}
+
+/// Mean absolute luminance difference relative to the mean luminance of
+/// `reference`.
+fn relative_mean_difference(reference: &[Vec3], other: &[Vec3]) -> f32 {
+    let d = mean(
+        reference
+            .iter()
+            .zip(other)
+            .map(|(a, b)| (luminance(*a) - luminance(*b)).abs()),
+    );
+    d / mean_luminance(reference)
 }
 
 #[test]
@@ -98,13 +150,8 @@ fn effect_on_the_renderers_gbuffer_gives_the_renderers_direct_and_indirect() {
         effect
             .set_settings(&gpu.device, &gpu.queue, &settings)
             .unwrap();
-        let out = effect
-            .render(&gpu.device, &gpu.queue, &scene.camera, &inputs(t))
-            .unwrap();
-        let (e_direct, e_indirect) = (
-            rgb(&gpu, &out.direct.texture),
-            rgb(&gpu, &out.indirect.texture),
-        );
+        let (e_direct, e_indirect) = run(&gpu, &mut effect, &matrices(&scene.camera), &inputs(t))
+            .unwrap_or_else(|e| panic!("{e}"));
 
         // Real signal, so two black images cannot agree by accident.
         assert!(mean_luminance(&direct) > 0.05, "{settings:?}");
@@ -118,6 +165,9 @@ fn effect_on_the_renderers_gbuffer_gives_the_renderers_direct_and_indirect() {
             assert!(e_indirect.iter().all(|c| *c == Vec3::ZERO));
         }
     }
+    // The same textures all along (the settings changed, not the inputs):
+    // bound once.
+    assert_eq!(effect.input_bindings_built(), 1);
 }
 
 #[test]
@@ -140,10 +190,8 @@ fn the_comparison_sees_a_changed_parameter() {
     };
     let mut effect =
         SsdoEffect::new(&gpu.device, &gpu.queue, &scene.environment, &other, W, H).unwrap();
-    let out = effect
-        .render(&gpu.device, &gpu.queue, &scene.camera, &inputs(t))
-        .unwrap();
-    let (excess, _) = worst_difference(&direct, &rgb(&gpu, &out.direct.texture));
+    let (e_direct, _) = run(&gpu, &mut effect, &matrices(&scene.camera), &inputs(t)).unwrap();
+    let (excess, _) = worst_difference(&direct, &e_direct);
     assert!(excess > 1e-3, "a 10 % larger radius went unseen: {excess}");
 }
 
@@ -160,29 +208,254 @@ fn without_point_lights_the_bounce_sends_direct_light_only() {
     let t = h.renderer.targets();
     let mut effect =
         SsdoEffect::new(&gpu.device, &gpu.queue, &scene.environment, &settings, W, H).unwrap();
-    let out = effect
-        .render(
-            &gpu.device,
-            &gpu.queue,
-            &scene.camera,
-            &EffectInputs {
-                light_diffuse: None,
-                ..inputs(t)
-            },
-        )
-        .unwrap();
+    let no_light = EffectInputs {
+        light_diffuse: None,
+        ..inputs(t)
+    };
+    let (_, e_indirect) = run(&gpu, &mut effect, &matrices(&scene.camera), &no_light).unwrap();
     let indirect = rgb(&gpu, &t.indirect.texture);
     assert!(mean_luminance(&indirect) > 1e-4);
-    assert_agree(
-        "indirect",
-        &settings,
-        &indirect,
-        &rgb(&gpu, &out.indirect.texture),
+    assert_agree("indirect", &settings, &indirect, &e_indirect);
+}
+
+/// The host camera of the example's scene.
+fn host_view() -> Mat4 {
+    look_at_mat4(Vec3::new(3.2, 2.4, 4.2), Vec3::new(0.0, 0.5, 0.0), Vec3::Y)
+}
+
+const FOV: f32 = std::f32::consts::FRAC_PI_4;
+const NEAR: f32 = 0.05;
+const FAR: f32 = 50.0;
+
+/// The host's G-buffer drawn through `clip_from_view` in `convention`, and
+/// the effect's `direct` and `indirect` on it.
+fn host_frame(
+    gpu: &Gpu,
+    effect: &mut SsdoEffect,
+    clip_from_view: Mat4,
+    convention: DepthConvention,
+) -> (Vec<Vec3>, Vec<Vec3>) {
+    let g = HostGBuffer::new(&gpu.device, W, H, convention);
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    g.draw(&gpu.queue, &mut encoder, host_view(), clip_from_view);
+    gpu.queue.submit([encoder.finish()]);
+    let camera = CameraMatrices::new(host_view(), clip_from_view, convention);
+    run(gpu, effect, &camera, &host_inputs(&g)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn host_settings() -> Settings {
+    Settings {
+        radius: 1.0,
+        ..Settings::default()
+    }
+}
+
+/// How far the SSDO of one projection form may be from another's: mean
+/// absolute luminance change relative to the mean, and the worst pixel
+/// beyond [`worst_difference`]'s float tolerance.
+const DIRECT_MEAN: f32 = 1e-4;
+const INDIRECT_MEAN: f32 = 1e-3;
+const DIRECT_WORST: f32 = 1e-3;
+
+#[test]
+fn standard_and_reversed_z_finite_and_infinite_give_the_same_ssdo() {
+    let gpu = gpu();
+    let env = ssdo_scene::Environment::sky(ssdo_scene::SkyParams::default());
+    let mut effect =
+        SsdoEffect::new(&gpu.device, &gpu.queue, &env, &host_settings(), W, H).unwrap();
+    let aspect = W as f32 / H as f32;
+    use DepthConvention::{Reversed, Standard};
+
+    // The renderer's form as the reference: reversed Z, infinite far plane.
+    let reversed_infinite = directx::perspective_infinite_reverse(FOV, aspect, NEAR);
+    let (direct, indirect) = host_frame(&gpu, &mut effect, reversed_infinite, Reversed);
+    assert!(mean_luminance(&direct) > 0.05);
+    assert!(mean_luminance(&indirect) > 1e-3);
+
+    let others = [
+        (
+            "standard, finite",
+            directx::perspective(FOV, aspect, NEAR, FAR),
+            Standard,
+        ),
+        (
+            "standard, infinite",
+            directx::perspective_infinite(FOV, aspect, NEAR),
+            Standard,
+        ),
+        (
+            "reversed, finite",
+            directx::perspective(FOV, aspect, FAR, NEAR),
+            Reversed,
+        ),
+    ];
+    for (name, proj, convention) in others {
+        let (d, i) = host_frame(&gpu, &mut effect, proj, convention);
+        let (direct_change, indirect_change) = (
+            relative_mean_difference(&direct, &d),
+            relative_mean_difference(&indirect, &i),
+        );
+        let (excess, _) = worst_difference(&direct, &d);
+        println!(
+            "{name}: direct {direct_change:.2e}, indirect {indirect_change:.2e} mean relative change, worst direct excess {excess:.2e}"
+        );
+        // Measured on lavapipe: below 1e-5, 2e-4 and 7e-5; the depth
+        // values differ, so the rebuilt positions differ by rounding.
+        assert!(
+            direct_change < DIRECT_MEAN && indirect_change < INDIRECT_MEAN && excess < DIRECT_WORST,
+            "{name}: direct {direct_change}, indirect {indirect_change}, worst {excess}"
+        );
+    }
+
+    // The tolerance above is tight enough to see a wrong projection: the
+    // standard G-buffer rebuilt with a near plane 10 % off.
+    let g = HostGBuffer::new(&gpu.device, W, H, Standard);
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    g.draw(
+        &gpu.queue,
+        &mut encoder,
+        host_view(),
+        directx::perspective(FOV, aspect, NEAR, FAR),
+    );
+    gpu.queue.submit([encoder.finish()]);
+    let wrong = CameraMatrices::new(
+        host_view(),
+        directx::perspective(FOV, aspect, NEAR * 1.1, FAR),
+        Standard,
+    );
+    let (d, _) = run(&gpu, &mut effect, &wrong, &host_inputs(&g)).unwrap();
+    let change = relative_mean_difference(&direct, &d);
+    let (excess, _) = worst_difference(&direct, &d);
+    println!("near 10 % off: direct {change:.2e} mean relative change, worst excess {excess:.2e}");
+    assert!(
+        change > 10.0 * DIRECT_MEAN && excess > 10.0 * DIRECT_WORST,
+        "a wrong near plane went unseen: {change}, worst {excess}"
     );
 }
 
 #[test]
-fn bad_sizes_and_inputs_are_one_line_errors() {
+fn input_bind_groups_are_built_once_per_set_of_textures() {
+    let gpu = gpu();
+    let (d, q) = (&gpu.device, &gpu.queue);
+    let env = ssdo_scene::Environment::sky(ssdo_scene::SkyParams::default());
+    let mut effect = SsdoEffect::new(d, q, &env, &host_settings(), W, H).unwrap();
+    let aspect = W as f32 / H as f32;
+    let proj = directx::perspective_infinite_reverse(FOV, aspect, NEAR);
+    let camera = CameraMatrices::new(host_view(), proj, DepthConvention::Reversed);
+
+    // Two host G-buffers of different content: the second seen from
+    // elsewhere.
+    let draw = |view: Mat4| {
+        let g = HostGBuffer::new(d, W, H, DepthConvention::Reversed);
+        let mut encoder = d.create_command_encoder(&Default::default());
+        g.draw(q, &mut encoder, view, proj);
+        q.submit([encoder.finish()]);
+        g
+    };
+    let other_view = look_at_mat4(Vec3::new(-3.0, 2.0, 3.5), Vec3::new(0.0, 0.5, 0.0), Vec3::Y);
+    let (a, b) = (draw(host_view()), draw(other_view));
+    let other_camera = CameraMatrices {
+        view_from_world: other_view,
+        ..camera
+    };
+    assert_eq!(effect.input_bindings_built(), 0);
+
+    let (first, _) = run(&gpu, &mut effect, &camera, &host_inputs(&a)).unwrap();
+    for _ in 0..3 {
+        let (again, _) = run(&gpu, &mut effect, &camera, &host_inputs(&a)).unwrap();
+        assert_eq!(again, first);
+    }
+    assert_eq!(effect.input_bindings_built(), 1, "same textures, rebound");
+
+    // Other textures: bound anew, and the output is theirs, not the first
+    // G-buffer's.
+    let (from_b, _) = run(&gpu, &mut effect, &other_camera, &host_inputs(&b)).unwrap();
+    assert_eq!(effect.input_bindings_built(), 2);
+    let mut fresh = SsdoEffect::new(d, q, &env, &host_settings(), W, H).unwrap();
+    let (want_b, _) = run(&gpu, &mut fresh, &other_camera, &host_inputs(&b)).unwrap();
+    assert_eq!(from_b, want_b);
+    assert!(relative_mean_difference(&first, &from_b) > 1e-2);
+
+    // One input swapped (a point-light texture added) is a new set too.
+    let light = d.create_texture(&wgpu::TextureDescriptor {
+        label: Some("host light"),
+        size: wgpu::Extent3d {
+            width: W,
+            height: H,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba16Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING,
+        view_formats: &[],
+    });
+    let lit = EffectInputs {
+        light_diffuse: Some(&light),
+        ..host_inputs(&b)
+    };
+    run(&gpu, &mut effect, &other_camera, &lit).unwrap();
+    run(&gpu, &mut effect, &other_camera, &lit).unwrap();
+    assert_eq!(effect.input_bindings_built(), 3);
+
+    // A resize drops the bind groups; the next frame binds again.
+    effect.resize(d, W, H).unwrap();
+    run(&gpu, &mut effect, &other_camera, &lit).unwrap();
+    assert_eq!(
+        effect.input_bindings_built(),
+        3,
+        "a resize to the same size"
+    );
+    effect.resize(d, W / 2, H).unwrap();
+    effect.resize(d, W, H).unwrap();
+    let (back, _) = run(&gpu, &mut effect, &camera, &host_inputs(&a)).unwrap();
+    assert_eq!(effect.input_bindings_built(), 4);
+    assert_eq!(back, first);
+}
+
+#[test]
+fn timing_names_the_passes_and_records_nothing_extra() {
+    let gpu = gpu();
+    let env = ssdo_scene::Environment::sky(ssdo_scene::SkyParams::default());
+    let mut effect =
+        SsdoEffect::new(&gpu.device, &gpu.queue, &env, &host_settings(), W, H).unwrap();
+    let aspect = W as f32 / H as f32;
+    let proj = directx::perspective_infinite_reverse(FOV, aspect, NEAR);
+    let g = HostGBuffer::new(&gpu.device, W, H, DepthConvention::Reversed);
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    g.draw(&gpu.queue, &mut encoder, host_view(), proj);
+    gpu.queue.submit([encoder.finish()]);
+    let camera = CameraMatrices::new(host_view(), proj, DepthConvention::Reversed);
+
+    let times = effect
+        .time(
+            &gpu.device,
+            &gpu.queue,
+            &camera,
+            &host_inputs(&g),
+            Timing::WallClock,
+        )
+        .unwrap();
+    let names: Vec<_> = times.iter().map(|t| t.name).collect();
+    assert_eq!(
+        names,
+        [
+            "ssdo-direct",
+            "blur-direct",
+            "ssdo-indirect",
+            "blur-indirect"
+        ]
+    );
+    assert!(times.iter().all(|t| t.ms > 0.0), "{times:?}");
+    // The timed frame is the same frame.
+    let timed = rgb(&gpu, effect.outputs().direct.texture());
+    let (recorded, _) = run(&gpu, &mut effect, &camera, &host_inputs(&g)).unwrap();
+    assert_eq!(timed, recorded);
+}
+
+#[test]
+fn bad_sizes_inputs_and_matrices_are_one_line_errors() {
     let gpu = gpu();
     let (d, q) = (&gpu.device, &gpu.queue);
     let env = ssdo_scene::Environment::uniform(Vec3::ONE);
@@ -210,9 +483,12 @@ fn bad_sizes_and_inputs_are_one_line_errors() {
 
     let small = FrameTargets::new(d, 32, 32);
     let right = FrameTargets::new(d, W, H);
-    let cam = ssdo_scene::Camera::default();
+    let cam = matrices(&ssdo_scene::Camera::default());
+    let fails = |effect: &mut SsdoEffect, camera: &CameraMatrices, inputs: &EffectInputs| {
+        run(&gpu, effect, camera, inputs).err().unwrap()
+    };
     one_line(
-        effect.render(d, q, &cam, &inputs(&small)).err().unwrap(),
+        fails(&mut effect, &cam, &inputs(&small)),
         "'depth': size 32x32 differs from the effect's 96x64",
     );
     let swapped = EffectInputs {
@@ -220,7 +496,7 @@ fn bad_sizes_and_inputs_are_one_line_errors() {
         ..inputs(&right)
     };
     one_line(
-        effect.render(d, q, &cam, &swapped).err().unwrap(),
+        fails(&mut effect, &cam, &swapped),
         "'normal': format Depth32Float",
     );
     let not_bindable = EffectInputs {
@@ -228,19 +504,64 @@ fn bad_sizes_and_inputs_are_one_line_errors() {
         ..inputs(&right)
     };
     one_line(
-        effect.render(d, q, &cam, &not_bindable).err().unwrap(),
+        fails(&mut effect, &cam, &not_bindable),
         "'albedo': needs TextureUsages::TEXTURE_BINDING",
     );
+    let camera = ssdo_scene::Camera::default();
     let blind = ssdo_scene::Camera {
-        look_at: cam.position,
+        look_at: camera.position,
+        ..camera
+    };
+    one_line(
+        CameraMatrices::from_camera(&blind, W, H).unwrap_err(),
+        "same point",
+    );
+    let nan = CameraMatrices {
+        clip_from_view: Mat4::NAN,
         ..cam
     };
     one_line(
-        effect.render(d, q, &blind, &inputs(&right)).err().unwrap(),
-        "same point",
+        fails(&mut effect, &nan, &inputs(&right)),
+        "clip_from_view has a NaN",
     );
+    let flat = CameraMatrices {
+        clip_from_view: directx::orthographic(-1.0, 1.0, -1.0, 1.0, 0.1, 10.0),
+        ..cam
+    };
+    one_line(
+        fails(&mut effect, &flat, &inputs(&right)),
+        "not a perspective projection",
+    );
+    // A failed frame leaves the effect usable.
+    assert!(run(&gpu, &mut effect, &cam, &inputs(&right)).is_ok());
 
     // After a resize the same effect takes the other size.
     effect.resize(d, 32, 32).unwrap();
-    assert!(effect.render(d, q, &cam, &inputs(&small)).is_ok());
+    let cam = CameraMatrices::from_camera(&camera, 32, 32).unwrap();
+    assert!(run(&gpu, &mut effect, &cam, &inputs(&small)).is_ok());
+}
+
+#[test]
+fn the_readme_shows_the_examples_per_frame_lines() {
+    // The README's snippet compiles because it is the example's own code.
+    let root = env!("CARGO_MANIFEST_DIR");
+    let example = std::fs::read_to_string(format!("{root}/examples/embed.rs")).unwrap();
+    let readme = std::fs::read_to_string(format!("{root}/../../README.md")).unwrap();
+    let start = example.find("// [per-frame]\n").expect("start marker") + 15;
+    let end = example.find("// [per-frame end]").expect("end marker");
+    let block = &example[start..example[..end].rfind('\n').unwrap() + 1];
+    let indent = block
+        .lines()
+        .map(|l| l.len() - l.trim_start().len())
+        .min()
+        .unwrap();
+    let snippet: String = block
+        .lines()
+        .map(|l| format!("{}\n", &l[indent.min(l.len())..]))
+        .collect();
+    assert!(snippet.lines().count() >= 5, "{snippet}");
+    assert!(
+        readme.contains(&format!("```rust\n{snippet}```")),
+        "README.md's embedding snippet differs from examples/embed.rs:\n{snippet}"
+    );
 }

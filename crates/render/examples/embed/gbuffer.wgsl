@@ -1,6 +1,6 @@
 // The application's own geometry pass: world-space triangles into the
-// G-buffer SsdoEffect reads. Depth through the camera's reversed-Z
-// projection; view-space normal; linear albedo.
+// G-buffer SsdoEffect reads. Depth through the host's projection, in
+// whichever convention it uses; view-space normal; linear albedo.
 
 struct Camera {
     clip_from_world: mat4x4<f32>,
