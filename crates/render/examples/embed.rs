@@ -78,12 +78,8 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         let mut encoder = device.create_command_encoder(&Default::default());
         gbuffer.draw(&queue, &mut encoder, view_from_world, clip_from_view);
         let camera = CameraMatrices::new(view_from_world, clip_from_view, convention);
-        let inputs = EffectInputs {
-            depth: &gbuffer.depth,
-            normal: &gbuffer.normal,
-            albedo: &gbuffer.albedo,
-            light_diffuse: None, // no point lights: the bounce sends sky light only
-        };
+        // No point lights here (`light_diffuse: None`): the bounce sends sky light only.
+        let inputs = EffectInputs::new(&gbuffer.depth, &gbuffer.normal, &gbuffer.albedo);
         let out = effect.record(&device, &queue, &mut encoder, &camera, &inputs)?;
         readback.copy(&mut encoder, out.direct.texture()); // the host's use of the result
         queue.submit([encoder.finish()]);

@@ -197,6 +197,22 @@ pub struct EffectInputs<'a> {
     pub light_diffuse: Option<&'a wgpu::Texture>,
 }
 
+impl<'a> EffectInputs<'a> {
+    /// The G-buffer alone, without point lights (`light_diffuse: None`).
+    pub fn new(
+        depth: &'a wgpu::Texture,
+        normal: &'a wgpu::Texture,
+        albedo: &'a wgpu::Texture,
+    ) -> EffectInputs<'a> {
+        EffectInputs {
+            depth,
+            normal,
+            albedo,
+            light_diffuse: None,
+        }
+    }
+}
+
 /// The effect's outputs: `Rgba16Float` textures of the effect's size holding
 /// linear radiance in rgb (alpha 1 on geometry, 0 elsewhere), with
 /// `TEXTURE_BINDING | RENDER_ATTACHMENT | COPY_SRC`; the same textures every
@@ -318,7 +334,7 @@ impl BoundInputs {
 /// // Each frame, after recording the G-buffer pass into `encoder`:
 /// # let mut encoder = device.create_command_encoder(&Default::default());
 /// let camera = CameraMatrices::new(view, proj, DepthConvention::Standard);
-/// let inputs = EffectInputs { depth, normal, albedo, light_diffuse: None };
+/// let inputs = EffectInputs::new(depth, normal, albedo);
 /// let out = effect.record(device, queue, &mut encoder, &camera, &inputs)?;
 /// // Passes recorded after this into `encoder` may sample out.direct and
 /// // out.indirect.

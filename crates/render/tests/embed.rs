@@ -37,12 +37,7 @@ fn inputs(t: &FrameTargets) -> EffectInputs<'_> {
 }
 
 fn host_inputs(g: &HostGBuffer) -> EffectInputs<'_> {
-    EffectInputs {
-        depth: &g.depth,
-        normal: &g.normal,
-        albedo: &g.albedo,
-        light_diffuse: None,
-    }
+    EffectInputs::new(&g.depth, &g.normal, &g.albedo)
 }
 
 /// One frame of the effect recorded into an encoder of the test's own and
