@@ -73,6 +73,7 @@ pub struct CameraMatrices {
     /// (jittered) or not. The passes rebuild view z from a depth value d as
     /// z = -P23 / (d + P22) (row, column), which holds for all of these.
     pub clip_from_view: Mat4,
+    /// Which way depth runs, and so the value of empty pixels.
     pub depth: DepthConvention,
 }
 
@@ -241,6 +242,8 @@ pub enum EffectError {
         input: &'static str,
         problem: String,
     },
+    /// `Timing::Timestamps` on a device without `Features::TIMESTAMP_QUERY`.
+    NoTimestamps,
 }
 
 impl std::fmt::Display for EffectError {
@@ -254,6 +257,9 @@ impl std::fmt::Display for EffectError {
             EffectError::Input { input, problem } => {
                 write!(f, "SSDO input '{input}': {problem}")
             }
+            EffectError::NoTimestamps => f.write_str(
+                "Timing::Timestamps needs a device created with Features::TIMESTAMP_QUERY",
+            ),
         }
     }
 }
@@ -496,6 +502,10 @@ impl SsdoEffect {
         inputs: &EffectInputs,
         timing: Timing,
     ) -> Result<Vec<PassTime>, EffectError> {
+        let timestamps = device.features().contains(wgpu::Features::TIMESTAMP_QUERY);
+        if timing == Timing::Timestamps && !timestamps {
+            return Err(EffectError::NoTimestamps);
+        }
         self.prepare(device, queue, camera, inputs)?;
         let mut rec = Recorder::new(device, queue, timing);
         self.record_rows(&mut rec);

@@ -443,6 +443,29 @@ fn timing_names_the_passes_and_records_nothing_extra() {
         ]
     );
     assert!(times.iter().all(|t| t.ms > 0.0), "{times:?}");
+    // Timestamps where the device has them; an error, not a wgpu panic,
+    // where it does not.
+    let stamped = effect.time(
+        &gpu.device,
+        &gpu.queue,
+        &camera,
+        &host_inputs(&g),
+        Timing::Timestamps,
+    );
+    let has_timestamps = gpu
+        .device
+        .features()
+        .contains(wgpu::Features::TIMESTAMP_QUERY);
+    match stamped {
+        Ok(times) => {
+            assert!(has_timestamps);
+            assert_eq!(times.iter().map(|t| t.name).collect::<Vec<_>>(), names);
+        }
+        Err(e) => {
+            assert!(!has_timestamps);
+            assert!(e.to_string().contains("TIMESTAMP_QUERY"), "{e}");
+        }
+    }
     // The timed frame is the same frame.
     let timed = rgb(&gpu, effect.outputs().direct.texture());
     let (recorded, _) = run(&gpu, &mut effect, &camera, &host_inputs(&g)).unwrap();
