@@ -14,8 +14,9 @@ mod tuning;
 use camera_control::{CameraControl, FAST, FLY_SPEED, FlyInput, Mode, ZOOM_PER_STEP};
 use glam::Vec3;
 use input::{Action, LightMove, Mods, action_for_key, fly_input, is_fly_key};
-use ssdo_render::Settings;
-use ssdo_render::settings::SETTING_KEYS;
+use ssdo_render::settings::table::Kind;
+use ssdo_render::settings::{PARAMS, param};
+use ssdo_render::{Lookup, Method, Resolution, Settings};
 use ssdo_scene::Camera;
 use winit::keyboard::KeyCode;
 
@@ -345,30 +346,89 @@ fn presets_set_the_sample_count() {
 }
 
 #[test]
-fn every_numeric_setting_has_a_slider_inside_its_documented_range() {
-    let sliders: Vec<_> = tuning::SLIDERS
-        .into_iter()
-        .filter(|s| tuning::field(&mut Settings::default(), s.key).is_some())
-        .collect();
-    for (key, _) in SETTING_KEYS {
-        if matches!(
-            key,
-            "method" | "samples" | "lookup" | "blur" | "indirect" | "indirect_resolution"
-        ) {
+fn every_numeric_setting_has_a_slider_inside_its_valid_range() {
+    let mut numeric = 0;
+    for p in PARAMS {
+        let key = p.key;
+        let Some(s) = tuning::slider_for(key) else {
+            assert!(!p.kind.is_numeric(), "no slider for {key}");
+            assert!(tuning::field(&mut Settings::default(), key).is_none());
             continue;
-        }
-        let s = sliders
-            .iter()
-            .find(|s| s.key == key)
-            .unwrap_or_else(|| panic!("no slider for {key}"));
+        };
+        numeric += 1;
+        assert!(p.kind.is_numeric(), "{key} is not numeric but has a slider");
         assert!(s.min < s.max, "{key}");
         for v in [s.min, s.max, (s.min + s.max) * 0.5] {
+            let text = match p.kind {
+                Kind::Whole => (v.round() as u32).to_string(),
+                _ => v.to_string(),
+            };
             let mut settings = Settings::default();
             settings
-                .set(key, &v.to_string())
+                .set(key, &text)
                 .unwrap_or_else(|e| panic!("slider value out of range: {e}"));
-            assert_eq!(*tuning::field(&mut settings, key).unwrap(), v);
+            if p.kind == Kind::Float {
+                assert_eq!(*tuning::field(&mut settings, key).unwrap(), v);
+            }
         }
     }
-    assert_eq!(sliders.len(), SETTING_KEYS.len() - 6);
+    assert_eq!(numeric, 11);
+    // The sky's slider edits no setting, inside what the sky accepts.
+    let sun = tuning::slider_for("sun_elevation_deg").unwrap();
+    assert!(tuning::field(&mut Settings::default(), sun.key).is_none());
+    for v in [sun.min, sun.max] {
+        let sky = ssdo_scene::SkyParams {
+            sun_elevation_deg: v,
+            ..Default::default()
+        };
+        sky.validate().unwrap();
+    }
+    assert_eq!(tuning::sliders().count(), numeric + 1);
+    assert!(tuning::slider_for("radiuss").is_none());
+}
+
+#[test]
+fn the_occlusion_section_holds_every_setting_not_shown_apart_and_resets_only_those() {
+    for key in tuning::SHOWN_APART {
+        assert!(param(key).is_ok(), "{key} is shown apart but not a setting");
+    }
+    let listed: Vec<&str> = tuning::estimator_params().map(|p| p.key).collect();
+    assert_eq!(listed.len() + tuning::SHOWN_APART.len(), PARAMS.len());
+    for key in ["radius", "bias", "blur", "lookup", "indirect_resolution"] {
+        assert!(listed.contains(&key), "{key}");
+    }
+    let moved = Settings {
+        method: Method::Ssao,
+        samples: 64,
+        radius: 2.0,
+        bias: 0.1,
+        blur: false,
+        lookup: Lookup::Map,
+        indirect_resolution: Resolution::Full,
+        environment_intensity: 3.0,
+        light_intensity: 4.0,
+        exposure: 1.5,
+        ..Settings::default()
+    };
+    let mut s = moved;
+    tuning::reset_estimator_params(&mut s);
+    assert_eq!(
+        s,
+        Settings {
+            method: Method::Ssao,
+            samples: 64,
+            environment_intensity: 3.0,
+            light_intensity: 4.0,
+            exposure: 1.5,
+            ..Settings::default()
+        }
+    );
+    assert_eq!(
+        tuning::label(param("indirect_resolution").unwrap()),
+        "indirect resolution"
+    );
+    assert_eq!(
+        tuning::label(param("radius").unwrap()),
+        "radius r (world units)"
+    );
 }

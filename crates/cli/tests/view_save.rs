@@ -11,6 +11,8 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 use save::{EnvChoice, SaveInput, SceneSource, relative_to, scene_toml};
+use ssdo_render::settings::PARAMS;
+use ssdo_render::settings::table::{Kind, Value};
 use ssdo_render::{Method, Settings};
 use ssdo_scene::{Camera, PointLight, Scene, SkyParams};
 
@@ -79,7 +81,6 @@ fn tuned_settings() -> Settings {
         method: Method::Ssao,
         samples: 32,
         radius: 0.75,
-        bias: 0.005,
         thickness: 2.5,
         bounce: 1.5,
         distance_clamp: 0.2,
@@ -92,6 +93,7 @@ fn tuned_settings() -> Settings {
         exposure: -0.5,
         lookup: ssdo_render::Lookup::Cube,
         indirect_resolution: ssdo_render::Resolution::Full,
+        ..Settings::default()
     }
 }
 
@@ -336,4 +338,68 @@ fn relative_paths_between_folders() {
     assert_eq!(r("/a/b/c.obj", "/a/x/y"), PathBuf::from("../../b/c.obj"));
     assert_eq!(r("/a/b/c.obj", "/"), PathBuf::from("a/b/c.obj"));
     assert_eq!(r("/a", "/a"), PathBuf::from("."));
+}
+
+/// A valid value of each setting other than its default, from the table.
+fn moved(p: &ssdo_render::settings::table::Param) -> Value {
+    let d = p.default_value();
+    match p.kind {
+        Kind::Bool => Value::Bool(d == Value::Bool(false)),
+        Kind::Enum(names) => {
+            Value::Name(names.iter().copied().find(|n| Value::Name(n) != d).unwrap())
+        }
+        Kind::Whole => Value::Whole(if d == Value::Whole(3) { 5 } else { 3 }),
+        Kind::Float => {
+            let s = p.slider.unwrap();
+            // An awkward decimal inside the slider, so it must come back bit
+            // for bit.
+            let v = s.min + (s.max - s.min) * 0.3712947;
+            Value::Float(if Value::Float(v) == d { s.max } else { v })
+        }
+    }
+}
+
+#[test]
+fn every_setting_that_differs_from_its_default_is_saved_and_loads_back() {
+    let dir = temp_dir("every");
+    let source = SceneSource::of("cornell");
+    let env = EnvChoice::Sky(SkyParams::default());
+    let target = dir.join("s.toml");
+    let save_and_load = |settings: &Settings| {
+        let input = SaveInput {
+            camera: Camera::default(),
+            environment: &env,
+            lights: &[],
+            settings,
+            source: &source,
+        };
+        let text = scene_toml(&input, &target).unwrap();
+        std::fs::write(&target, &text).unwrap();
+        let back = Scene::load(target.to_str().unwrap()).unwrap_or_else(|e| panic!("{e}\n{text}"));
+        (text, Settings::for_scene(&back).unwrap())
+    };
+    // Defaults only: no [ssdo] table at all.
+    let (text, back) = save_and_load(&Settings::default());
+    assert!(!text.contains("[ssdo]"), "{text}");
+    assert_eq!(back, Settings::default());
+
+    let mut all = Settings::default();
+    for p in PARAMS {
+        let mut one = Settings::default();
+        one.set_value(p.key, moved(p)).unwrap();
+        all.set_value(p.key, moved(p)).unwrap();
+        let (text, back) = save_and_load(&one);
+        assert_eq!(back, one, "{}:\n{text}", p.key);
+        let table = save::settings_table(&one).unwrap();
+        let keys: Vec<&String> = table.keys().collect();
+        if p.key == "environment_intensity" {
+            // Written as [environment] intensity instead.
+            assert!(keys.is_empty(), "{keys:?}");
+        } else {
+            assert_eq!(keys, [p.key], "only the changed setting is written");
+        }
+    }
+    let (text, back) = save_and_load(&all);
+    assert_eq!(back, all, "{text}");
+    assert_eq!(save::settings_table(&all).unwrap().len(), PARAMS.len() - 1);
 }

@@ -3,8 +3,8 @@
 //! (files, screenshots, a new environment).
 
 use egui::{Color32, RichText, SliderClamping, Ui};
-use ssdo_render::settings::MAX_SAMPLES;
-use ssdo_render::{Method, PassTime, Resolution, Settings, View};
+use ssdo_render::settings::table::{Kind, Param, Value};
+use ssdo_render::{Method, PassTime, Settings, View};
 use ssdo_scene::SkyParams;
 
 use super::camera_control::Mode;
@@ -134,13 +134,62 @@ fn slider(ui: &mut Ui, value: &mut f32, key: &str) -> bool {
     let Some(r) = tuning::slider_for(key) else {
         return false;
     };
-    ui.add(
+    let response = ui.add(
         egui::Slider::new(value, r.min..=r.max)
             .logarithmic(r.logarithmic)
             .clamping(SliderClamping::Edits)
             .text(r.label),
-    )
-    .changed()
+    );
+    match ssdo_render::settings::param(key) {
+        Ok(p) => response.on_hover_text(p.meaning).changed(),
+        Err(_) => response.changed(),
+    }
+}
+
+/// The control of one setting as the parameter table describes it: a
+/// slider, a checkbox or a choice of names, its meaning on hover.
+fn control(ui: &mut Ui, s: &mut Settings, param: &Param) -> Result<(), String> {
+    let label = tuning::label(param);
+    let chosen = match (param.kind, (param.get)(s)) {
+        (Kind::Bool, Value::Bool(mut on)) => ui
+            .checkbox(&mut on, label)
+            .on_hover_text(param.meaning)
+            .changed()
+            .then_some(Value::Bool(on)),
+        (Kind::Enum(names), Value::Name(mut current)) => {
+            let before = current;
+            ui.horizontal(|ui| {
+                for &name in names {
+                    ui.radio_value(&mut current, name, name);
+                }
+                ui.label(label).on_hover_text(param.meaning);
+            });
+            (current != before).then_some(Value::Name(current))
+        }
+        (Kind::Whole, Value::Whole(mut n)) => match tuning::slider_for(param.key) {
+            Some(r) => ui
+                .add(
+                    egui::Slider::new(&mut n, r.min as u32..=r.max as u32)
+                        .logarithmic(r.logarithmic)
+                        .clamping(SliderClamping::Edits)
+                        .text(r.label),
+                )
+                .on_hover_text(param.meaning)
+                .changed()
+                .then_some(Value::Whole(n)),
+            None => None,
+        },
+        _ => {
+            if let Some(v) = tuning::field(s, param.key) {
+                slider(ui, v, param.key);
+            }
+            None
+        }
+    };
+    match chosen {
+        Some(v) => s.set_value(param.key, v),
+        None => Ok(()),
+    }
 }
 
 /// The whole panel, in a window at the top left.
@@ -238,51 +287,24 @@ fn contents(ui: &mut Ui, p: &mut PanelState, info: &PanelInfo<'_>, requests: &mu
                 }
             }
         });
-        ui.add(
-            egui::Slider::new(&mut p.settings.samples, 1..=MAX_SAMPLES)
-                .logarithmic(true)
-                .clamping(SliderClamping::Edits)
-                .text("samples N"),
-        );
+        if let Some(r) = tuning::slider_for("samples") {
+            ui.add(
+                egui::Slider::new(&mut p.settings.samples, r.min as u32..=r.max as u32)
+                    .logarithmic(r.logarithmic)
+                    .clamping(SliderClamping::Edits)
+                    .text(r.label),
+            );
+        }
     });
 
     section(ui, "Occlusion and bounce", true, |ui| {
-        for key in [
-            "radius",
-            "bias",
-            "thickness",
-            "bounce",
-            "distance_clamp",
-            "blur_depth",
-            "blur_normal",
-        ] {
-            if let Some(v) = tuning::field(&mut p.settings, key) {
-                slider(ui, v, key);
+        for param in tuning::estimator_params() {
+            if let Err(e) = control(ui, &mut p.settings, param) {
+                p.error = Some(e);
             }
         }
-        ui.horizontal(|ui| {
-            ui.checkbox(&mut p.settings.blur, "blur");
-            ui.checkbox(&mut p.settings.indirect, "indirect (bounce)");
-            let mut half = p.settings.indirect_resolution == Resolution::Half;
-            if ui.checkbox(&mut half, "at half resolution").changed() {
-                p.settings.indirect_resolution = if half {
-                    Resolution::Half
-                } else {
-                    Resolution::Full
-                };
-            }
-        });
         if ui.button("defaults").clicked() {
-            let d = Settings::default();
-            let s = &mut p.settings;
-            *s = Settings {
-                method: s.method,
-                samples: s.samples,
-                environment_intensity: s.environment_intensity,
-                light_intensity: s.light_intensity,
-                exposure: s.exposure,
-                ..d
-            };
+            tuning::reset_estimator_params(&mut p.settings);
         }
     });
 

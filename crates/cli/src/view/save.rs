@@ -1,4 +1,4 @@
-//! Writing what the viewer shows back as a scene file (DESIGN.md section 4):
+//! Writing what the viewer shows back as a scene file (docs/design.md section 4):
 //! the current camera, environment, lights and every setting, with the
 //! objects of the scene as they were given.
 //!
@@ -13,6 +13,8 @@ use std::path::{Component, Path, PathBuf};
 
 use glam::Vec3;
 use ssdo_render::Settings;
+use ssdo_render::settings::PARAMS;
+use ssdo_render::settings::table::Value as ParamValue;
 use ssdo_scene::{Camera, PointLight, SkyParams};
 use toml::{Table, Value};
 
@@ -138,7 +140,10 @@ pub fn scene_toml(input: &SaveInput<'_>, target: &Path) -> Result<String, String
         SceneSource::Builtin(name) => builtin_objects(name).expect("refused above"),
     };
     doc.insert("objects".into(), Value::Array(objects));
-    doc.insert("ssdo".into(), Value::Table(settings_table(input.settings)));
+    let ssdo = settings_table(input.settings)?;
+    if !ssdo.is_empty() {
+        doc.insert("ssdo".into(), Value::Table(ssdo));
+    }
 
     let source = match input.source {
         SceneSource::File(p) | SceneSource::Mesh(p) => p.display().to_string(),
@@ -150,33 +155,33 @@ pub fn scene_toml(input: &SaveInput<'_>, target: &Path) -> Result<String, String
     ))
 }
 
-/// The `[ssdo]` table: every setting by its `Settings::set` name.
-pub fn settings_table(s: &Settings) -> Table {
+/// The `[ssdo]` table: every setting that differs from its default, by its
+/// key in the parameter table, as the TOML value of its kind. The
+/// environment intensity is left out: it is written as `[environment]
+/// intensity`, where `Settings::for_scene` starts it from.
+pub fn settings_table(s: &Settings) -> Result<Table, String> {
     let mut t = Table::new();
-    t.insert("method".into(), Value::String(s.method.name().into()));
-    t.insert("samples".into(), Value::Integer(s.samples as i64));
-    for (key, v) in [
-        ("radius", s.radius),
-        ("bias", s.bias),
-        ("thickness", s.thickness),
-        ("bounce", s.bounce),
-        ("distance_clamp", s.distance_clamp),
-        ("blur_depth", s.blur_depth),
-        ("blur_normal", s.blur_normal),
-        ("environment_intensity", s.environment_intensity),
-        ("light_intensity", s.light_intensity),
-        ("exposure", s.exposure),
-    ] {
-        t.insert(key.into(), float(v));
+    for p in PARAMS {
+        let value = (p.get)(s);
+        if p.key == "environment_intensity" || value == p.default_value() {
+            continue;
+        }
+        let text = s
+            .get(p.key)
+            .ok_or_else(|| format!("no setting '{}'", p.key))?;
+        let toml_value = match value {
+            // The shortest decimal of the f32, so it reads back bit for bit.
+            ParamValue::Float(_) => Value::Float(
+                text.parse::<f64>()
+                    .map_err(|_| format!("{} = {text}: not a number", p.key))?,
+            ),
+            ParamValue::Whole(n) => Value::Integer(n.into()),
+            ParamValue::Bool(b) => Value::Boolean(b),
+            ParamValue::Name(_) => Value::String(text),
+        };
+        t.insert(p.key.into(), toml_value);
     }
-    t.insert("blur".into(), Value::Boolean(s.blur));
-    t.insert("indirect".into(), Value::Boolean(s.indirect));
-    t.insert("lookup".into(), Value::String(s.lookup.name().into()));
-    t.insert(
-        "indirect_resolution".into(),
-        Value::String(s.indirect_resolution.name().into()),
-    );
-    t
+    Ok(t)
 }
 
 /// The original file's `[[objects]]`, unchanged but for relative paths,

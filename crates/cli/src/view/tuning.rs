@@ -1,8 +1,11 @@
-//! What the panel offers for each parameter: quality presets and the slider
-//! range of every numeric setting, kept inside the range `Settings::set`
-//! documents and accepts.
+//! What the panel offers for each parameter: quality presets, and each
+//! setting's control as the parameter table (`ssdo_render::settings`)
+//! declares it: its slider range, kept inside the range `Settings::set`
+//! accepts, and the section it is shown in.
 
 use ssdo_render::Settings;
+use ssdo_render::settings::table::Param;
+use ssdo_render::settings::{PARAMS, param};
 
 /// A quality preset: a name and the sample count N it sets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -52,74 +55,72 @@ pub struct SliderRange {
     pub logarithmic: bool,
 }
 
-const fn slider(
-    key: &'static str,
-    label: &'static str,
-    min: f32,
-    max: f32,
-    logarithmic: bool,
-) -> SliderRange {
-    SliderRange {
-        key,
-        label,
-        min,
-        max,
-        logarithmic,
-    }
+/// The sun elevation of the built-in sky, in degrees: not a setting but
+/// part of the environment (`SkyParams` accepts [-90, 90]).
+pub const SUN_ELEVATION: SliderRange = SliderRange {
+    key: "sun_elevation_deg",
+    label: "sun elevation (deg)",
+    min: -90.0,
+    max: 90.0,
+    logarithmic: false,
+};
+
+/// The slider the parameter table gives a numeric setting.
+fn slider_of(p: &Param) -> Option<SliderRange> {
+    p.slider.map(|s| SliderRange {
+        key: p.key,
+        label: s.label,
+        min: s.min,
+        max: s.max,
+        logarithmic: s.logarithmic,
+    })
 }
 
-/// Largest value the radius slider offers (the setting itself has no upper
-/// bound; typed values beyond it are kept).
-pub const RADIUS_MAX: f32 = 50.0;
-
-/// Every float setting of [`Settings`] with its slider. `samples` is an
-/// integer slider of its own (1 to `ssdo_render::settings::MAX_SAMPLES`).
-pub const SLIDERS: [SliderRange; 11] = [
-    slider("radius", "radius r (world units)", 0.001, RADIUS_MAX, true),
-    slider("bias", "bias (x r)", 0.0, 1.0, true),
-    slider("thickness", "thickness (x r)", 0.01, 100.0, true),
-    slider("bounce", "bounce strength", 0.0, 10.0, false),
-    slider("distance_clamp", "distance clamp (x r)", 0.001, 1.0, true),
-    slider("blur_depth", "blur depth tolerance", 0.001, 1.0, true),
-    slider("blur_normal", "blur normal cosine", -1.0, 0.999, false),
-    slider(
-        "environment_intensity",
-        "environment intensity",
-        0.0,
-        1000.0,
-        true,
-    ),
-    slider("light_intensity", "light intensity", 0.0, 1000.0, true),
-    slider("exposure", "exposure (EV)", -20.0, 20.0, false),
-    // Not a Settings field: the sun of the built-in sky, in degrees.
-    slider(
-        "sun_elevation_deg",
-        "sun elevation (deg)",
-        -90.0,
-        90.0,
-        false,
-    ),
-];
+/// Every numeric setting's slider, in table order, then the sky's.
+pub fn sliders() -> impl Iterator<Item = SliderRange> {
+    PARAMS.iter().filter_map(slider_of).chain([SUN_ELEVATION])
+}
 
 /// The float field of `s` a slider edits (`None` for keys that are not
-/// settings, such as the sky's).
+/// float settings, such as the sky's).
 pub fn field<'a>(s: &'a mut Settings, key: &str) -> Option<&'a mut f32> {
-    Some(match key {
-        "radius" => &mut s.radius,
-        "bias" => &mut s.bias,
-        "thickness" => &mut s.thickness,
-        "bounce" => &mut s.bounce,
-        "distance_clamp" => &mut s.distance_clamp,
-        "blur_depth" => &mut s.blur_depth,
-        "blur_normal" => &mut s.blur_normal,
-        "environment_intensity" => &mut s.environment_intensity,
-        "light_intensity" => &mut s.light_intensity,
-        "exposure" => &mut s.exposure,
-        _ => return None,
-    })
+    (param(key).ok()?.float_mut)(s)
 }
 
 /// The slider for `key`.
 pub fn slider_for(key: &str) -> Option<SliderRange> {
-    SLIDERS.into_iter().find(|s| s.key == key)
+    sliders().find(|s| s.key == key)
+}
+
+/// Settings the panel shows in sections of their own: method and samples
+/// under "Method and view" and "Quality", the intensities and exposure with
+/// the environment and the lights.
+pub const SHOWN_APART: [&str; 5] = [
+    "method",
+    "samples",
+    "environment_intensity",
+    "light_intensity",
+    "exposure",
+];
+
+/// Every other setting, in table order: the "Occlusion and bounce" section,
+/// where a new setting appears without further code.
+pub fn estimator_params() -> impl Iterator<Item = &'static Param> {
+    PARAMS.iter().filter(|p| !SHOWN_APART.contains(&p.key))
+}
+
+/// The section's "defaults" button: its settings back to their defaults,
+/// the rest as they are.
+pub fn reset_estimator_params(s: &mut Settings) {
+    for p in estimator_params() {
+        (p.write)(s, p.default_value());
+    }
+}
+
+/// The label of a setting's control: its slider's, or its key in words.
+pub fn label(p: &Param) -> String {
+    match p.slider {
+        Some(s) => s.label.to_string(),
+        None => p.key.replace('_', " "),
+    }
 }

@@ -1,0 +1,601 @@
+//! Every parameter of the frame, declared once: the table below writes the
+//! plain [`Settings`] struct, its defaults and [`PARAMS`], where each
+//! parameter's key, meaning, unit, kind, valid range and slider range live
+//! (in the spirit of XeGTAO's one line per constant). The scene file's
+//! `[ssdo]` table, `--set key=value`, the viewer's controls, the scene saver,
+//! `ssdo tune` and docs/parameters.md all read that table, so they accept
+//! the same names and reject the same mistakes.
+//!
+//! Adding a parameter is one entry in [`declare_settings!`] below, plus its
+//! use in a shader.
+
+pub mod table;
+
+use table::{
+    FieldType, Param, Value, above, closed, closed_open, declare_settings, linear, log, named_enum,
+    open_closed,
+};
+
+named_enum! {
+    /// Which ambient estimator replaces passes 3 to 6.
+    pub enum Method ("method") {
+        /// Screen-space directional occlusion with one bounce.
+        Ssdo = "ssdo",
+        /// Hemisphere-kernel ambient occlusion times SH irradiance.
+        Ssao = "ssao",
+        /// Unoccluded environment light (SH irradiance).
+        None = "none",
+    }
+}
+
+named_enum! {
+    /// How SSDO reads the environment radiance of an occluded direction.
+    pub enum Lookup ("lookup") {
+        /// `cube` on GPUs, `sh` on CPU rasterisers (lavapipe), where every
+        /// per-sample texture read costs about as much as a whole SSAO sample.
+        Auto = "auto",
+        /// The prefiltered cube-map level whose texel solid angle is 2π/N,
+        /// filtered (trilinear, seamless) at each lookup.
+        Cube = "cube",
+        /// The same level resampled into a 64 x 64 octahedral map over view-space
+        /// directions (rebuilt each frame), read at the nearest texel: one plain texel read.
+        Map = "map",
+        /// The environment's order-2 spherical-harmonic radiance, the same
+        /// projection the unoccluded part E(n)/π comes from. It is a quadratic
+        /// polynomial in the direction, so the occluded sum needs only the
+        /// occlusion-weighted moments of the sample directions, evaluated once
+        /// per pixel: no texture read per sample. Smoother than the cube level
+        /// (lobes of about 90 degrees instead of the 2π/N cone).
+        Sh = "sh",
+    }
+}
+
+impl Lookup {
+    /// The lookup used on an adapter that is (`cpu_adapter`) or is not a
+    /// CPU rasteriser: never `Auto`.
+    pub fn resolve(self, cpu_adapter: bool) -> Lookup {
+        match self {
+            Lookup::Auto if cpu_adapter => Lookup::Sh,
+            Lookup::Auto => Lookup::Cube,
+            other => other,
+        }
+    }
+    /// Its index in the shaders (`flags.x` of the frame uniforms).
+    pub fn shader_index(self) -> u32 {
+        match self {
+            Lookup::Auto | Lookup::Cube => 0,
+            Lookup::Map => 1,
+            Lookup::Sh => 2,
+        }
+    }
+}
+
+named_enum! {
+    /// The resolution the one-bounce pass samples at.
+    pub enum Resolution ("resolution") {
+        /// Every pixel.
+        Full = "full",
+        /// One pixel of each 2 x 2 block (its top-left one), blurred at that
+        /// resolution and brought back to every pixel by a geometry-aware 2 x 2
+        /// upsampling: a quarter of the samples for a term that varies slowly.
+        Half = "half",
+    }
+}
+
+impl Resolution {
+    /// Full-resolution pixels per sampled pixel along each axis.
+    pub fn stride(self) -> u32 {
+        match self {
+            Resolution::Full => 1,
+            Resolution::Half => 2,
+        }
+    }
+}
+
+named_enum! {
+    /// What the composite pass shows (docs/design.md section 4).
+    pub enum View ("view") {
+        /// light + ambient on geometry, the sky elsewhere.
+        Final = "final",
+        Albedo = "albedo",
+        /// View-space normal.
+        Normal = "normal",
+        /// View-space distance along -Z, world units (0 where no geometry).
+        Depth = "depth",
+        /// Point lights, Blinn-Phong diffuse + specular.
+        Light = "light",
+        /// The method's environment term, blurred.
+        Direct = "direct",
+        DirectRaw = "direct-raw",
+        /// One bounce (SSDO only), blurred.
+        Indirect = "indirect",
+        IndirectRaw = "indirect-raw",
+        /// Everything the method adds to `light`: direct + indirect.
+        Ambient = "ambient",
+        Sky = "sky",
+    }
+}
+
+impl View {
+    /// Views that hold data rather than radiance: shown without exposure and
+    /// tonemapping.
+    pub fn is_data(self) -> bool {
+        matches!(self, View::Albedo | View::Normal | View::Depth)
+    }
+    /// Index the composite shader switches on.
+    pub(crate) fn index(self) -> u32 {
+        View::ALL.iter().position(|v| *v == self).unwrap() as u32
+    }
+}
+
+/// Largest supported sample count.
+pub const MAX_SAMPLES: u32 = 256;
+
+declare_settings! {
+    /// All parameters of a frame. Lengths marked "× radius" scale with the
+    /// sampling radius, so one set of defaults fits scenes of any unit.
+    pub struct Settings {
+        /// Ambient estimator.
+        pub method: Method = Method::Ssdo => {
+            meaning: "ambient estimator for passes 3–6",
+            unit: "",
+        },
+        /// Samples per pixel N.
+        pub samples: u32 = 16 => {
+            meaning: "samples per pixel N",
+            unit: "",
+            range: closed(1.0, MAX_SAMPLES as f64),
+            slider: log("samples N", 1.0, MAX_SAMPLES as f32),
+        },
+        /// Sampling radius r, world units. The default fits the built-in
+        /// scenes and framed meshes, a few units across; it was chosen
+        /// against the reference (docs/quality.md).
+        pub radius: f32 = 0.7 => {
+            meaning: "sampling radius r",
+            unit: "world units",
+            range: above(0.0),
+            slider: log("radius r (world units)", 0.001, 50.0),
+        },
+        /// Bias of the occlusion test, × radius. A sample starts to occlude
+        /// when it lies more than this behind the visible surface and that
+        /// surface rises more than this above the receiver's tangent plane;
+        /// it occludes fully at twice this.
+        pub bias: f32 = 0.005 => {
+            meaning: "occlusion bias: a sample starts to occlude when it lies this far behind the visible surface and that surface rises this far above the receiver's tangent plane; full occlusion at twice this",
+            unit: "× r",
+            range: closed(0.0, 1.0),
+            slider: log("bias (× r)", 0.0, 1.0),
+        },
+        /// Occluder thickness, × radius. A sample lying `gap` behind the
+        /// visible surface occludes fully while gap ≤ thickness, fading
+        /// linearly to nothing at 2 × thickness: a surface far in front of
+        /// the sample is a separate foreground object, not an occluder (no
+        /// halos).
+        pub thickness: f32 = 1.0 => {
+            meaning: "occluder thickness: a sample lying `gap` behind the visible surface occludes fully up to this gap and fades linearly to nothing at twice it (a surface far in front of the sample is a separate object: no halos)",
+            unit: "× r",
+            range: open_closed(0.0, 100.0),
+            slider: log("thickness (× r)", 0.01, 100.0),
+        },
+        /// Strength of the one-bounce indirect light; 1 is the physical
+        /// value of the sender-patch estimate.
+        pub bounce: f32 = 1.0 => {
+            meaning: "strength of the one-bounce indirect light; 1 is the physical value of the sender-patch estimate",
+            unit: "",
+            range: closed(0.0, 10.0),
+            slider: linear("bounce strength", 0.0, 10.0),
+        },
+        /// Lower clamp of the receiver-sender distance in the form factor,
+        /// × radius. Keeps close senders from blowing up.
+        pub distance_clamp: f32 = 0.1 => {
+            meaning: "lower clamp of the receiver–sender distance in the form factor",
+            unit: "× r",
+            range: open_closed(0.0, 1.0),
+            slider: log("distance clamp (× r)", 0.001, 1.0),
+        },
+        /// Blur depth tolerance: a neighbour whose distance from the centre
+        /// pixel's tangent plane exceeds this fraction of the centre's view
+        /// depth gets no weight.
+        pub blur_depth: f32 = 0.02 => {
+            meaning: "blur tolerance: a neighbour farther than this from the centre's tangent plane gets no weight",
+            unit: "× view depth",
+            range: open_closed(0.0, 1.0),
+            slider: log("blur depth tolerance", 0.001, 1.0),
+        },
+        /// Blur normal tolerance: neighbours whose normal makes a cosine
+        /// below this with the centre's get no weight.
+        pub blur_normal: f32 = 0.8 => {
+            meaning: "blur tolerance: a neighbour whose normal makes a cosine below this with the centre's gets no weight",
+            unit: "cosine",
+            range: closed_open(-1.0, 1.0),
+            slider: linear("blur normal cosine", -1.0, 0.999),
+        },
+        /// How occluded directions read the environment.
+        pub lookup: Lookup = Lookup::Auto => {
+            meaning: "how `direct` reads the environment of an occluded direction: the prefiltered cube map, a 64 × 64 octahedral map of the same level in view space, or the environment's order-2 spherical harmonics; `auto` takes `sh` on CPU rasterisers (lavapipe), `cube` on GPUs",
+            unit: "",
+        },
+        /// Run the geometry-aware blur (passes 4 and 6).
+        pub blur: bool = true => {
+            meaning: "run the geometry-aware blur (passes 4 and 6)",
+            unit: "",
+        },
+        /// Run the one-bounce indirect pass (5 and 6).
+        pub indirect: bool = true => {
+            meaning: "run the one-bounce pass (5 and 6)",
+            unit: "",
+        },
+        /// Resolution of the one-bounce pass.
+        pub indirect_resolution: Resolution = Resolution::Half => {
+            meaning: "where the bounce is sampled: every pixel, or one pixel of each 2 × 2 block, blurred at that resolution and upsampled by geometry",
+            unit: "",
+        },
+        /// Environment radiance scale. [`Settings::for_scene`] starts it at
+        /// the scene file's `[environment] intensity`.
+        pub environment_intensity: f32 = 1.0 => {
+            meaning: "environment radiance scale (a scene file's `[environment] intensity` replaces the default)",
+            unit: "",
+            range: closed(0.0, 1000.0),
+            slider: log("environment intensity", 0.0, 1000.0),
+        },
+        /// Point-light intensity scale.
+        pub light_intensity: f32 = 1.0 => {
+            meaning: "point-light intensity scale",
+            unit: "",
+            range: closed(0.0, 1000.0),
+            slider: log("light intensity", 0.0, 1000.0),
+        },
+        /// Exposure in stops (EV) applied before tonemapping.
+        pub exposure: f32 = 0.0 => {
+            meaning: "exposure before tonemapping (PNG, display)",
+            unit: "stops (EV)",
+            range: closed(-20.0, 20.0),
+            slider: linear("exposure (EV)", -20.0, 20.0),
+        },
+    }
+}
+
+/// The table entry of `key`, or an error listing the known keys.
+pub fn param(key: &str) -> Result<&'static Param, String> {
+    PARAMS.iter().find(|p| p.key == key).ok_or_else(|| {
+        let names: Vec<_> = PARAMS.iter().map(|p| p.key).collect();
+        format!("unknown parameter '{key}' (known: {})", names.join(", "))
+    })
+}
+
+impl Settings {
+    /// Sets one parameter from text, checking its type and range.
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), String> {
+        let p = param(key)?;
+        let v = p.parse(value)?;
+        self.write(p, v)
+    }
+
+    /// Sets one parameter to a value, checking its kind and range.
+    pub fn set_value(&mut self, key: &str, value: Value) -> Result<(), String> {
+        let p = param(key)?;
+        let v = p.check(value)?;
+        self.write(p, v)
+    }
+
+    fn write(&mut self, p: &Param, v: Value) -> Result<(), String> {
+        if (p.write)(self, v) {
+            Ok(())
+        } else {
+            Err(format!("{} = {v}: expected {}", p.key, p.accepted()))
+        }
+    }
+
+    /// One parameter's value, `None` for an unknown key.
+    pub fn value(&self, key: &str) -> Option<Value> {
+        param(key).ok().map(|p| (p.get)(self))
+    }
+
+    /// One parameter as text that [`Settings::set`] reads back to the same
+    /// value; `None` for an unknown key.
+    pub fn get(&self, key: &str) -> Option<String> {
+        self.value(key).map(|v| v.to_string())
+    }
+
+    /// Parses `key=value` and sets it.
+    pub fn set_pair(&mut self, pair: &str) -> Result<(), String> {
+        let (k, v) = pair
+            .split_once('=')
+            .ok_or_else(|| format!("'{pair}': expected key=value"))?;
+        self.set(k.trim(), v)
+    }
+
+    /// The defaults, then the scene's environment intensity, then the scene
+    /// file's `[ssdo]` table.
+    pub fn for_scene(scene: &ssdo_scene::Scene) -> Result<Settings, String> {
+        let mut s = Settings {
+            environment_intensity: scene.environment.intensity,
+            ..Settings::default()
+        };
+        for (k, v) in &scene.parameters {
+            s.set(k, v).map_err(|e| format!("[ssdo] {e}"))?;
+        }
+        Ok(s)
+    }
+}
+#[cfg(test)]
+mod tests {
+    use super::table::{Bound, Kind};
+    use super::*;
+
+    #[test]
+    fn every_key_is_settable_and_checked() {
+        let mut s = Settings::default();
+        for p in PARAMS {
+            let key = p.key;
+            let good = match key {
+                "method" => "ssao",
+                "lookup" => "map",
+                "indirect_resolution" => "full",
+                "blur" | "indirect" => "false",
+                "samples" => "64",
+                _ => "0.5",
+            };
+            s.set(key, good).unwrap_or_else(|e| panic!("{key}: {e}"));
+            assert!(s.set(key, "nonsense").is_err(), "{key} took nonsense");
+        }
+        assert_eq!(s.samples, 64);
+        assert_eq!(s.method, Method::Ssao);
+        assert_eq!(s.lookup, Lookup::Map);
+        assert_eq!(s.indirect_resolution, Resolution::Full);
+        assert!(!s.blur && !s.indirect);
+        for v in [
+            s.radius,
+            s.bias,
+            s.thickness,
+            s.bounce,
+            s.distance_clamp,
+            s.blur_depth,
+            s.blur_normal,
+            s.environment_intensity,
+            s.light_intensity,
+            s.exposure,
+        ] {
+            assert_eq!(v, 0.5);
+        }
+    }
+
+    #[test]
+    fn out_of_range_values_are_rejected_with_the_range() {
+        let mut s = Settings::default();
+        for (k, v) in [
+            ("samples", "0"),
+            ("samples", "257"),
+            ("radius", "0"),
+            ("radius", "-1"),
+            ("bias", "2"),
+            ("blur_normal", "1"),
+            ("exposure", "inf"),
+            ("exposure", "NaN"),
+        ] {
+            let e = s.set(k, v).unwrap_err();
+            assert!(e.contains(k), "{e}");
+        }
+        assert!(
+            s.set("radiuss", "1")
+                .unwrap_err()
+                .contains("unknown parameter")
+        );
+        assert!(s.set_pair("radius").is_err());
+        s.set_pair("radius = 2").unwrap();
+        assert_eq!(s.radius, 2.0);
+        assert_eq!(
+            s,
+            Settings {
+                radius: 2.0,
+                ..Settings::default()
+            }
+        );
+    }
+
+    /// A valid value of `p` other than its default.
+    fn other_value(p: &Param) -> Value {
+        let d = p.default_value();
+        match p.kind {
+            Kind::Bool => Value::Bool(d != Value::Bool(true)),
+            Kind::Enum(names) => {
+                Value::Name(names.iter().copied().find(|n| Value::Name(n) != d).unwrap())
+            }
+            Kind::Float | Kind::Whole => {
+                let r = p.range.unwrap();
+                let sl = p.slider.unwrap();
+                let mid = 0.5 * (sl.min + sl.max);
+                [mid, sl.max, sl.min, mid * 0.37]
+                    .into_iter()
+                    .map(|x| match p.kind {
+                        Kind::Whole => Value::Whole(x.round() as u32),
+                        _ => Value::Float(x),
+                    })
+                    .find(|v| *v != d && r.contains(v.number().unwrap()))
+                    .unwrap_or_else(|| panic!("{}: no other valid value", p.key))
+            }
+        }
+    }
+
+    #[test]
+    fn every_key_round_trips_through_its_text_and_touches_only_its_field() {
+        for p in PARAMS {
+            let mut s = Settings::default();
+            let v = other_value(p);
+            s.set_value(p.key, v).unwrap();
+            assert_ne!(s, Settings::default(), "{}", p.key);
+            let text = s.get(p.key).unwrap();
+            let mut back = Settings::default();
+            back.set(p.key, &text).unwrap();
+            assert_eq!(back, s, "{} = {text}", p.key);
+            assert_eq!(back.value(p.key), Some(v));
+            // Every other key still reads its default.
+            for q in PARAMS.iter().filter(|q| q.key != p.key) {
+                assert_eq!(
+                    s.value(q.key),
+                    Some(q.default_value()),
+                    "{} moved {}",
+                    p.key,
+                    q.key
+                );
+            }
+        }
+        // Awkward floats come back bit for bit.
+        let mut s = Settings::default();
+        for x in [0.1f32, 1.0 / 3.0, 7.000001, 1e-7, 123456.79] {
+            s.radius = x;
+            let mut back = Settings::default();
+            back.set("radius", &s.get("radius").unwrap()).unwrap();
+            assert_eq!(back.radius.to_bits(), x.to_bits());
+        }
+        assert_eq!(s.get("radiuss"), None);
+    }
+
+    #[test]
+    fn every_key_rejects_nonsense_and_out_of_range_values_naming_key_and_range() {
+        for p in PARAMS {
+            let mut s = Settings::default();
+            let e = s.set(p.key, "nonsense").unwrap_err();
+            assert!(e.contains(p.key), "{e}");
+            assert!(e.contains("nonsense"), "{e}");
+            let mut outside: Vec<String> = vec![];
+            if let Some(r) = p.range {
+                let range = r.to_string();
+                match r.lo {
+                    Bound::Closed(lo) => outside.push(format!("{}", lo - 1.0)),
+                    Bound::Open(lo) => outside.push(format!("{lo}")),
+                    Bound::Unbounded => {}
+                }
+                match r.hi {
+                    Bound::Closed(hi) => outside.push(format!("{}", hi + 1.0)),
+                    Bound::Open(hi) => outside.push(format!("{hi}")),
+                    Bound::Unbounded => {}
+                }
+                if p.kind == Kind::Float {
+                    outside.extend(["inf".into(), "-inf".into(), "NaN".into()]);
+                } else {
+                    outside.push("2.5".into());
+                }
+                assert!(!outside.is_empty(), "{}", p.key);
+                for v in &outside {
+                    let e = s.set(p.key, v).unwrap_err();
+                    assert!(e.contains(p.key), "{e}");
+                    if !v.contains('.') && v != "NaN" && !v.contains("inf") {
+                        assert!(e.contains(&range), "{e} does not give {range}");
+                    }
+                }
+            }
+            assert_eq!(
+                s,
+                Settings::default(),
+                "{}: a rejected value changed it",
+                p.key
+            );
+            // A value of another kind is refused too.
+            let wrong = match p.kind {
+                Kind::Bool => Value::Float(1.0),
+                _ => Value::Bool(true),
+            };
+            assert!(s.set_value(p.key, wrong).is_err(), "{}", p.key);
+        }
+        let e = Settings::default().set("exposure", "21").unwrap_err();
+        assert_eq!(e, "exposure = 21 is outside [-20, 20]");
+        let e = Settings::default().set("radius", "0").unwrap_err();
+        assert_eq!(e, "radius = 0 is outside (0, ∞)");
+        let e = Settings::default().set("blur_normal", "1").unwrap_err();
+        assert_eq!(e, "blur_normal = 1 is outside [-1, 1)");
+    }
+
+    #[test]
+    fn enum_keys_reject_unknown_names_and_list_the_known_ones() {
+        let mut enums = 0;
+        for p in PARAMS {
+            let Kind::Enum(names) = p.kind else { continue };
+            enums += 1;
+            let mut s = Settings::default();
+            for bad in ["", "SSDO", "Full", "auto ,", "cube-map"] {
+                let e = s.set(p.key, bad).unwrap_err();
+                assert!(e.contains(p.key), "{e}");
+                assert!(e.contains(&names.join(", ")), "{e}");
+            }
+            for n in names {
+                s.set(p.key, n).unwrap();
+                assert_eq!(s.get(p.key).as_deref(), Some(*n));
+            }
+        }
+        assert_eq!(enums, 3);
+        assert_eq!(
+            Settings::default().set("lookup", "hash").unwrap_err(),
+            "unknown lookup 'hash' (known: auto, cube, map, sh)"
+        );
+    }
+
+    #[test]
+    fn the_table_is_whole() {
+        let mut keys: Vec<_> = PARAMS.iter().map(|p| p.key).collect();
+        keys.sort();
+        keys.dedup();
+        assert_eq!(keys.len(), PARAMS.len(), "a key is declared twice");
+        for p in PARAMS {
+            let numeric = p.kind.is_numeric();
+            assert_eq!(p.range.is_some(), numeric, "{}: range", p.key);
+            assert_eq!(p.slider.is_some(), numeric, "{}: slider", p.key);
+            assert!(!p.meaning.is_empty(), "{}", p.key);
+            p.check(p.default_value())
+                .unwrap_or_else(|e| panic!("the default is invalid: {e}"));
+            let mut s = Settings::default();
+            assert_eq!((p.float_mut)(&mut s).is_some(), p.kind == Kind::Float);
+        }
+    }
+
+    #[test]
+    fn slider_ranges_lie_within_the_valid_ranges() {
+        for p in PARAMS {
+            let (Some(r), Some(sl)) = (p.range, p.slider) else {
+                continue;
+            };
+            assert!(sl.min < sl.max, "{}", p.key);
+            for v in [sl.min, sl.max] {
+                assert!(
+                    r.contains(v as f64),
+                    "{}: slider end {v} outside {r}",
+                    p.key
+                );
+            }
+            if p.kind == Kind::Whole {
+                assert_eq!(sl.min.fract() + sl.max.fract(), 0.0, "{}", p.key);
+            }
+            assert!(!sl.label.is_empty());
+        }
+    }
+
+    #[test]
+    fn float_fields_are_edited_in_place() {
+        let mut s = Settings::default();
+        *(param("bias").unwrap().float_mut)(&mut s).unwrap() = 0.25;
+        assert_eq!(s.bias, 0.25);
+        assert!((param("samples").unwrap().float_mut)(&mut s).is_none());
+    }
+
+    #[test]
+    fn views_and_methods_parse_by_name() {
+        for v in View::ALL {
+            assert_eq!(v.name().parse::<View>().unwrap(), v);
+        }
+        assert!(
+            "diffuse"
+                .parse::<View>()
+                .unwrap_err()
+                .contains("direct-raw")
+        );
+        for m in Method::ALL {
+            assert_eq!(m.name().parse::<Method>().unwrap(), m);
+        }
+        assert_eq!(View::ALL.len(), 11);
+        assert_eq!(View::NAMES[6], "direct-raw");
+        assert_eq!(
+            "hbao".parse::<Method>().unwrap_err(),
+            "unknown method 'hbao' (known: ssdo, ssao, none)"
+        );
+    }
+}
