@@ -1,5 +1,5 @@
 //! `ssdo compare`: SSDO, SSAO and no occlusion measured against the CPU
-//! reference (DESIGN.md section 3): images, FLIP error maps, a labelled grid
+//! reference (docs/design.md section 3): images, FLIP error maps, a labelled grid
 //! and a JSON table of FLIP, RMSE and relative MAE per method and term.
 
 use std::hash::{Hash, Hasher};
@@ -11,13 +11,15 @@ use clap::Args;
 use image::RgbaImage;
 use serde::Serialize;
 use ssdo_reference::{ReferenceImage, TermErrors};
-use ssdo_render::{Gpu, Headless, Method, Settings, Timing, View};
+use ssdo_render::{Gpu, Headless, Method, Settings, View};
 use ssdo_scene::{EnvironmentSource, Scene};
 
 use crate::args::{self, ParamArgs, SceneArgs};
 use crate::figure::{self, Cell};
 use crate::output;
 use crate::reference;
+
+pub mod measure;
 
 #[derive(Args, Debug)]
 pub struct CompareArgs {
@@ -91,14 +93,53 @@ struct Report {
     results: Vec<Row>,
 }
 
-const TERMS: [(&str, View); 3] = [
-    ("direct", View::Direct),
-    ("indirect", View::Indirect),
-    ("final", View::Final),
-];
+/// A term the reference and the renderer both produce.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Term {
+    Direct,
+    Indirect,
+    Final,
+}
 
-/// One term's name and its linear image.
-pub type TermImage = (String, Vec<[f32; 3]>);
+impl Term {
+    /// In the order of the JSON rows.
+    pub const ALL: [Term; 3] = [Term::Direct, Term::Indirect, Term::Final];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Term::Direct => "direct",
+            Term::Indirect => "indirect",
+            Term::Final => "final",
+        }
+    }
+
+    /// The renderer's view of it.
+    pub fn view(self) -> View {
+        match self {
+            Term::Direct => View::Direct,
+            Term::Indirect => View::Indirect,
+            Term::Final => View::Final,
+        }
+    }
+
+    /// The reference's image of it.
+    pub fn of(self, r: &ReferenceImage) -> &[[f32; 3]] {
+        match self {
+            Term::Direct => &r.direct,
+            Term::Indirect => &r.indirect,
+            Term::Final => &r.final_,
+        }
+    }
+}
+
+impl std::fmt::Display for Term {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// One term and its linear image.
+pub type TermImage = (Term, Vec<[f32; 3]>);
 
 /// Everything a comparison measured, for callers (the tuning search, tests).
 pub struct Comparison {
@@ -187,6 +228,11 @@ pub fn compare(
 ) -> Result<Comparison> {
     let (w, h) = (reference.width, reference.height);
     let mut frame = Headless::new(gpu, scene, settings, w, h)?;
+    let camera = &scene.camera;
+    let mask = measure::mask(
+        &measure::gpu_geometry(&mut frame, gpu, camera),
+        &reference.geometry,
+    );
     let mut rows = Vec::new();
     let mut images = Vec::new();
     for method in Method::ALL {
@@ -196,36 +242,17 @@ pub fn compare(
         };
         frame.renderer.set_settings(gpu, &s);
         let mut terms = Vec::new();
-        let mut gpu_geometry = Vec::new();
-        for (name, view) in TERMS {
-            frame.render(gpu, &scene.camera, view, Timing::Off);
-            let hdr = frame.read_hdr(gpu);
-            if gpu_geometry.is_empty() {
-                gpu_geometry = ssdo_render::readback::read_depth(
-                    gpu,
-                    &frame.renderer.targets().gbuffer.depth.texture,
-                )
-                .iter()
-                .map(|d| *d != ssdo_render::uniforms::CLEAR_DEPTH)
-                .collect();
-            }
-            let test: Vec<[f32; 3]> = hdr.iter().map(|p| [p[0], p[1], p[2]]).collect();
-            let mask: Vec<bool> = reference
-                .geometry
-                .iter()
-                .zip(&gpu_geometry)
-                .map(|(a, b)| *a && *b)
-                .collect();
-            let reference_term = reference_term(reference, name);
-            let m = metrics(reference_term, &test, &mask, w, h, settings.exposure);
+        for term in Term::ALL {
+            let test = measure::render_rgb(&mut frame, gpu, camera, term.view());
+            let m = metrics(term.of(reference), &test, &mask, w, h, settings.exposure);
             rows.push(Row {
                 method: method.name().to_string(),
-                term: name.to_string(),
+                term: term.name().to_string(),
                 flip_mean: m.flip_mean,
                 rmse: m.rmse,
                 rel_mae: m.rel_mae,
             });
-            terms.push((name.to_string(), test));
+            terms.push((term, test));
         }
         images.push((method, terms));
     }
@@ -234,14 +261,6 @@ pub fn compare(
         reference: reference.clone(),
         images,
     })
-}
-
-fn reference_term<'a>(r: &'a ReferenceImage, name: &str) -> &'a [[f32; 3]] {
-    match name {
-        "direct" => &r.direct,
-        "indirect" => &r.indirect,
-        _ => &r.final_,
-    }
 }
 
 /// Error of one image against the reference over the masked pixels.
@@ -351,8 +370,8 @@ fn write_images(dir: &Path, settings: &Settings, cmp: &Comparison) -> Result<()>
     let save = |name: &str, img: &RgbaImage| output::write_png(&dir.join(name), w, h, img.as_raw());
     let picture = |linear: &[[f32; 3]]| to_rgba(&display_rgb8(linear, settings.exposure), w, h);
     let mut rows: Vec<Vec<Option<Cell>>> = Vec::new();
-    for term in ["final", "direct", "indirect"] {
-        let reference_img = picture(reference_term(r, term));
+    for term in [Term::Final, Term::Direct, Term::Indirect] {
+        let reference_img = picture(term.of(r));
         save(&format!("reference-{term}.png"), &reference_img)?;
         let mut images = vec![Some(Cell {
             image: reference_img,
@@ -362,7 +381,7 @@ fn write_images(dir: &Path, settings: &Settings, cmp: &Comparison) -> Result<()>
         for (method, terms) in &cmp.images {
             let test = &terms
                 .iter()
-                .find(|(n, _)| n == term)
+                .find(|(t, _)| *t == term)
                 .expect("term rendered")
                 .1;
             let img = picture(test);
@@ -370,11 +389,11 @@ fn write_images(dir: &Path, settings: &Settings, cmp: &Comparison) -> Result<()>
             let row = cmp
                 .rows
                 .iter()
-                .find(|x| x.method == method.name() && x.term == term)
+                .find(|x| x.method == method.name() && x.term == term.name())
                 .expect("measured");
             let mask: Vec<bool> = r.geometry.clone();
             let err = flip_picture(
-                &flip_map(reference_term(r, term), test, w, h, settings.exposure),
+                &flip_map(term.of(r), test, w, h, settings.exposure),
                 &mask,
                 w,
                 h,
@@ -614,6 +633,37 @@ mod tests {
         assert_eq!(back.standard_error.indirect, 0.02);
         assert!(decode_cache(&bytes, 2, 3).is_none());
         assert!(decode_cache(&bytes[..bytes.len() - 1], 3, 2).is_none());
+    }
+
+    #[test]
+    fn each_term_reads_its_own_reference_image_and_view() {
+        let n = 4;
+        let r = ReferenceImage {
+            width: 2,
+            height: 2,
+            light: ramp(n, 1.0),
+            direct: ramp(n, 2.0),
+            indirect: ramp(n, 3.0),
+            final_: ramp(n, 4.0),
+            geometry: vec![true; n],
+            standard_error: TermErrors {
+                direct: 0.0,
+                indirect: 0.0,
+                final_: 0.0,
+            },
+        };
+        assert_eq!(Term::Direct.of(&r), &r.direct[..]);
+        assert_eq!(Term::Indirect.of(&r), &r.indirect[..]);
+        assert_eq!(Term::Final.of(&r), &r.final_[..]);
+        let names: Vec<_> = Term::ALL.iter().map(|t| (t.name(), t.view())).collect();
+        assert_eq!(
+            names,
+            [
+                ("direct", View::Direct),
+                ("indirect", View::Indirect),
+                ("final", View::Final)
+            ]
+        );
     }
 
     #[test]

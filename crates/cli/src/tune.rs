@@ -38,11 +38,13 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use serde::Serialize;
 use ssdo_reference::{ReferenceImage, Visibility};
-use ssdo_render::{Gpu, Headless, Method, Settings, Timing, View};
+use ssdo_render::settings::param;
+use ssdo_render::settings::table::Value;
+use ssdo_render::{Gpu, Headless, Method, Settings, View};
 use ssdo_scene::Scene;
 
 use crate::args::{self, SceneArgs};
-use crate::compare;
+use crate::compare::{self, measure};
 use crate::output;
 use crate::reference;
 
@@ -96,54 +98,96 @@ const CANDIDATES: [(&str, &[f32]); 4] = [
 ];
 const RADII: (&str, &[f32]) = ("radius", &[0.25, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0]);
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-struct Params {
-    bias: f32,
-    thickness: f32,
-    bounce: f32,
-    distance_clamp: f32,
-    radius: f32,
+/// The float settings the search moves, by their keys in the parameter
+/// table (`ssdo_render::settings`).
+const TUNED: [&str; 5] = ["bias", "thickness", "bounce", "distance_clamp", "radius"];
+
+/// Values of the [`TUNED`] settings, in that order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Params([f32; TUNED.len()]);
+
+/// Where `key` sits in [`Params`], or an error naming the tuned keys.
+fn slot(key: &str) -> Result<usize> {
+    TUNED.iter().position(|k| *k == key).ok_or_else(|| {
+        anyhow::anyhow!(
+            "'{key}' is not a tuned parameter (tuned: {})",
+            TUNED.join(", ")
+        )
+    })
 }
 
 impl Params {
-    fn of(s: &Settings) -> Params {
-        Params {
-            bias: s.bias,
-            thickness: s.thickness,
-            bounce: s.bounce,
-            distance_clamp: s.distance_clamp,
-            radius: s.radius,
+    /// The tuned settings of `s`, read through the parameter table.
+    fn of(s: &Settings) -> Result<Params> {
+        let mut values = [0.0; TUNED.len()];
+        for (v, key) in values.iter_mut().zip(TUNED) {
+            *v = match s.value(key) {
+                Some(Value::Float(x)) => x,
+                other => bail!("tuned parameter {key}: not a float setting ({other:?})"),
+            };
         }
+        Ok(Params(values))
     }
-    fn get(&self, key: &str) -> f32 {
-        match key {
-            "bias" => self.bias,
-            "thickness" => self.thickness,
-            "bounce" => self.bounce,
-            "distance_clamp" => self.distance_clamp,
-            _ => self.radius,
-        }
+
+    fn get(&self, key: &str) -> Result<f32> {
+        Ok(self.0[slot(key)?])
     }
-    fn with(mut self, key: &str, v: f32) -> Params {
-        match key {
-            "bias" => self.bias = v,
-            "thickness" => self.thickness = v,
-            "bounce" => self.bounce = v,
-            "distance_clamp" => self.distance_clamp = v,
-            _ => self.radius = v,
-        }
-        self
+
+    /// These values with `key` at `v`, checked against the table's range.
+    fn with(mut self, key: &str, v: f32) -> Result<Params> {
+        param(key)
+            .and_then(|p| p.check(Value::Float(v)))
+            .map_err(anyhow::Error::msg)?;
+        self.0[slot(key)?] = v;
+        Ok(self)
     }
-    fn apply(&self, s: &Settings) -> Settings {
-        Settings {
-            bias: self.bias,
-            thickness: self.thickness,
-            bounce: self.bounce,
-            distance_clamp: self.distance_clamp,
-            radius: self.radius,
+
+    /// `s` with these values and the SSDO method.
+    fn apply(&self, s: &Settings) -> Result<Settings> {
+        let mut out = Settings {
             method: Method::Ssdo,
             ..*s
+        };
+        for (key, v) in TUNED.iter().zip(self.0) {
+            out.set_value(key, Value::Float(v))
+                .map_err(anyhow::Error::msg)?;
         }
+        Ok(out)
+    }
+}
+
+/// Every key the search moves is a tuned float setting and every candidate
+/// a valid value of it: checked before any reference is rendered.
+fn check_candidates() -> Result<()> {
+    let defaults = Params::of(&Settings::default())?;
+    for (key, values) in CANDIDATES.iter().chain([&RADII]) {
+        for &v in values.iter() {
+            defaults.with(key, v).context("tune candidates")?;
+        }
+    }
+    Ok(())
+}
+
+/// `key value` pairs, as the search's log prints them.
+impl std::fmt::Display for Params {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        for (i, (key, v)) in TUNED.iter().zip(self.0).enumerate() {
+            let sep = if i == 0 { "" } else { " " };
+            write!(f, "{sep}{key} {v}")?;
+        }
+        Ok(())
+    }
+}
+
+/// An object of key: value, as tune.json has always held them.
+impl Serialize for Params {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(TUNED.len()))?;
+        for (key, v) in TUNED.iter().zip(self.0) {
+            map.serialize_entry(key, &v)?;
+        }
+        map.end()
     }
 }
 
@@ -188,30 +232,10 @@ struct Case {
     ambient: Vec<[f32; 3]>,
 }
 
-fn read_rgb(frame: &Headless, gpu: &Gpu) -> Vec<[f32; 3]> {
-    frame
-        .read_hdr(gpu)
-        .iter()
-        .map(|p| [p[0], p[1], p[2]])
-        .collect()
-}
-
-fn add(a: &[[f32; 3]], b: &[[f32; 3]]) -> Vec<[f32; 3]> {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| std::array::from_fn(|c| x[c] + y[c]))
-        .collect()
-}
-
 impl Case {
     fn new(gpu: &Gpu, scene: Scene, base: Settings, w: u32, h: u32) -> Result<Case> {
         let mut frame = Headless::new(gpu, &scene, &base, w, h)?;
-        frame.render(gpu, &scene.camera, View::Depth, Timing::Off);
-        let gpu_geometry =
-            ssdo_render::readback::read_depth(gpu, &frame.renderer.targets().gbuffer.depth.texture)
-                .iter()
-                .map(|d| *d != ssdo_render::uniforms::CLEAR_DEPTH)
-                .collect();
+        let gpu_geometry = measure::gpu_geometry(&mut frame, gpu, &scene.camera);
         Ok(Case {
             scene,
             base,
@@ -224,40 +248,30 @@ impl Case {
     }
 
     fn set_reference(&mut self, reference: ReferenceImage) {
-        self.ambient = add(&reference.direct, &reference.indirect);
-        // Geometry in both images (the primary hits can differ at a
-        // silhouette's edge).
-        self.mask = self
-            .gpu_geometry
-            .iter()
-            .zip(&reference.geometry)
-            .map(|(a, b)| *a && *b)
-            .collect();
+        self.ambient = measure::add(&reference.direct, &reference.indirect);
+        self.mask = measure::mask(&self.gpu_geometry, &reference.geometry);
         self.reference = Some(reference);
     }
 
-    fn score(&mut self, gpu: &Gpu, p: &Params) -> SceneScore {
-        let s = p.apply(&self.base);
+    fn score(&mut self, gpu: &Gpu, p: &Params) -> Result<SceneScore> {
+        let s = p.apply(&self.base)?;
         self.frame.renderer.set_settings(gpu, &s);
         let cam = self.scene.camera;
-        let mut term = |view| {
-            self.frame.render(gpu, &cam, view, Timing::Off);
-            read_rgb(&self.frame, gpu)
-        };
+        let mut term = |view| measure::render_rgb(&mut self.frame, gpu, &cam, view);
         let direct = term(View::Direct);
         let indirect = term(View::Indirect);
         let final_ = term(View::Final);
-        let ambient = add(&direct, &indirect);
+        let ambient = measure::add(&direct, &indirect);
         let r = self.reference.as_ref().expect("a reference is set");
         let (w, h) = (r.width, r.height);
         let a = compare::metrics(&self.ambient, &ambient, &self.mask, w, h, s.exposure);
         let f = compare::metrics(&r.final_, &final_, &self.mask, w, h, s.exposure);
-        SceneScore {
+        Ok(SceneScore {
             scene: self.scene.name.clone(),
             flip_ambient: a.flip_mean,
             rel_mae_ambient: a.rel_mae,
             flip_final: f.flip_mean,
-        }
+        })
     }
 }
 
@@ -270,9 +284,13 @@ struct Search<'a> {
 }
 
 impl Search<'_> {
-    fn evaluate(&mut self, stage: &str, p: Params) -> Evaluation {
+    fn evaluate(&mut self, stage: &str, p: Params) -> Result<Evaluation> {
         let gpu = self.gpu;
-        let scenes: Vec<SceneScore> = self.cases.iter_mut().map(|c| c.score(gpu, &p)).collect();
+        let scenes = self
+            .cases
+            .iter_mut()
+            .map(|c| c.score(gpu, &p))
+            .collect::<Result<Vec<SceneScore>>>()?;
         let mean =
             |f: fn(&SceneScore) -> f32| scenes.iter().map(f).sum::<f32>() / scenes.len() as f32;
         let e = Evaluation {
@@ -289,31 +307,27 @@ impl Search<'_> {
             .map(|s| format!("{} {:.4}", s.scene, s.flip_ambient))
             .collect();
         println!(
-            "{stage:<6} bias {:<6} thickness {:<4} bounce {:<4} clamp {:<4} radius {:<4} | FLIP {:.4} relMAE {:.4} final {:.4} | {}",
-            p.bias,
-            p.thickness,
-            p.bounce,
-            p.distance_clamp,
-            p.radius,
+            "{stage:<6} {p} | FLIP {:.4} relMAE {:.4} final {:.4} | {}",
             e.objective,
             e.rel_mae_ambient,
             e.flip_final,
             per_scene.join(", ")
         );
         self.evaluations.push(e.clone());
-        e
+        Ok(e)
     }
 
     /// Sweeps one parameter from `held`; returns the parameters after it.
-    fn sweep(&mut self, stage: &str, held: Params, key: &str, values: &[f32]) -> Params {
+    fn sweep(&mut self, stage: &str, held: Params, key: &str, values: &[f32]) -> Result<Params> {
         let mut tried = Vec::new();
         for &v in values {
-            tried.push(self.evaluate(stage, held.with(key, v)));
+            tried.push(self.evaluate(stage, held.with(key, v)?)?);
         }
-        let current = held.get(key);
-        let held_eval = match tried.iter().find(|e| e.params.get(key) == current) {
+        let current = held.get(key)?;
+        let i = slot(key)?;
+        let held_eval = match tried.iter().find(|e| e.params.0[i] == current) {
             Some(e) => e.clone(),
-            None => self.evaluate(stage, held),
+            None => self.evaluate(stage, held)?,
         };
         // Better by more than the margin on the mean, and worse by no more
         // than the margin on any one scene.
@@ -328,7 +342,7 @@ impl Search<'_> {
                         .all(|(x, h)| x.flip_ambient <= h.flip_ambient * (1.0 + m))
             })
             .min_by(|a, b| a.objective.total_cmp(&b.objective))
-            .map_or(current, |e| e.params.get(key));
+            .map_or(current, |e| e.params.0[i]);
         println!("{stage}: {key} held {current}, taken {taken}");
         self.sweeps.push(Sweep {
             stage: stage.to_string(),
@@ -340,19 +354,19 @@ impl Search<'_> {
         held.with(key, taken)
     }
 
-    fn rounds(&mut self, stage: &str, start: Params, rounds: u32) -> Params {
+    fn rounds(&mut self, stage: &str, start: Params, rounds: u32) -> Result<Params> {
         let mut p = start;
         for round in 0..rounds {
             let before = p;
             for (key, values) in CANDIDATES {
-                p = self.sweep(stage, p, key, values);
+                p = self.sweep(stage, p, key, values)?;
             }
-            println!("{stage} round {}: {p:?}", round + 1);
+            println!("{stage} round {}: {p}", round + 1);
             if p == before {
                 break;
             }
         }
-        p
+        Ok(p)
     }
 
     fn set_references(
@@ -386,7 +400,7 @@ fn scene_header(e: &Evaluation) -> (String, String) {
     )
 }
 
-fn markdown(sweeps: &[Sweep], noise: &[(String, f32)]) -> String {
+fn markdown(sweeps: &[Sweep], noise: &[(String, f32)]) -> Result<String> {
     let mut md = String::new();
     let _ = writeln!(
         md,
@@ -405,7 +419,7 @@ fn markdown(sweeps: &[Sweep], noise: &[(String, f32)]) -> String {
             s.stage, s.key, s.held, s.taken, s.key
         );
         for e in &s.tried {
-            let v = e.params.get(&s.key);
+            let v = e.params.get(&s.key)?;
             let mark = if v == s.taken { " **←**" } else { "" };
             let per: Vec<String> = e
                 .scenes
@@ -423,11 +437,12 @@ fn markdown(sweeps: &[Sweep], noise: &[(String, f32)]) -> String {
         }
         md.push('\n');
     }
-    md
+    Ok(md)
 }
 
 pub fn run(a: TuneArgs) -> Result<()> {
     let start = Instant::now();
+    check_candidates()?;
     let gpu = Gpu::headless()?;
     ssdo_render::frame::check_size(&gpu.device, a.width, a.height)?;
     let cache_dir = a
@@ -445,7 +460,7 @@ pub fn run(a: TuneArgs) -> Result<()> {
             format!("scene '{name}' (the dragon scene needs scripts/fetch-assets.sh first)")
         })?;
         let base = Settings::for_scene(&scene).map_err(anyhow::Error::msg)?;
-        if Params::of(&base) != Params::of(&defaults) {
+        if Params::of(&base)? != Params::of(&defaults)? {
             bail!("scene '{name}' sets tuned parameters itself; tune on scenes that do not");
         }
         cases.push(Case::new(&gpu, scene, base, a.width, a.height)?);
@@ -464,31 +479,32 @@ pub fn run(a: TuneArgs) -> Result<()> {
             .map_err(anyhow::Error::msg)
             .context("--set")?;
     }
-    let start_params = Params::of(&start_settings);
-    let r0 = start_params.radius;
+    let start_params = Params::of(&start_settings)?;
+    let r0 = start_params.get("radius")?;
 
     // Reference noise: the starting values against a second seed.
     let mut noise = Vec::new();
     for visibility in [Visibility::Near, Visibility::Full] {
         search.set_references(&cache_dir, &a, visibility, r0, 2)?;
-        let other = search.evaluate("seed-2", start_params).objective;
+        let other = search.evaluate("seed-2", start_params)?.objective;
         search.set_references(&cache_dir, &a, visibility, r0, 1)?;
-        let this = search.evaluate("seed-1", start_params).objective;
+        let this = search.evaluate("seed-1", start_params)?.objective;
         noise.push((visibility.to_string(), (other - this).abs()));
     }
 
     // Stage 1.
     search.set_references(&cache_dir, &a, Visibility::Near, r0, 1)?;
-    let near = search.rounds("near", start_params, a.rounds);
+    let near = search.rounds("near", start_params, a.rounds)?;
 
     // Stage 2.
     search.set_references(&cache_dir, &a, Visibility::Full, r0, 1)?;
-    let full = search.sweep("full", near, RADII.0, RADII.1);
+    let full = search.sweep("full", near, RADII.0, RADII.1)?;
 
     // Stage 3.
-    let winner = if full.radius != near.radius {
-        search.set_references(&cache_dir, &a, Visibility::Near, full.radius, 1)?;
-        search.rounds("near-r", full, 1)
+    let radius = full.get("radius")?;
+    let winner = if radius != near.get("radius")? {
+        search.set_references(&cache_dir, &a, Visibility::Near, radius, 1)?;
+        search.rounds("near-r", full, 1)?
     } else {
         full
     };
@@ -519,10 +535,10 @@ pub fn run(a: TuneArgs) -> Result<()> {
     let json = serde_json::to_string_pretty(&out)?;
     output::write_atomically(&a.json, |tmp| Ok(std::fs::write(tmp, json.as_bytes())?))?;
     if let Some(path) = &a.markdown {
-        let md = markdown(&search.sweeps, &noise);
+        let md = markdown(&search.sweeps, &noise)?;
         output::write_atomically(path, |tmp| Ok(std::fs::write(tmp, md.as_bytes())?))?;
     }
-    println!("start:  {start_params:?}\nwinner: {winner:?}");
+    println!("start:  {start_params}\nwinner: {winner}");
     eprintln!(
         "{} evaluations, wrote {} in {:.1} s",
         search.evaluations.len(),
@@ -530,4 +546,65 @@ pub fn run(a: TuneArgs) -> Result<()> {
         start.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_tuned_keys_are_float_settings_of_the_table_and_the_candidates_valid() {
+        for key in TUNED {
+            let p = param(key).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(p.kind, ssdo_render::settings::table::Kind::Float, "{key}");
+        }
+        for (key, _) in CANDIDATES.iter().chain([&RADII]) {
+            slot(key).unwrap();
+        }
+        check_candidates().unwrap();
+    }
+
+    #[test]
+    fn params_read_and_write_the_settings_by_key() {
+        let d = Settings::default();
+        let p = Params::of(&d).unwrap();
+        assert_eq!(p.get("bias").unwrap(), d.bias);
+        assert_eq!(p.get("radius").unwrap(), d.radius);
+        let q = p
+            .with("thickness", 2.0)
+            .unwrap()
+            .with("radius", 0.25)
+            .unwrap();
+        let s = q
+            .apply(&Settings {
+                method: Method::Ssao,
+                samples: 8,
+                ..d
+            })
+            .unwrap();
+        assert_eq!((s.thickness, s.radius, s.bias), (2.0, 0.25, d.bias));
+        assert_eq!((s.method, s.samples), (Method::Ssdo, 8));
+        assert_eq!(Params::of(&s).unwrap(), q);
+        assert_eq!(
+            serde_json::to_value(q).unwrap(),
+            serde_json::json!({
+                "bias": d.bias, "thickness": 2.0, "bounce": d.bounce,
+                "distance_clamp": d.distance_clamp, "radius": 0.25,
+            })
+        );
+    }
+
+    #[test]
+    fn an_unknown_key_or_an_invalid_value_is_an_error() {
+        let p = Params::of(&Settings::default()).unwrap();
+        for key in ["radiuss", "samples", "blur_depth", ""] {
+            let e = p.get(key).unwrap_err().to_string();
+            assert!(e.contains("not a tuned parameter"), "{e}");
+            assert!(p.with(key, 0.5).is_err(), "{key}");
+        }
+        let e = p.with("thickness", 0.0).unwrap_err().to_string();
+        assert!(e.contains("thickness") && e.contains("(0, 100]"), "{e}");
+        assert!(p.with("bias", f32::NAN).is_err());
+        assert!(p.with("radius", -1.0).is_err());
+    }
 }
