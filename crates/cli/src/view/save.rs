@@ -1,6 +1,7 @@
-//! Writing what the viewer shows back as a scene file (docs/design.md section 4):
-//! the current camera, environment, lights and every setting, with the
-//! objects of the scene as they were given.
+//! Writing what the viewer shows back as a scene file (docs/design.md
+//! section 4): the current camera, environment and lights, every setting
+//! that differs from its default, and the objects of the scene as they were
+//! given.
 //!
 //! Objects are only ever written faithfully: a scene file's `[[objects]]`
 //! are copied through (relative paths re-anchored at the new file's folder),
