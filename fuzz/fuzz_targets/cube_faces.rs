@@ -1,5 +1,5 @@
 //! Six cube faces through the cube-face loader. The input is split at each
-//! `|FACE|` into the faces right, left, top, bottom, front, back (missing
+//! `|FACE|` into the faces right, left, top, bottom, back, front (missing
 //! faces repeat the last one); each face's format is sniffed from its first
 //! bytes the way its file extension would be chosen (`.hdr` for `#?`, `.exr`
 //! for the OpenEXR magic, `.jpg` for the JPEG marker, `.png` otherwise), so

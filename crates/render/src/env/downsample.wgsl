@@ -8,6 +8,8 @@
 @group(0) @binding(2) var source_sampler: sampler;
 @group(0) @binding(3) var cube_out: texture_storage_2d_array<rgba16float, write>;
 
+// Direction of (s, t) on `face`: the inverse of the cube map's own
+// (OpenGL / Vulkan) face selection.
 fn cube_dir(face: u32, s: f32, t: f32) -> vec3<f32> {
     let sc = 2.0 * s - 1.0;
     let tc = 2.0 * t - 1.0;

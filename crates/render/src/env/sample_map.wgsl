@@ -35,6 +35,6 @@ fn oct_decode(e: vec2<f32>) -> vec3<f32> {
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let e = frag.xy / params.lod_size.y * 2.0 - 1.0;
     let d = params.world_from_view * oct_decode(e);
-    // The cube holds skybox faces as a left-handed cube map (z negated).
-    return vec4<f32>(textureSampleLevel(env_cube, env_sampler, vec3<f32>(d.x, d.y, -d.z), params.lod_size.x).rgb, 1.0);
+    // The cube is addressed with the world direction itself, as in OpenGL.
+    return vec4<f32>(textureSampleLevel(env_cube, env_sampler, d, params.lod_size.x).rgb, 1.0);
 }

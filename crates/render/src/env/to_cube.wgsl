@@ -1,6 +1,7 @@
 // Fills level 0 of the environment cube map from its source: an
 // equirectangular panorama (one layer) or six cube faces (six layers),
-// bilinear, in the left-handed layer layout of CUBE_FACE_NAMES.
+// bilinear, in the layer layout of CUBE_FACE_NAMES (+X, −X, +Y, −Y, +Z, −Z,
+// addressed as OpenGL addresses a cube map).
 
 struct Source {
     // source width, height, 1 = six faces (else a panorama), cube face size
@@ -13,8 +14,8 @@ struct Source {
 
 const PI: f32 = 3.14159265358979;
 
-// Direction (in the cube's own left-handed frame) of (s, t) on `face`,
-// inverting the Vulkan face selection table.
+// World direction of (s, t) on `face`, inverting the OpenGL / Vulkan
+// major-axis selection table.
 fn cube_dir(face: u32, s: f32, t: f32) -> vec3<f32> {
     let sc = 2.0 * s - 1.0;
     let tc = 2.0 * t - 1.0;
@@ -67,10 +68,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if source.dims.z == 1u {
         c = bilinear(s * f32(source.dims.x), t * f32(source.dims.y), id.z, false);
     } else {
-        // Back to the world's right-handed frame, then to panorama (u, v):
+        // The texel's world direction to panorama (u, v):
         // u = ½ + atan2(x, −z) / 2π, v = acos(y) / π.
-        let l = normalize(cube_dir(id.z, s, t));
-        let d = vec3<f32>(l.x, l.y, -l.z);
+        let d = normalize(cube_dir(id.z, s, t));
         let u = 0.5 + atan2(d.x, -d.z) / (2.0 * PI);
         let v = acos(clamp(d.y, -1.0, 1.0)) / PI;
         c = bilinear(u * f32(source.dims.x), v * f32(source.dims.y), 0u, true);

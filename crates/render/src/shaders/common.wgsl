@@ -134,11 +134,11 @@ fn sample_set(p: vec2<i32>) -> u32 {
 }
 
 // Environment radiance (unscaled) towards view-space direction `d`, from the
-// prefiltered level `lod`. The cube map holds skybox faces as a left-handed
-// cube map, so world z is negated for the lookup.
+// prefiltered level `lod`. The cube map is addressed as OpenGL addresses
+// one, with the world direction itself.
 fn environment(d_view: vec3<f32>, lod: f32) -> vec3<f32> {
     let w = (frame.world_from_view * vec4<f32>(d_view, 0.0)).xyz;
-    return textureSampleLevel(env_cube, env_sampler, vec3<f32>(w.x, w.y, -w.z), lod).rgb;
+    return textureSampleLevel(env_cube, env_sampler, w, lod).rgb;
 }
 
 // Octahedral map coordinates in [0, 1]² of a unit direction.
@@ -175,8 +175,7 @@ fn sample_radiance(e: SampleEnvironment, d_view: vec3<f32>) -> vec3<f32> {
         let t = min(vec2<u32>(oct_encode(d_view) * vec2<f32>(size)), size - 1u);
         return textureLoad(env_sample_map, t, 0).rgb;
     }
-    let d = e.world_from_view * d_view;
-    return textureSampleLevel(env_cube, env_sampler, vec3<f32>(d.x, d.y, -d.z), e.lod).rgb;
+    return textureSampleLevel(env_cube, env_sampler, e.world_from_view * d_view, e.lod).rgb;
 }
 
 // Occlusion-weighted moments of sample directions, up to second order: the

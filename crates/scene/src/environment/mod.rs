@@ -58,12 +58,11 @@ impl HdrImage {
     }
 }
 
-/// The six cube faces in GPU layer order. Skybox images are authored for a
-/// left-handed viewer (unmirrored as seen from inside the cube, `front` ahead),
-/// so the layers hold them as a left-handed cube map and every lookup turns
-/// the world's right-handed direction (x, y, z) into (x, y, -z) first: the
-/// `front` image is what a camera looking down world -Z sees, `back` is +Z.
-pub const CUBE_FACE_NAMES: [&str; 6] = ["right", "left", "top", "bottom", "front", "back"];
+/// The six cube faces in layer order, +X, −X, +Y, −Y, +Z, −Z, addressed as
+/// OpenGL and Vulkan address a cube map: the major-axis selection table
+/// applied to the world direction itself (see [`dir_to_cube`]). `front` is
+/// what a camera looking down −Z sees, as OpenGL stores it; `back` is +Z.
+pub const CUBE_FACE_NAMES: [&str; 6] = ["right", "left", "top", "bottom", "back", "front"];
 
 /// Where environment radiance comes from.
 #[derive(Debug, Clone, PartialEq)]
@@ -167,10 +166,11 @@ pub fn equirect_to_dir(uv: Vec2) -> Vec3 {
 }
 
 /// World direction to (layer, uv) of a cube map laid out as
-/// [`CUBE_FACE_NAMES`]: the Vulkan selection table applied to (x, y, -z);
-/// uv in [0, 1]², v downwards.
-pub fn dir_to_cube(world: Vec3) -> (usize, Vec2) {
-    let d = Vec3::new(world.x, world.y, -world.z);
+/// [`CUBE_FACE_NAMES`]: the OpenGL / Vulkan major-axis selection table
+/// (face, sc, tc, ma) applied to the direction itself, s = (sc/|ma| + 1)/2
+/// rightwards and t = (tc/|ma| + 1)/2 downwards in the image as stored
+/// (first row at the top).
+pub fn dir_to_cube(d: Vec3) -> (usize, Vec2) {
     let a = d.abs();
     let (face, sc, tc, ma) = if a.x >= a.y && a.x >= a.z {
         if d.x >= 0.0 {
@@ -200,15 +200,14 @@ pub fn dir_to_cube(world: Vec3) -> (usize, Vec2) {
 pub fn cube_to_dir(face: usize, uv: Vec2) -> Vec3 {
     let sc = 2.0 * uv.x - 1.0;
     let tc = 2.0 * uv.y - 1.0;
-    let d = match face {
+    match face {
         0 => Vec3::new(1.0, -tc, -sc),
         1 => Vec3::new(-1.0, -tc, sc),
         2 => Vec3::new(sc, 1.0, tc),
         3 => Vec3::new(sc, -1.0, -tc),
         4 => Vec3::new(sc, -tc, 1.0),
         _ => Vec3::new(-sc, -tc, -1.0),
-    };
-    Vec3::new(d.x, d.y, -d.z)
+    }
 }
 
 #[cfg(test)]
@@ -228,7 +227,7 @@ mod tests {
 
     #[test]
     fn cube_mapping_round_trips_and_picks_the_major_axis() {
-        let axes = [Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, -Vec3::Z, Vec3::Z];
+        let axes = [Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z];
         for (i, a) in axes.iter().enumerate() {
             let (f, uv) = dir_to_cube(*a);
             assert_eq!(f, i);
@@ -243,12 +242,29 @@ mod tests {
             let (f, uv) = dir_to_cube(d);
             assert!((cube_to_dir(f, uv).normalize() - d).length() < 1e-5);
         }
-        // A camera looking down -Z sees the front image unmirrored: its
-        // top-left texel up and to the left (-X, +Y).
-        let d = cube_to_dir(4, Vec2::new(0.0, 0.0));
-        assert!(d.x < 0.0 && d.y > 0.0 && d.z < 0.0);
-        // The bottom edge of the top image meets the front image.
+        // The OpenGL table, corner by corner: the top-left texel (s, t) =
+        // (0, 0) of each face lies where sc = tc = -1 of its row says.
+        let top_left = [
+            Vec3::new(1.0, 1.0, 1.0),   // +X: sc = -z, tc = -y
+            Vec3::new(-1.0, 1.0, -1.0), // -X: sc = +z, tc = -y
+            Vec3::new(-1.0, 1.0, -1.0), // +Y: sc = +x, tc = +z
+            Vec3::new(-1.0, -1.0, 1.0), // -Y: sc = +x, tc = -z
+            Vec3::new(-1.0, 1.0, 1.0),  // +Z: sc = +x, tc = -y
+            Vec3::new(1.0, 1.0, -1.0),  // -Z: sc = -x, tc = -y
+        ];
+        for (f, want) in top_left.iter().enumerate() {
+            let d = cube_to_dir(f, Vec2::ZERO);
+            assert!((d - *want).length() < 1e-6, "face {f}: {d} vs {want}");
+        }
+        // `front` (-Z) as OpenGL stores it: a camera looking down -Z with +X
+        // to its right finds the image's first column on its right, the
+        // first row at the top.
+        assert_eq!(CUBE_FACE_NAMES[5], "front");
+        let (f, uv) = dir_to_cube(Vec3::new(0.5, 0.5, -1.0).normalize());
+        assert_eq!(f, 5);
+        assert!(uv.x < 0.5 && uv.y < 0.5, "{uv}");
+        // The bottom edge of the top image meets the back image (+Z).
         let d = cube_to_dir(2, Vec2::new(0.5, 1.0));
-        assert!(d.z < 0.0 && d.y > 0.0);
+        assert!(d.z > 0.0 && d.y > 0.0);
     }
 }
