@@ -131,6 +131,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
         bail!("--frames must be at least 1");
     }
     let scene = args::load_scene(&a.scene)?;
+    scene.require_objects("bench").map_err(anyhow::Error::msg)?;
     let params = ParamArgs {
         tuning: a.params.clone(),
         ..ParamArgs::default()

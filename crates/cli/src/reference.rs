@@ -91,6 +91,9 @@ pub fn run(a: ReferenceArgs) -> Result<()> {
     let term: Term = a.term.parse().map_err(anyhow::Error::msg)?;
     let visibility: Visibility = a.visibility.parse().map_err(anyhow::Error::msg)?;
     let scene = args::load_scene(&a.scene)?;
+    scene
+        .require_objects("reference")
+        .map_err(anyhow::Error::msg)?;
     let settings = args::resolve_settings(&scene, &a.params)?;
     let out = a
         .output

@@ -30,6 +30,37 @@ pub struct RenderArgs {
     pub view: String,
     #[command(flatten)]
     pub params: ParamArgs,
+    /// Say where the time went: loading (files read and decoded), the
+    /// environment's SH, upload and prefiltering, the rest of the set-up,
+    /// the frame.
+    #[arg(short, long)]
+    pub verbose: bool,
+}
+
+/// Times of the stages of `render`, printed by `-v`.
+struct Stages {
+    load: std::time::Duration,
+    setup: std::time::Duration,
+}
+
+impl Stages {
+    fn report(&self, frame: &Headless, rest: std::time::Duration) {
+        let env = frame.renderer.environment().timings;
+        let other = self
+            .setup
+            .saturating_sub(env.sh + env.upload + env.prefilter);
+        eprintln!(
+            "time: load {:.2} s (scene and environment files read and decoded), environment \
+             SH {:.2} s, upload {:.2} s, cube and prefilter {:.2} s, other set-up {:.2} s, \
+             frames and output {:.2} s",
+            self.load.as_secs_f64(),
+            env.sh.as_secs_f64(),
+            env.upload.as_secs_f64(),
+            env.prefilter.as_secs_f64(),
+            other.as_secs_f64(),
+            rest.as_secs_f64()
+        );
+    }
 }
 
 pub fn run(mut a: RenderArgs) -> Result<()> {
@@ -47,7 +78,9 @@ pub fn run(mut a: RenderArgs) -> Result<()> {
             .map(Some)?,
         None => None,
     };
+    let load = Instant::now();
     let scene = args::load_scene(&a.scene)?;
+    let load = load.elapsed();
     let mut settings = args::resolve_settings(&scene, &a.params)?;
     let out = a
         .output
@@ -59,14 +92,20 @@ pub fn run(mut a: RenderArgs) -> Result<()> {
             bail!("a figure of several views or methods is written as .png only");
         }
         let methods = methods.unwrap_or_else(|| vec![settings.method]);
-        return render_figure(&a, &scene, &settings, &methods, &views, &out, start);
+        return render_figure(&a, &scene, &settings, &methods, &views, &out, start, load);
     }
     if let Some(m) = methods {
         settings.method = m[0];
     }
     let view = views[0];
     let gpu = Gpu::headless()?;
+    let setup = Instant::now();
     let mut frame = Headless::new(&gpu, &scene, &settings, a.size.width, a.size.height)?;
+    let stages = Stages {
+        load,
+        setup: setup.elapsed(),
+    };
+    let rest = Instant::now();
     frame.render(&gpu, &scene.camera, view, Timing::Off);
     let (w, h) = (frame.width(), frame.height());
     match kind {
@@ -79,6 +118,9 @@ pub fn run(mut a: RenderArgs) -> Result<()> {
                 .collect();
             output::write_exr(&out, w, h, &rgb)?
         }
+    }
+    if a.verbose {
+        stages.report(&frame, rest.elapsed());
     }
     eprintln!(
         "wrote {} ({}x{}, {} of '{}', {} N={}) in {:.2} s on {}",
@@ -96,6 +138,7 @@ pub fn run(mut a: RenderArgs) -> Result<()> {
 }
 
 /// A labelled grid: a row per method, a column per view.
+#[allow(clippy::too_many_arguments)]
 fn render_figure(
     a: &RenderArgs,
     scene: &Scene,
@@ -104,11 +147,18 @@ fn render_figure(
     views: &[View],
     out: &std::path::Path,
     start: Instant,
+    load: std::time::Duration,
 ) -> Result<()> {
     let gpu = Gpu::headless()?;
     // One frame for every row: scene, environment and pipelines are made
     // once, and each method is a change of settings.
+    let setup = Instant::now();
     let mut frame = Headless::new(&gpu, scene, settings, a.size.width, a.size.height)?;
+    let stages = Stages {
+        load,
+        setup: setup.elapsed(),
+    };
+    let rest = Instant::now();
     let mut rows = Vec::with_capacity(methods.len());
     for &method in methods {
         let settings = Settings {
@@ -135,6 +185,9 @@ fn render_figure(
     );
     let picture = figure::grid(&title, &rows);
     output::write_png(out, picture.width(), picture.height(), picture.as_raw())?;
+    if a.verbose {
+        stages.report(&frame, rest.elapsed());
+    }
     eprintln!(
         "wrote {} ({} views x {} methods of '{}') in {:.2} s on {}",
         out.display(),

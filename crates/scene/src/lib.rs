@@ -139,6 +139,20 @@ impl Scene {
         b
     }
 
+    /// An error for commands that measure geometry (compare, reference,
+    /// bench) when the scene has none: `render` and `view` accept a scene
+    /// without objects and show its environment.
+    pub fn require_objects(&self, command: &str) -> Result<(), String> {
+        if self.objects.is_empty() {
+            return Err(format!(
+                "scene '{}' has no objects: nothing for {command} to measure \
+                 (render or view show its environment)",
+                self.name
+            ));
+        }
+        Ok(())
+    }
+
     pub fn triangle_count(&self) -> usize {
         self.objects.iter().map(|o| o.mesh.triangle_count()).sum()
     }

@@ -139,9 +139,8 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
             objects.push(o);
         }
     }
-    if objects.is_empty() {
-        return Err(bad("the scene has no objects ([[objects]])".into()));
-    }
+    // No objects is a valid scene: `render` and `view` show its environment
+    // (commands that measure geometry refuse it, see Scene::require_objects).
 
     let mut lights = Vec::new();
     for (i, l) in file.lights.iter().enumerate() {
@@ -493,6 +492,9 @@ fn resolve(dir: &Path, p: &str) -> PathBuf {
 /// depth precision is spent where the geometry is.
 fn default_near(scene: &Scene, eye: Vec3) -> f32 {
     let b = scene.bounds();
+    if b.is_empty() {
+        return 0.01;
+    }
     let reach = (b.center() - eye).length() + b.diagonal() * 0.5;
     (reach * 1e-3).max(1e-5)
 }
@@ -501,6 +503,16 @@ fn default_near(scene: &Scene, eye: Vec3) -> f32 {
 /// the front, a little above and to the right, so all of it is in view.
 pub fn frame_camera(scene: &Scene) -> Camera {
     let b = scene.bounds();
+    if b.is_empty() {
+        // Nothing to frame: stand at the origin looking down -Z (at `front`).
+        return Camera {
+            position: Vec3::ZERO,
+            look_at: -Vec3::Z,
+            up: Vec3::Y,
+            fov_y_deg: 60.0,
+            near: 0.01,
+        };
+    }
     let radius = (b.diagonal() * 0.5).max(1e-3);
     let dir = Vec3::new(0.35, 0.45, 1.0).normalize();
     let fov = 45.0f32;
@@ -522,6 +534,26 @@ mod tests {
 
     fn parse_str(text: &str) -> Result<Scene, SceneError> {
         parse(text, Path::new("test.toml"))
+    }
+
+    #[test]
+    fn a_scene_without_objects_is_its_environment_seen_from_the_origin() {
+        let s = parse_str("[environment]\nuniform = [0.5, 0.5, 0.5]\n").unwrap();
+        assert!(s.objects.is_empty());
+        assert_eq!(
+            (s.camera.position, s.camera.look_at),
+            (Vec3::ZERO, -Vec3::Z)
+        );
+        s.camera.validate().unwrap();
+        let msg = s.require_objects("compare").unwrap_err();
+        assert!(
+            msg.contains("no objects") && msg.contains("compare"),
+            "{msg}"
+        );
+        // A camera of its own is kept, with a near plane that is a number.
+        let s = parse_str("[camera]\nposition = [0,1,0]\nlook_at = [1,1,0]\n").unwrap();
+        assert_eq!(s.camera.look_at, Vec3::new(1.0, 1.0, 0.0));
+        assert!(s.camera.near > 0.0 && s.camera.near.is_finite());
     }
 
     const VALID: &str = r#"
@@ -637,7 +669,6 @@ radius = 0.5
                 "[camera]\nposition = [0,0,1]\nlook_at = [0,0,0]\nfov_y_deg = 0.0\n[[objects]]\nshape = \"box\"\n",
                 "fov",
             ),
-            ("", "no objects"),
             ("[[objects]\nshape = \"box\"\n", "line 1"),
             (
                 "[environment]\nsky = { sun_elevation_deg = 100.0 }\n[[objects]]\nshape = \"box\"\n",

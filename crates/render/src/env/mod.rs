@@ -4,13 +4,28 @@
 
 pub mod sample_map;
 
+use std::time::{Duration, Instant};
+
 use bytemuck::{Pod, Zeroable};
 use ssdo_scene::{Environment, EnvironmentSource, HdrImage, IrradianceSh};
 use wgpu::util::DeviceExt;
 
 pub const CUBE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-/// Largest cube face made from a panorama.
+/// Largest cube face: a panorama is resampled to at most this, larger cube
+/// faces are box-filtered down to it (halved while over it). The SSDO
+/// lookups read levels far coarser; only the sky behind the scene would
+/// show more, at four times the upload and prefiltering.
 pub const MAX_FACE_SIZE: u32 = 1024;
+
+/// The size six `source`-sized faces are uploaded at: halved while over
+/// [`MAX_FACE_SIZE`] and even, so that each texel averages a whole square.
+pub fn face_size_for_faces(source: u32) -> u32 {
+    let mut size = source;
+    while size > MAX_FACE_SIZE && size % 2 == 0 {
+        size /= 2;
+    }
+    size
+}
 
 pub struct EnvironmentGpu {
     pub cube: wgpu::Texture,
@@ -19,6 +34,20 @@ pub struct EnvironmentGpu {
     pub face_size: u32,
     pub mip_levels: u32,
     pub irradiance: IrradianceSh,
+    /// Where [`EnvironmentGpu::new`] spent its time.
+    pub timings: EnvironmentTimings,
+}
+
+/// The CPU time of making an environment's GPU form, for `render -v`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct EnvironmentTimings {
+    /// The SH projection.
+    pub sh: Duration,
+    /// Preparing and handing the texels to the GPU (conversion, upload).
+    pub upload: Duration,
+    /// Recording and submitting the cube's level 0 (panoramas) and its
+    /// prefiltered mip chain, and waiting for the GPU to finish them.
+    pub prefilter: Duration,
 }
 
 #[repr(C)]
@@ -36,55 +65,23 @@ pub fn face_size_for_panorama(width: u32) -> u32 {
 
 impl EnvironmentGpu {
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, env: &Environment) -> EnvironmentGpu {
-        let uniform_image;
-        let shrunk;
-        let (layers, face_size): (Vec<&HdrImage>, u32) = match &env.source {
-            EnvironmentSource::Uniform(c) => {
-                uniform_image = HdrImage::new(1, 1, vec![c.to_array()]);
-                (vec![&uniform_image], 8)
-            }
-            EnvironmentSource::Equirect(img) => {
-                shrunk = shrink_panorama(img);
-                (
-                    vec![shrunk.as_ref().unwrap_or(img)],
-                    face_size_for_panorama(img.width),
-                )
-            }
-            EnvironmentSource::CubeFaces(faces) => (faces.iter().collect(), faces[0].width),
+        let mut timings = EnvironmentTimings::default();
+        let start = Instant::now();
+        let irradiance = env.irradiance_sh();
+        timings.sh = start.elapsed();
+
+        let start = Instant::now();
+        // Six faces go straight into the cube's level 0 as half floats; a
+        // panorama (or a uniform colour) is resampled into it on the GPU.
+        let (face_size, panorama): (u32, Option<HdrImage>) = match &env.source {
+            EnvironmentSource::Uniform(c) => (8, Some(HdrImage::new(1, 1, vec![c.to_array()]))),
+            EnvironmentSource::Equirect(img) => (
+                face_size_for_panorama(img.width),
+                Some(shrink_panorama(img).unwrap_or_else(|| img.as_ref().clone())),
+            ),
+            EnvironmentSource::CubeFaces(faces) => (face_size_for_faces(faces[0].width), None),
         };
-        let six_faces = layers.len() == 6;
         let mip_levels = 32 - face_size.leading_zeros();
-
-        // The source as an RGBA32F array texture (read with textureLoad).
-        let (sw, sh) = (layers[0].width, layers[0].height);
-        let mut texels: Vec<[f32; 4]> = Vec::with_capacity(layers.len() * (sw * sh) as usize);
-        for l in &layers {
-            texels.extend(l.pixels.iter().map(|p| [p[0], p[1], p[2], 1.0]));
-        }
-        let source = device.create_texture_with_data(
-            queue,
-            &wgpu::TextureDescriptor {
-                label: Some("environment source"),
-                size: wgpu::Extent3d {
-                    width: sw,
-                    height: sh,
-                    depth_or_array_layers: layers.len() as u32,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: wgpu::TextureFormat::Rgba32Float,
-                usage: wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[],
-            },
-            wgpu::util::TextureDataOrder::LayerMajor,
-            bytemuck::cast_slice(&texels),
-        );
-        let source_view = source.create_view(&wgpu::TextureViewDescriptor {
-            dimension: Some(wgpu::TextureViewDimension::D2Array),
-            ..Default::default()
-        });
-
         let cube = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("environment cube"),
             size: wgpu::Extent3d {
@@ -98,7 +95,8 @@ impl EnvironmentGpu {
             format: CUBE_FORMAT,
             usage: wgpu::TextureUsages::TEXTURE_BINDING
                 | wgpu::TextureUsages::STORAGE_BINDING
-                | wgpu::TextureUsages::COPY_SRC,
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::COPY_DST,
             view_formats: &[],
         });
         let level_view = |level: u32, dimension| {
@@ -111,9 +109,48 @@ impl EnvironmentGpu {
                 ..Default::default()
             })
         };
+        if let EnvironmentSource::CubeFaces(faces) = &env.source {
+            upload_faces(queue, &cube, faces.as_ref(), face_size);
+        }
+        timings.upload = start.elapsed();
 
+        let start = Instant::now();
+        let mut panorama_upload = Duration::ZERO;
         let mut encoder = device.create_command_encoder(&Default::default());
-        {
+        if let Some(source) = &panorama {
+            let upload = Instant::now();
+            let (sw, sh) = (source.width, source.height);
+            // The source as an RGBA32F texture (read with textureLoad).
+            let texels: Vec<[f32; 4]> = source
+                .pixels
+                .iter()
+                .map(|p| [p[0], p[1], p[2], 1.0])
+                .collect();
+            let source_texture = device.create_texture_with_data(
+                queue,
+                &wgpu::TextureDescriptor {
+                    label: Some("environment source"),
+                    size: wgpu::Extent3d {
+                        width: sw,
+                        height: sh,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: wgpu::TextureFormat::Rgba32Float,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                },
+                wgpu::util::TextureDataOrder::LayerMajor,
+                bytemuck::cast_slice(&texels),
+            );
+            drop(texels);
+            panorama_upload = upload.elapsed();
+            let source_view = source_texture.create_view(&wgpu::TextureViewDescriptor {
+                dimension: Some(wgpu::TextureViewDimension::D2Array),
+                ..Default::default()
+            });
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some("environment to cube"),
                 source: wgpu::ShaderSource::Wgsl(include_str!("to_cube.wgsl").into()),
@@ -129,7 +166,7 @@ impl EnvironmentGpu {
             let dims = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("environment source dims"),
                 contents: bytemuck::bytes_of(&SourceDims {
-                    dims: [sw, sh, six_faces as u32, face_size],
+                    dims: [sw, sh, 0, face_size],
                 }),
                 usage: wgpu::BufferUsages::UNIFORM,
             });
@@ -215,6 +252,11 @@ impl EnvironmentGpu {
             }
         }
         queue.submit([encoder.finish()]);
+        // Wait here, so the time is counted where it is spent (the first
+        // frame would wait for it otherwise).
+        let _ = device.poll(wgpu::PollType::wait_indefinitely());
+        timings.prefilter = start.elapsed().saturating_sub(panorama_upload);
+        timings.upload += panorama_upload;
 
         let view = cube.create_view(&wgpu::TextureViewDescriptor {
             dimension: Some(wgpu::TextureViewDimension::Cube),
@@ -225,9 +267,98 @@ impl EnvironmentGpu {
             view,
             face_size,
             mip_levels,
-            irradiance: env.irradiance_sh(),
+            irradiance,
+            timings,
         }
     }
+}
+
+/// Six faces into level 0 of `cube`, `size` texels a side, as RGBA16F:
+/// each texel the mean of the square of source texels it covers. One face
+/// at a time (so only one face's half-float copy is held), its rows shared
+/// among the CPU's threads.
+fn upload_faces(queue: &wgpu::Queue, cube: &wgpu::Texture, faces: &[HdrImage; 6], size: u32) {
+    let n = faces[0].width as usize;
+    let size_us = size as usize;
+    let k = n / size_us;
+    let one = f32_to_f16(1.0);
+    let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
+    let rows_per_thread = size_us.div_ceil(threads);
+    let scale = 1.0 / (k * k) as f32;
+    for (layer, face) in faces.iter().enumerate() {
+        let mut texels = vec![[0u16; 4]; size_us * size_us];
+        std::thread::scope(|scope| {
+            for (chunk_index, chunk) in texels.chunks_mut(rows_per_thread * size_us).enumerate() {
+                scope.spawn(move || {
+                    for (i, t) in chunk.iter_mut().enumerate() {
+                        let y = chunk_index * rows_per_thread + i / size_us;
+                        let x = i % size_us;
+                        let mut sum = [0.0f32; 3];
+                        for sy in y * k..(y + 1) * k {
+                            for p in &face.pixels[sy * n + x * k..sy * n + (x + 1) * k] {
+                                sum[0] += p[0];
+                                sum[1] += p[1];
+                                sum[2] += p[2];
+                            }
+                        }
+                        *t = [
+                            f32_to_f16(sum[0] * scale),
+                            f32_to_f16(sum[1] * scale),
+                            f32_to_f16(sum[2] * scale),
+                            one,
+                        ];
+                    }
+                });
+            }
+        });
+        queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: cube,
+                mip_level: 0,
+                origin: wgpu::Origin3d {
+                    x: 0,
+                    y: 0,
+                    z: layer as u32,
+                },
+                aspect: wgpu::TextureAspect::All,
+            },
+            bytemuck::cast_slice(&texels),
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(size * 8),
+                rows_per_image: Some(size),
+            },
+            wgpu::Extent3d {
+                width: size,
+                height: size,
+                depth_or_array_layers: 1,
+            },
+        );
+    }
+}
+
+/// The IEEE half float nearest to `v` (ties to even), as its bits. Radiance
+/// above the largest half (65504) is held at it rather than made infinite.
+pub fn f32_to_f16(v: f32) -> u16 {
+    let sign = ((v.to_bits() >> 16) & 0x8000) as u16;
+    if v.is_nan() {
+        return sign | 0x7e00;
+    }
+    let a = v.abs().min(65504.0);
+    if a < 6.103_515_6e-5 {
+        // Subnormal (or zero): a multiple of 2^-24.
+        return sign | (a * 16_777_216.0).round_ties_even() as u16;
+    }
+    let bits = a.to_bits();
+    let exponent = (bits >> 23) as i32 - 127 + 15;
+    let mantissa = bits & 0x7f_ffff;
+    let mut h = ((exponent as u32) << 10) | (mantissa >> 13);
+    let rest = mantissa & 0x1fff;
+    if rest > 0x1000 || (rest == 0x1000 && h & 1 == 1) {
+        // A carry out of the mantissa steps the exponent, as it should.
+        h += 1;
+    }
+    sign | h as u16
 }
 
 /// Panoramas wider than four faces of [`MAX_FACE_SIZE`] carry detail the cube
@@ -237,20 +368,77 @@ fn shrink_panorama(img: &HdrImage) -> Option<HdrImage> {
     if img.width <= 4 * MAX_FACE_SIZE {
         return None;
     }
-    let mut cur = img.clone();
-    while cur.width > 4 * MAX_FACE_SIZE && cur.height >= 2 {
-        let (w, h) = (cur.width / 2, cur.height / 2);
+    let mut cur: Option<HdrImage> = None;
+    while cur.as_ref().unwrap_or(img).width > 4 * MAX_FACE_SIZE
+        && cur.as_ref().unwrap_or(img).height >= 2
+    {
+        let src = cur.as_ref().unwrap_or(img);
+        let (w, h) = (src.width / 2, src.height / 2);
         let mut pixels = Vec::with_capacity((w * h) as usize);
         for y in 0..h {
             for x in 0..w {
                 let mut acc = glam::Vec3::ZERO;
                 for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-                    acc += cur.texel(2 * x + dx, 2 * y + dy);
+                    acc += src.texel(2 * x + dx, 2 * y + dy);
                 }
                 pixels.push((acc * 0.25).to_array());
             }
         }
-        cur = HdrImage::new(w, h, pixels);
+        cur = Some(HdrImage::new(w, h, pixels));
     }
-    Some(cur)
+    cur
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn f16_to_f32(h: u16) -> f32 {
+        let sign = if h & 0x8000 != 0 { -1.0 } else { 1.0 };
+        let e = i32::from((h >> 10) & 0x1f);
+        let m = f32::from(h & 0x3ff);
+        sign * match e {
+            0 => m * 2f32.powi(-24),
+            31 => f32::INFINITY,
+            _ => (1.0 + m / 1024.0) * 2f32.powi(e - 15),
+        }
+    }
+
+    #[test]
+    fn faces_over_the_largest_size_are_halved_to_it() {
+        assert_eq!(face_size_for_faces(2048), 1024);
+        assert_eq!(face_size_for_faces(4096), 1024);
+        assert_eq!(face_size_for_faces(1024), 1024);
+        assert_eq!(face_size_for_faces(600), 600);
+        assert_eq!(face_size_for_faces(3000), 750);
+        // 2050 halves once to 1025, which is odd: kept there.
+        assert_eq!(face_size_for_faces(2050), 1025);
+    }
+
+    #[test]
+    fn half_floats_round_to_nearest() {
+        for (v, h) in [
+            (0.0, 0x0000),
+            (1.0, 0x3c00),
+            (0.5, 0x3800),
+            (-2.0, 0xc000),
+            (65504.0, 0x7bff),
+            (1e9, 0x7bff),
+            (2f32.powi(-24), 0x0001),
+            (2f32.powi(-14), 0x0400),
+            (0.1, 0x2e66),
+            // Halfway between 1 and the next half: ties to even (1).
+            (1.0 + 2f32.powi(-11), 0x3c00),
+            (1.0 + 3.0 * 2f32.powi(-11), 0x3c02),
+        ] {
+            assert_eq!(f32_to_f16(v), h, "{v}");
+        }
+        let mut x = 1.0e-6f32;
+        while x < 6.0e4 {
+            let back = f16_to_f32(f32_to_f16(x));
+            let tolerance = (x * 2f32.powi(-11)).max(2f32.powi(-25));
+            assert!((back - x).abs() <= tolerance, "{x} -> {back}");
+            x *= 1.037;
+        }
+    }
 }

@@ -1,10 +1,10 @@
-// Fills level 0 of the environment cube map from its source: an
-// equirectangular panorama (one layer) or six cube faces (six layers),
-// bilinear, in the layer layout of CUBE_FACE_NAMES (+X, −X, +Y, −Y, +Z, −Z,
-// addressed as OpenGL addresses a cube map).
+// Fills level 0 of the environment cube map from an equirectangular
+// panorama, bilinear, in the layer layout of CUBE_FACE_NAMES (+X, −X, +Y,
+// −Y, +Z, −Z, addressed as OpenGL addresses a cube map). Six cube faces are
+// uploaded into level 0 as they are.
 
 struct Source {
-    // source width, height, 1 = six faces (else a panorama), cube face size
+    // source width, height, unused, cube face size
     dims: vec4<u32>,
 };
 
@@ -64,16 +64,11 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let s = (f32(id.x) + 0.5) / f32(size);
     let t = (f32(id.y) + 0.5) / f32(size);
-    var c: vec3<f32>;
-    if source.dims.z == 1u {
-        c = bilinear(s * f32(source.dims.x), t * f32(source.dims.y), id.z, false);
-    } else {
-        // The texel's world direction to panorama (u, v):
-        // u = ½ + atan2(x, −z) / 2π, v = acos(y) / π.
-        let d = normalize(cube_dir(id.z, s, t));
-        let u = 0.5 + atan2(d.x, -d.z) / (2.0 * PI);
-        let v = acos(clamp(d.y, -1.0, 1.0)) / PI;
-        c = bilinear(u * f32(source.dims.x), v * f32(source.dims.y), 0u, true);
-    }
+    // The texel's world direction to panorama (u, v):
+    // u = ½ + atan2(x, −z) / 2π, v = acos(y) / π.
+    let d = normalize(cube_dir(id.z, s, t));
+    let u = 0.5 + atan2(d.x, -d.z) / (2.0 * PI);
+    let v = acos(clamp(d.y, -1.0, 1.0)) / PI;
+    let c = bilinear(u * f32(source.dims.x), v * f32(source.dims.y), 0u, true);
     textureStore(cube_out, vec2<i32>(id.xy), id.z, vec4<f32>(c, 1.0));
 }

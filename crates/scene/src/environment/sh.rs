@@ -3,6 +3,7 @@
 use std::f32::consts::PI;
 
 use glam::{Vec2, Vec3};
+use rayon::prelude::*;
 
 use super::{Environment, EnvironmentSource, cube_to_dir, equirect_to_dir};
 
@@ -73,43 +74,150 @@ const BAND_WEIGHT: [f32; 9] = [
     PI / 4.0,
 ];
 
-pub(super) fn project(env: &Environment) -> IrradianceSh {
-    let mut radiance_sh = [Vec3::ZERO; 9];
-    let mut add = |d: Vec3, l: Vec3, solid_angle: f32| {
-        for (c, b) in radiance_sh.iter_mut().zip(sh9_basis(d)) {
-            *c += l * (b * solid_angle);
-        }
-    };
-    match &env.source {
-        EnvironmentSource::Uniform(c) => add(Vec3::Y, *c, 4.0 * PI),
-        EnvironmentSource::Equirect(img) => {
-            let (w, h) = (img.width, img.height);
-            for y in 0..h {
-                // Exact solid angle of a row's texels: (2π / w)(cos θ0 − cos θ1).
-                let t0 = y as f32 / h as f32 * PI;
-                let t1 = (y + 1) as f32 / h as f32 * PI;
-                let solid_angle = (t0.cos() - t1.cos()) * std::f32::consts::TAU / w as f32;
-                for x in 0..w {
-                    let uv = Vec2::new((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
-                    add(equirect_to_dir(uv), img.texel(x, y), solid_angle);
-                }
-            }
-        }
-        EnvironmentSource::CubeFaces(faces) => {
-            for (f, img) in faces.iter().enumerate() {
-                let n = img.width;
-                for y in 0..n {
-                    for x in 0..n {
-                        let uv =
-                            Vec2::new((x as f32 + 0.5) / n as f32, (y as f32 + 0.5) / n as f32);
-                        let solid_angle = cube_texel_solid_angle(x, y, n);
-                        add(cube_to_dir(f, uv).normalize(), img.texel(x, y), solid_angle);
-                    }
-                }
-            }
+/// Radiance SH coefficients (not yet convolved), summed in f64.
+type Sums = [[f64; 3]; 9];
+
+/// Adds radiance-times-solid-angle `lw` (summed over a block of texels)
+/// seen from direction `d`.
+fn add_block(sums: &mut Sums, d: Vec3, lw: [f64; 3]) {
+    for (c, b) in sums.iter_mut().zip(sh9_basis(d)) {
+        let b = f64::from(b);
+        c[0] += lw[0] * b;
+        c[1] += lw[1] * b;
+        c[2] += lw[2] * b;
+    }
+}
+
+fn add_sums(mut a: Sums, b: Sums) -> Sums {
+    for (x, y) in a.iter_mut().zip(b) {
+        for k in 0..3 {
+            x[k] += y[k];
         }
     }
-    let mut coefficients = radiance_sh;
+    a
+}
+
+/// Texels along a side of the blocks the projection evaluates the basis
+/// once for: about `target` blocks across an image `size` texels wide.
+/// The order-2 basis barely changes over a block of a thousandth of a
+/// turn, so the result is that of texel-by-texel projection to about 1e-5,
+/// and a large image costs one read and multiply-add per texel.
+fn block_size(size: u32, target: u32) -> usize {
+    (size / target).max(1) as usize
+}
+
+pub(super) fn project(env: &Environment) -> IrradianceSh {
+    project_in_blocks(env, 1024, 256)
+}
+
+/// The projection with blocks sized for panoramas about `panorama_blocks`
+/// and cube faces about `face_blocks` blocks across. Every texel is weighted
+/// by its exact solid angle; rows of blocks are summed in parallel.
+fn project_in_blocks(env: &Environment, panorama_blocks: u32, face_blocks: u32) -> IrradianceSh {
+    let radiance_sh: Sums = match &env.source {
+        EnvironmentSource::Uniform(c) => {
+            let mut sums = [[0.0; 3]; 9];
+            let c = c.as_dvec3() * (4.0 * std::f64::consts::PI);
+            add_block(&mut sums, Vec3::Y, c.to_array());
+            sums
+        }
+        EnvironmentSource::Equirect(img) => {
+            let (w, h) = (img.width as usize, img.height as usize);
+            let bs = block_size(img.width, panorama_blocks);
+            (0..h.div_ceil(bs))
+                .into_par_iter()
+                .map(|by| {
+                    let rows = by * bs..((by + 1) * bs).min(h);
+                    let mut sums = [[0.0; 3]; 9];
+                    // Per block: Σ L ω over its texels, the basis at its centre.
+                    let mut blocks = vec![[0.0f64; 3]; w.div_ceil(bs)];
+                    for y in rows.clone() {
+                        // Exact solid angle of a row's texels: (2π / w)(cos θ0 − cos θ1).
+                        let t0 = y as f64 / h as f64 * std::f64::consts::PI;
+                        let t1 = (y + 1) as f64 / h as f64 * std::f64::consts::PI;
+                        let omega = (t0.cos() - t1.cos()) * std::f64::consts::TAU / w as f64;
+                        let row = &img.pixels[y * w..(y + 1) * w];
+                        for (block, texels) in blocks.iter_mut().zip(row.chunks(bs)) {
+                            let mut l = [0.0f32; 3];
+                            for p in texels {
+                                l[0] += p[0];
+                                l[1] += p[1];
+                                l[2] += p[2];
+                            }
+                            for k in 0..3 {
+                                block[k] += f64::from(l[k]) * omega;
+                            }
+                        }
+                    }
+                    let v = (rows.start + rows.end) as f32 * 0.5 / h as f32;
+                    for (bx, lw) in blocks.iter().enumerate() {
+                        let x0 = bx * bs;
+                        let x1 = ((bx + 1) * bs).min(w);
+                        let u = (x0 + x1) as f32 * 0.5 / w as f32;
+                        add_block(&mut sums, equirect_to_dir(Vec2::new(u, v)), *lw);
+                    }
+                    sums
+                })
+                .reduce(|| [[0.0; 3]; 9], add_sums)
+        }
+        EnvironmentSource::CubeFaces(faces) => {
+            let n = faces[0].width as usize;
+            let bs = block_size(faces[0].width, face_blocks);
+            let blocks_per_side = n.div_ceil(bs);
+            // The corner function whose differences are texel solid angles.
+            let corner = |x: usize, y: usize| {
+                let s = |k: usize| 2.0 * k as f64 / n as f64 - 1.0;
+                let (u, v) = (s(x), s(y));
+                (u * v).atan2((u * u + v * v + 1.0).sqrt())
+            };
+            // A row of blocks at a time, of all six faces at once: the faces
+            // share their texels' solid angles, computed once a row.
+            (0..blocks_per_side)
+                .into_par_iter()
+                .map(|by| {
+                    let rows = by * bs..((by + 1) * bs).min(n);
+                    let mut blocks = vec![[[0.0f64; 3]; 6]; blocks_per_side];
+                    let mut above: Vec<f64> = (0..=n).map(|x| corner(x, rows.start)).collect();
+                    let mut omega = vec![0.0f32; n];
+                    for y in rows.clone() {
+                        let below: Vec<f64> = (0..=n).map(|x| corner(x, y + 1)).collect();
+                        for (x, w) in omega.iter_mut().enumerate() {
+                            *w = ((below[x + 1] - below[x]) - (above[x + 1] - above[x])) as f32;
+                        }
+                        above = below;
+                        for (f, img) in faces.iter().enumerate() {
+                            let row = &img.pixels[y * n..(y + 1) * n];
+                            for ((block, texels), ws) in
+                                blocks.iter_mut().zip(row.chunks(bs)).zip(omega.chunks(bs))
+                            {
+                                let mut l = [0.0f32; 3];
+                                for (p, w) in texels.iter().zip(ws) {
+                                    l[0] += p[0] * w;
+                                    l[1] += p[1] * w;
+                                    l[2] += p[2] * w;
+                                }
+                                for k in 0..3 {
+                                    block[f][k] += f64::from(l[k]);
+                                }
+                            }
+                        }
+                    }
+                    let mut sums = [[0.0; 3]; 9];
+                    let v = (rows.start + rows.end) as f32 * 0.5 / n as f32;
+                    for (bx, per_face) in blocks.iter().enumerate() {
+                        let x0 = bx * bs;
+                        let x1 = ((bx + 1) * bs).min(n);
+                        let u = (x0 + x1) as f32 * 0.5 / n as f32;
+                        for (f, lw) in per_face.iter().enumerate() {
+                            add_block(&mut sums, cube_to_dir(f, Vec2::new(u, v)).normalize(), *lw);
+                        }
+                    }
+                    sums
+                })
+                .reduce(|| [[0.0; 3]; 9], add_sums)
+        }
+    };
+    let mut coefficients = radiance_sh.map(|c| Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32));
     for (c, w) in coefficients.iter_mut().zip(BAND_WEIGHT) {
         *c *= w;
     }
@@ -121,14 +229,6 @@ pub(super) fn project(env: &Environment) -> IrradianceSh {
         }
     }
     IrradianceSh { coefficients }
-}
-
-/// Exact solid angle of texel (x, y) of an n x n cube face.
-fn cube_texel_solid_angle(x: u32, y: u32, n: u32) -> f32 {
-    let corner = |u: f32, v: f32| (u * v).atan2((u * u + v * v + 1.0).sqrt());
-    let s = |i: u32| 2.0 * i as f32 / n as f32 - 1.0;
-    let (u0, u1, v0, v1) = (s(x), s(x + 1), s(y), s(y + 1));
-    corner(u1, v1) - corner(u0, v1) - corner(u1, v0) + corner(u0, v0)
 }
 
 #[cfg(test)]
@@ -187,6 +287,59 @@ mod tests {
                 (mean - e).abs().max_element() < 1e-3 * e.max_element(),
                 "{n}: {mean} vs {e}"
             );
+        }
+    }
+
+    #[test]
+    fn projecting_in_blocks_matches_texel_by_texel() {
+        // Smooth content with a sharp spot, on a panorama and faces large
+        // enough to be blocked.
+        let radiance = |d: Vec3| {
+            let spot = if d.dot(Vec3::new(0.6, 0.7, -0.4).normalize()) > 0.995 {
+                20.0
+            } else {
+                0.0
+            };
+            [
+                1.0 + d.x * d.y + spot,
+                0.5 + 0.4 * (3.0 * d.z).sin(),
+                1.0 + d.z * d.z,
+            ]
+        };
+        let (w, h) = (4096u32, 2048u32);
+        let pixels = (0..w * h)
+            .map(|i| {
+                let uv = Vec2::new(
+                    ((i % w) as f32 + 0.5) / w as f32,
+                    ((i / w) as f32 + 0.5) / h as f32,
+                );
+                radiance(equirect_to_dir(uv))
+            })
+            .collect();
+        let pano = env(EnvironmentSource::Equirect(Arc::new(HdrImage::new(
+            w, h, pixels,
+        ))));
+        let n = 1024u32;
+        let faces: [HdrImage; 6] = std::array::from_fn(|f| {
+            let pixels = (0..n * n)
+                .map(|i| {
+                    let uv = Vec2::new(
+                        ((i % n) as f32 + 0.5) / n as f32,
+                        ((i / n) as f32 + 0.5) / n as f32,
+                    );
+                    radiance(super::super::cube_to_dir(f, uv).normalize())
+                })
+                .collect();
+            HdrImage::new(n, n, pixels)
+        });
+        let cube = env(EnvironmentSource::CubeFaces(Arc::new(faces)));
+        for e in [pano, cube] {
+            let fast = e.irradiance_sh();
+            let exact = project_in_blocks(&e, u32::MAX, u32::MAX);
+            let scale = exact.coefficients[0].max_element();
+            for (a, b) in fast.coefficients.iter().zip(exact.coefficients) {
+                assert!((*a - b).abs().max_element() < 1e-4 * scale, "{a} vs {b}");
+            }
         }
     }
 

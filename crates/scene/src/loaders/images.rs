@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use image::{DynamicImage, ImageDecoder, ImageFormat, ImageReader, Limits};
+use rayon::prelude::*;
 
 use super::{guard, one_line, read_file};
 use crate::SceneError;
@@ -139,13 +140,56 @@ fn decode_image(
 }
 
 /// A float RGB image from any decoded image, each sample through `f`.
-fn to_hdr_image(image: &DynamicImage, f: impl Fn(f32) -> f32) -> HdrImage {
-    let rgb = image.to_rgb32f();
-    let (width, height) = rgb.dimensions();
-    let pixels = rgb
-        .pixels()
-        .map(|p| [clean(f(p.0[0])), clean(f(p.0[1])), clean(f(p.0[2]))])
-        .collect();
+/// 8-bit images (every JPEG, most PNGs) go through a 256-entry table of `f`,
+/// straight from their bytes; others through 32-bit floats. Rows in parallel.
+fn to_hdr_image(image: &DynamicImage, f: impl Fn(f32) -> f32 + Sync) -> HdrImage {
+    let (width, height) = (image.width(), image.height());
+    let mut pixels = vec![[0.0f32; 3]; width as usize * height as usize];
+    let row = width as usize;
+    let eight_bit = |bytes: &[u8], channels: usize, pixels: &mut [[f32; 3]]| {
+        let table: [f32; 256] = std::array::from_fn(|v| clean(f(v as f32 / 255.0)));
+        pixels
+            .par_chunks_mut(row)
+            .zip(bytes.par_chunks(row * channels))
+            .for_each(|(out, src)| {
+                for (p, s) in out.iter_mut().zip(src.chunks_exact(channels)) {
+                    *p = if channels >= 3 {
+                        [
+                            table[s[0] as usize],
+                            table[s[1] as usize],
+                            table[s[2] as usize],
+                        ]
+                    } else {
+                        [table[s[0] as usize]; 3]
+                    };
+                }
+            });
+    };
+    match image {
+        DynamicImage::ImageRgb8(i) => eight_bit(i.as_raw(), 3, &mut pixels),
+        DynamicImage::ImageRgba8(i) => eight_bit(i.as_raw(), 4, &mut pixels),
+        DynamicImage::ImageLuma8(i) => eight_bit(i.as_raw(), 1, &mut pixels),
+        DynamicImage::ImageLumaA8(i) => eight_bit(i.as_raw(), 2, &mut pixels),
+        DynamicImage::ImageRgb32F(i) => pixels
+            .par_chunks_mut(row)
+            .zip(i.as_raw().par_chunks(row * 3))
+            .for_each(|(out, src)| {
+                for (p, s) in out.iter_mut().zip(src.chunks_exact(3)) {
+                    *p = [clean(f(s[0])), clean(f(s[1])), clean(f(s[2]))];
+                }
+            }),
+        other => {
+            let rgb = other.to_rgb32f();
+            pixels
+                .par_chunks_mut(row)
+                .zip(rgb.as_raw().par_chunks(row * 3))
+                .for_each(|(out, src)| {
+                    for (p, s) in out.iter_mut().zip(src.chunks_exact(3)) {
+                        *p = [clean(f(s[0])), clean(f(s[1])), clean(f(s[2]))];
+                    }
+                });
+        }
+    }
     HdrImage {
         width,
         height,
@@ -467,6 +511,24 @@ mod tests {
             let b = crate::mesh::srgb_to_linear(v);
             assert!((a - b).abs() < 1e-6, "{v}: {a} vs {b}");
         }
+    }
+
+    #[test]
+    fn eight_bit_images_decode_through_the_table_as_through_floats() {
+        let img = image::RgbImage::from_fn(256, 3, |x, y| {
+            image::Rgb([x as u8, (x as u8).wrapping_mul(7), (x + y) as u8])
+        });
+        let fast = to_hdr_image(&DynamicImage::ImageRgb8(img.clone()), srgb_decode);
+        let slow = DynamicImage::ImageRgb8(img).to_rgb32f();
+        for (p, q) in fast.pixels.iter().zip(slow.pixels()) {
+            for c in 0..3 {
+                assert!((p[c] - srgb_decode(q.0[c])).abs() < 1e-7, "{p:?} vs {q:?}");
+            }
+        }
+        let grey = image::GrayImage::from_fn(4, 2, |x, _| image::Luma([x as u8 * 60]));
+        let g = to_hdr_image(&DynamicImage::ImageLuma8(grey), srgb_decode);
+        assert_eq!(g.texel(3, 1).x, srgb_decode(180.0 / 255.0));
+        assert_eq!(g.texel(3, 1).x, g.texel(3, 1).z);
     }
 
     #[test]
