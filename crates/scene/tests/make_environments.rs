@@ -6,6 +6,12 @@
 //! SSDO_ENV_OUT=/tmp/envs cargo test --release -p ssdo-scene \
 //!     --test make_environments -- --ignored
 //! ```
+//!
+//! `docs/images/skybox-edges.png` is the stand-in seen by four empty scenes,
+//! `[camera] position = [0, 0, 0]`, `fov_y_deg = 90`, `look_at` (1, 0, −1),
+//! (−1, 1, −1), (−1, 0, 1) and (1, −1, 1), `[environment] file =
+//! "/tmp/envs/standin"`, each `ssdo render --width 320 --height 240`, joined
+//! 2 x 2 with ImageMagick's `montage`.
 
 #[path = "common/gl_cube.rs"]
 mod gl_cube;
