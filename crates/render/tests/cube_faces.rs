@@ -386,3 +386,46 @@ fn a_cube_and_the_panorama_of_the_same_sky_light_a_scene_alike() {
         report.join(", ")
     );
 }
+
+#[test]
+fn faces_over_the_largest_size_are_averaged_down_in_place() {
+    // 1100² faces (over MAX_FACE_SIZE) go up as 550², each texel the mean of
+    // a 2 x 2 square, every face where the OpenGL table puts it.
+    use ssdo_render::env::EnvironmentGpu;
+    use ssdo_render::readback;
+    use ssdo_scene::HdrImage;
+    let n = 1100u32;
+    let faces: [HdrImage; 6] = std::array::from_fn(|f| {
+        let pixels = (0..n * n)
+            .map(|i| {
+                let s = ((i % n) as f32 + 0.5) / n as f32;
+                let t = ((i / n) as f32 + 0.5) / n as f32;
+                direction_colour(gl_direction(f, s, t).normalize()).to_array()
+            })
+            .collect();
+        HdrImage::new(n, n, pixels)
+    });
+    let env = environment(EnvironmentSource::CubeFaces(std::sync::Arc::new(faces)));
+    let gpu = gpu();
+    let cube = EnvironmentGpu::new(&gpu.device, &gpu.queue, &env);
+    assert_eq!(cube.face_size, 550);
+    let m = cube.face_size;
+    let mut worst = 0.0f32;
+    for face in 0..6u32 {
+        let texels = readback::read_rgba16f_layer(&gpu, &cube.cube, 0, face);
+        for y in (0..m).step_by(7) {
+            for x in (0..m).step_by(7) {
+                let s = (x as f32 + 0.5) / m as f32;
+                let t = (y as f32 + 0.5) / m as f32;
+                let want = direction_colour(gl_direction(face as usize, s, t).normalize());
+                let got = texels[(y * m + x) as usize];
+                worst = worst.max(
+                    (Vec3::new(got[0], got[1], got[2]) - want)
+                        .abs()
+                        .max_element(),
+                );
+            }
+        }
+    }
+    assert!(worst < 0.005, "worst texel error {worst}");
+}

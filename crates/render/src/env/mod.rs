@@ -73,12 +73,13 @@ impl EnvironmentGpu {
         let start = Instant::now();
         // Six faces go straight into the cube's level 0 as half floats; a
         // panorama (or a uniform colour) is resampled into it on the GPU.
-        let (face_size, panorama): (u32, Option<HdrImage>) = match &env.source {
-            EnvironmentSource::Uniform(c) => (8, Some(HdrImage::new(1, 1, vec![c.to_array()]))),
-            EnvironmentSource::Equirect(img) => (
-                face_size_for_panorama(img.width),
-                Some(shrink_panorama(img).unwrap_or_else(|| img.as_ref().clone())),
-            ),
+        let uniform_image;
+        let (face_size, panorama): (u32, Option<&HdrImage>) = match &env.source {
+            EnvironmentSource::Uniform(c) => {
+                uniform_image = HdrImage::new(1, 1, vec![c.to_array()]);
+                (8, Some(&uniform_image))
+            }
+            EnvironmentSource::Equirect(img) => (face_size_for_panorama(img.width), Some(img)),
             EnvironmentSource::CubeFaces(faces) => (face_size_for_faces(faces[0].width), None),
         };
         let mip_levels = 32 - face_size.leading_zeros();
@@ -117,15 +118,17 @@ impl EnvironmentGpu {
         let start = Instant::now();
         let mut panorama_upload = Duration::ZERO;
         let mut encoder = device.create_command_encoder(&Default::default());
-        if let Some(source) = &panorama {
+        if let Some(img) = panorama {
             let upload = Instant::now();
-            let (sw, sh) = (source.width, source.height);
-            // The source as an RGBA32F texture (read with textureLoad).
-            let texels: Vec<[f32; 4]> = source
-                .pixels
-                .iter()
-                .map(|p| [p[0], p[1], p[2], 1.0])
-                .collect();
+            // Panoramas wider than four faces of MAX_FACE_SIZE carry detail
+            // the cube cannot hold: box-filtered down by a power of two until
+            // they fit (energy kept), as half floats, so the upload stays small.
+            let mut k = 1u32;
+            while img.width / k > 4 * MAX_FACE_SIZE && img.height / k >= 2 {
+                k *= 2;
+            }
+            let (sw, sh) = (img.width / k, img.height / k);
+            let texels = box_filter_to_f16(img, k, sw, sh);
             let source_texture = device.create_texture_with_data(
                 queue,
                 &wgpu::TextureDescriptor {
@@ -138,7 +141,7 @@ impl EnvironmentGpu {
                     mip_level_count: 1,
                     sample_count: 1,
                     dimension: wgpu::TextureDimension::D2,
-                    format: wgpu::TextureFormat::Rgba32Float,
+                    format: wgpu::TextureFormat::Rgba16Float,
                     usage: wgpu::TextureUsages::TEXTURE_BINDING,
                     view_formats: &[],
                 },
@@ -273,44 +276,12 @@ impl EnvironmentGpu {
     }
 }
 
-/// Six faces into level 0 of `cube`, `size` texels a side, as RGBA16F:
-/// each texel the mean of the square of source texels it covers. One face
-/// at a time (so only one face's half-float copy is held), its rows shared
-/// among the CPU's threads.
+/// Six faces into level 0 of `cube`, `size` texels a side, as RGBA16F,
+/// one face at a time so that only one face's half-float copy is held.
 fn upload_faces(queue: &wgpu::Queue, cube: &wgpu::Texture, faces: &[HdrImage; 6], size: u32) {
-    let n = faces[0].width as usize;
-    let size_us = size as usize;
-    let k = n / size_us;
-    let one = f32_to_f16(1.0);
-    let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
-    let rows_per_thread = size_us.div_ceil(threads);
-    let scale = 1.0 / (k * k) as f32;
+    let k = faces[0].width / size;
     for (layer, face) in faces.iter().enumerate() {
-        let mut texels = vec![[0u16; 4]; size_us * size_us];
-        std::thread::scope(|scope| {
-            for (chunk_index, chunk) in texels.chunks_mut(rows_per_thread * size_us).enumerate() {
-                scope.spawn(move || {
-                    for (i, t) in chunk.iter_mut().enumerate() {
-                        let y = chunk_index * rows_per_thread + i / size_us;
-                        let x = i % size_us;
-                        let mut sum = [0.0f32; 3];
-                        for sy in y * k..(y + 1) * k {
-                            for p in &face.pixels[sy * n + x * k..sy * n + (x + 1) * k] {
-                                sum[0] += p[0];
-                                sum[1] += p[1];
-                                sum[2] += p[2];
-                            }
-                        }
-                        *t = [
-                            f32_to_f16(sum[0] * scale),
-                            f32_to_f16(sum[1] * scale),
-                            f32_to_f16(sum[2] * scale),
-                            one,
-                        ];
-                    }
-                });
-            }
-        });
+        let texels = box_filter_to_f16(face, k, size, size);
         queue.write_texture(
             wgpu::TexelCopyTextureInfo {
                 texture: cube,
@@ -337,6 +308,45 @@ fn upload_faces(queue: &wgpu::Queue, cube: &wgpu::Texture, faces: &[HdrImage; 6]
     }
 }
 
+/// `img` as RGBA16F texels, `width` x `height` of them, each the mean of the
+/// `k` x `k` square of source texels it covers (k = 1: a plain conversion).
+/// Rows are shared among the CPU's threads.
+fn box_filter_to_f16(img: &HdrImage, k: u32, width: u32, height: u32) -> Vec<[u16; 4]> {
+    let (k, w, src_w) = (k as usize, width as usize, img.width as usize);
+    let one = f32_to_f16(1.0);
+    let scale = 1.0 / (k * k) as f32;
+    let mut texels = vec![[0u16; 4]; w * height as usize];
+    let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
+    let rows_per_thread = (height as usize).div_ceil(threads).max(1);
+    std::thread::scope(|scope| {
+        for (chunk_index, chunk) in texels.chunks_mut(rows_per_thread * w).enumerate() {
+            scope.spawn(move || {
+                for (row_in_chunk, out) in chunk.chunks_mut(w).enumerate() {
+                    let y = chunk_index * rows_per_thread + row_in_chunk;
+                    for (x, t) in out.iter_mut().enumerate() {
+                        let mut sum = [0.0f32; 3];
+                        for sy in y * k..(y + 1) * k {
+                            let row = &img.pixels[sy * src_w..(sy + 1) * src_w];
+                            for p in &row[x * k..(x + 1) * k] {
+                                sum[0] += p[0];
+                                sum[1] += p[1];
+                                sum[2] += p[2];
+                            }
+                        }
+                        *t = [
+                            f32_to_f16(sum[0] * scale),
+                            f32_to_f16(sum[1] * scale),
+                            f32_to_f16(sum[2] * scale),
+                            one,
+                        ];
+                    }
+                }
+            });
+        }
+    });
+    texels
+}
+
 /// The IEEE half float nearest to `v` (ties to even), as its bits. Radiance
 /// above the largest half (65504) is held at it rather than made infinite.
 pub fn f32_to_f16(v: f32) -> u16 {
@@ -361,34 +371,6 @@ pub fn f32_to_f16(v: f32) -> u16 {
     sign | h as u16
 }
 
-/// Panoramas wider than four faces of [`MAX_FACE_SIZE`] carry detail the cube
-/// cannot hold: halve them (box filter, energy kept) until they fit, so the
-/// upload stays small. `None` when the image fits as it is.
-fn shrink_panorama(img: &HdrImage) -> Option<HdrImage> {
-    if img.width <= 4 * MAX_FACE_SIZE {
-        return None;
-    }
-    let mut cur: Option<HdrImage> = None;
-    while cur.as_ref().unwrap_or(img).width > 4 * MAX_FACE_SIZE
-        && cur.as_ref().unwrap_or(img).height >= 2
-    {
-        let src = cur.as_ref().unwrap_or(img);
-        let (w, h) = (src.width / 2, src.height / 2);
-        let mut pixels = Vec::with_capacity((w * h) as usize);
-        for y in 0..h {
-            for x in 0..w {
-                let mut acc = glam::Vec3::ZERO;
-                for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-                    acc += src.texel(2 * x + dx, 2 * y + dy);
-                }
-                pixels.push((acc * 0.25).to_array());
-            }
-        }
-        cur = Some(HdrImage::new(w, h, pixels));
-    }
-    cur
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -402,6 +384,30 @@ mod tests {
             31 => f32::INFINITY,
             _ => (1.0 + m / 1024.0) * 2f32.powi(e - 15),
         }
+    }
+
+    #[test]
+    fn box_filtering_averages_whole_squares() {
+        let img = HdrImage::new(
+            4,
+            2,
+            (0..8).map(|i| [i as f32, 1.0, 2.0 * i as f32]).collect(),
+        );
+        let same = box_filter_to_f16(&img, 1, 4, 2);
+        assert_eq!(
+            same[5],
+            [
+                f32_to_f16(5.0),
+                f32_to_f16(1.0),
+                f32_to_f16(10.0),
+                f32_to_f16(1.0)
+            ]
+        );
+        let down = box_filter_to_f16(&img, 2, 2, 1);
+        // Texels 0, 1, 4, 5 and 2, 3, 6, 7.
+        assert_eq!(down[0][0], f32_to_f16(2.5));
+        assert_eq!(down[1][0], f32_to_f16(4.5));
+        assert_eq!(down[1][2], f32_to_f16(9.0));
     }
 
     #[test]
