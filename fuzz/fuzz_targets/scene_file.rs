@@ -13,7 +13,10 @@ fuzz_target!(|data: &[u8]| {
     let path = workdir().join("scene.toml");
     match ssdo_scene::scene_file::parse(text, &path) {
         Ok(scene) => {
-            check_objects(&scene.objects);
+            // A scene without objects is valid (its environment alone).
+            if !scene.objects.is_empty() {
+                check_objects(&scene.objects);
+            }
             check_environment(&scene.environment.source);
             assert!(scene.environment.intensity.is_finite() && scene.environment.intensity >= 0.0);
             assert!(scene.camera.validate().is_ok());

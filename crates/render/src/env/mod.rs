@@ -21,7 +21,7 @@ pub const MAX_FACE_SIZE: u32 = 1024;
 /// [`MAX_FACE_SIZE`] and even, so that each texel averages a whole square.
 pub fn face_size_for_faces(source: u32) -> u32 {
     let mut size = source;
-    while size > MAX_FACE_SIZE && size % 2 == 0 {
+    while size > MAX_FACE_SIZE && size.is_multiple_of(2) {
         size /= 2;
     }
     size
