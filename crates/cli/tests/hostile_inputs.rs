@@ -314,7 +314,12 @@ fn cases() -> Vec<Case> {
 
     let mut v = vec![
         // Scene files.
-        scene("truncated.toml", truncated(VALID_SCENE.as_bytes())),
+        // Cut inside its last array: cut before `[[objects]]` it would be a
+        // valid scene of only an environment.
+        scene(
+            "truncated.toml",
+            &VALID_SCENE.as_bytes()[..VALID_SCENE.len() - 8],
+        ),
         scene("random.toml", noise(4096, 1)),
         scene("binary.toml", [0u8, 159, 146, 150, 0xff, 0xfe].repeat(50)),
         scene(
