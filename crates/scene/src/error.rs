@@ -18,7 +18,8 @@ pub enum SceneError {
     #[error("unknown built-in scene '{name}' (known: {known})")]
     UnknownBuiltin { name: String, known: String },
     #[error(
-        "{0}: not a scene (expected a .toml scene file, a mesh .obj/.gltf/.glb/.ply/.off, or a built-in name)"
+        "{0}: not a scene (expected a .toml scene file, a mesh {meshes}, or a built-in name)",
+        meshes = crate::loaders::mesh_extensions_text()
     )]
     UnsupportedSceneKind(PathBuf),
 }

@@ -107,7 +107,7 @@ impl Scene {
             .unwrap_or_default();
         match ext.as_str() {
             "toml" => scene_file::load(path),
-            "obj" | "gltf" | "glb" | "ply" | "off" => {
+            _ if loaders::is_mesh_file(path) => {
                 let objects = loaders::load_mesh_file(path, &Material::default())?;
                 let scene = builtin::framed(file_stem(path), objects);
                 if scene.objects.len() < 2 {

@@ -121,14 +121,16 @@ pub fn dropped(path: &Path) -> Result<Dropped, String> {
         .map(|e| e.to_ascii_lowercase())
         .unwrap_or_default();
     match ext.as_str() {
-        "toml" | "obj" | "gltf" | "glb" | "ply" | "off" => {
+        "toml" => Ok(Dropped::Scene(path.display().to_string())),
+        _ if ssdo_scene::loaders::is_mesh_file(path) => {
             Ok(Dropped::Scene(path.display().to_string()))
         }
         "hdr" | "exr" => Ok(Dropped::Environment(path.to_path_buf())),
         _ if path.is_dir() => Ok(Dropped::Environment(path.to_path_buf())),
         _ => Err(format!(
-            "{}: not a scene (.toml .obj .gltf .glb .ply .off) or an environment (.hdr .exr or a folder)",
-            path.display()
+            "{}: not a scene (.toml, {}) or an environment (.hdr, .exr or a folder)",
+            path.display(),
+            ssdo_scene::loaders::mesh_extensions_text()
         )),
     }
 }

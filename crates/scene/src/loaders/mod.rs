@@ -31,8 +31,22 @@ use crate::limits::{
 };
 use crate::mesh::{Material, Object};
 
-/// Mesh file extensions [`load_mesh_file`] understands (lower case).
-const MESH_EXTENSIONS: &str = ".obj, .gltf, .glb, .ply or .off";
+/// Mesh file extensions [`load_mesh_file`] understands (lower case, without
+/// the dot): the one list the scene loader, the viewer's file drop and the
+/// messages read.
+pub const MESH_EXTENSIONS: [&str; 5] = ["obj", "gltf", "glb", "ply", "off"];
+
+/// Whether `path` names a mesh file by its extension (case-insensitive).
+pub fn is_mesh_file(path: &Path) -> bool {
+    MESH_EXTENSIONS.contains(&extension(path).as_str())
+}
+
+/// The mesh extensions as a message lists them: ".obj, .gltf, .glb, .ply or .off".
+pub fn mesh_extensions_text() -> String {
+    let dotted: Vec<String> = MESH_EXTENSIONS.iter().map(|e| format!(".{e}")).collect();
+    let (last, rest) = dotted.split_last().expect("the list is not empty");
+    format!("{} or {last}", rest.join(", "))
+}
 
 /// Loads a mesh file as objects in the file's own coordinates (glTF node
 /// transforms applied). `default_material` is used where the file has none.
@@ -42,13 +56,10 @@ const MESH_EXTENSIONS: &str = ".obj, .gltf, .glb, .ply or .off";
 /// Objects are named after the file stem and, where the file names them, the
 /// mesh (`stem/name`).
 pub fn load_mesh_file(path: &Path, default_material: &Material) -> Result<Vec<Object>, SceneError> {
-    if !matches!(
-        extension(path).as_str(),
-        "obj" | "gltf" | "glb" | "ply" | "off"
-    ) {
+    if !is_mesh_file(path) {
         return Err(SceneError::invalid(
             path,
-            format!("not a mesh file (expected {MESH_EXTENSIONS})"),
+            format!("not a mesh file (expected {})", mesh_extensions_text()),
         ));
     }
     load_mesh_bytes(path, &read_file(path)?, default_material)
@@ -69,7 +80,7 @@ pub(crate) fn load_mesh_bytes(
         _ => {
             return Err(SceneError::invalid(
                 path,
-                format!("not a mesh file (expected {MESH_EXTENSIONS})"),
+                format!("not a mesh file (expected {})", mesh_extensions_text()),
             ));
         }
     };
