@@ -370,8 +370,11 @@ impl SsdoEffect {
     /// The uniforms a frame seen by `camera` gets (those of
     /// [`crate::Renderer::frame_uniforms`] that passes 3 to 6 read).
     pub fn frame_uniforms(&self, camera: &Camera) -> FrameUniforms {
+        let aspect = self.targets.width as f32 / self.targets.height as f32;
         FrameUniforms::new(&FrameInputs {
-            camera,
+            view_from_world: camera.view_matrix(),
+            clip_from_view: camera.projection(aspect),
+            clear_depth: crate::uniforms::CLEAR_DEPTH,
             width: self.targets.width,
             height: self.targets.height,
             settings: &self.settings,

@@ -263,8 +263,11 @@ impl Renderer {
             .map(|c| -view_matrix.transform_point3(c).z)
             .into_iter()
             .fold(camera.near, f32::max);
+        let aspect = self.targets.width as f32 / self.targets.height as f32;
         FrameUniforms::new(&FrameInputs {
-            camera,
+            view_from_world: view_matrix,
+            clip_from_view: camera.projection(aspect),
+            clear_depth: uniforms::CLEAR_DEPTH,
             width: self.targets.width,
             height: self.targets.height,
             settings: &self.settings,

@@ -2,7 +2,7 @@
 
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Vec3};
-use ssdo_scene::{Camera, IrradianceSh, PointLight};
+use ssdo_scene::{IrradianceSh, PointLight};
 
 use crate::settings::{Lookup, Method, Settings, View};
 
@@ -34,7 +34,18 @@ pub struct PointLightGpu {
 
 /// Everything a frame's uniforms are computed from.
 pub struct FrameInputs<'a> {
-    pub camera: &'a Camera,
+    /// World to view space: right-handed, the camera at the origin looking
+    /// down -Z, +Y up.
+    pub view_from_world: Mat4,
+    /// View to clip space: any perspective projection whose clip w is
+    /// -z_view (wgpu's [0, 1] depth range), standard or reversed Z, finite
+    /// or infinite far plane. The passes rebuild view z from a depth value d
+    /// as z = -B / (d + A) with A = `z_axis.z` and B = `w_axis.z` (glam's
+    /// columns), which holds for all of these: d = (A z + B) / -z.
+    pub clip_from_view: Mat4,
+    /// The depth value of pixels without geometry: 0 for reversed Z (what
+    /// the renderer uses, [`CLEAR_DEPTH`]), 1 for standard Z.
+    pub clear_depth: f32,
     pub width: u32,
     pub height: u32,
     pub settings: &'a Settings,
@@ -58,9 +69,8 @@ pub const CLEAR_DEPTH: f32 = 0.0;
 impl FrameUniforms {
     pub fn new(f: &FrameInputs) -> FrameUniforms {
         let s = f.settings;
-        let aspect = f.width as f32 / f.height as f32;
-        let view = f.camera.view_matrix();
-        let proj = f.camera.projection(aspect);
+        let view = f.view_from_world;
+        let proj = f.clip_from_view;
         let r = s.radius;
         let n = s.samples as f32;
         let mut sh = [[0.0; 4]; 9];
@@ -78,7 +88,7 @@ impl FrameUniforms {
                 1.0 / f.height as f32,
             ],
             proj: [proj.x_axis.x, proj.y_axis.y, proj.z_axis.x, proj.z_axis.y],
-            depth: [proj.z_axis.z, proj.w_axis.z, CLEAR_DEPTH, 0.0],
+            depth: [proj.z_axis.z, proj.w_axis.z, f.clear_depth, 0.0],
             ssdo: [r, s.bias * r, s.thickness * r, s.distance_clamp * r],
             ssdo2: [
                 r * r * s.bounce / n,
