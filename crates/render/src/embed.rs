@@ -18,7 +18,7 @@ use crate::frame::{self, AmbientBindings, AmbientViews, FrameError};
 use crate::recorder::{Recorder, Timing};
 use crate::settings::{Lookup, MAX_SAMPLES, Settings, View};
 use crate::shared::{self, FrameBindings};
-use crate::ssao::AmbientPasses;
+use crate::ssao::SsaoPasses;
 use crate::ssdo::SsdoPasses;
 use crate::targets::Target;
 use crate::uniforms::{FrameInputs, FrameUniforms};
@@ -162,7 +162,7 @@ impl EffectTargets {
 pub struct SsdoEffect {
     frame_layout: wgpu::BindGroupLayout,
     ssdo: SsdoPasses,
-    ambient: AmbientPasses,
+    ambient: SsaoPasses,
     blur: BlurPass,
     env: EnvironmentGpu,
     sample_map: SampleMap,
@@ -197,7 +197,7 @@ impl SsdoEffect {
             shared::frame_group(device, queue, &frame_layout, &env, settings.samples, &[]);
         Ok(SsdoEffect {
             ssdo: SsdoPasses::new(device, &frame_layout),
-            ambient: AmbientPasses::new(device, &frame_layout),
+            ambient: SsaoPasses::new(device, &frame_layout),
             blur: BlurPass::new(device, &frame_layout),
             env,
             sample_map,
@@ -394,10 +394,10 @@ impl SsdoEffect {
     /// Rows 3 to 6 of the pass table, as [`crate::Renderer`] records them.
     fn record(&self, rec: &mut Recorder, b: &AmbientBindings) {
         let (f, s, t) = (&self.frame.bind_group, &self.settings, &self.targets);
-        let rows = frame::AmbientRows {
+        let rows = frame::EstimatorRows {
             sample_map: &self.sample_map,
             ssdo: &self.ssdo,
-            ambient: &self.ambient,
+            ssao: &self.ambient,
             blur: &self.blur,
         };
         let out = frame::AmbientOutputs {

@@ -16,7 +16,7 @@ use crate::scene_gpu::{self, SceneGpu};
 use crate::settings::{Lookup, Method, Resolution, Settings, View};
 use crate::shared::{self, FrameBindings};
 use crate::sky::SkyPass;
-use crate::ssao::AmbientPasses;
+use crate::ssao::SsaoPasses;
 use crate::ssdo::{SsdoBindings, SsdoInputs, SsdoPasses};
 use crate::targets::{FrameTargets, half_size};
 use crate::uniforms::{self, FrameInputs, FrameUniforms};
@@ -63,7 +63,7 @@ pub struct Renderer {
     geometry: GeometryPass,
     lighting: LightingPass,
     ssdo: SsdoPasses,
-    ambient: AmbientPasses,
+    ssao_passes: SsaoPasses,
     blur: BlurPass,
     sky: SkyPass,
     composite: CompositePass,
@@ -107,19 +107,26 @@ impl Renderer {
         let targets = FrameTargets::new(device, width, height);
         let lighting = LightingPass::new(device, &frame_layout);
         let ssdo = SsdoPasses::new(device, &frame_layout);
-        let ambient = AmbientPasses::new(device, &frame_layout);
+        let ssao_passes = SsaoPasses::new(device, &frame_layout);
         let blur = BlurPass::new(device, &frame_layout);
         let sky = SkyPass::new(device, &frame_layout);
         let composite = CompositePass::new(device, &frame_layout, display_format);
         let binds = bind_passes(
-            device, &targets, &lighting, &ssdo, &ambient, &blur, &sky, &composite,
+            device,
+            &targets,
+            &lighting,
+            &ssdo,
+            &ssao_passes,
+            &blur,
+            &sky,
+            &composite,
         );
         Ok(Renderer {
             geometry: GeometryPass::new(device, &frame_layout, &material_layout),
             scene: SceneGpu::new(device, &gpu.queue, &material_layout, scene),
             lighting,
             ssdo,
-            ambient,
+            ssao_passes,
             blur,
             sky,
             composite,
@@ -202,7 +209,7 @@ impl Renderer {
             &self.targets,
             &self.lighting,
             &self.ssdo,
-            &self.ambient,
+            &self.ssao_passes,
             &self.blur,
             &self.sky,
             &self.composite,
@@ -242,11 +249,11 @@ impl Renderer {
         }
     }
 
-    fn ambient_rows(&self) -> AmbientRows<'_> {
-        AmbientRows {
+    fn estimator_rows(&self) -> EstimatorRows<'_> {
+        EstimatorRows {
             sample_map: &self.sample_map,
             ssdo: &self.ssdo,
-            ambient: &self.ambient,
+            ssao: &self.ssao_passes,
             blur: &self.blur,
         }
     }
@@ -302,7 +309,7 @@ impl Renderer {
         self.lighting.record(rec, f, &b.lighting, t);
         // 3-6 SSDO direct and indirect, each blurred (or their SSAO /
         // unoccluded replacement) → direct, indirect
-        self.ambient_rows().record(
+        self.estimator_rows().record(
             rec,
             f,
             &b.ambient,
@@ -332,7 +339,7 @@ fn bind_passes(
     t: &FrameTargets,
     lighting: &LightingPass,
     ssdo: &SsdoPasses,
-    ambient: &AmbientPasses,
+    ssao: &SsaoPasses,
     blur: &BlurPass,
     sky: &SkyPass,
     composite: &CompositePass,
@@ -341,7 +348,7 @@ fn bind_passes(
     let ambient = bind_ambient(
         device,
         ssdo,
-        ambient,
+        ssao,
         blur,
         &AmbientViews {
             depth: &g.depth.view,
@@ -385,7 +392,7 @@ pub(crate) struct AmbientViews<'a> {
 /// unoccluded replacement, and both blurs.
 pub(crate) struct AmbientBindings {
     pub ssdo: SsdoBindings,
-    pub ambient: wgpu::BindGroup,
+    pub ssao: wgpu::BindGroup,
     pub blur_direct: BlurBindings,
     pub blur_indirect: BlurBindings,
     pub blur_indirect_half: HalfBindings,
@@ -394,7 +401,7 @@ pub(crate) struct AmbientBindings {
 pub(crate) fn bind_ambient(
     device: &wgpu::Device,
     ssdo: &SsdoPasses,
-    ambient: &AmbientPasses,
+    ssao: &SsaoPasses,
     blur: &BlurPass,
     v: &AmbientViews,
 ) -> AmbientBindings {
@@ -413,7 +420,7 @@ pub(crate) fn bind_ambient(
                 direct: v.direct,
             },
         ),
-        ambient: ambient.bind(device, v.depth, v.normal),
+        ssao: ssao.bind(device, v.depth, v.normal),
         blur_direct: blur.bind(device, &geometry, v.direct_raw, v.blur_scratch, v.direct),
         blur_indirect: blur.bind(
             device,
@@ -426,11 +433,13 @@ pub(crate) fn bind_ambient(
     }
 }
 
-/// The passes of rows 3 to 6, the renderer's or the embedded effect's.
-pub(crate) struct AmbientRows<'a> {
+/// The passes of rows 3 to 6 of the pass table, the ambient estimators (SSDO
+/// direct and bounce, or SSAO / unoccluded light) and their blurs: the
+/// renderer's or the embedded effect's.
+pub(crate) struct EstimatorRows<'a> {
     pub sample_map: &'a SampleMap,
     pub ssdo: &'a SsdoPasses,
-    pub ambient: &'a AmbientPasses,
+    pub ssao: &'a SsaoPasses,
     pub blur: &'a BlurPass,
 }
 
@@ -442,7 +451,7 @@ pub(crate) struct AmbientOutputs<'a> {
     pub size: (u32, u32),
 }
 
-impl AmbientRows<'_> {
+impl EstimatorRows<'_> {
     /// Rows 3 to 6 of the pass table for the method in `s`; returns whether
     /// the bounce ran (otherwise `indirect` was not written).
     pub fn record(
@@ -493,15 +502,15 @@ impl AmbientRows<'_> {
             }
             Method::Ssao => {
                 // 3-6 replaced: SSAO × irradiance → direct-raw, blurred → direct
-                self.ambient.record_ssao(rec, f, &b.ambient, out.direct_raw);
+                self.ssao.record_ssao(rec, f, &b.ssao, out.direct_raw);
                 self.blur
                     .record(rec, "blur-ssao", f, &b.blur_direct, s.blur);
                 false
             }
             Method::None => {
                 // 3-6 replaced: unoccluded irradiance → direct-raw → direct
-                self.ambient
-                    .record_unoccluded(rec, f, &b.ambient, out.direct_raw);
+                self.ssao
+                    .record_unoccluded(rec, f, &b.ssao, out.direct_raw);
                 self.blur.record(rec, "modulate", f, &b.blur_direct, false);
                 false
             }

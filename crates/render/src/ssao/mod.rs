@@ -5,13 +5,15 @@
 use crate::recorder::Recorder;
 use crate::util::{self, HDR_FORMAT};
 
-pub struct AmbientPasses {
+/// The passes that replace SSDO's rows 3 to 6: the SSAO baseline and the
+/// unoccluded environment light of `--method none`.
+pub struct SsaoPasses {
     layout: wgpu::BindGroupLayout,
     ssao: wgpu::RenderPipeline,
     unoccluded: wgpu::RenderPipeline,
 }
 
-impl AmbientPasses {
+impl SsaoPasses {
     pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("ssao"),
@@ -29,7 +31,7 @@ impl AmbientPasses {
                 &[HDR_FORMAT],
             )
         };
-        AmbientPasses {
+        SsaoPasses {
             ssao: pipeline("main"),
             unoccluded: pipeline("unoccluded"),
             layout,
