@@ -382,7 +382,6 @@ impl SsdoEffect {
             // lighting and composite passes, which the effect does not run.
             view: View::Direct,
             irradiance: &self.env.irradiance,
-            lookup: self.lookup(),
             env_face_size: self.env.face_size,
             env_mip_levels: self.env.mip_levels,
             light_count: 0,

@@ -280,7 +280,6 @@ impl Renderer {
             settings: &self.settings,
             view,
             irradiance: &self.env.irradiance,
-            lookup: self.lookup(),
             env_face_size: self.env.face_size,
             env_mip_levels: self.env.mip_levels,
             light_count: self.lights.len() as u32,
@@ -509,8 +508,7 @@ impl EstimatorRows<'_> {
             }
             Method::None => {
                 // 3-6 replaced: unoccluded irradiance → direct-raw → direct
-                self.ssao
-                    .record_unoccluded(rec, f, &b.ssao, out.direct_raw);
+                self.ssao.record_unoccluded(rec, f, &b.ssao, out.direct_raw);
                 self.blur.record(rec, "modulate", f, &b.blur_direct, false);
                 false
             }

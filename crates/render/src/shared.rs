@@ -11,13 +11,15 @@ use crate::uniforms::{self, FrameUniforms, PointLightGpu};
 pub fn frame_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
     let all =
         wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE;
-    let storage = |binding| wgpu::BindGroupLayoutEntry {
+    // Each buffer's smallest size is its struct's (one element of a storage
+    // array), so a mismatch is caught at bind-group creation, not per draw.
+    let storage = |binding, element_size: usize| wgpu::BindGroupLayoutEntry {
         binding,
         visibility: all,
         ty: wgpu::BindingType::Buffer {
             ty: wgpu::BufferBindingType::Storage { read_only: true },
             has_dynamic_offset: false,
-            min_binding_size: None,
+            min_binding_size: wgpu::BufferSize::new(element_size as u64),
         },
         count: None,
     };
@@ -30,12 +32,14 @@ pub fn frame_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
                 ty: wgpu::BindingType::Buffer {
                     ty: wgpu::BufferBindingType::Uniform,
                     has_dynamic_offset: false,
-                    min_binding_size: None,
+                    min_binding_size: wgpu::BufferSize::new(
+                        std::mem::size_of::<FrameUniforms>() as u64
+                    ),
                 },
                 count: None,
             },
-            storage(1),
-            storage(2),
+            storage(1, std::mem::size_of::<glam::Vec4>()),
+            storage(2, std::mem::size_of::<PointLightGpu>()),
             wgpu::BindGroupLayoutEntry {
                 binding: 3,
                 visibility: all,

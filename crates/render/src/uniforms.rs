@@ -4,31 +4,87 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Vec3};
 use ssdo_scene::{IrradianceSh, PointLight};
 
-use crate::settings::{Lookup, Method, Settings, View};
+use crate::settings::{Method, Settings, View};
 
+/// `Frame` of shaders/common.wgsl, field for field (a test holds the two
+/// layouts together). Uniform layout rules: a `vec2` starts on 8 bytes, an
+/// array on 16 with a 16-byte element stride, so the SH arrays are `vec4`s
+/// (w unused) and `_pad` takes the struct to the arrays' boundary.
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub struct FrameUniforms {
+    /// World to view space (right-handed, the camera looks down -Z).
     pub view_from_world: [[f32; 4]; 4],
+    /// View to clip space: a perspective projection with clip w = -z_view.
     pub clip_from_view: [[f32; 4]; 4],
+    /// View to world space.
     pub world_from_view: [[f32; 4]; 4],
-    pub size: [f32; 4],
-    pub proj: [f32; 4],
-    pub depth: [f32; 4],
-    pub ssdo: [f32; 4],
-    pub ssdo2: [f32; 4],
-    pub blur: [f32; 4],
-    pub scale: [f32; 4],
-    pub counts: [u32; 4],
+    /// Width and height of the frame, pixels.
+    pub size: [f32; 2],
+    /// 1 / width, 1 / height.
+    pub inv_size: [f32; 2],
+    /// The projection's x and y scale: `clip_from_view` `x_axis.x`, `y_axis.y`.
+    pub proj_scale: [f32; 2],
+    /// The projection's x and y offset: `z_axis.x`, `z_axis.y`.
+    pub proj_offset: [f32; 2],
+    /// A of view z = -B / (depth + A): `clip_from_view.z_axis.z`.
+    pub depth_a: f32,
+    /// B of view z = -B / (depth + A): `clip_from_view.w_axis.z`.
+    pub depth_b: f32,
+    /// The depth value of pixels without geometry.
+    pub clear_depth: f32,
+    /// Sampling radius r, world units.
+    pub radius: f32,
+    /// Depth bias of the occlusion test, world units.
+    pub bias: f32,
+    /// Occluder thickness (the fade-out gap), world units.
+    pub thickness: f32,
+    /// Lower clamp of the bounce distance, world units.
+    pub distance_clamp: f32,
+    /// The bounce's patch-area term r² · bounce / N (A_s / π).
+    pub bounce_area: f32,
+    /// Cube level whose texel solid angle is one sample's 2π/N.
+    pub environment_lod: f32,
+    /// Blur depth tolerance, as a fraction of the view depth.
+    pub blur_depth: f32,
+    /// Blur normal threshold: the cosine below which a tap gets weight 0.
+    pub blur_normal: f32,
+    /// Multiplier of the environment's radiance.
+    pub environment_intensity: f32,
+    /// Multiplier of the point lights' intensities.
+    pub light_intensity: f32,
+    /// 2^exposure, applied before tonemapping.
+    pub exposure_scale: f32,
+    /// Farthest view depth of the scene (the depth view's black), > 0.
+    pub max_depth: f32,
+    /// Samples N per pixel.
+    pub samples: u32,
+    /// Point lights in the light buffer that are lit.
+    pub light_count: u32,
+    /// The view composite shows (`VIEW_*` in the shaders, [`View::ALL`] order).
+    pub shown_view: u32,
+    /// Full-resolution pixels per bounce sample along each axis (1 or 2).
+    pub bounce_stride: u32,
+    /// 1 when the bounce ran this frame and composite adds `indirect`, else 0.
+    pub indirect: u32,
+    /// 1 when composite encodes sRGB itself (the display target is not an
+    /// sRGB format), else 0.
+    pub encode_srgb: u32,
+    pub _pad: [u32; 3],
+    /// Order-2 SH irradiance of the environment (unscaled), rgb in xyz.
     pub sh: [[f32; 4]; 9],
-    pub flags: [u32; 4],
+    /// The environment's order-2 SH radiance as a quadratic polynomial in
+    /// the view-space direction ([`radiance_polynomial`]), rgb in xyz.
     pub radiance: [[f32; 4]; 10],
 }
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
+/// `PointLight` of shaders/common.wgsl.
 pub struct PointLightGpu {
+    /// View-space position, w = 1.
     pub position: [f32; 4],
+    /// Radiant intensity per channel (W/sr), w unused.
     pub intensity: [f32; 4],
 }
 
@@ -51,8 +107,6 @@ pub struct FrameInputs<'a> {
     pub settings: &'a Settings,
     pub view: View,
     pub irradiance: &'a IrradianceSh,
-    /// How occluded directions read the environment (resolved, never `Auto`).
-    pub lookup: Lookup,
     /// Face size of the environment cube's level 0.
     pub env_face_size: u32,
     pub env_mip_levels: u32,
@@ -81,45 +135,33 @@ impl FrameUniforms {
             view_from_world: view.to_cols_array_2d(),
             clip_from_view: proj.to_cols_array_2d(),
             world_from_view: view.inverse().to_cols_array_2d(),
-            size: [
-                f.width as f32,
-                f.height as f32,
-                1.0 / f.width as f32,
-                1.0 / f.height as f32,
-            ],
-            proj: [proj.x_axis.x, proj.y_axis.y, proj.z_axis.x, proj.z_axis.y],
-            depth: [proj.z_axis.z, proj.w_axis.z, f.clear_depth, 0.0],
-            ssdo: [r, s.bias * r, s.thickness * r, s.distance_clamp * r],
-            ssdo2: [
-                r * r * s.bounce / n,
-                environment_lod(f.env_face_size, f.env_mip_levels, s.samples),
-                if s.method == Method::Ssdo && s.indirect {
-                    1.0
-                } else {
-                    0.0
-                },
-                if f.manual_srgb { 1.0 } else { 0.0 },
-            ],
-            blur: [s.blur_depth, s.blur_normal, 0.0, 0.0],
-            scale: [
-                s.environment_intensity,
-                s.light_intensity,
-                2f32.powf(s.exposure),
-                f.max_depth.max(1e-6),
-            ],
-            counts: [
-                s.samples,
-                f.light_count,
-                f.view.index(),
-                method_index(s.method),
-            ],
+            size: [f.width as f32, f.height as f32],
+            inv_size: [1.0 / f.width as f32, 1.0 / f.height as f32],
+            proj_scale: [proj.x_axis.x, proj.y_axis.y],
+            proj_offset: [proj.z_axis.x, proj.z_axis.y],
+            depth_a: proj.z_axis.z,
+            depth_b: proj.w_axis.z,
+            clear_depth: f.clear_depth,
+            radius: r,
+            bias: s.bias * r,
+            thickness: s.thickness * r,
+            distance_clamp: s.distance_clamp * r,
+            bounce_area: r * r * s.bounce / n,
+            environment_lod: environment_lod(f.env_face_size, f.env_mip_levels, s.samples),
+            blur_depth: s.blur_depth,
+            blur_normal: s.blur_normal,
+            environment_intensity: s.environment_intensity,
+            light_intensity: s.light_intensity,
+            exposure_scale: 2f32.powf(s.exposure),
+            max_depth: f.max_depth.max(1e-6),
+            samples: s.samples,
+            light_count: f.light_count,
+            shown_view: f.view.index(),
+            bounce_stride: s.indirect_resolution.stride(),
+            indirect: (s.method == Method::Ssdo && s.indirect) as u32,
+            encode_srgb: f.manual_srgb as u32,
+            _pad: [0; 3],
             sh,
-            flags: [
-                f.lookup.shader_index(),
-                s.indirect_resolution.stride(),
-                0,
-                0,
-            ],
             radiance: radiance_polynomial(f.irradiance, view.inverse()),
         }
     }
@@ -174,14 +216,6 @@ pub fn radiance_polynomial(irradiance: &IrradianceSh, world_from_view: Mat4) -> 
     out
 }
 
-fn method_index(m: Method) -> u32 {
-    match m {
-        Method::Ssdo => 0,
-        Method::Ssao => 1,
-        Method::None => 2,
-    }
-}
-
 /// The cube level whose texel solid angle is about one sample's 2π/N.
 /// A level-0 texel of an s x s face spans about 4π / (6 s²); each level
 /// quadruples it, so lod = log2(s) + ½ log2(3 / N).
@@ -216,6 +250,29 @@ mod tests {
     use ssdo_scene::IrradianceSh;
 
     use super::*;
+    use crate::util::layout_test::{assert_same_layout, fields};
+
+    #[test]
+    fn frame_uniforms_match_the_wgsl_frame() {
+        // Every field but the padding, which WGSL leaves implicit.
+        let rust = fields!(FrameUniforms:
+            view_from_world, clip_from_view, world_from_view, size, inv_size,
+            proj_scale, proj_offset, depth_a, depth_b, clear_depth, radius, bias,
+            thickness, distance_clamp, bounce_area, environment_lod, blur_depth,
+            blur_normal, environment_intensity, light_intensity, exposure_scale,
+            max_depth, samples, light_count, shown_view, bounce_stride, indirect,
+            encode_srgb, sh, radiance,
+        );
+        let source = crate::util::shader_source(&[]);
+        assert_same_layout(&source, "Frame", rust, size_of::<FrameUniforms>());
+    }
+
+    #[test]
+    fn point_lights_match_the_wgsl_point_light() {
+        let rust = fields!(PointLightGpu: position, intensity);
+        let source = crate::util::shader_source(&[]);
+        assert_same_layout(&source, "PointLight", rust, size_of::<PointLightGpu>());
+    }
 
     #[test]
     fn the_view_space_polynomial_is_the_world_space_sh_radiance() {

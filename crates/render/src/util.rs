@@ -2,18 +2,59 @@
 //! full-screen pipelines and their draws.
 
 use crate::recorder::Recorder;
+use crate::settings::{Lookup, View};
 
 /// Format of the HDR intermediate targets: 16-bit floats carry 11 bits of
 /// mantissa (relative error below 5e-4) over the range of radiance a frame
 /// holds, at half the memory traffic of 32-bit floats.
 pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
-/// Compiles a pass's shader with shaders/common.wgsl prepended.
+/// shaders/common.wgsl: the frame uniforms and the maths every pass shares.
+pub const COMMON_WGSL: &str = include_str!("shaders/common.wgsl");
+
+/// shaders/occlusion.wgsl: the occluder search of the passes that sample.
+pub const OCCLUSION_WGSL: &str = include_str!("shaders/occlusion.wgsl");
+
+/// The shader constants that mirror Rust enums, generated so they are never
+/// written twice: `VIEW_*` (the composite's views, index in [`View::ALL`])
+/// and `LOOKUP_*` (the resolved lookups, [`Lookup::shader_index`]).
+pub fn shader_constants() -> String {
+    let mut out = String::from("// Generated from the Rust enums (util.rs shader_constants).\n");
+    let mut constant = |prefix: &str, name: &str, value: u32| {
+        let name = name.to_uppercase().replace('-', "_");
+        out.push_str(&format!("const {prefix}_{name}: u32 = {value}u;\n"));
+    };
+    for v in View::ALL {
+        constant("VIEW", v.name(), v.index());
+    }
+    for l in Lookup::ALL.into_iter().filter(|l| *l != Lookup::Auto) {
+        constant("LOOKUP", l.name(), l.shader_index());
+    }
+    out
+}
+
+/// A pass's whole shader source: the generated constants, common.wgsl, then
+/// `parts` in order (occlusion.wgsl before the pass that samples).
+pub fn shader_source(parts: &[&str]) -> String {
+    let mut text = shader_constants();
+    for part in [COMMON_WGSL].iter().chain(parts) {
+        text.push('\n');
+        text.push_str(part);
+    }
+    text
+}
+
+/// Compiles a pass's shader with the generated constants and
+/// shaders/common.wgsl prepended.
 pub fn shader(device: &wgpu::Device, label: &str, source: &str) -> wgpu::ShaderModule {
-    let text = format!("{}\n{}", include_str!("shaders/common.wgsl"), source);
+    shader_from(device, label, &[source])
+}
+
+/// Compiles the shader of [`shader_source`]`(parts)`.
+pub fn shader_from(device: &wgpu::Device, label: &str, parts: &[&str]) -> wgpu::ShaderModule {
     device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(label),
-        source: wgpu::ShaderSource::Wgsl(text.into()),
+        source: wgpu::ShaderSource::Wgsl(shader_source(parts).into()),
     })
 }
 
@@ -78,12 +119,47 @@ pub fn fullscreen_pipeline(
     pass_layout: &wgpu::BindGroupLayout,
     targets: &[wgpu::TextureFormat],
 ) -> wgpu::RenderPipeline {
+    let variant = Variant {
+        entry_point,
+        constants: &[],
+    };
+    fullscreen_variant(
+        device,
+        label,
+        module,
+        &variant,
+        frame_layout,
+        pass_layout,
+        targets,
+    )
+}
+
+/// A variant of a full-screen pass: its fragment entry point and the values
+/// of the pipeline-overridable constants (WGSL `override`) that select it.
+pub struct Variant<'a> {
+    pub entry_point: &'a str,
+    pub constants: &'a [(&'a str, f64)],
+}
+
+/// [`fullscreen_pipeline`] for one [`Variant`]: the constants are set at
+/// pipeline creation, so the shader compiler folds them and removes the
+/// branches they decide (a CPU rasteriser would otherwise run both sides).
+#[allow(clippy::too_many_arguments)]
+pub fn fullscreen_variant(
+    device: &wgpu::Device,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    variant: &Variant,
+    frame_layout: &wgpu::BindGroupLayout,
+    pass_layout: &wgpu::BindGroupLayout,
+    targets: &[wgpu::TextureFormat],
+) -> wgpu::RenderPipeline {
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some(label),
         bind_group_layouts: &[Some(frame_layout), Some(pass_layout)],
         ..Default::default()
     });
-    fullscreen_pipeline_with(device, label, module, entry_point, Some(&layout), targets)
+    create_fullscreen(device, label, module, variant, Some(&layout), targets)
 }
 
 /// [`fullscreen_pipeline`] with any pipeline layout (`None`: derived from
@@ -93,6 +169,21 @@ pub fn fullscreen_pipeline_with(
     label: &str,
     module: &wgpu::ShaderModule,
     entry_point: &str,
+    layout: Option<&wgpu::PipelineLayout>,
+    targets: &[wgpu::TextureFormat],
+) -> wgpu::RenderPipeline {
+    let variant = Variant {
+        entry_point,
+        constants: &[],
+    };
+    create_fullscreen(device, label, module, &variant, layout, targets)
+}
+
+fn create_fullscreen(
+    device: &wgpu::Device,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    variant: &Variant,
     layout: Option<&wgpu::PipelineLayout>,
     targets: &[wgpu::TextureFormat],
 ) -> wgpu::RenderPipeline {
@@ -112,8 +203,11 @@ pub fn fullscreen_pipeline_with(
         multisample: Default::default(),
         fragment: Some(wgpu::FragmentState {
             module,
-            entry_point: Some(entry_point),
-            compilation_options: Default::default(),
+            entry_point: Some(variant.entry_point),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: variant.constants,
+                ..Default::default()
+            },
             targets: &targets,
         }),
         multiview_mask: None,
@@ -169,4 +263,108 @@ pub fn draw_fullscreen_in(
         pass.set_bind_group(1, bind, &[]);
         pass.draw(0..3, 0..1);
     });
+}
+
+/// What the tests that hold a Rust struct to its WGSL twin share.
+#[cfg(test)]
+pub(crate) mod layout_test {
+    /// (name, offset) of each named field of a struct, in declaration order.
+    macro_rules! fields {
+        ($t:ty: $($f:ident),* $(,)?) => {
+            vec![$((stringify!($f), std::mem::offset_of!($t, $f))),*]
+        };
+    }
+    pub(crate) use fields;
+
+    /// The members (name, offset) and size of struct `name` in `source`, as
+    /// naga lays it out.
+    fn wgsl_layout(source: &str, name: &str) -> (Vec<(String, usize)>, usize) {
+        let module = wgpu::naga::front::wgsl::parse_str(source).expect("the source parses");
+        let (_, ty) = module
+            .types
+            .iter()
+            .find(|(_, t)| t.name.as_deref() == Some(name))
+            .unwrap_or_else(|| panic!("no struct {name} in the source"));
+        let wgpu::naga::TypeInner::Struct { members, span } = &ty.inner else {
+            panic!("{name} is not a struct");
+        };
+        let members = members
+            .iter()
+            .map(|m| (m.name.clone().unwrap_or_default(), m.offset as usize))
+            .collect();
+        (members, *span as usize)
+    }
+
+    /// The Rust fields (padding left out, as WGSL leaves it implicit) have
+    /// the WGSL members' names and offsets, and the sizes agree.
+    pub(crate) fn assert_same_layout(
+        source: &str,
+        name: &str,
+        rust: Vec<(&str, usize)>,
+        rust_size: usize,
+    ) {
+        let (wgsl, wgsl_size) = wgsl_layout(source, name);
+        let rust: Vec<(String, usize)> =
+            rust.into_iter().map(|(n, o)| (n.to_string(), o)).collect();
+        assert_eq!(
+            rust, wgsl,
+            "{name}: Rust fields vs WGSL members (name, offset)"
+        );
+        assert_eq!(rust_size, wgsl_size, "{name}: Rust size vs WGSL size");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_generated_constants_follow_the_rust_enums() {
+        let c = shader_constants();
+        assert!(c.contains("const VIEW_FINAL: u32 = 0u;\n"), "{c}");
+        assert!(c.contains("const VIEW_DIRECT_RAW: u32 = 6u;\n"), "{c}");
+        assert!(c.contains("const VIEW_SKY: u32 = 10u;\n"), "{c}");
+        assert!(c.contains("const LOOKUP_CUBE: u32 = 0u;\n"), "{c}");
+        assert!(c.contains("const LOOKUP_MAP: u32 = 1u;\n"), "{c}");
+        assert!(c.contains("const LOOKUP_SH: u32 = 2u;\n"), "{c}");
+        assert!(
+            !c.contains("AUTO"),
+            "auto is resolved before the shaders: {c}"
+        );
+        assert_eq!(c.matches("const VIEW_").count(), View::ALL.len());
+    }
+
+    /// Each pass's assembled source parses and validates (what the device
+    /// would refuse at pipeline creation).
+    #[test]
+    fn every_pass_shader_validates() {
+        use wgpu::naga;
+        let passes: [(&str, &[&str]); 8] = [
+            ("geometry", &[include_str!("gbuffer/gbuffer.wgsl")]),
+            ("lighting", &[include_str!("lighting/lighting.wgsl")]),
+            (
+                "ssdo direct",
+                &[OCCLUSION_WGSL, include_str!("ssdo/direct.wgsl")],
+            ),
+            (
+                "ssdo indirect",
+                &[OCCLUSION_WGSL, include_str!("ssdo/indirect.wgsl")],
+            ),
+            ("ssao", &[OCCLUSION_WGSL, include_str!("ssao/ssao.wgsl")]),
+            ("blur", &[include_str!("blur/blur.wgsl")]),
+            ("sky", &[include_str!("sky/sky.wgsl")]),
+            ("composite", &[include_str!("composite/composite.wgsl")]),
+        ];
+        for (name, parts) in passes {
+            let source = shader_source(parts);
+            let module = naga::front::wgsl::parse_str(&source)
+                .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(&source)));
+            naga::valid::Validator::new(
+                naga::valid::ValidationFlags::all(),
+                naga::valid::Capabilities::default(),
+            )
+            .validate(&module)
+            .unwrap_or_else(|e| panic!("{name}: {e:?}"));
+        }
+    }
 }

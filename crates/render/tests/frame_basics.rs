@@ -46,7 +46,7 @@ fn gbuffer_holds_the_normal_and_depth_of_a_plane_facing_the_camera() {
             f.normal[i]
         );
         // Depth reconstructs to the view distance 3 for every pixel.
-        let z = f.uniforms.depth[1] / (f.depth[i] + f.uniforms.depth[0]);
+        let z = f.uniforms.depth_b / (f.depth[i] + f.uniforms.depth_a);
         assert!((z - 3.0).abs() < 1e-4, "view depth {z}");
         // Albedo 0.6 = 153/255 exactly.
         assert!((f.albedo[i].truncate() - Vec3::splat(0.6)).length() < 1e-6);

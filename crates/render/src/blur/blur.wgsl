@@ -26,8 +26,8 @@ fn blur_along(t: vec2<i32>, axis: vec2<i32>, stride: i32) -> vec4<f32> {
     }
     let pos = view_position(sc, p, depth);
     let n = textureLoad(normal_tex, p, 0).xyz;
-    let plane_tolerance = frame.blur.x * -pos.z;
-    let normal_threshold = frame.blur.y;
+    let plane_tolerance = frame.blur_depth * -pos.z;
+    let normal_threshold = frame.blur_normal;
     let max_texel = sc.max_pixel / stride;
     var sum = textureLoad(input_tex, t, 0);
     var weight = 1.0;
@@ -62,17 +62,26 @@ fn geometry_weight(sc: Screen, pos: vec3<f32>, n: vec3<f32>, plane_tolerance: f3
     return vec2<f32>(w_depth * w_normal, plane_distance);
 }
 
-@fragment
-fn horizontal(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    return blur_along(vec2<i32>(frag.xy), vec2<i32>(1, 0), 1);
-}
+// One blur pass, its variant chosen by pipeline constants (compiled as
+// constants, so no variant pays for another's branches).
+// Along y (vertical) or x.
+override BLUR_VERTICAL: bool = false;
+// G-buffer pixels per input texel along each axis: 1, or 2 for a
+// half-resolution signal (drawn into the top-left quarter of a full-size
+// target, or into the half-size one).
+override BLUR_STRIDE: i32 = 1;
+// Multiply the albedo in (the last pass over a full-resolution signal).
+override BLUR_MODULATE: bool = false;
 
 @fragment
-fn vertical_modulate(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    let p = vec2<i32>(frag.xy);
-    let albedo = textureLoad(albedo_tex, p, 0).rgb;
-    let v = blur_along(p, vec2<i32>(0, 1), 1);
-    return vec4<f32>(v.rgb * albedo, v.a);
+fn blur(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    let t = vec2<i32>(frag.xy);
+    let axis = select(vec2<i32>(1, 0), vec2<i32>(0, 1), BLUR_VERTICAL);
+    let v = blur_along(t, axis, BLUR_STRIDE);
+    if BLUR_MODULATE {
+        return vec4<f32>(v.rgb * textureLoad(albedo_tex, t, 0).rgb, v.a);
+    }
+    return v;
 }
 
 // With the blur off: only the albedo is multiplied in.
@@ -82,19 +91,6 @@ fn modulate(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let albedo = textureLoad(albedo_tex, p, 0).rgb;
     let v = textureLoad(input_tex, p, 0);
     return vec4<f32>(v.rgb * albedo, v.a);
-}
-
-// Half resolution, horizontally (drawn into the top-left quarter of a
-// full-size target).
-@fragment
-fn horizontal_half(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    return blur_along(vec2<i32>(frag.xy), vec2<i32>(1, 0), 2);
-}
-
-// Half resolution, vertically, into the half-size target; no albedo yet.
-@fragment
-fn vertical_half(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    return blur_along(vec2<i32>(frag.xy), vec2<i32>(0, 1), 2);
 }
 
 // Half resolution back to every pixel, times the albedo. Pixel p lies at
@@ -115,8 +111,8 @@ fn upsample_modulate(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f3
     }
     let pos = view_position(sc, p, depth);
     let n = textureLoad(normal_tex, p, 0).xyz;
-    let plane_tolerance = frame.blur.x * -pos.z;
-    let normal_threshold = frame.blur.y;
+    let plane_tolerance = frame.blur_depth * -pos.z;
+    let normal_threshold = frame.blur_normal;
     let max_texel = sc.max_pixel / 2;
     let t0 = p / 2;
     let odd = p - t0 * 2;

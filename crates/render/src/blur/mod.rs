@@ -6,11 +6,17 @@ use crate::util::{self, HDR_FORMAT};
 
 pub struct BlurPass {
     layout: wgpu::BindGroupLayout,
+    /// Full resolution, along x.
     horizontal: wgpu::RenderPipeline,
+    /// Full resolution, along y, times the albedo.
     vertical_modulate: wgpu::RenderPipeline,
+    /// Only the albedo (blur off).
     modulate: wgpu::RenderPipeline,
+    /// Half resolution, along x.
     horizontal_half: wgpu::RenderPipeline,
+    /// Half resolution, along y, into the half-size target.
     vertical_half: wgpu::RenderPipeline,
+    /// Half resolution to every pixel, times the albedo.
     upsample_modulate: wgpu::RenderPipeline,
 }
 
@@ -50,24 +56,38 @@ impl BlurPass {
             ],
         });
         let module = util::shader(device, "blur", include_str!("blur.wgsl"));
-        let p = |entry| {
-            util::fullscreen_pipeline(
+        let pipeline = |entry_point, constants: &[(&str, f64)]| {
+            util::fullscreen_variant(
                 device,
                 "blur",
                 &module,
-                entry,
+                &util::Variant {
+                    entry_point,
+                    constants,
+                },
                 frame_layout,
                 &layout,
                 &[HDR_FORMAT],
             )
         };
+        // The separable blur's variants (blur.wgsl's pipeline constants).
+        let blur = |vertical: bool, stride: i32, modulate: bool| {
+            pipeline(
+                "blur",
+                &[
+                    ("BLUR_VERTICAL", vertical as u32 as f64),
+                    ("BLUR_STRIDE", stride as f64),
+                    ("BLUR_MODULATE", modulate as u32 as f64),
+                ],
+            )
+        };
         BlurPass {
-            horizontal: p("horizontal"),
-            vertical_modulate: p("vertical_modulate"),
-            modulate: p("modulate"),
-            horizontal_half: p("horizontal_half"),
-            vertical_half: p("vertical_half"),
-            upsample_modulate: p("upsample_modulate"),
+            horizontal: blur(false, 1, false),
+            vertical_modulate: blur(true, 1, true),
+            modulate: pipeline("modulate", &[]),
+            horizontal_half: blur(false, 2, false),
+            vertical_half: blur(true, 2, false),
+            upsample_modulate: pipeline("upsample_modulate", &[]),
             layout,
         }
     }

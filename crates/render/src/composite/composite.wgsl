@@ -12,21 +12,10 @@
 @group(1) @binding(8) var indirect_tex: texture_2d<f32>;
 @group(1) @binding(9) var sky_tex: texture_2d<f32>;
 
-// View indices, in the order of View::ALL.
-const VIEW_FINAL: u32 = 0u;
-const VIEW_ALBEDO: u32 = 1u;
-const VIEW_NORMAL: u32 = 2u;
-const VIEW_DEPTH: u32 = 3u;
-const VIEW_LIGHT: u32 = 4u;
-const VIEW_DIRECT: u32 = 5u;
-const VIEW_DIRECT_RAW: u32 = 6u;
-const VIEW_INDIRECT: u32 = 7u;
-const VIEW_INDIRECT_RAW: u32 = 8u;
-const VIEW_AMBIENT: u32 = 9u;
-const VIEW_SKY: u32 = 10u;
+// VIEW_* (the view indices) are generated from View::ALL (util.rs).
 
 fn indirect_enabled() -> bool {
-    return frame.ssdo2.z > 0.5;
+    return frame.indirect != 0u;
 }
 
 // The linear value of the chosen view at pixel p.
@@ -34,7 +23,7 @@ fn view_value(p: vec2<i32>) -> vec3<f32> {
     let sc = load_screen();
     let depth = textureLoad(depth_tex, p, 0);
     let geometry = has_geometry(sc, depth);
-    let view = frame.counts.z;
+    let view = frame.shown_view;
     if view == VIEW_SKY {
         return textureLoad(sky_tex, p, 0).rgb;
     }
@@ -62,7 +51,7 @@ fn view_value(p: vec2<i32>) -> vec3<f32> {
         case VIEW_INDIRECT_RAW: {
             if indirect_enabled() {
                 // At half resolution, the texel standing for p's 2 x 2 block.
-                return textureLoad(indirect_raw_tex, p / i32(frame.flags.y), 0).rgb * albedo;
+                return textureLoad(indirect_raw_tex, p / i32(frame.bounce_stride), 0).rgb * albedo;
             }
             return vec3<f32>(0.0);
         }
@@ -87,7 +76,7 @@ fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
 // Display colour in linear terms: the sRGB target (or the manual encode
 // below) turns it into sRGB bytes.
 fn display_value(p: vec2<i32>, v: vec3<f32>) -> vec3<f32> {
-    let view = frame.counts.z;
+    let view = frame.shown_view;
     var shown: vec3<f32>;
     if view == VIEW_ALBEDO {
         shown = clamp(v, vec3<f32>(0.0), vec3<f32>(1.0));
@@ -99,12 +88,12 @@ fn display_value(p: vec2<i32>, v: vec3<f32>) -> vec3<f32> {
         }
     } else if view == VIEW_DEPTH {
         // Near is white, the far end of the scene black.
-        let g = select(0.0, clamp(1.0 - v.x / frame.scale.w, 0.0, 1.0), v.x > 0.0);
+        let g = select(0.0, clamp(1.0 - v.x / frame.max_depth, 0.0, 1.0), v.x > 0.0);
         shown = srgb_to_linear(vec3<f32>(g));
     } else {
-        shown = tonemap(max(v, vec3<f32>(0.0)) * frame.scale.z);
+        shown = tonemap(max(v, vec3<f32>(0.0)) * frame.exposure_scale);
     }
-    if frame.ssdo2.w > 0.5 {
+    if frame.encode_srgb != 0u {
         return linear_to_srgb(shown);
     }
     return shown;

@@ -27,7 +27,7 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
         let v = normalize(-pos);
         // Energy-normalised Blinn-Phong lobe.
         let spec_norm = albedo.a * (shininess + 8.0) / (8.0 * PI);
-        for (var i = 0u; i < frame.counts.y; i++) {
+        for (var i = 0u; i < frame.light_count; i++) {
             let to_light = lights[i].position.xyz - pos;
             let d2 = max(dot(to_light, to_light), 1e-8);
             let l = to_light * inverseSqrt(d2);
@@ -35,7 +35,7 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
             if n_dot_l <= 0.0 {
                 continue;
             }
-            let irradiance = lights[i].intensity.rgb * frame.scale.y * (n_dot_l / d2);
+            let irradiance = lights[i].intensity.rgb * frame.light_intensity * (n_dot_l / d2);
             let h = normalize(l + v);
             diffuse += albedo.rgb / PI * irradiance;
             specular += spec_norm * pow(max(dot(n, h), 0.0), shininess) * irradiance;

@@ -2,39 +2,71 @@
 // of view-space reconstruction and projection. Prepended to each pass's
 // shader source.
 
+// The frame uniforms (uniforms.rs FrameUniforms, field for field). Lengths
+// are world units; flags are u32, 0 or 1.
 struct Frame {
+    // world to view space (right-handed, the camera looks down -Z)
     view_from_world: mat4x4<f32>,
+    // view to clip space: a perspective projection with clip w = -z_view
     clip_from_view: mat4x4<f32>,
+    // view to world space
     world_from_view: mat4x4<f32>,
-    // width, height, 1 / width, 1 / height
-    size: vec4<f32>,
-    // P00, P11, P20, P21 of clip_from_view (column, row): projection scale and offset
-    proj: vec4<f32>,
-    // A, B with view z = -B / (depth + A); the depth value of empty pixels; unused
-    depth: vec4<f32>,
-    // radius r, bias, thickness, distance clamp (all world units)
-    ssdo: vec4<f32>,
-    // bounce area term r² · bounce / N, environment LOD for one sample's solid angle, unused, unused
-    ssdo2: vec4<f32>,
-    // blur depth tolerance, blur normal cosine threshold, unused, unused
-    blur: vec4<f32>,
-    // environment intensity, light intensity, exposure multiplier, max depth for display
-    scale: vec4<f32>,
-    // samples N, point lights, view index, method (0 ssdo, 1 ssao, 2 none)
-    counts: vec4<u32>,
-    // order-2 SH irradiance of the environment (unscaled), xyz used
+    // width and height of the frame in pixels, and their inverses
+    size: vec2<f32>,
+    inv_size: vec2<f32>,
+    // the projection's x and y scale (clip_from_view[0].x, [1].y) and
+    // offset ([2].x, [2].y)
+    proj_scale: vec2<f32>,
+    proj_offset: vec2<f32>,
+    // A and B of view z = -B / (depth + A): clip_from_view[2].z, [3].z
+    depth_a: f32,
+    depth_b: f32,
+    // the depth value of pixels without geometry
+    clear_depth: f32,
+    // sampling radius r
+    radius: f32,
+    // depth bias of the occlusion test
+    bias: f32,
+    // occluder thickness: the gap at which an occluder starts to fade out
+    thickness: f32,
+    // lower clamp of the bounce's sender distance
+    distance_clamp: f32,
+    // the bounce's patch-area term r² · bounce / N
+    bounce_area: f32,
+    // cube level whose texel solid angle is one sample's 2π/N
+    environment_lod: f32,
+    // blur depth tolerance (fraction of the view depth) and normal cosine
+    // threshold
+    blur_depth: f32,
+    blur_normal: f32,
+    // multipliers of the environment and the point lights
+    environment_intensity: f32,
+    light_intensity: f32,
+    // 2^exposure, applied before tonemapping
+    exposure_scale: f32,
+    // farthest view depth of the scene, for the depth view
+    max_depth: f32,
+    // samples N per pixel
+    samples: u32,
+    // lit point lights in `lights`
+    light_count: u32,
+    // the view composite shows (VIEW_*)
+    shown_view: u32,
+    // full-resolution pixels per bounce sample along each axis (1 or 2)
+    bounce_stride: u32,
+    // the bounce ran: composite adds `indirect`
+    indirect: u32,
+    // the display target is not sRGB: composite encodes it
+    encode_srgb: u32,
+    // order-2 SH irradiance of the environment (unscaled), rgb in xyz
     sh: array<vec4<f32>, 9>,
-    // how occluded directions read the environment: 0 cube, 1 sample map,
-    // 2 SH polynomial; pixels per bounce sample along each axis (1 full
-    // resolution, 2 half); unused x2
-    flags: vec4<u32>,
     // the environment's order-2 SH radiance as a quadratic polynomial in the
-    // view-space direction (uniforms.rs radiance_polynomial), rgb used
+    // view-space direction (uniforms.rs radiance_polynomial), rgb in xyz
     radiance: array<vec4<f32>, 10>,
 };
 
 struct PointLight {
-    // view-space position, w unused
+    // view-space position, w = 1
     position: vec4<f32>,
     // radiant intensity per channel, w unused
     intensity: vec4<f32>,
@@ -64,52 +96,59 @@ fn fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
     return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
 }
 
-// The frame constants of reconstruction and projection, read from the
-// uniform block once per pixel and passed by value: on CPU rasterisers a
-// uniform read inside a per-sample loop is a bounds-checked load per sample.
+// A camera's screen: the constants of reconstruction and projection, read
+// from the uniform block once per pixel and passed by value: on CPU
+// rasterisers a uniform read inside a per-sample loop is a bounds-checked
+// load per sample.
 struct Screen {
-    // width, height, 1 / width, 1 / height
-    size: vec4<f32>,
-    // P00, P11, P20, P21
-    proj: vec4<f32>,
-    // A, B of view z = -B / (depth + A), depth of empty pixels
-    depth: vec3<f32>,
+    size: vec2<f32>,
+    inv_size: vec2<f32>,
+    proj_scale: vec2<f32>,
+    proj_offset: vec2<f32>,
+    depth_a: f32,
+    depth_b: f32,
+    clear_depth: f32,
     max_pixel: vec2<i32>,
 };
 
+// The main camera's screen.
 fn load_screen() -> Screen {
-    return Screen(frame.size, frame.proj, frame.depth.xyz, vec2<i32>(frame.size.xy) - 1);
+    return Screen(
+        frame.size,
+        frame.inv_size,
+        frame.proj_scale,
+        frame.proj_offset,
+        frame.depth_a,
+        frame.depth_b,
+        frame.clear_depth,
+        vec2<i32>(frame.size) - 1,
+    );
 }
 
 fn has_geometry(sc: Screen, depth: f32) -> bool {
-    return depth != sc.depth.z;
+    return depth != sc.clear_depth;
 }
 
 // View-space z (negative in front of the camera) from a depth-buffer value.
 fn view_z_from_depth(sc: Screen, depth: f32) -> f32 {
-    return -sc.depth.y / (depth + sc.depth.x);
+    return -sc.depth_b / (depth + sc.depth_a);
 }
 
 // View-space position of the surface seen at the centre of pixel `p`.
 fn view_position(sc: Screen, p: vec2<i32>, depth: f32) -> vec3<f32> {
     let z = view_z_from_depth(sc, depth);
     let ndc = vec2<f32>(
-        (f32(p.x) + 0.5) * sc.size.z * 2.0 - 1.0,
-        1.0 - (f32(p.y) + 0.5) * sc.size.w * 2.0,
+        (f32(p.x) + 0.5) * sc.inv_size.x * 2.0 - 1.0,
+        1.0 - (f32(p.y) + 0.5) * sc.inv_size.y * 2.0,
     );
-    let x = (ndc.x * -z - sc.proj.z * z) / sc.proj.x;
-    let y = (ndc.y * -z - sc.proj.w * z) / sc.proj.y;
-    return vec3<f32>(x, y, z);
+    let xy = (ndc * -z - sc.proj_offset * z) / sc.proj_scale;
+    return vec3<f32>(xy, z);
 }
 
 // The pixel holding a view-space point in front of the camera (origin
 // top-left), or (-1, -1) when it projects off screen.
 fn project_to_pixel(sc: Screen, s: vec3<f32>) -> vec2<i32> {
-    let w = -s.z;
-    let ndc = vec2<f32>(
-        (sc.proj.x * s.x + sc.proj.z * s.z) / w,
-        (sc.proj.y * s.y + sc.proj.w * s.z) / w,
-    );
+    let ndc = (sc.proj_scale * s.xy + sc.proj_offset * s.z) / -s.z;
     let q = vec2<i32>(floor(vec2<f32>((ndc.x * 0.5 + 0.5) * sc.size.x, (0.5 - ndc.y * 0.5) * sc.size.y)));
     if any(q < vec2<i32>(0)) || any(q > sc.max_pixel) {
         return vec2<i32>(-1);
@@ -159,11 +198,14 @@ struct SampleEnvironment {
     lookup: u32,
 };
 
-const LOOKUP_MAP: u32 = 1u;
+// How occluded directions read the environment (LOOKUP_*, never auto): a
+// pipeline constant, so each pipeline compiles only its own lookup (CPU
+// rasterisers run both sides of a uniform branch under a mask).
+override LOOKUP: u32 = LOOKUP_CUBE;
 
 fn load_sample_environment() -> SampleEnvironment {
     let m = frame.world_from_view;
-    return SampleEnvironment(mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz), frame.ssdo2.y, frame.flags.x);
+    return SampleEnvironment(mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz), frame.environment_lod, LOOKUP);
 }
 
 // Radiance (unscaled) towards view-space `d` at the prefilter of one
@@ -219,34 +261,4 @@ fn irradiance(n_view: vec3<f32>) -> vec3<f32> {
     e += frame.sh[7].xyz * (1.092548 * n.x * n.z);
     e += frame.sh[8].xyz * (0.546274 * (n.x * n.x - n.y * n.y));
     return max(e, vec3<f32>(0.0));
-}
-
-// The occlusion rule's constants, read once per pixel like Screen.
-struct Occlusion {
-    bias: f32,
-    inv_bias: f32,
-    inv_thickness: f32,
-};
-
-fn load_occlusion() -> Occlusion {
-    return Occlusion(frame.ssdo.y, 1.0 / max(frame.ssdo.y, 1e-20), 1.0 / frame.ssdo.z);
-}
-
-// Occlusion weight of sample S for the receiver at P (normal n), given the
-// surface point Q seen at S's pixel (all view space). S occludes when it lies
-// behind Q (gap along the view axis) and Q rises above P's tangent plane;
-// both tests ramp in linearly over one bias length beyond the bias, so tiny
-// depth or normal differences never flip a sample. The tangent-plane test
-// keeps a flat surface from occluding itself at grazing angles, where the
-// depth at a pixel's centre can lie far in front of a sample projected near
-// the pixel's edge. A surface far in front of S is a separate foreground
-// object, not an occluder (no halos): the weight fades linearly from 1 at a
-// gap of `thickness` to 0 at twice that.
-fn occlusion_weight(o: Occlusion, p: vec3<f32>, n: vec3<f32>, s: vec3<f32>, q: vec3<f32>) -> f32 {
-    let gap = q.z - s.z;
-    let height = dot(n, q - p);
-    let behind = clamp((gap - o.bias) * o.inv_bias, 0.0, 1.0);
-    let above = clamp((height - o.bias) * o.inv_bias, 0.0, 1.0);
-    let fade_out = clamp(2.0 - gap * o.inv_thickness, 0.0, 1.0);
-    return behind * above * fade_out;
 }

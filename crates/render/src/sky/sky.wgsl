@@ -9,8 +9,8 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let sc = load_screen();
     if !has_geometry(sc, textureLoad(depth_tex, p, 0)) {
         // The view ray through the pixel centre, at view depth 1.
-        let dir = normalize(view_position(sc, p, sc.depth.y - sc.depth.x));
-        sky = environment(dir, 0.0) * frame.scale.x;
+        let dir = normalize(view_position(sc, p, sc.depth_b - sc.depth_a));
+        sky = environment(dir, 0.0) * frame.environment_intensity;
     }
     return vec4<f32>(sky, 1.0);
 }

@@ -19,7 +19,11 @@ impl SsaoPasses {
             label: Some("ssao"),
             entries: &[util::depth_texture(0), util::float_texture(1)],
         });
-        let module = util::shader(device, "ssao", include_str!("ssao.wgsl"));
+        let module = util::shader_from(
+            device,
+            "ssao",
+            &[util::OCCLUSION_WGSL, include_str!("ssao.wgsl")],
+        );
         let pipeline = |entry| {
             util::fullscreen_pipeline(
                 device,

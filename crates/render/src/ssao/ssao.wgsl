@@ -6,7 +6,7 @@
 //
 // Written without ρ (the blur multiplies it in).
 
-@group(1) @binding(0) var depth_tex: texture_depth_2d;
+// Group 1: binding 0 the depth (occlusion.wgsl), 1 the normals.
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
 
 @fragment
@@ -20,29 +20,19 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let pos = view_position(sc, p, depth);
     let n = textureLoad(normal_tex, p, 0).xyz;
     let basis = tangent_frame(n);
-    let n_samples = frame.counts.x;
+    let n_samples = frame.samples;
     let first = sample_set(p) * n_samples;
-    let radius = frame.ssdo.x;
+    let radius = frame.radius;
+    let view = camera_view(sc);
     let occ = load_occlusion();
 
     var occluded = 0.0;
     for (var i = 0u; i < n_samples; i++) {
         let smp = sample_sets[first + i];
-        let s = pos + (basis * smp.xyz) * (smp.w * radius);
-        if s.z >= 0.0 {
-            continue;
-        }
-        let qi = project_to_pixel(sc, s);
-        if qi.x < 0 {
-            continue;
-        }
-        let q_depth = textureLoad(depth_tex, qi, 0);
-        if has_geometry(sc, q_depth) {
-            occluded += occlusion_weight(occ, pos, n, s, view_position(sc, qi, q_depth));
-        }
+        occluded += find_occluder(view, occ, pos, n, basis * smp.xyz, smp.w * radius).weight;
     }
     let a = 1.0 - occluded / f32(n_samples);
-    let ambient = a * irradiance(n) * (frame.scale.x / PI);
+    let ambient = a * irradiance(n) * (frame.environment_intensity / PI);
     return vec4<f32>(ambient, a);
 }
 
@@ -52,7 +42,7 @@ fn unoccluded(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(frag.xy);
     var ambient = vec3<f32>(0.0);
     if has_geometry(load_screen(), textureLoad(depth_tex, p, 0)) {
-        ambient = irradiance(textureLoad(normal_tex, p, 0).xyz) * (frame.scale.x / PI);
+        ambient = irradiance(textureLoad(normal_tex, p, 0).xyz) * (frame.environment_intensity / PI);
     }
     return vec4<f32>(ambient, 1.0);
 }

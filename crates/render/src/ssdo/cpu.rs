@@ -1,5 +1,6 @@
 //! A CPU port of the SSDO direct and indirect estimators, line for line the
-//! maths of direct.wgsl and indirect.wgsl, run on a read-back G-buffer with
+//! maths of direct.wgsl, indirect.wgsl and the occluder search they share
+//! (occlusion.wgsl), run on a read-back G-buffer with
 //! the same frame uniforms and sample sets. The tests hold the shaders to it;
 //! it is also the readable reference for embedding the method elsewhere.
 
@@ -20,47 +21,59 @@ pub struct CpuGBuffer {
 }
 
 /// The frame constants the estimators use, from the same uniforms the GPU
-/// gets.
+/// gets, and the G-buffer the occluder search reads (view 0's depth).
 struct Frame<'a> {
     u: &'a FrameUniforms,
+    g: &'a CpuGBuffer,
     samples: &'a [Vec4],
 }
 
+/// What `find_occluder` in occlusion.wgsl finds along one sample direction.
+struct Occluder {
+    weight: f32,
+    /// The occluding pixel of view 0 (where `weight` > 0).
+    pixel: IVec2,
+    /// Its surface point Q, view space.
+    point: Vec3,
+}
+
+const NO_OCCLUDER: Occluder = Occluder {
+    weight: 0.0,
+    pixel: IVec2::splat(-1),
+    point: Vec3::ZERO,
+};
+
 impl Frame<'_> {
     fn has_geometry(&self, d: f32) -> bool {
-        d != self.u.depth[2]
+        d != self.u.clear_depth
     }
     fn view_z(&self, d: f32) -> f32 {
-        -self.u.depth[1] / (d + self.u.depth[0])
+        -self.u.depth_b / (d + self.u.depth_a)
     }
     fn view_position(&self, p: IVec2, d: f32) -> Vec3 {
         let z = self.view_z(d);
-        let s = self.u.size;
+        let inv = Vec2::from(self.u.inv_size);
         let ndc = Vec2::new(
-            (p.x as f32 + 0.5) * s[2] * 2.0 - 1.0,
-            1.0 - (p.y as f32 + 0.5) * s[3] * 2.0,
+            (p.x as f32 + 0.5) * inv.x * 2.0 - 1.0,
+            1.0 - (p.y as f32 + 0.5) * inv.y * 2.0,
         );
-        let pr = self.u.proj;
-        Vec3::new(
-            (ndc.x * -z - pr[2] * z) / pr[0],
-            (ndc.y * -z - pr[3] * z) / pr[1],
-            z,
-        )
+        let xy = (ndc * -z - Vec2::from(self.u.proj_offset) * z) / Vec2::from(self.u.proj_scale);
+        xy.extend(z)
     }
-    fn project_to_pixel(&self, s: Vec3) -> Vec2 {
-        let w = -s.z;
-        let pr = self.u.proj;
-        let ndc = Vec2::new(
-            (pr[0] * s.x + pr[2] * s.z) / w,
-            (pr[1] * s.y + pr[3] * s.z) / w,
-        );
-        Vec2::new(
-            (ndc.x * 0.5 + 0.5) * self.u.size[0],
-            (0.5 - ndc.y * 0.5) * self.u.size[1],
-        )
+    /// The pixel holding `s`, or None off screen.
+    fn project_to_pixel(&self, s: Vec3) -> Option<IVec2> {
+        let ndc = (Vec2::from(self.u.proj_scale) * s.truncate()
+            + Vec2::from(self.u.proj_offset) * s.z)
+            / -s.z;
+        let size = Vec2::from(self.u.size);
+        let q = Vec2::new((ndc.x * 0.5 + 0.5) * size.x, (0.5 - ndc.y * 0.5) * size.y)
+            .floor()
+            .as_ivec2();
+        let max_pixel = IVec2::new(self.g.width as i32 - 1, self.g.height as i32 - 1);
+        (q.cmpge(IVec2::ZERO).all() && q.cmple(max_pixel).all()).then_some(q)
     }
     fn occlusion_weight(&self, p: Vec3, n: Vec3, s: Vec3, q: Vec3) -> f32 {
-        let (bias, thickness) = (self.u.ssdo[1], self.u.ssdo[2]);
+        let (bias, thickness) = (self.u.bias, self.u.thickness);
         let inv_bias = 1.0 / bias.max(1e-20);
         let gap = q.z - s.z;
         let height = n.dot(q - p);
@@ -69,11 +82,32 @@ impl Frame<'_> {
         let fade_out = (2.0 - gap / thickness).clamp(0.0, 1.0);
         behind * above * fade_out
     }
+    /// `find_occluder` of occlusion.wgsl: the sample p + dir · reach of the
+    /// receiver at p (normal n), tested against the depth seen at its pixel.
+    fn find_occluder(&self, p: Vec3, n: Vec3, dir: Vec3, reach: f32) -> Occluder {
+        let s = p + dir * reach;
+        if s.z >= 0.0 {
+            return NO_OCCLUDER;
+        }
+        let Some(pixel) = self.project_to_pixel(s) else {
+            return NO_OCCLUDER;
+        };
+        let depth = self.g.depth[index(self.g, pixel)];
+        if !self.has_geometry(depth) {
+            return NO_OCCLUDER;
+        }
+        let point = self.view_position(pixel, depth);
+        Occluder {
+            weight: self.occlusion_weight(p, n, s, point),
+            pixel,
+            point,
+        }
+    }
     fn set(&self, p: IVec2) -> usize {
         ((p.x & 3) + 4 * (p.y & 3)) as usize
     }
     fn n(&self) -> usize {
-        self.u.counts[0] as usize
+        self.u.samples as usize
     }
 }
 
@@ -151,8 +185,7 @@ pub fn direct_raw(
     samples: &[Vec4],
     environment: impl Fn(Vec3) -> Vec3,
 ) -> Vec<Vec3> {
-    let f = Frame { u, samples };
-    let max_pixel = IVec2::new(g.width as i32 - 1, g.height as i32 - 1);
+    let f = Frame { u, g, samples };
     pixels(g)
         .map(|p| {
             let i = index(g, p);
@@ -167,26 +200,14 @@ pub fn direct_raw(
             let mut taken = Vec3::ZERO;
             for smp in &f.samples[first..first + f.n()] {
                 let dir = basis * smp.truncate();
-                let s = pos + dir * (smp.w * u.ssdo[0]);
-                if s.z >= 0.0 {
-                    continue;
-                }
-                let qi = f.project_to_pixel(s).floor().as_ivec2();
-                if qi.cmplt(IVec2::ZERO).any() || qi.cmpgt(max_pixel).any() {
-                    continue;
-                }
-                let q_depth = g.depth[index(g, qi)];
-                if !f.has_geometry(q_depth) {
-                    continue;
-                }
-                let occlusion = f.occlusion_weight(pos, n, s, f.view_position(qi, q_depth));
-                if occlusion > 0.0 {
-                    taken += environment(dir) * occlusion;
+                let occluder = f.find_occluder(pos, n, dir, smp.w * u.radius);
+                if occluder.weight > 0.0 {
+                    taken += environment(dir) * occluder.weight;
                 }
             }
             let taken = taken.max(Vec3::ZERO);
             (irradiance(u, n) / std::f32::consts::PI - taken / f.n() as f32).max(Vec3::ZERO)
-                * u.scale[0]
+                * u.environment_intensity
         })
         .collect()
 }
@@ -196,9 +217,8 @@ pub fn direct_raw(
 /// uniforms) texel t of the top-left quarter is pixel 2t's bounce, with t's
 /// sample set, and the rest is 0.
 pub fn indirect_raw(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<Vec3> {
-    let f = Frame { u, samples };
-    let max_pixel = IVec2::new(g.width as i32 - 1, g.height as i32 - 1);
-    let stride = u.flags[1] as i32;
+    let f = Frame { u, g, samples };
+    let stride = u.bounce_stride as i32;
     let area = (IVec2::new(g.width as i32, g.height as i32) + stride - 1) / stride;
     pixels(g)
         .map(|t| {
@@ -217,34 +237,21 @@ pub fn indirect_raw(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
             let first = f.set(t) * f.n();
             let mut sum = Vec3::ZERO;
             for smp in &f.samples[first..first + f.n()] {
-                let s = pos + (basis * smp.truncate()) * (smp.w * u.ssdo[0]);
-                if s.z >= 0.0 {
+                let occluder = f.find_occluder(pos, n, basis * smp.truncate(), smp.w * u.radius);
+                if occluder.weight <= 0.0 {
                     continue;
                 }
-                let qi = f.project_to_pixel(s).floor().as_ivec2();
-                if qi.cmplt(IVec2::ZERO).any() || qi.cmpgt(max_pixel).any() {
-                    continue;
-                }
-                let qidx = index(g, qi);
-                let q_depth = g.depth[qidx];
-                if !f.has_geometry(q_depth) {
-                    continue;
-                }
-                let q = f.view_position(qi, q_depth);
-                let occlusion = f.occlusion_weight(pos, n, s, q);
-                if occlusion <= 0.0 {
-                    continue;
-                }
-                let to_receiver = pos - q;
+                let qidx = index(g, occluder.pixel);
+                let to_receiver = pos - occluder.point;
                 let dist = to_receiver.length();
                 let w = to_receiver / dist.max(1e-20);
                 let cos_s = g.normal[qidx].dot(w).max(0.0);
                 let cos_r = n.dot(-w).max(0.0);
-                let d = dist.max(u.ssdo[3]);
+                let d = dist.max(u.distance_clamp);
                 let l_s = g.light_diffuse[qidx] + g.direct[qidx];
-                sum += l_s * (occlusion * cos_s * cos_r / (d * d));
+                sum += l_s * (occluder.weight * cos_s * cos_r / (d * d));
             }
-            sum * u.ssdo2[0]
+            sum * u.bounce_area
         })
         .collect()
 }

@@ -4,7 +4,7 @@
 //
 // Sample S_i = P + λ_i ω_i is projected to the screen; it is occluded when it
 // lies behind the surface seen there, which rises above P's tangent plane
-// (occlusion_weight in common.wgsl). L_in comes from the prefiltered cube
+// (find_occluder in occlusion.wgsl). L_in comes from the prefiltered cube
 // level whose texel solid angle matches one sample's 2π/N (sample_radiance).
 //
 // The sum is evaluated as the unoccluded light minus what the occluders
@@ -23,24 +23,14 @@
 // without the receiver's albedo ρ: the blur multiplies it in after
 // filtering, so texture detail is not blurred.
 
-@group(1) @binding(0) var depth_tex: texture_depth_2d;
+// Group 1: binding 0 the depth (occlusion.wgsl), 1 the normals.
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
 
-// `lookup = cube | map`: an environment read per occluded sample.
+// The lookup is the pipeline constant LOOKUP (common.wgsl): with
+// LOOKUP_SH the environment read per occluded sample compiles away, and
+// with the others the moments do.
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    return direct_light(frag, false);
-}
-
-// `lookup = sh`: moments only. A separate entry point, not a uniform branch:
-// CPU rasterisers run both sides of a branch under a mask, so the per-sample
-// read would still be paid.
-@fragment
-fn main_sh(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    return direct_light(frag, true);
-}
-
-fn direct_light(frag: vec4<f32>, sh_lookup: bool) -> vec4<f32> {
     let p = vec2<i32>(frag.xy);
     let sc = load_screen();
     let depth = textureLoad(depth_tex, p, 0);
@@ -50,9 +40,10 @@ fn direct_light(frag: vec4<f32>, sh_lookup: bool) -> vec4<f32> {
     let pos = view_position(sc, p, depth);
     let n = textureLoad(normal_tex, p, 0).xyz;
     let basis = tangent_frame(n);
-    let n_samples = frame.counts.x;
+    let n_samples = frame.samples;
     let first = sample_set(p) * n_samples;
-    let radius = frame.ssdo.x;
+    let radius = frame.radius;
+    let view = camera_view(sc);
     let occ = load_occlusion();
     let env = load_sample_environment();
 
@@ -61,29 +52,17 @@ fn direct_light(frag: vec4<f32>, sh_lookup: bool) -> vec4<f32> {
     for (var i = 0u; i < n_samples; i++) {
         let smp = sample_sets[first + i];
         let dir = basis * smp.xyz;
-        let s = pos + dir * (smp.w * radius);
-        if s.z >= 0.0 {
-            continue;
-        }
-        let qi = project_to_pixel(sc, s);
-        if qi.x < 0 {
-            continue;
-        }
-        let q_depth = textureLoad(depth_tex, qi, 0);
-        if !has_geometry(sc, q_depth) {
-            continue;
-        }
-        let occlusion = occlusion_weight(occ, pos, n, s, view_position(sc, qi, q_depth));
-        if sh_lookup {
-            add_moments(&moments, dir, occlusion);
-        } else if occlusion > 0.0 {
-            taken += sample_radiance(env, dir) * occlusion;
+        let occluder = find_occluder(view, occ, pos, n, dir, smp.w * radius);
+        if LOOKUP == LOOKUP_SH {
+            add_moments(&moments, dir, occluder.weight);
+        } else if occluder.weight > 0.0 {
+            taken += sample_radiance(env, dir) * occluder.weight;
         }
     }
-    if sh_lookup {
+    if LOOKUP == LOOKUP_SH {
         taken = sh_radiance_sum(moments);
     }
     taken = max(taken, vec3<f32>(0.0));
-    let l_dir = max(irradiance(n) / PI - taken / f32(n_samples), vec3<f32>(0.0)) * frame.scale.x;
+    let l_dir = max(irradiance(n) / PI - taken / f32(n_samples), vec3<f32>(0.0)) * frame.environment_intensity;
     return vec4<f32>(l_dir, 1.0);
 }

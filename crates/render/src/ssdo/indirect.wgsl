@@ -15,7 +15,8 @@
 // from t, so the pattern repeats every 4 texels as at full resolution.
 // Senders are still read at full resolution.
 
-@group(1) @binding(0) var depth_tex: texture_depth_2d;
+// Group 1: binding 0 the depth (occlusion.wgsl), then normals, the
+// senders' point light and their blurred direct light.
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
 @group(1) @binding(2) var light_diffuse_tex: texture_2d<f32>;
 @group(1) @binding(3) var direct_tex: texture_2d<f32>;
@@ -23,7 +24,7 @@
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let t = vec2<i32>(frag.xy);
-    let p = t * i32(frame.flags.y);
+    let p = t * i32(frame.bounce_stride);
     let sc = load_screen();
     let depth = textureLoad(depth_tex, p, 0);
     if !has_geometry(sc, depth) {
@@ -32,43 +33,32 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let pos = view_position(sc, p, depth);
     let n = textureLoad(normal_tex, p, 0).xyz;
     let basis = tangent_frame(n);
-    let n_samples = frame.counts.x;
+    let n_samples = frame.samples;
     let first = sample_set(t) * n_samples;
-    let radius = frame.ssdo.x;
-    let min_distance = frame.ssdo.w;
+    let radius = frame.radius;
+    let min_distance = frame.distance_clamp;
+    let view = camera_view(sc);
     let occ = load_occlusion();
 
     var sum = vec3<f32>(0.0);
     for (var i = 0u; i < n_samples; i++) {
         let smp = sample_sets[first + i];
-        let s = pos + (basis * smp.xyz) * (smp.w * radius);
-        if s.z >= 0.0 {
+        let occluder = find_occluder(view, occ, pos, n, basis * smp.xyz, smp.w * radius);
+        if occluder.weight <= 0.0 {
             continue;
         }
-        let qi = project_to_pixel(sc, s);
-        if qi.x < 0 {
-            continue;
-        }
-        let q_depth = textureLoad(depth_tex, qi, 0);
-        if !has_geometry(sc, q_depth) {
-            continue;
-        }
-        let q = view_position(sc, qi, q_depth);
-        let occlusion = occlusion_weight(occ, pos, n, s, q);
-        if occlusion <= 0.0 {
-            continue;
-        }
+        let qi = occluder.pixel;
         let n_s = textureLoad(normal_tex, qi, 0).xyz;
-        let to_receiver = pos - q;
+        let to_receiver = pos - occluder.point;
         let dist = length(to_receiver);
         let w = to_receiver / max(dist, 1e-20);
         let cos_s = max(dot(n_s, w), 0.0);
         let cos_r = max(dot(n, -w), 0.0);
         let d = max(dist, min_distance);
         let l_s = textureLoad(light_diffuse_tex, qi, 0).rgb + textureLoad(direct_tex, qi, 0).rgb;
-        sum += l_s * (occlusion * cos_s * cos_r / (d * d));
+        sum += l_s * (occluder.weight * cos_s * cos_r / (d * d));
     }
     // ρ/π · A_s with A_s = π r² bounce / N: the π cancels; ρ comes in the blur.
-    let l_ind = sum * frame.ssdo2.x;
+    let l_ind = sum * frame.bounce_area;
     return vec4<f32>(l_ind, 1.0);
 }

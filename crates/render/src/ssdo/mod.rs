@@ -29,9 +29,9 @@ pub struct SsdoInputs<'a> {
 pub struct SsdoPasses {
     direct_layout: wgpu::BindGroupLayout,
     indirect_layout: wgpu::BindGroupLayout,
-    direct: wgpu::RenderPipeline,
-    /// `direct` for `lookup = sh` (entry point `main_sh`).
-    direct_sh: wgpu::RenderPipeline,
+    /// Pass 3 for each resolved lookup, by [`Lookup::shader_index`]: the
+    /// pipeline constant `LOOKUP` compiles only that lookup in.
+    direct: Vec<wgpu::RenderPipeline>,
     indirect: wgpu::RenderPipeline,
 }
 
@@ -55,22 +55,34 @@ impl SsdoPasses {
                 util::float_texture(3),
             ],
         });
-        let direct_module = util::shader(device, "ssdo direct", include_str!("direct.wgsl"));
-        let indirect_module = util::shader(device, "ssdo indirect", include_str!("indirect.wgsl"));
-        let direct = |entry| {
-            util::fullscreen_pipeline(
-                device,
-                "ssdo direct",
-                &direct_module,
-                entry,
-                frame_layout,
-                &direct_layout,
-                &[HDR_FORMAT],
-            )
-        };
+        let direct_module = util::shader_from(
+            device,
+            "ssdo direct",
+            &[util::OCCLUSION_WGSL, include_str!("direct.wgsl")],
+        );
+        let indirect_module = util::shader_from(
+            device,
+            "ssdo indirect",
+            &[util::OCCLUSION_WGSL, include_str!("indirect.wgsl")],
+        );
+        let direct = (0..=Lookup::Sh.shader_index())
+            .map(|index| {
+                util::fullscreen_variant(
+                    device,
+                    "ssdo direct",
+                    &direct_module,
+                    &util::Variant {
+                        entry_point: "main",
+                        constants: &[("LOOKUP", index as f64)],
+                    },
+                    frame_layout,
+                    &direct_layout,
+                    &[HDR_FORMAT],
+                )
+            })
+            .collect();
         SsdoPasses {
-            direct: direct("main"),
-            direct_sh: direct("main_sh"),
+            direct,
             indirect: util::fullscreen_pipeline(
                 device,
                 "ssdo indirect",
@@ -111,16 +123,11 @@ impl SsdoPasses {
         lookup: Lookup,
         direct_raw: &wgpu::TextureView,
     ) {
-        let pipeline = if lookup == Lookup::Sh {
-            &self.direct_sh
-        } else {
-            &self.direct
-        };
         util::draw_fullscreen(
             rec,
             "ssdo-direct",
             &[direct_raw],
-            pipeline,
+            &self.direct[lookup.shader_index() as usize],
             frame,
             &b.direct,
         );

@@ -145,7 +145,7 @@ impl Frame {
     }
 
     pub fn has_geometry(&self, i: usize) -> bool {
-        self.depth[i] != 0.0
+        self.depth[i] != self.uniforms.clear_depth
     }
 
     /// World-space position of the surface at pixel i (reconstructed from
@@ -153,7 +153,7 @@ impl Frame {
     pub fn world_position(&self, i: usize) -> Vec3 {
         let (x, y) = (i as u32 % self.width, i as u32 / self.width);
         let (o, d) = self.camera.primary_ray(x, y, self.width, self.height);
-        let z = self.uniforms.depth[1] / (self.depth[i] + self.uniforms.depth[0]);
+        let z = self.uniforms.depth_b / (self.depth[i] + self.uniforms.depth_a);
         let forward = (self.camera.look_at - self.camera.position).normalize();
         o + d * (z / d.dot(forward))
     }

@@ -1,0 +1,85 @@
+// The occluder search of SSDO direct, its bounce and the SSAO baseline: how
+// one sample direction of a receiver is tested against what the camera saw.
+// Prepended (after common.wgsl) to the passes that sample, which leave
+// group 1 binding 0 to it. Every caller goes through `find_occluder`, so a
+// refinement of the search (points along the direction, a second depth
+// layer, another view) changes this file only.
+
+// The depth buffer of view 0, the camera's G-buffer.
+@group(1) @binding(0) var depth_tex: texture_depth_2d;
+
+// A view the search looks through: the screen it projects samples to and
+// reads depth from. Only the camera's (view 0, `depth_tex`) exists today.
+struct OccluderView {
+    screen: Screen,
+};
+
+fn camera_view(sc: Screen) -> OccluderView {
+    return OccluderView(sc);
+}
+
+// What the search finds along one sample direction.
+struct Occluder {
+    // occlusion weight in [0, 1] (0: nothing occludes, or nothing was seen)
+    weight: f32,
+    // the pixel of view 0 whose surface occludes (where weight > 0): the
+    // bounce's sender
+    pixel: vec2<i32>,
+    // that surface's view-space point Q
+    point: vec3<f32>,
+};
+
+fn no_occluder() -> Occluder {
+    return Occluder(0.0, vec2<i32>(-1), vec3<f32>(0.0));
+}
+
+// Tests the sample S = p + dir · reach of the receiver at p (normal n) in
+// view `v`: S is projected to the screen, the surface Q seen at its pixel is
+// read back, and `occlusion_weight` decides. Samples behind the camera, off
+// screen or over empty pixels are unoccluded.
+fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir: vec3<f32>, reach: f32) -> Occluder {
+    let s = p + dir * reach;
+    if s.z >= 0.0 {
+        return no_occluder();
+    }
+    let pixel = project_to_pixel(v.screen, s);
+    if pixel.x < 0 {
+        return no_occluder();
+    }
+    let depth = textureLoad(depth_tex, pixel, 0);
+    if !has_geometry(v.screen, depth) {
+        return no_occluder();
+    }
+    let q = view_position(v.screen, pixel, depth);
+    return Occluder(occlusion_weight(o, p, n, s, q), pixel, q);
+}
+
+// The occlusion rule's constants, read once per pixel like Screen.
+struct Occlusion {
+    bias: f32,
+    inv_bias: f32,
+    inv_thickness: f32,
+};
+
+fn load_occlusion() -> Occlusion {
+    return Occlusion(frame.bias, 1.0 / max(frame.bias, 1e-20), 1.0 / frame.thickness);
+}
+
+// Occlusion weight of sample S for the receiver at P (normal n), given the
+// surface point Q seen at S's pixel (all view space). S occludes when it lies
+// behind Q (gap along the view axis) and Q rises above P's tangent plane;
+// both tests ramp in linearly over one bias length beyond the bias, so tiny
+// depth or normal differences never flip a sample. The tangent-plane test
+// keeps a flat surface from occluding itself at grazing angles, where the
+// depth at a pixel's centre can lie far in front of a sample projected near
+// the pixel's edge. A surface far in front of S is a separate foreground
+// object, not an occluder (no halos): the weight fades linearly from 1 at a
+// gap of `thickness` to 0 at twice that.
+fn occlusion_weight(o: Occlusion, p: vec3<f32>, n: vec3<f32>, s: vec3<f32>, q: vec3<f32>) -> f32 {
+    let gap = q.z - s.z;
+    let height = dot(n, q - p);
+    let behind = clamp((gap - o.bias) * o.inv_bias, 0.0, 1.0);
+    let above = clamp((height - o.bias) * o.inv_bias, 0.0, 1.0);
+    let fade_out = clamp(2.0 - gap * o.inv_thickness, 0.0, 1.0);
+    return behind * above * fade_out;
+}
