@@ -13,11 +13,20 @@ pub struct Vertex {
     pub uv: [f32; 2],
 }
 
+/// `Material` of gbuffer/gbuffer.wgsl, field for field.
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
-struct MaterialGpu {
-    albedo_specular: [f32; 4],
-    params: [f32; 4],
+pub(crate) struct MaterialGpu {
+    /// Linear albedo.
+    pub albedo: [f32; 3],
+    /// Specular strength.
+    pub specular: f32,
+    /// Blinn-Phong exponent.
+    pub shininess: f32,
+    /// 1 when the albedo is multiplied by the texture, else 0.
+    pub has_texture: u32,
+    /// To the uniform struct's 16-byte size.
+    pub _pad: [u32; 2],
 }
 
 pub struct DrawObject {
@@ -43,7 +52,9 @@ pub fn material_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
                 ty: wgpu::BindingType::Buffer {
                     ty: wgpu::BufferBindingType::Uniform,
                     has_dynamic_offset: false,
-                    min_binding_size: None,
+                    min_binding_size: wgpu::BufferSize::new(
+                        std::mem::size_of::<MaterialGpu>() as u64
+                    ),
                 },
                 count: None,
             },
@@ -111,13 +122,11 @@ impl SceneGpu {
             };
             let has_texture = o.material.albedo_texture.is_some() && !m.uvs.is_empty();
             let mat = MaterialGpu {
-                albedo_specular: o.material.albedo.extend(o.material.specular).to_array(),
-                params: [
-                    o.material.shininess,
-                    if has_texture { 1.0 } else { 0.0 },
-                    0.0,
-                    0.0,
-                ],
+                albedo: o.material.albedo.to_array(),
+                specular: o.material.specular,
+                shininess: o.material.shininess,
+                has_texture: has_texture as u32,
+                _pad: [0; 2],
             };
             let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("material"),

@@ -1,11 +1,16 @@
 // Pass 1, geometry: rasterise the meshes into depth, view-space normal and
 // albedo. Positions are not stored; later passes rebuild them from depth.
 
+// scene_gpu.rs MaterialGpu, field for field.
 struct Material {
-    // linear albedo, specular strength
-    albedo_specular: vec4<f32>,
-    // shininess, has texture (0 or 1), unused, unused
-    params: vec4<f32>,
+    // linear albedo
+    albedo: vec3<f32>,
+    // specular strength
+    specular: f32,
+    // Blinn-Phong exponent
+    shininess: f32,
+    // 1: the albedo is multiplied by the texture
+    has_texture: u32,
 };
 
 @group(1) @binding(0) var<uniform> material: Material;
@@ -48,12 +53,12 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
     if !front {
         n = -n;
     }
-    var albedo = material.albedo_specular.rgb;
-    if material.params.y > 0.5 {
+    var albedo = material.albedo;
+    if material.has_texture != 0u {
         albedo *= textureSample(albedo_texture, albedo_sampler, in.uv).rgb;
     }
     var out: GBufferOut;
-    out.normal = vec4<f32>(n, material.params.x);
-    out.albedo = vec4<f32>(albedo, material.albedo_specular.a);
+    out.normal = vec4<f32>(n, material.shininess);
+    out.albedo = vec4<f32>(albedo, material.specular);
     return out;
 }

@@ -110,3 +110,16 @@ impl GeometryPass {
         );
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::scene_gpu::MaterialGpu;
+    use crate::util::layout_test::{assert_same_layout, fields};
+
+    #[test]
+    fn the_material_uniform_matches_the_wgsl_material() {
+        let rust = fields!(MaterialGpu: albedo, specular, shininess, has_texture);
+        let source = crate::util::shader_source(&[include_str!("gbuffer.wgsl")]);
+        assert_same_layout(&source, "Material", rust, size_of::<MaterialGpu>());
+    }
+}
