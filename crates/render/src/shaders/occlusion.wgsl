@@ -22,36 +22,38 @@ fn camera_view(sc: Screen) -> OccluderView {
 struct Occluder {
     // occlusion weight in [0, 1] (0: nothing occludes, or nothing was seen)
     weight: f32,
-    // the pixel of view 0 whose surface occludes (where weight > 0): the
-    // bounce's sender
+    // the pixel of view 0 whose surface occludes (read only where
+    // weight > 0): the bounce's sender
     pixel: vec2<i32>,
     // that surface's view-space point Q
     point: vec3<f32>,
 };
 
-fn no_occluder() -> Occluder {
-    return Occluder(0.0, vec2<i32>(-1), vec3<f32>(0.0));
-}
-
 // Tests the sample S = p + dir · reach of the receiver at p (normal n) in
 // view `v`: S is projected to the screen, the surface Q seen at its pixel is
 // read back, and `occlusion_weight` decides. Samples behind the camera, off
-// screen or over empty pixels are unoccluded.
+// screen or over empty pixels are unoccluded (weight 0).
+//
+// Written without branches: the pixel is clamped to the screen and read
+// whatever the sample, and the tests only zero the weight. A CPU rasteriser
+// runs a branch's body for the whole group of pixels anyway, and merging the
+// occluder's pixel and point out of several branches costs the bounce more
+// than the read it would skip.
 fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir: vec3<f32>, reach: f32) -> Occluder {
+    let sc = v.screen;
     let s = p + dir * reach;
-    if s.z >= 0.0 {
-        return no_occluder();
-    }
-    let pixel = project_to_pixel(v.screen, s);
-    if pixel.x < 0 {
-        return no_occluder();
-    }
+    let in_front = s.z < 0.0;
+    // Kept finite behind the camera, so the conversion to pixels is defined.
+    let w = select(1.0, -s.z, in_front);
+    let ndc = (sc.proj_scale * s.xy + sc.proj_offset * s.z) / w;
+    let at = floor(vec2<f32>((ndc.x * 0.5 + 0.5) * sc.size.x, (0.5 - ndc.y * 0.5) * sc.size.y));
+    let q_pixel = vec2<i32>(clamp(at, vec2<f32>(-1.0), sc.size));
+    let on_screen = all(q_pixel >= vec2<i32>(0)) && all(q_pixel <= sc.max_pixel);
+    let pixel = clamp(q_pixel, vec2<i32>(0), sc.max_pixel);
     let depth = textureLoad(depth_tex, pixel, 0);
-    if !has_geometry(v.screen, depth) {
-        return no_occluder();
-    }
-    let q = view_position(v.screen, pixel, depth);
-    return Occluder(occlusion_weight(o, p, n, s, q), pixel, q);
+    let q = view_position(sc, pixel, depth);
+    let seen = in_front && on_screen && has_geometry(sc, depth);
+    return Occluder(select(0.0, occlusion_weight(o, p, n, s, q), seen), pixel, q);
 }
 
 // The occlusion rule's constants, read once per pixel like Screen.
