@@ -1,5 +1,5 @@
 //! The frame: every GPU resource of a scene at one size, and
-//! [`Renderer::record_frame`], which records DESIGN.md's pass table.
+//! [`Renderer::record_frame`], which records the pass table of docs/design.md section 1.
 
 use glam::Vec3;
 use ssdo_scene::{Camera, Environment, Scene};
@@ -288,7 +288,7 @@ impl Renderer {
         })
     }
 
-    /// The pass table of DESIGN.md section 1, in order.
+    /// The pass table of docs/design.md section 1, in order.
     fn record_frame(
         &self,
         rec: &mut Recorder,

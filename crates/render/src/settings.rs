@@ -84,7 +84,7 @@ impl Lookup {
             other => other,
         }
     }
-    /// Its index in the shaders (`flags.x` of the frame uniforms).
+    /// Its index in the shaders: the pipeline constant `LOOKUP`, `LOOKUP_*`.
     pub fn shader_index(self) -> u32 {
         match self {
             Lookup::Auto | Lookup::Cube => 0,

@@ -1,5 +1,5 @@
 //! The render targets of one frame size: the G-buffer and every pass's
-//! output, named as the views of DESIGN.md section 4.
+//! output, named as the views of docs/design.md section 4.3.
 
 use crate::util::HDR_FORMAT;
 

@@ -1,5 +1,5 @@
 //! The estimators against physical facts and against the CPU port
-//! (DESIGN.md sections 2 and 5), on the test adapter at small sizes.
+//! (docs/design.md sections 2 and 5), on the test adapter at small sizes.
 
 mod common;
 

@@ -62,9 +62,9 @@ fn geometry_weight(sc: Screen, pos: vec3<f32>, n: vec3<f32>, plane_tolerance: f3
     return vec2<f32>(w_depth * w_normal, plane_distance);
 }
 
-// One blur pass, its variant chosen by pipeline constants (compiled as
-// constants, so no variant pays for another's branches).
-// Along y (vertical) or x.
+// The variants of one separable blur pass are pipeline constants, folded
+// when the pipeline is compiled, so no variant pays for another's branches.
+// Along y, else along x.
 override BLUR_VERTICAL: bool = false;
 // G-buffer pixels per input texel along each axis: 1, or 2 for a
 // half-resolution signal (drawn into the top-left quarter of a full-size

@@ -1,6 +1,7 @@
 // Shared by every pass: the frame uniforms, the environment, and the maths
 // of view-space reconstruction and projection. Prepended to each pass's
-// shader source.
+// shader source, after the constants generated from the Rust enums
+// (VIEW_*, LOOKUP_*: util.rs shader_constants).
 
 // The frame uniforms (uniforms.rs FrameUniforms, field for field). Lengths
 // are world units; flags are u32, 0 or 1.
@@ -190,8 +191,8 @@ fn oct_encode(d: vec3<f32>) -> vec2<f32> {
     return e * 0.5 + 0.5;
 }
 
-// The environment as occluded SSDO samples read it, with the choice of
-// lookup held in locals (see Screen).
+// The environment as occluded SSDO samples read it, held in locals (see
+// Screen); `lookup` is the pipeline constant LOOKUP.
 struct SampleEnvironment {
     world_from_view: mat3x3<f32>,
     lod: f32,

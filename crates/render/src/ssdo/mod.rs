@@ -1,5 +1,5 @@
 //! Passes 3 and 5: screen-space directional occlusion (direct) and its one
-//! diffuse bounce (indirect). DESIGN.md section 2 gives the estimators; the
+//! diffuse bounce (indirect). docs/design.md section 2 gives the estimators; the
 //! shaders say how they are computed, and `cpu` is a port of the same maths
 //! that the tests hold the shaders to.
 //!
