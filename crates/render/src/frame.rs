@@ -1,5 +1,5 @@
 //! The frame: every GPU resource of a scene at one size, and
-//! [`Renderer::record_frame`], which records DESIGN.md's pass table.
+//! [`Renderer::record_frame`], which records the pass table of docs/design.md section 1.
 
 use glam::Vec3;
 use ssdo_scene::{Camera, Environment, Scene};
@@ -280,7 +280,6 @@ impl Renderer {
             settings: &self.settings,
             view,
             irradiance: &self.env.irradiance,
-            lookup: self.lookup(),
             env_face_size: self.env.face_size,
             env_mip_levels: self.env.mip_levels,
             light_count: self.lights.len() as u32,
@@ -289,7 +288,7 @@ impl Renderer {
         })
     }
 
-    /// The pass table of DESIGN.md section 1, in order.
+    /// The pass table of docs/design.md section 1, in order.
     fn record_frame(
         &self,
         rec: &mut Recorder,
