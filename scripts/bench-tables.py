@@ -26,7 +26,7 @@ def main():
                 methods.append(r["method"])
             if r["pass"] not in passes:
                 passes.append(r["pass"])
-        # the pass table's order (DESIGN.md section 1), `total` last
+        # the pass table's order (docs/design.md section 1), `total` last
         order = ["geometry", "lighting", "ssdo-direct", "blur-direct", "ssdo-indirect",
                  "blur-indirect", "ssao", "blur-ssao", "unoccluded", "modulate", "sky",
                  "composite", "total"]

@@ -1,5 +1,5 @@
 //! `ssdo bench`: per-pass times over sizes, sample counts and methods
-//! (DESIGN.md section 6). On CPU adapters (lavapipe) each pass is timed
+//! (docs/design.md section 6). On CPU adapters (lavapipe) each pass is timed
 //! with the wall clock around its own submission and a blocking poll; on
 //! GPUs with timestamp queries, with timestamps. Frame totals are the wall
 //! clock of whole frames submitted at once.

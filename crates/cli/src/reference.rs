@@ -1,4 +1,4 @@
-//! `ssdo reference`: the CPU ground truth of DESIGN.md section 3, one term
+//! `ssdo reference`: the CPU ground truth of docs/design.md section 3, one term
 //! to a file.
 
 use std::path::PathBuf;

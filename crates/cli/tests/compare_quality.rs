@@ -2,7 +2,7 @@
 //! `direct` is closer to the reference than no occlusion on the bundled
 //! scenes and closer than SSAO where the sky is bright on one side; the
 //! rasteriser's `light` is the reference's wherever no shadow falls; the
-//! JSON has every field DESIGN.md section 4 names.
+//! JSON has every field docs/design.md section 4.4 names.
 //!
 //! Small images (64 x 48) and modest sample counts, so each test takes
 //! seconds on lavapipe; lavapipe and the seeded reference are deterministic,

@@ -3,7 +3,7 @@
 //! On real GPUs each pass carries timestamp writes. On CPU rasterisers such
 //! as lavapipe timestamps are not to be trusted, so each pass is submitted
 //! on its own and timed with the wall clock around its submission and a
-//! blocking poll (DESIGN.md section 6).
+//! blocking poll (docs/design.md section 6).
 
 use std::time::Instant;
 

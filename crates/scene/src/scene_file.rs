@@ -1,4 +1,4 @@
-//! The TOML scene file (DESIGN.md section 4). Unknown keys, wrong types and
+//! The TOML scene file (docs/design.md section 4.2). Unknown keys, wrong types and
 //! values out of range are errors that name the file, the line and the key.
 
 use std::path::{Path, PathBuf};
