@@ -56,6 +56,7 @@ mod estimators;
 pub mod sampling;
 mod stats;
 mod tracer;
+mod watertight;
 
 use std::fmt;
 use std::str::FromStr;

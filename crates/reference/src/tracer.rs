@@ -1,5 +1,6 @@
 //! Ray queries over every triangle of a scene: an eight-wide compressed BVH
-//! (`obvhs`'s CWBVH) for traversal, a Möller–Trumbore test per triangle, and
+//! (`obvhs`'s CWBVH) for traversal, a watertight two-sided test per triangle
+//! ([`crate::watertight`]: no ray slips between triangles sharing an edge), and
 //! the surface data (two-sided normals, texture coordinates, material) of a
 //! hit; and the scene environment's sampling distribution.
 
@@ -8,47 +9,42 @@ use std::time::Duration;
 
 use glam::{Vec2, Vec3, Vec3A};
 use obvhs::{
-    BvhBuildParams,
-    cwbvh::{CwBvh, builder::build_cwbvh_from_tris},
+    Boundable, BvhBuildParams,
+    aabb::Aabb,
+    cwbvh::{CwBvh, builder::build_cwbvh},
     ray::{Ray, RayHit},
     triangle::Triangle,
 };
 use ssdo_scene::{Material, Scene};
 
 use crate::env_sampling::EnvironmentDistribution;
+use crate::watertight::ShearedRay;
 
-/// One triangle laid out for intersection: a corner and two edges.
-#[derive(Debug, Clone, Copy)]
-struct TriGeometry {
-    v0: Vec3A,
-    e1: Vec3A,
-    e2: Vec3A,
+/// One triangle's corners, exactly as the mesh gives them: the watertight
+/// test needs triangles that share a corner to see the same point.
+type TriGeometry = [Vec3; 3];
+
+/// How far each triangle's box is grown on every side, as a fraction of the
+/// scene's size: 2^-18, 64 float steps at that size. The traversal's slab
+/// test of a node rounds, and a ray through a corner or along an edge that
+/// lies exactly on a node's box (common: a child's box often shares the
+/// parent's faces) could otherwise be judged outside the box, and the
+/// triangles inside it never tested. 64 steps cover the slab test's few
+/// roundings for rays that start within several scene sizes of the
+/// geometry. Growing boxes changes no result, only the nodes visited.
+const BOX_PADDING: f32 = 1.0 / 262_144.0;
+
+/// A triangle whose bounds are grown by `padding` on every side.
+struct PaddedTriangle {
+    triangle: Triangle,
+    padding: f32,
 }
 
-impl TriGeometry {
-    /// Möller–Trumbore. Returns `(t, u, v)` for `t` in `(t_min, t_max)` with
-    /// the hit at `v0 + u e1 + v e2`. Edges are inclusive (`u >= 0` also
-    /// accepts -0.0), so a ray along the shared edge of two triangles hits.
-    #[inline(always)]
-    fn intersect(&self, ray: &Ray) -> Option<(f32, f32, f32)> {
-        let p = ray.direction.cross(self.e2);
-        let det = self.e1.dot(p);
-        if det == 0.0 || !det.is_finite() {
-            return None;
-        }
-        let inv = 1.0 / det;
-        let s = ray.origin - self.v0;
-        let u = s.dot(p) * inv;
-        if !(0.0..=1.0).contains(&u) {
-            return None;
-        }
-        let q = s.cross(self.e1);
-        let v = ray.direction.dot(q) * inv;
-        if !(v >= 0.0 && u + v <= 1.0) {
-            return None;
-        }
-        let t = self.e2.dot(q) * inv;
-        (t > ray.tmin && t < ray.tmax).then_some((t, u, v))
+impl Boundable for PaddedTriangle {
+    fn aabb(&self) -> Aabb {
+        let b = self.triangle.aabb();
+        let pad = Vec3A::splat(self.padding);
+        Aabb::new(b.min - pad, b.max + pad)
     }
 }
 
@@ -198,8 +194,13 @@ impl Tracer {
             };
         }
 
-        let bvh = build_cwbvh_from_tris(
-            &triangles,
+        let padding = scale * BOX_PADDING;
+        let padded: Vec<PaddedTriangle> = triangles
+            .iter()
+            .map(|&triangle| PaddedTriangle { triangle, padding })
+            .collect();
+        let bvh = build_cwbvh(
+            &padded,
             BvhBuildParams::medium_build(),
             &mut Duration::default(),
         );
@@ -208,11 +209,7 @@ impl Tracer {
             .iter()
             .map(|&i| {
                 let t = &triangles[i as usize];
-                TriGeometry {
-                    v0: t.v0,
-                    e1: t.v1 - t.v0,
-                    e2: t.v2 - t.v0,
-                }
+                [t.v0, t.v1, t.v2].map(Vec3::from)
             })
             .collect();
         let shading = bvh
@@ -277,10 +274,11 @@ impl Tracer {
     pub(crate) fn closest(&self, origin: Vec3, dir: Vec3, t_min: f32, t_max: f32) -> Option<Hit> {
         let bvh = self.bvh.as_ref()?;
         let ray = make_ray(origin, dir, t_min, t_max);
+        let sheared = ShearedRay::new(origin, Vec3::from(ray.direction));
         let mut hit = RayHit::none();
         let mut barycentric = Vec2::ZERO;
         let found = bvh.ray_traverse(ray, &mut hit, |ray, slot| {
-            match self.geometry[slot].intersect(ray) {
+            match sheared.intersect(&self.geometry[slot], ray.tmin, ray.tmax) {
                 // Only hits closer than the current one reach here (the
                 // traversal shortens `ray.tmax`), so this one is taken.
                 Some((t, u, v)) => {
@@ -303,9 +301,10 @@ impl Tracer {
             return false;
         };
         let ray = make_ray(origin, dir, 0.0, t_max);
+        let sheared = ShearedRay::new(origin, Vec3::from(ray.direction));
         !bvh.ray_traverse_miss(ray, |ray, slot| {
-            self.geometry[slot]
-                .intersect(ray)
+            sheared
+                .intersect(&self.geometry[slot], ray.tmin, ray.tmax)
                 .map_or(f32::INFINITY, |(t, _, _)| t)
         })
     }
@@ -314,11 +313,11 @@ impl Tracer {
     /// the geometric normal faces away from the ray origin, both normals are
     /// flipped.
     pub fn surface(&self, hit: &Hit, dir: Vec3) -> Surface<'_> {
-        let g = &self.geometry[hit.slot as usize];
+        let [v0, v1, v2] = self.geometry[hit.slot as usize];
         let s = &self.shading[hit.slot as usize];
         let (u, v) = (hit.barycentric.x, hit.barycentric.y);
         let w = 1.0 - u - v;
-        let position = Vec3::from(g.v0 + g.e1 * u + g.e2 * v);
+        let position = v0 + (v1 - v0) * u + (v2 - v0) * v;
         let interpolated = s.normals[0] * w + s.normals[1] * u + s.normals[2] * v;
         let mut geometric_normal = s.geometric_normal;
         let mut shading_normal = interpolated.try_normalize().unwrap_or(geometric_normal);
