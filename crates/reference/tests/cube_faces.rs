@@ -13,28 +13,13 @@ use gl_cube::*;
 use glam::{Mat4, Vec3};
 use ssdo_reference::{ReferenceSettings, Sampling, Visibility, render};
 use ssdo_scene::loaders::load_environment;
-use ssdo_scene::{Camera, Environment, EnvironmentSource, primitives};
-
-fn environment(source: EnvironmentSource) -> Environment {
-    Environment {
-        source,
-        sky: None,
-        intensity: 1.0,
-        description: "test".into(),
-    }
-}
-
-fn gl_cube(name: &str, size: u32, radiance: impl Fn(Vec3) -> Vec3) -> Environment {
-    let dir = ScratchDir::new(name);
-    write_gl_faces(dir.path(), size, radiance);
-    environment(load_environment(dir.path()).unwrap_or_else(|e| panic!("{e}")))
-}
+use ssdo_scene::{Camera, Environment, primitives};
 
 #[test]
 fn a_sphere_is_lit_from_the_coded_directions() {
     // Radiance (ω + 1)/2 on a unit sphere of albedo ρ: direct ρ (1/2 + n/3)
     // at normal n, for every n.
-    let env = gl_cube("reference-coded", 32, direction_colour);
+    let env = load_gl_cube("reference-coded", 32, direction_colour);
     let rho = 0.8;
     let ball = object(
         primitives::sphere(1.0, 256),
@@ -82,11 +67,11 @@ fn a_sphere_is_lit_from_the_coded_directions() {
 
 #[test]
 fn a_cube_and_the_panorama_of_the_same_sky_light_a_scene_alike() {
-    let cube = gl_cube("reference-cube-vs-pano", 128, smooth_sky);
+    let cube = load_gl_cube("reference-cube-vs-pano", 128, smooth_sky);
     let dir = ScratchDir::new("reference-pano");
     let path = dir.path().join("sky.hdr");
     write_equirect_hdr(&path, 1024, 512, smooth_sky);
-    let pano = environment(load_environment(&path).unwrap());
+    let pano = test_environment(load_environment(&path).unwrap());
     let objects = vec![
         floor(Vec3::splat(0.7)),
         object(

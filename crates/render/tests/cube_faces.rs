@@ -18,21 +18,6 @@ use ssdo_render::{Gpu, Settings, View};
 use ssdo_scene::loaders::load_environment;
 use ssdo_scene::{Camera, Environment, EnvironmentSource, primitives};
 
-fn environment(source: EnvironmentSource) -> Environment {
-    Environment {
-        source,
-        sky: None,
-        intensity: 1.0,
-        description: "test".into(),
-    }
-}
-
-fn gl_cube(name: &str, size: u32, radiance: impl Fn(Vec3) -> Vec3) -> Environment {
-    let dir = ScratchDir::new(name);
-    write_gl_faces(dir.path(), size, radiance);
-    environment(load_environment(dir.path()).unwrap_or_else(|e| panic!("{e}")))
-}
-
 /// A camera at the origin looking towards `d`, `fov` degrees high.
 fn looking(d: Vec3, fov: f32) -> Camera {
     let up = if d.normalize().y.abs() > 0.9 {
@@ -64,7 +49,7 @@ fn sky(gpu: &Gpu, env: &Environment, camera: Camera, size: u32) -> Vec<(Vec3, Ve
 #[test]
 fn the_sky_pass_shows_a_direction_coded_cube_as_its_directions() {
     let gpu = gpu();
-    let env = gl_cube("gpu-coded-sky", 64, direction_colour);
+    let env = load_gl_cube("gpu-coded-sky", 64, direction_colour);
     let mut worst = (0.0f32, Vec3::ZERO);
     // Views centred on every face centre, edge midpoint and corner.
     for d in probe_directions().into_iter().take(26) {
@@ -87,7 +72,7 @@ fn the_sky_pass_shows_a_direction_coded_cube_as_its_directions() {
 fn a_seamless_skybox_has_no_seam_in_the_sky_pass() {
     let gpu = gpu();
     let size = 64;
-    let env = gl_cube("gpu-seamless-sky", size, smooth_sky);
+    let env = load_gl_cube("gpu-seamless-sky", size, smooth_sky);
     // Looking at each edge's midpoint, 8 degrees across: neighbouring pixels
     // (under a fifth of a degree apart) that lie on different faces.
     let mut worst = 0.0f32;
@@ -189,7 +174,7 @@ fn the_sh_lights_a_sphere_from_the_coded_directions() {
     // Nothing occludes a convex sphere, so its direct term is the
     // unoccluded E(n)/π from the SH, with SSDO as without.
     let gpu = gpu();
-    let env = gl_cube("gpu-coded-light", 64, direction_colour);
+    let env = load_gl_cube("gpu-coded-light", 64, direction_colour);
     let mut report = Vec::new();
     for method in [Method::None, Method::Ssdo] {
         let settings = Settings {
@@ -217,7 +202,7 @@ fn the_occluded_lookups_read_the_coded_directions() {
     // the `sh` lookup is the truth the cube and map lookups must match
     // on what occlusion takes away.
     let gpu = gpu();
-    let env = gl_cube("gpu-coded-occluded", 64, direction_colour);
+    let env = load_gl_cube("gpu-coded-occluded", 64, direction_colour);
     let objects = vec![
         floor(Vec3::splat(0.8)),
         cuboid(
@@ -288,7 +273,7 @@ fn the_sample_map_holds_the_coded_directions() {
     // The octahedral map over view-space directions, rebuilt from the cube's
     // prefiltered level: at 256 samples that level is a few degrees wide.
     let gpu = gpu();
-    let env = gl_cube("gpu-coded-map", 64, direction_colour);
+    let env = load_gl_cube("gpu-coded-map", 64, direction_colour);
     let settings = Settings {
         lookup: Lookup::Map,
         samples: 256,
@@ -327,11 +312,11 @@ fn the_sample_map_holds_the_coded_directions() {
 #[test]
 fn a_cube_and_the_panorama_of_the_same_sky_light_a_scene_alike() {
     let gpu = gpu();
-    let cube = gl_cube("gpu-cube-vs-pano", 128, smooth_sky);
+    let cube = load_gl_cube("gpu-cube-vs-pano", 128, smooth_sky);
     let dir = ScratchDir::new("gpu-pano");
     let path = dir.path().join("sky.hdr");
     write_equirect_hdr(&path, 1024, 512, smooth_sky);
-    let pano = environment(load_environment(&path).unwrap());
+    let pano = test_environment(load_environment(&path).unwrap());
     // A floor, a box and a sphere: occlusion, every normal direction.
     let objects = vec![
         floor(Vec3::splat(0.7)),
@@ -405,7 +390,7 @@ fn faces_over_the_largest_size_are_averaged_down_in_place() {
             .collect();
         HdrImage::new(n, n, pixels)
     });
-    let env = environment(EnvironmentSource::CubeFaces(std::sync::Arc::new(faces)));
+    let env = test_environment(EnvironmentSource::CubeFaces(std::sync::Arc::new(faces)));
     let gpu = gpu();
     let cube = EnvironmentGpu::new(&gpu.device, &gpu.queue, &env);
     assert_eq!(cube.face_size, 550);

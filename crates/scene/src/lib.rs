@@ -100,12 +100,7 @@ impl Scene {
             return Ok(scene);
         }
         let path = Path::new(spec);
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(|e| e.to_ascii_lowercase())
-            .unwrap_or_default();
-        match ext.as_str() {
+        match loaders::extension(path).as_str() {
             "toml" => scene_file::load(path),
             _ if loaders::is_mesh_file(path) => {
                 let objects = loaders::load_mesh_file(path, &Material::default())?;

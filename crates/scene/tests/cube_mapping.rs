@@ -15,23 +15,6 @@ use ssdo_scene::environment::{Environment, EnvironmentSource};
 use ssdo_scene::loaders::load_environment;
 use ssdo_scene::{SkyParams, Vec3};
 
-fn environment(source: EnvironmentSource) -> Environment {
-    Environment {
-        source,
-        sky: None,
-        intensity: 1.0,
-        description: "test".into(),
-    }
-}
-
-fn load_gl_cube(name: &str, size: u32, radiance: impl Fn(Vec3) -> Vec3) -> Environment {
-    let dir = ScratchDir::new(name);
-    write_gl_faces(dir.path(), size, radiance);
-    let source = load_environment(dir.path()).unwrap_or_else(|e| panic!("{e}"));
-    assert!(matches!(source, EnvironmentSource::CubeFaces(_)));
-    environment(source)
-}
-
 /// Largest channel difference between the lookup and `truth` over the probe
 /// directions, with the worst direction.
 fn worst_error(env: &Environment, truth: impl Fn(Vec3) -> Vec3) -> (f32, Vec3) {
@@ -118,7 +101,7 @@ fn a_direction_coded_panorama_has_minus_z_in_the_middle_and_plus_x_at_three_quar
     let dir = ScratchDir::new("coded-panorama");
     let path = dir.path().join("coded.hdr");
     write_equirect_hdr(&path, 512, 256, direction_colour);
-    let env = environment(load_environment(&path).unwrap());
+    let env = test_environment(load_environment(&path).unwrap());
     let (worst, at) = worst_error(&env, direction_colour);
     println!("direction-coded panorama, CPU lookup: worst error {worst:.4} at {at}");
     // Shared-exponent RGB keeps about 1/256 of the largest channel.

@@ -115,12 +115,7 @@ pub enum Dropped {
 
 /// Sorts a dropped file by its extension (a folder is cube faces).
 pub fn dropped(path: &Path) -> Result<Dropped, String> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase())
-        .unwrap_or_default();
-    match ext.as_str() {
+    match ssdo_scene::loaders::extension(path).as_str() {
         "toml" => Ok(Dropped::Scene(path.display().to_string())),
         _ if ssdo_scene::loaders::is_mesh_file(path) => {
             Ok(Dropped::Scene(path.display().to_string()))

@@ -125,7 +125,7 @@ pub(crate) fn decode_panorama(path: &Path, bytes: &[u8]) -> Result<EnvironmentSo
 }
 
 /// The lower-case extension of `path`, or an empty string.
-fn extension(path: &Path) -> String {
+pub fn extension(path: &Path) -> String {
     path.extension()
         .and_then(|e| e.to_str())
         .map(|e| e.to_ascii_lowercase())

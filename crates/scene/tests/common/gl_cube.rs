@@ -1,12 +1,15 @@
 //! Cube faces written from the OpenGL cube-map table itself, not from the
 //! project's own mapping, so that a test built on them cannot agree with a
 //! wrong mapping by construction. Shared by the scene, render and reference
-//! tests (`#[path]`), it needs only `glam`, `image` and the standard library.
+//! tests (`#[path]`), it needs only `glam`, `image`, the standard library and
+//! the scene crate's loader.
 #![allow(dead_code)] // each test binary uses a different subset
 
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
+use ssdo_scene::environment::{Environment, EnvironmentSource};
+use ssdo_scene::loaders::load_environment;
 
 /// File names of the six faces, in the order a course program lists and
 /// uploads them: right, left, top, bottom, back, front to +X, −X, +Y, −Y,
@@ -170,4 +173,24 @@ pub fn probe_directions() -> Vec<Vec3> {
         }
     }
     dirs.into_iter().map(Vec3::normalize).collect()
+}
+
+/// An environment of `source` at intensity 1, as a scene holds it.
+pub fn test_environment(source: EnvironmentSource) -> Environment {
+    Environment {
+        source,
+        sky: None,
+        intensity: 1.0,
+        description: "test".into(),
+    }
+}
+
+/// Faces of `radiance` written by the OpenGL table into a scratch folder
+/// `name`, loaded through the normal loader as cube faces.
+pub fn load_gl_cube(name: &str, size: u32, radiance: impl Fn(Vec3) -> Vec3) -> Environment {
+    let dir = ScratchDir::new(name);
+    write_gl_faces(dir.path(), size, radiance);
+    let source = load_environment(dir.path()).unwrap_or_else(|e| panic!("{e}"));
+    assert!(matches!(source, EnvironmentSource::CubeFaces(_)));
+    test_environment(source)
 }
