@@ -1,12 +1,14 @@
 // The occluder search of SSDO direct, its bounce and the SSAO baseline: how
 // one sample direction of a receiver is tested against what the camera saw.
 // Prepended (after common.wgsl) to the passes that sample, which leave
-// group 1 binding 0 to it. Every caller goes through `find_occluder`, so a
-// refinement of the search (points along the direction, a second depth
-// layer, another view) changes this file only.
+// group 1 bindings 0 and 1 to it. Every caller starts from `load_receiver`
+// and tests its samples with `search`, so a refinement of the search (points
+// along the direction, a second depth layer, another view) changes this
+// file only.
 
-// The depth buffer of view 0, the camera's G-buffer.
+// The G-buffer of view 0, the camera's: depth and unit view-space normals.
 @group(1) @binding(0) var depth_tex: texture_depth_2d;
+@group(1) @binding(1) var normal_tex: texture_2d<f32>;
 
 // A view the search looks through: the screen it projects samples to and
 // reads depth from. Only the camera's (view 0, `depth_tex`) exists today.
@@ -84,4 +86,59 @@ fn occlusion_weight(o: Occlusion, p: vec3<f32>, n: vec3<f32>, s: vec3<f32>, q: v
     let above = clamp((height - o.bias) * o.inv_bias, 0.0, 1.0);
     let fade_out = clamp(2.0 - gap * o.inv_thickness, 0.0, 1.0);
     return behind * above * fade_out;
+}
+
+// A receiver of the sample loop: the surface seen at a pixel, its tangent
+// frame and interleaved sample set, and the search's constants, read once
+// per pixel (on CPU rasterisers a uniform read inside the loop is a
+// bounds-checked load per sample).
+struct Receiver {
+    // false over empty pixels: nothing to shade
+    valid: bool,
+    // view-space position P and unit normal n
+    pos: vec3<f32>,
+    n: vec3<f32>,
+    // tangent frame around n (columns t, b, n)
+    basis: mat3x3<f32>,
+    // index of the set's first sample in `sample_sets`
+    first: u32,
+    radius: f32,
+    view: OccluderView,
+    rule: Occlusion,
+};
+
+// The receiver seen at pixel `p`, taking the interleaved sample set of
+// `set_pixel` (p itself, or the bounce's texel at half resolution).
+fn load_receiver(p: vec2<i32>, set_pixel: vec2<i32>) -> Receiver {
+    let sc = load_screen();
+    let depth = textureLoad(depth_tex, p, 0);
+    let n = textureLoad(normal_tex, p, 0).xyz;
+    return Receiver(
+        has_geometry(sc, depth),
+        view_position(sc, p, depth),
+        n,
+        tangent_frame(n),
+        sample_set(set_pixel) * frame.samples,
+        frame.radius,
+        camera_view(sc),
+        load_occlusion(),
+    );
+}
+
+// One sample direction of a receiver: the view-space direction ω_i and how
+// far along it the sample point lies (λ_i, world units).
+struct SampleRay {
+    dir: vec3<f32>,
+    reach: f32,
+};
+
+// Sample `i` (0 ≤ i < N) of the receiver's set, turned into view space.
+fn receiver_sample(r: Receiver, i: u32) -> SampleRay {
+    let smp = sample_sets[r.first + i];
+    return SampleRay(r.basis * smp.xyz, smp.w * r.radius);
+}
+
+// What the search finds along sample ray `ray` of receiver `r`.
+fn search(r: Receiver, ray: SampleRay) -> Occluder {
+    return find_occluder(r.view, r.rule, r.pos, r.n, ray.dir, ray.reach);
 }

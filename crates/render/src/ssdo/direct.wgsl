@@ -23,8 +23,7 @@
 // without the receiver's albedo ρ: the blur multiplies it in after
 // filtering, so texture detail is not blurred.
 
-// Group 1: binding 0 the depth (occlusion.wgsl), 1 the normals.
-@group(1) @binding(1) var normal_tex: texture_2d<f32>;
+// Group 1: bindings 0 and 1, the depth and normals, are occlusion.wgsl's.
 
 // The lookup is the pipeline constant LOOKUP (common.wgsl): with
 // LOOKUP_SH the environment read per occluded sample compiles away, and
@@ -32,37 +31,28 @@
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(frag.xy);
-    let sc = load_screen();
-    let depth = textureLoad(depth_tex, p, 0);
-    if !has_geometry(sc, depth) {
+    let r = load_receiver(p, p);
+    if !r.valid {
         return vec4<f32>(0.0);
     }
-    let pos = view_position(sc, p, depth);
-    let n = textureLoad(normal_tex, p, 0).xyz;
-    let basis = tangent_frame(n);
     let n_samples = frame.samples;
-    let first = sample_set(p) * n_samples;
-    let radius = frame.radius;
-    let view = camera_view(sc);
-    let occ = load_occlusion();
     let env = load_sample_environment();
 
     var taken = vec3<f32>(0.0);
     var moments = DirectionMoments(vec4<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
     for (var i = 0u; i < n_samples; i++) {
-        let smp = sample_sets[first + i];
-        let dir = basis * smp.xyz;
-        let occluder = find_occluder(view, occ, pos, n, dir, smp.w * radius);
+        let ray = receiver_sample(r, i);
+        let occluder = search(r, ray);
         if LOOKUP == LOOKUP_SH {
-            add_moments(&moments, dir, occluder.weight);
+            add_moments(&moments, ray.dir, occluder.weight);
         } else if occluder.weight > 0.0 {
-            taken += sample_radiance(env, dir) * occluder.weight;
+            taken += sample_radiance(env, ray.dir) * occluder.weight;
         }
     }
     if LOOKUP == LOOKUP_SH {
         taken = sh_radiance_sum(moments);
     }
     taken = max(taken, vec3<f32>(0.0));
-    let l_dir = max(irradiance(n) / PI - taken / f32(n_samples), vec3<f32>(0.0)) * frame.environment_intensity;
+    let l_dir = max(irradiance(r.n) / PI - taken / f32(n_samples), vec3<f32>(0.0)) * frame.environment_intensity;
     return vec4<f32>(l_dir, 1.0);
 }

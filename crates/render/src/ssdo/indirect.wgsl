@@ -15,45 +15,34 @@
 // from t, so the pattern repeats every 4 texels as at full resolution.
 // Senders are still read at full resolution.
 
-// Group 1: binding 0 the depth (occlusion.wgsl), then normals, the
-// senders' point light and their blurred direct light.
-@group(1) @binding(1) var normal_tex: texture_2d<f32>;
+// Group 1: bindings 0 and 1, the depth and normals, are occlusion.wgsl's;
+// then the senders' point light and their blurred direct light.
 @group(1) @binding(2) var light_diffuse_tex: texture_2d<f32>;
 @group(1) @binding(3) var direct_tex: texture_2d<f32>;
 
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let t = vec2<i32>(frag.xy);
-    let p = t * i32(frame.bounce_stride);
-    let sc = load_screen();
-    let depth = textureLoad(depth_tex, p, 0);
-    if !has_geometry(sc, depth) {
+    let r = load_receiver(t * i32(frame.bounce_stride), t);
+    if !r.valid {
         return vec4<f32>(0.0);
     }
-    let pos = view_position(sc, p, depth);
-    let n = textureLoad(normal_tex, p, 0).xyz;
-    let basis = tangent_frame(n);
     let n_samples = frame.samples;
-    let first = sample_set(t) * n_samples;
-    let radius = frame.radius;
     let min_distance = frame.distance_clamp;
-    let view = camera_view(sc);
-    let occ = load_occlusion();
 
     var sum = vec3<f32>(0.0);
     for (var i = 0u; i < n_samples; i++) {
-        let smp = sample_sets[first + i];
-        let occluder = find_occluder(view, occ, pos, n, basis * smp.xyz, smp.w * radius);
+        let occluder = search(r, receiver_sample(r, i));
         if occluder.weight <= 0.0 {
             continue;
         }
         let qi = occluder.pixel;
         let n_s = textureLoad(normal_tex, qi, 0).xyz;
-        let to_receiver = pos - occluder.point;
+        let to_receiver = r.pos - occluder.point;
         let dist = length(to_receiver);
         let w = to_receiver / max(dist, 1e-20);
         let cos_s = max(dot(n_s, w), 0.0);
-        let cos_r = max(dot(n, -w), 0.0);
+        let cos_r = max(dot(r.n, -w), 0.0);
         let d = max(dist, min_distance);
         let l_s = textureLoad(light_diffuse_tex, qi, 0).rgb + textureLoad(direct_tex, qi, 0).rgb;
         sum += l_s * (occluder.weight * cos_s * cos_r / (d * d));
