@@ -109,6 +109,37 @@ impl Frame<'_> {
     fn n(&self) -> usize {
         self.u.samples as usize
     }
+    /// `load_receiver` of occlusion.wgsl: the surface at pixel `p` with the
+    /// sample set of `set_pixel`, or `None` over an empty pixel.
+    fn receiver(&self, p: IVec2, set_pixel: IVec2) -> Option<Receiver> {
+        let i = index(self.g, p);
+        let depth = self.g.depth[i];
+        if !self.has_geometry(depth) {
+            return None;
+        }
+        let n = self.g.normal[i];
+        Some(Receiver {
+            pos: self.view_position(p, depth),
+            n,
+            basis: tangent_frame(n),
+            first: self.set(set_pixel) * self.n(),
+        })
+    }
+    /// `receiver_sample` for every sample of the receiver's set: the
+    /// view-space direction ω_i and the reach λ_i.
+    fn sample_rays<'r>(&'r self, r: &'r Receiver) -> impl Iterator<Item = (Vec3, f32)> + 'r {
+        self.samples[r.first..r.first + self.n()]
+            .iter()
+            .map(|smp| (r.basis * smp.truncate(), smp.w * self.u.radius))
+    }
+}
+
+/// A receiver of the sample loop (`Receiver` in occlusion.wgsl).
+struct Receiver {
+    pos: Vec3,
+    n: Vec3,
+    basis: Mat3,
+    first: usize,
 }
 
 /// Duff et al.'s branchless tangent frame, as in common.wgsl.
@@ -188,25 +219,18 @@ pub fn direct_raw(
     let f = Frame { u, g, samples };
     pixels(g)
         .map(|p| {
-            let i = index(g, p);
-            let depth = g.depth[i];
-            if !f.has_geometry(depth) {
+            let Some(r) = f.receiver(p, p) else {
                 return Vec3::ZERO;
-            }
-            let pos = f.view_position(p, depth);
-            let n = g.normal[i];
-            let basis = tangent_frame(n);
-            let first = f.set(p) * f.n();
+            };
             let mut taken = Vec3::ZERO;
-            for smp in &f.samples[first..first + f.n()] {
-                let dir = basis * smp.truncate();
-                let occluder = f.find_occluder(pos, n, dir, smp.w * u.radius);
+            for (dir, reach) in f.sample_rays(&r) {
+                let occluder = f.find_occluder(r.pos, r.n, dir, reach);
                 if occluder.weight > 0.0 {
                     taken += environment(dir) * occluder.weight;
                 }
             }
             let taken = taken.max(Vec3::ZERO);
-            (irradiance(u, n) / std::f32::consts::PI - taken / f.n() as f32).max(Vec3::ZERO)
+            (irradiance(u, r.n) / std::f32::consts::PI - taken / f.n() as f32).max(Vec3::ZERO)
                 * u.environment_intensity
         })
         .collect()
@@ -225,28 +249,21 @@ pub fn indirect_raw(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
             if t.cmpge(area).any() {
                 return Vec3::ZERO;
             }
-            let p = t * stride;
-            let i = index(g, p);
-            let depth = g.depth[i];
-            if !f.has_geometry(depth) {
+            let Some(r) = f.receiver(t * stride, t) else {
                 return Vec3::ZERO;
-            }
-            let pos = f.view_position(p, depth);
-            let n = g.normal[i];
-            let basis = tangent_frame(n);
-            let first = f.set(t) * f.n();
+            };
             let mut sum = Vec3::ZERO;
-            for smp in &f.samples[first..first + f.n()] {
-                let occluder = f.find_occluder(pos, n, basis * smp.truncate(), smp.w * u.radius);
+            for (dir, reach) in f.sample_rays(&r) {
+                let occluder = f.find_occluder(r.pos, r.n, dir, reach);
                 if occluder.weight <= 0.0 {
                     continue;
                 }
                 let qidx = index(g, occluder.pixel);
-                let to_receiver = pos - occluder.point;
+                let to_receiver = r.pos - occluder.point;
                 let dist = to_receiver.length();
                 let w = to_receiver / dist.max(1e-20);
                 let cos_s = g.normal[qidx].dot(w).max(0.0);
-                let cos_r = n.dot(-w).max(0.0);
+                let cos_r = r.n.dot(-w).max(0.0);
                 let d = dist.max(u.distance_clamp);
                 let l_s = g.light_diffuse[qidx] + g.direct[qidx];
                 sum += l_s * (occluder.weight * cos_s * cos_r / (d * d));
