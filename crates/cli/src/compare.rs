@@ -153,6 +153,9 @@ pub fn run(a: CompareArgs) -> Result<()> {
     let start = Instant::now();
     let visibility = reference::parse_visibility(&a.visibility)?;
     let scene = args::load_scene(&a.scene)?;
+    scene
+        .require_objects("compare")
+        .map_err(anyhow::Error::msg)?;
     let settings = args::resolve_settings(&scene, &a.params)?;
     let out_dir = a
         .out_dir

@@ -48,9 +48,7 @@ fn main() -> ExitCode {
         Command::Render(a) => render::run(a),
         Command::View(a) => view::run(a),
         Command::Reference(a) => reference::run(a),
-        Command::Compare(a) => {
-            refuse_empty_scene_file(&a.scene.scene, "compare").and_then(|()| compare::run(a))
-        }
+        Command::Compare(a) => compare::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Tune(a) => tune::run(a),
     };
@@ -58,43 +56,18 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             // One line: the chain of causes joined.
-            let msg: Vec<String> = e.chain().map(|c| c.to_string()).collect();
+            // A cause that its error's own message already ends with (an
+            // I/O error a loader names) is said once.
+            let mut msg: Vec<String> = Vec::new();
+            for cause in e.chain().map(|c| c.to_string()) {
+                if !msg.last().is_some_and(|m| m.ends_with(&cause)) {
+                    msg.push(cause);
+                }
+            }
             eprintln!("ssdo: error: {}", msg.join(": ").replace('\n', " "));
             ExitCode::FAILURE
         }
     }
-}
-
-/// Refuses a scene file without objects before `command` starts (nothing to
-/// measure), from the file's `[[objects]]` alone: every entry there makes at
-/// least one object, and built-in scenes and mesh files always have some.
-/// A file that does not parse is left to the command to report.
-fn refuse_empty_scene_file(spec: &str, command: &str) -> anyhow::Result<()> {
-    let path = std::path::Path::new(spec);
-    let is_toml = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
-    if !is_toml {
-        return Ok(());
-    }
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return Ok(());
-    };
-    let Ok(table) = text.parse::<toml::Table>() else {
-        return Ok(());
-    };
-    let has_objects = table
-        .get("objects")
-        .and_then(toml::Value::as_array)
-        .is_some_and(|a| !a.is_empty());
-    if has_objects {
-        return Ok(());
-    }
-    anyhow::bail!(
-        "{}: the scene has no objects: nothing for {command} to measure \
-         (render or view show its environment)",
-        path.display()
-    )
 }
 
 #[cfg(test)]

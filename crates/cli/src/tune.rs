@@ -459,6 +459,7 @@ pub fn run(a: TuneArgs) -> Result<()> {
         .with_context(|| {
             format!("scene '{name}' (the dragon scene needs scripts/fetch-assets.sh first)")
         })?;
+        scene.require_objects("tune").map_err(anyhow::Error::msg)?;
         let base = Settings::for_scene(&scene).map_err(anyhow::Error::msg)?;
         if Params::of(&base)? != Params::of(&defaults)? {
             bail!("scene '{name}' sets tuned parameters itself; tune on scenes that do not");

@@ -149,6 +149,7 @@ fn commands_that_measure_refuse_an_empty_scene() {
         ("compare", vec!["compare", scene, "--out-dir", "cmp"]),
         ("reference", vec!["reference", scene, "-o", "ref.exr"]),
         ("bench", vec!["bench", scene, "--json", "bench.json"]),
+        ("tune", vec!["tune", scene, "--json", "tune.json"]),
     ] {
         let out = ssdo(&args, dir.path());
         let err = String::from_utf8_lossy(&out.stderr);
@@ -159,7 +160,7 @@ fn commands_that_measure_refuse_an_empty_scene() {
             "{command}: {err}"
         );
     }
-    for made in ["cmp", "ref.exr", "bench.json"] {
+    for made in ["cmp", "ref.exr", "bench.json", "tune.json"] {
         assert!(!dir.path().join(made).exists(), "{made} was written");
     }
 }
@@ -186,12 +187,18 @@ fn view_opens_an_empty_scene() {
                 "48",
                 "--screenshot",
                 "view.png",
+                "--save-scene",
+                "saved.toml",
             ],
             dir.path(),
         ),
         "view",
     );
     assert!(log.contains("2 frames"), "{log}");
+    // Saved as it was opened: an environment and no objects.
+    let saved = std::fs::read_to_string(dir.path().join("saved.toml")).unwrap();
+    assert!(!saved.contains("[[objects]]"), "{saved}");
+    assert!(saved.contains("uniform"), "{saved}");
     let png = image::open(dir.path().join("view.png")).unwrap().to_rgb8();
     // Every pixel shows the environment: one colour.
     let first = *png.get_pixel(0, 0);

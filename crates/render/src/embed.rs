@@ -235,6 +235,9 @@ pub enum EffectError {
     Size(FrameError),
     /// `Settings::samples` outside [1, [`MAX_SAMPLES`]].
     Samples(u32),
+    /// Another setting outside its range (docs/parameters.md), e.g. a NaN
+    /// or zero radius.
+    Setting(String),
     /// The camera matrices cannot form an image the passes can rebuild.
     Camera(String),
     /// One of [`EffectInputs`] does not fit.
@@ -253,7 +256,7 @@ impl std::fmt::Display for EffectError {
             EffectError::Samples(n) => {
                 write!(f, "samples = {n} is outside [1, {MAX_SAMPLES}]")
             }
-            EffectError::Camera(e) => f.write_str(e),
+            EffectError::Camera(e) | EffectError::Setting(e) => f.write_str(e),
             EffectError::Input { input, problem } => {
                 write!(f, "SSDO input '{input}': {problem}")
             }
@@ -382,7 +385,7 @@ impl SsdoEffect {
         height: u32,
     ) -> Result<SsdoEffect, EffectError> {
         frame::check_size(device, width, height)?;
-        check_samples(settings)?;
+        check_settings(settings)?;
         let frame_layout = shared::frame_layout(device);
         let env = EnvironmentGpu::new(device, queue, environment);
         let (sample_map, frame) =
@@ -420,7 +423,7 @@ impl SsdoEffect {
         queue: &wgpu::Queue,
         settings: &Settings,
     ) -> Result<(), EffectError> {
-        check_samples(settings)?;
+        check_settings(settings)?;
         let rebuild = settings.samples != self.settings.samples;
         self.settings = *settings;
         if rebuild {
@@ -676,11 +679,13 @@ impl SsdoEffect {
     }
 }
 
-fn check_samples(s: &Settings) -> Result<(), EffectError> {
+/// Settings made in code skip [`Settings::set`]'s checks: an out-of-range
+/// value (a zero thickness divides by zero in the search) is an error here.
+fn check_settings(s: &Settings) -> Result<(), EffectError> {
     if !(1..=MAX_SAMPLES).contains(&s.samples) {
         return Err(EffectError::Samples(s.samples));
     }
-    Ok(())
+    s.validate().map_err(EffectError::Setting)
 }
 
 /// Checks one input texture against what its binding needs, so a misfit is

@@ -494,8 +494,47 @@ fn bad_sizes_inputs_and_matrices_are_one_line_errors() {
             .unwrap(),
         "samples = 0",
     );
+    // Settings built in code skip `Settings::set`: every range is checked.
+    for (bad, named) in [
+        (
+            Settings {
+                radius: f32::NAN,
+                ..s
+            },
+            "radius",
+        ),
+        (
+            Settings {
+                thickness: 0.0,
+                ..s
+            },
+            "thickness",
+        ),
+        (
+            Settings {
+                blur_normal: 1.0,
+                ..s
+            },
+            "blur_normal",
+        ),
+    ] {
+        one_line(
+            SsdoEffect::new(d, q, &env, &bad, W, H).err().unwrap(),
+            named,
+        );
+    }
 
     let mut effect = SsdoEffect::new(d, q, &env, &s, W, H).unwrap();
+    let zero_radius = Settings { radius: 0.0, ..s };
+    one_line(
+        effect.set_settings(d, q, &zero_radius).unwrap_err(),
+        "radius",
+    );
+    assert_eq!(
+        effect.settings().radius,
+        s.radius,
+        "a rejected setting was kept"
+    );
     one_line(effect.resize(d, 0, 0).unwrap_err(), "0x0");
     assert_eq!(effect.size(), (W, H));
 

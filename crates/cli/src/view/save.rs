@@ -193,8 +193,17 @@ fn objects_of_scene_file(path: &Path, target_dir: &Path) -> Result<Vec<Value>, S
     let doc: Table = toml::from_str(&text)
         .map_err(|e| format!("{}: {}", path.display(), e.message().replace('\n', " ")))?;
     let source_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let Some(Value::Array(objects)) = doc.get("objects") else {
-        return Err(format!("{}: no [[objects]] to copy", path.display()));
+    // A scene of only an environment has no `[[objects]]`: nothing to copy.
+    let empty = Vec::new();
+    let objects = match doc.get("objects") {
+        None => &empty,
+        Some(Value::Array(objects)) => objects,
+        Some(_) => {
+            return Err(format!(
+                "{}: `objects` is not an array of tables",
+                path.display()
+            ));
+        }
     };
     let mut out = Vec::with_capacity(objects.len());
     for o in objects {

@@ -12,19 +12,21 @@ use wgpu::util::DeviceExt;
 
 pub const CUBE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 /// Largest cube face: a panorama is resampled to at most this, larger cube
-/// faces are box-filtered down to it (halved while over it). The SSDO
+/// faces are box-filtered down to it. The SSDO
 /// lookups read levels far coarser; only the sky behind the scene would
 /// show more, at four times the upload and prefiltering.
 pub const MAX_FACE_SIZE: u32 = 1024;
 
-/// The size six `source`-sized faces are uploaded at: halved while over
-/// [`MAX_FACE_SIZE`] and even, so that each texel averages a whole square.
+/// The size six `source`-sized faces are uploaded at: at most
+/// [`MAX_FACE_SIZE`], each texel the mean of a whole k x k square of source
+/// texels (k the smallest factor that fits). Where k does not divide the
+/// source, the last source rows and columns (fewer than k, under 0.1 % of
+/// the face) are left out.
 pub fn face_size_for_faces(source: u32) -> u32 {
-    let mut size = source;
-    while size > MAX_FACE_SIZE && size.is_multiple_of(2) {
-        size /= 2;
+    if source <= MAX_FACE_SIZE {
+        return source;
     }
-    size
+    source / source.div_ceil(MAX_FACE_SIZE)
 }
 
 pub struct EnvironmentGpu {
@@ -416,9 +418,16 @@ mod tests {
         assert_eq!(face_size_for_faces(4096), 1024);
         assert_eq!(face_size_for_faces(1024), 1024);
         assert_eq!(face_size_for_faces(600), 600);
-        assert_eq!(face_size_for_faces(3000), 750);
-        // 2050 halves once to 1025, which is odd: kept there.
-        assert_eq!(face_size_for_faces(2050), 1025);
+        assert_eq!(face_size_for_faces(3000), 1000);
+        // Never over the cap, and the upload's factor source / size is the k
+        // the size was made with.
+        for source in [1025, 2050, 3001, 4701, 8191] {
+            let size = face_size_for_faces(source);
+            let k = source / size;
+            assert!(size <= MAX_FACE_SIZE, "{source}: {size}");
+            assert_eq!(size, source / k, "{source}");
+            assert!(source - k * size < k, "{source}: more than k - 1 left out");
+        }
     }
 
     #[test]

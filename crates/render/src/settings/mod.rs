@@ -297,6 +297,15 @@ impl Settings {
         self.value(key).map(|v| v.to_string())
     }
 
+    /// Every field within its range: the check for settings built in code
+    /// rather than through [`Settings::set`] (the embedding API's).
+    pub fn validate(&self) -> Result<(), String> {
+        for p in PARAMS.iter() {
+            p.check((p.get)(self))?;
+        }
+        Ok(())
+    }
+
     /// Parses `key=value` and sets it.
     pub fn set_pair(&mut self, pair: &str) -> Result<(), String> {
         let (k, v) = pair
