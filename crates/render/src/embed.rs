@@ -18,7 +18,7 @@ use ssdo_scene::{Camera, Environment};
 use crate::blur::BlurPass;
 use crate::env::EnvironmentGpu;
 use crate::env::sample_map::SampleMap;
-use crate::frame::{self, AmbientBindings, AmbientViews, FrameError};
+use crate::frame::{self, EstimatorBindings, EstimatorViews, FrameError};
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::settings::{Lookup, MAX_SAMPLES, Settings, View};
 use crate::shared::{self, FrameBindings};
@@ -317,7 +317,7 @@ struct BoundInputs {
     normal: wgpu::Texture,
     albedo: wgpu::Texture,
     light_diffuse: Option<wgpu::Texture>,
-    binds: AmbientBindings,
+    binds: EstimatorBindings,
 }
 
 impl BoundInputs {
@@ -585,12 +585,12 @@ impl SsdoEffect {
             }
         };
         let t = &self.targets;
-        let binds = frame::bind_ambient(
+        let binds = frame::bind_estimators(
             device,
             &self.ssdo,
             &self.ssao,
             &self.blur,
-            &AmbientViews {
+            &EstimatorViews {
                 depth: &depth,
                 normal: &normal,
                 albedo: &albedo,
@@ -666,7 +666,7 @@ impl SsdoEffect {
             ssao: &self.ssao,
             blur: &self.blur,
         };
-        let out = frame::AmbientOutputs {
+        let out = frame::EstimatorOutputs {
             direct_raw: &t.direct_raw.view,
             indirect_raw: &t.indirect_raw.view,
             size: (t.width, t.height),

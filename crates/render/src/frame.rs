@@ -52,7 +52,7 @@ pub fn check_size(device: &wgpu::Device, width: u32, height: u32) -> Result<(), 
 /// Per-size bind groups of the passes.
 struct PassBindings {
     lighting: wgpu::BindGroup,
-    ambient: AmbientBindings,
+    estimators: EstimatorBindings,
     sky: wgpu::BindGroup,
     composite: wgpu::BindGroup,
 }
@@ -311,10 +311,10 @@ impl Renderer {
         self.estimator_rows().record(
             rec,
             f,
-            &b.ambient,
+            &b.estimators,
             s,
             self.lookup(),
-            &AmbientOutputs {
+            &EstimatorOutputs {
                 direct_raw: &t.direct_raw.view,
                 indirect_raw: &t.indirect_raw.view,
                 size: (t.width, t.height),
@@ -344,12 +344,12 @@ fn bind_passes(
     composite: &CompositePass,
 ) -> PassBindings {
     let g = &t.gbuffer;
-    let ambient = bind_ambient(
+    let estimators = bind_estimators(
         device,
         ssdo,
         ssao,
         blur,
-        &AmbientViews {
+        &EstimatorViews {
             depth: &g.depth.view,
             normal: &g.normal.view,
             albedo: &g.albedo.view,
@@ -364,7 +364,7 @@ fn bind_passes(
     );
     PassBindings {
         lighting: lighting.bind(device, t),
-        ambient,
+        estimators,
         sky: sky.bind(device, &g.depth.view),
         composite: composite.bind(device, t),
     }
@@ -373,7 +373,7 @@ fn bind_passes(
 /// What passes 3 to 6 read (the G-buffer and the senders' point light) and
 /// write; the renderer's targets or an embedding application's
 /// ([`crate::embed::SsdoEffect`]).
-pub(crate) struct AmbientViews<'a> {
+pub(crate) struct EstimatorViews<'a> {
     pub depth: &'a wgpu::TextureView,
     pub normal: &'a wgpu::TextureView,
     pub albedo: &'a wgpu::TextureView,
@@ -389,7 +389,7 @@ pub(crate) struct AmbientViews<'a> {
 
 /// The bind groups of passes 3 to 6: SSDO direct and indirect, their SSAO /
 /// unoccluded replacement, and both blurs.
-pub(crate) struct AmbientBindings {
+pub(crate) struct EstimatorBindings {
     pub ssdo: SsdoBindings,
     pub ssao: wgpu::BindGroup,
     pub blur_direct: BlurBindings,
@@ -397,19 +397,19 @@ pub(crate) struct AmbientBindings {
     pub blur_indirect_half: HalfBindings,
 }
 
-pub(crate) fn bind_ambient(
+pub(crate) fn bind_estimators(
     device: &wgpu::Device,
     ssdo: &SsdoPasses,
     ssao: &SsaoPasses,
     blur: &BlurPass,
-    v: &AmbientViews,
-) -> AmbientBindings {
+    v: &EstimatorViews,
+) -> EstimatorBindings {
     let geometry = BlurGeometry {
         depth: v.depth,
         normal: v.normal,
         albedo: v.albedo,
     };
-    AmbientBindings {
+    EstimatorBindings {
         ssdo: ssdo.bind(
             device,
             &SsdoInputs {
@@ -444,7 +444,7 @@ pub(crate) struct EstimatorRows<'a> {
 
 /// Where rows 3 to 6 draw before their blurs (which write `direct` and
 /// `indirect` through their bindings), and the frame size.
-pub(crate) struct AmbientOutputs<'a> {
+pub(crate) struct EstimatorOutputs<'a> {
     pub direct_raw: &'a wgpu::TextureView,
     pub indirect_raw: &'a wgpu::TextureView,
     pub size: (u32, u32),
@@ -457,10 +457,10 @@ impl EstimatorRows<'_> {
         &self,
         rec: &mut Recorder,
         f: &wgpu::BindGroup,
-        b: &AmbientBindings,
+        b: &EstimatorBindings,
         s: &Settings,
         lookup: Lookup,
-        out: &AmbientOutputs,
+        out: &EstimatorOutputs,
     ) -> bool {
         match s.method {
             Method::Ssdo => {
