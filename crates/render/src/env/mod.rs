@@ -152,8 +152,13 @@ impl EnvironmentGpu {
             );
             drop(texels);
             panorama_upload = upload.elapsed();
-            let source_view = source_texture.create_view(&wgpu::TextureViewDescriptor {
-                dimension: Some(wgpu::TextureViewDimension::D2Array),
+            let source_view = source_texture.create_view(&Default::default());
+            let source_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some("environment source"),
+                address_mode_u: wgpu::AddressMode::Repeat,
+                address_mode_v: wgpu::AddressMode::ClampToEdge,
+                mag_filter: wgpu::FilterMode::Linear,
+                min_filter: wgpu::FilterMode::Linear,
                 ..Default::default()
             });
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -171,7 +176,7 @@ impl EnvironmentGpu {
             let dims = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("environment source dims"),
                 contents: bytemuck::bytes_of(&SourceDims {
-                    dims: [sw, sh, 0, face_size],
+                    dims: [0, 0, 0, face_size],
                 }),
                 usage: wgpu::BufferUsages::UNIFORM,
             });
@@ -190,6 +195,10 @@ impl EnvironmentGpu {
                     },
                     wgpu::BindGroupEntry {
                         binding: 2,
+                        resource: wgpu::BindingResource::Sampler(&source_sampler),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 3,
                         resource: wgpu::BindingResource::TextureView(&out),
                     },
                 ],

@@ -2,15 +2,20 @@
 // panorama, bilinear, in the layer layout of CUBE_FACE_NAMES (+X, −X, +Y,
 // −Y, +Z, −Z, addressed as OpenGL addresses a cube map). Six cube faces are
 // uploaded into level 0 as they are.
+//
+// The bilinear is the sampler's: it repeats in u (the panorama wraps round)
+// and clamps to the edge in v, as HdrImage::bilinear does on the CPU, in one
+// fetch instead of four loads with their wrapping arithmetic.
 
 struct Source {
-    // source width, height, unused, cube face size
+    // unused, unused, unused, cube face size
     dims: vec4<u32>,
 };
 
 @group(0) @binding(0) var<uniform> source: Source;
-@group(0) @binding(1) var source_tex: texture_2d_array<f32>;
-@group(0) @binding(2) var cube_out: texture_storage_2d_array<rgba16float, write>;
+@group(0) @binding(1) var source_tex: texture_2d<f32>;
+@group(0) @binding(2) var source_sampler: sampler;
+@group(0) @binding(3) var cube_out: texture_storage_2d_array<rgba16float, write>;
 
 const PI: f32 = 3.14159265358979;
 
@@ -29,33 +34,6 @@ fn cube_dir(face: u32, s: f32, t: f32) -> vec3<f32> {
     }
 }
 
-// Bilinear at continuous texel coordinates, wrapping in x for panoramas.
-fn bilinear(x: f32, y: f32, layer: u32, wrap: bool) -> vec3<f32> {
-    let w = i32(source.dims.x);
-    let h = i32(source.dims.y);
-    let fx = x - 0.5;
-    let fy = clamp(y - 0.5, 0.0, f32(h - 1));
-    let x0 = i32(floor(fx));
-    let y0 = i32(floor(fy));
-    let ax = fx - f32(x0);
-    let ay = fy - f32(y0);
-    var xa = x0;
-    var xb = x0 + 1;
-    if wrap {
-        xa = ((xa % w) + w) % w;
-        xb = ((xb % w) + w) % w;
-    } else {
-        xa = clamp(xa, 0, w - 1);
-        xb = clamp(xb, 0, w - 1);
-    }
-    let yb = min(y0 + 1, h - 1);
-    let c00 = textureLoad(source_tex, vec2<i32>(xa, y0), layer, 0).rgb;
-    let c10 = textureLoad(source_tex, vec2<i32>(xb, y0), layer, 0).rgb;
-    let c01 = textureLoad(source_tex, vec2<i32>(xa, yb), layer, 0).rgb;
-    let c11 = textureLoad(source_tex, vec2<i32>(xb, yb), layer, 0).rgb;
-    return mix(mix(c00, c10, ax), mix(c01, c11, ax), ay);
-}
-
 @compute @workgroup_size(8, 8, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let size = source.dims.w;
@@ -69,6 +47,6 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let d = normalize(cube_dir(id.z, s, t));
     let u = 0.5 + atan2(d.x, -d.z) / (2.0 * PI);
     let v = acos(clamp(d.y, -1.0, 1.0)) / PI;
-    let c = bilinear(u * f32(source.dims.x), v * f32(source.dims.y), 0u, true);
+    let c = textureSampleLevel(source_tex, source_sampler, vec2<f32>(u, v), 0.0).rgb;
     textureStore(cube_out, vec2<i32>(id.xy), id.z, vec4<f32>(c, 1.0));
 }
