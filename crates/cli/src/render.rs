@@ -31,8 +31,8 @@ pub struct RenderArgs {
     #[command(flatten)]
     pub params: ParamArgs,
     /// Say where the time went: loading (files read and decoded), the
-    /// environment's SH, upload and prefiltering, the rest of the set-up,
-    /// the frame.
+    /// environment's filtering, half floats and SH (one pass), upload and
+    /// prefiltering, the rest of the set-up, the frame.
     #[arg(short, long)]
     pub verbose: bool,
 }
@@ -48,13 +48,13 @@ impl Stages {
         let env = frame.renderer.environment().timings;
         let other = self
             .setup
-            .saturating_sub(env.sh + env.upload + env.prefilter);
+            .saturating_sub(env.prepare + env.upload + env.prefilter);
         eprintln!(
             "time: load {:.2} s (scene and environment files read and decoded), environment \
-             SH {:.2} s, upload {:.2} s, cube and prefilter {:.2} s, other set-up {:.2} s, \
-             frames and output {:.2} s",
+             filter, half floats and SH {:.2} s, upload {:.2} s, cube and prefilter {:.2} s, \
+             other set-up {:.2} s, frames and output {:.2} s",
             self.load.as_secs_f64(),
-            env.sh.as_secs_f64(),
+            env.prepare.as_secs_f64(),
             env.upload.as_secs_f64(),
             env.prefilter.as_secs_f64(),
             other.as_secs_f64(),

@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use glam::{Vec2, Vec3};
 
-pub use sh::{IrradianceSh, sh9_basis};
+pub use sh::{CubeProjection, IrradianceSh, PanoramaProjection, ShSums, sh9_basis};
 pub use sky::SkyParams;
 
 /// A linear RGB float image, row 0 at the top.

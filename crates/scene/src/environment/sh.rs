@@ -88,13 +88,34 @@ fn add_block(sums: &mut Sums, d: Vec3, lw: [f64; 3]) {
     }
 }
 
-fn add_sums(mut a: Sums, b: Sums) -> Sums {
-    for (x, y) in a.iter_mut().zip(b) {
-        for k in 0..3 {
-            x[k] += y[k];
+/// The radiance SH sums of a part of an environment (a band of rows, say),
+/// to be added up and turned into irradiance once all parts are in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShSums(Sums);
+
+impl ShSums {
+    pub const ZERO: ShSums = ShSums([[0.0; 3]; 9]);
+
+    /// The sums of both parts.
+    pub fn add(mut self, other: ShSums) -> ShSums {
+        for (x, y) in self.0.iter_mut().zip(other.0) {
+            for k in 0..3 {
+                x[k] += y[k];
+            }
         }
+        self
     }
-    a
+
+    /// The irradiance of the whole environment, once every part is added.
+    pub fn irradiance(self) -> IrradianceSh {
+        let mut coefficients = self
+            .0
+            .map(|c| Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32));
+        for (c, w) in coefficients.iter_mut().zip(BAND_WEIGHT) {
+            *c *= w;
+        }
+        IrradianceSh { coefficients }
+    }
 }
 
 /// Texels along a side of the blocks the projection evaluates the basis
@@ -106,129 +127,214 @@ fn block_size(size: u32, target: u32) -> usize {
     (size / target).max(1) as usize
 }
 
+/// The SH projection of an equirectangular panorama, a band of rows at a
+/// time, for a caller that makes or visits the rows itself (the GPU upload
+/// projects the rows it has just box-filtered). Every texel is weighted by
+/// its exact solid angle; the basis is evaluated once per block.
+#[derive(Debug, Clone, Copy)]
+pub struct PanoramaProjection {
+    width: usize,
+    height: usize,
+    block: usize,
+}
+
+impl PanoramaProjection {
+    /// For a `width` x `height` panorama, in blocks of about a thousandth
+    /// of a turn.
+    pub fn new(width: u32, height: u32) -> Self {
+        Self::with_blocks(width, height, 1024)
+    }
+
+    fn with_blocks(width: u32, height: u32, blocks_across: u32) -> Self {
+        PanoramaProjection {
+            width: width as usize,
+            height: height as usize,
+            block: block_size(width, blocks_across),
+        }
+    }
+
+    /// Rows in each band (the last may have fewer).
+    pub fn band_rows(&self) -> usize {
+        self.block
+    }
+
+    /// How many bands cover the panorama.
+    pub fn bands(&self) -> usize {
+        self.height.div_ceil(self.block)
+    }
+
+    /// The sums of band `band`, its rows (`band * band_rows()` on, at most
+    /// `band_rows()` of them) one after another in `rows`.
+    pub fn band(&self, band: usize, rows: &[[f32; 3]]) -> ShSums {
+        let (w, h, bs) = (self.width, self.height, self.block);
+        let first = band * bs;
+        let count = rows.len() / w;
+        let mut sums = [[0.0; 3]; 9];
+        // Per block: Σ L ω over its texels, the basis at its centre.
+        let mut blocks = vec![[0.0f64; 3]; w.div_ceil(bs)];
+        for (i, row) in rows.chunks_exact(w).enumerate() {
+            // Exact solid angle of a row's texels: (2π / w)(cos θ0 − cos θ1).
+            let y = first + i;
+            let t0 = y as f64 / h as f64 * std::f64::consts::PI;
+            let t1 = (y + 1) as f64 / h as f64 * std::f64::consts::PI;
+            let omega = (t0.cos() - t1.cos()) * std::f64::consts::TAU / w as f64;
+            for (block, texels) in blocks.iter_mut().zip(row.chunks(bs)) {
+                let mut l = [0.0f32; 3];
+                for p in texels {
+                    l[0] += p[0];
+                    l[1] += p[1];
+                    l[2] += p[2];
+                }
+                for k in 0..3 {
+                    block[k] += f64::from(l[k]) * omega;
+                }
+            }
+        }
+        let v = (2 * first + count) as f32 * 0.5 / h as f32;
+        for (bx, lw) in blocks.iter().enumerate() {
+            let x0 = bx * bs;
+            let x1 = ((bx + 1) * bs).min(w);
+            let u = (x0 + x1) as f32 * 0.5 / w as f32;
+            add_block(&mut sums, equirect_to_dir(Vec2::new(u, v)), *lw);
+        }
+        ShSums(sums)
+    }
+}
+
+/// The SH projection of six square cube faces (in the layout of
+/// [`super::CUBE_FACE_NAMES`]), a band of rows of all six at a time, as
+/// [`PanoramaProjection`] does for a panorama. The faces share their
+/// texels' solid angles, computed once a row.
+#[derive(Debug, Clone, Copy)]
+pub struct CubeProjection {
+    size: usize,
+    block: usize,
+}
+
+impl CubeProjection {
+    /// For faces `size` texels a side, in blocks of about 1/256 of a side.
+    pub fn new(size: u32) -> Self {
+        Self::with_blocks(size, 256)
+    }
+
+    fn with_blocks(size: u32, blocks_across: u32) -> Self {
+        CubeProjection {
+            size: size as usize,
+            block: block_size(size, blocks_across),
+        }
+    }
+
+    /// Rows in each band (the last may have fewer).
+    pub fn band_rows(&self) -> usize {
+        self.block
+    }
+
+    /// How many bands cover a face.
+    pub fn bands(&self) -> usize {
+        self.size.div_ceil(self.block)
+    }
+
+    /// The sums of band `band`: `rows[f]` holds face f's rows of the band
+    /// (`band * band_rows()` on) one after another.
+    pub fn band(&self, band: usize, rows: [&[[f32; 3]]; 6]) -> ShSums {
+        let (n, bs) = (self.size, self.block);
+        let first = band * bs;
+        let count = rows[0].len() / n;
+        let blocks_per_side = n.div_ceil(bs);
+        // The corner function whose differences are texel solid angles.
+        let corner = |x: usize, y: usize| {
+            let s = |k: usize| 2.0 * k as f64 / n as f64 - 1.0;
+            let (u, v) = (s(x), s(y));
+            (u * v).atan2((u * u + v * v + 1.0).sqrt())
+        };
+        let mut blocks = vec![[[0.0f64; 3]; 6]; blocks_per_side];
+        let mut above: Vec<f64> = (0..=n).map(|x| corner(x, first)).collect();
+        let mut below = vec![0.0f64; n + 1];
+        let mut omega = vec![0.0f32; n];
+        for i in 0..count {
+            for (x, c) in below.iter_mut().enumerate() {
+                *c = corner(x, first + i + 1);
+            }
+            for (x, w) in omega.iter_mut().enumerate() {
+                *w = ((below[x + 1] - below[x]) - (above[x + 1] - above[x])) as f32;
+            }
+            std::mem::swap(&mut above, &mut below);
+            for (f, face_rows) in rows.iter().enumerate() {
+                let row = &face_rows[i * n..(i + 1) * n];
+                for ((block, texels), ws) in
+                    blocks.iter_mut().zip(row.chunks(bs)).zip(omega.chunks(bs))
+                {
+                    let mut l = [0.0f32; 3];
+                    for (p, w) in texels.iter().zip(ws) {
+                        l[0] += p[0] * w;
+                        l[1] += p[1] * w;
+                        l[2] += p[2] * w;
+                    }
+                    for k in 0..3 {
+                        block[f][k] += f64::from(l[k]);
+                    }
+                }
+            }
+        }
+        let mut sums = [[0.0; 3]; 9];
+        let v = (2 * first + count) as f32 * 0.5 / n as f32;
+        for (bx, per_face) in blocks.iter().enumerate() {
+            let x0 = bx * bs;
+            let x1 = ((bx + 1) * bs).min(n);
+            let u = (x0 + x1) as f32 * 0.5 / n as f32;
+            for (f, lw) in per_face.iter().enumerate() {
+                add_block(&mut sums, cube_to_dir(f, Vec2::new(u, v)).normalize(), *lw);
+            }
+        }
+        ShSums(sums)
+    }
+}
+
 pub(super) fn project(env: &Environment) -> IrradianceSh {
     project_in_blocks(env, 1024, 256)
 }
 
 /// The projection with blocks sized for panoramas about `panorama_blocks`
-/// and cube faces about `face_blocks` blocks across. Every texel is weighted
-/// by its exact solid angle; rows of blocks are summed in parallel.
+/// and cube faces about `face_blocks` blocks across; bands of rows are
+/// summed in parallel.
 fn project_in_blocks(env: &Environment, panorama_blocks: u32, face_blocks: u32) -> IrradianceSh {
-    let radiance_sh: Sums = match &env.source {
+    match &env.source {
         EnvironmentSource::Uniform(c) => {
             let mut sums = [[0.0; 3]; 9];
             let c = c.as_dvec3() * (4.0 * std::f64::consts::PI);
             add_block(&mut sums, Vec3::Y, c.to_array());
-            sums
+            let mut sh = ShSums(sums).irradiance();
+            // Only the constant band is non-zero; the sample direction above
+            // set band 1 and 2 terms that a uniform field does not have.
+            for c in sh.coefficients.iter_mut().skip(1) {
+                *c = Vec3::ZERO;
+            }
+            sh
         }
         EnvironmentSource::Equirect(img) => {
-            let (w, h) = (img.width as usize, img.height as usize);
-            let bs = block_size(img.width, panorama_blocks);
-            (0..h.div_ceil(bs))
-                .into_par_iter()
-                .map(|by| {
-                    let rows = by * bs..((by + 1) * bs).min(h);
-                    let mut sums = [[0.0; 3]; 9];
-                    // Per block: Σ L ω over its texels, the basis at its centre.
-                    let mut blocks = vec![[0.0f64; 3]; w.div_ceil(bs)];
-                    for y in rows.clone() {
-                        // Exact solid angle of a row's texels: (2π / w)(cos θ0 − cos θ1).
-                        let t0 = y as f64 / h as f64 * std::f64::consts::PI;
-                        let t1 = (y + 1) as f64 / h as f64 * std::f64::consts::PI;
-                        let omega = (t0.cos() - t1.cos()) * std::f64::consts::TAU / w as f64;
-                        let row = &img.pixels[y * w..(y + 1) * w];
-                        for (block, texels) in blocks.iter_mut().zip(row.chunks(bs)) {
-                            let mut l = [0.0f32; 3];
-                            for p in texels {
-                                l[0] += p[0];
-                                l[1] += p[1];
-                                l[2] += p[2];
-                            }
-                            for k in 0..3 {
-                                block[k] += f64::from(l[k]) * omega;
-                            }
-                        }
-                    }
-                    let v = (rows.start + rows.end) as f32 * 0.5 / h as f32;
-                    for (bx, lw) in blocks.iter().enumerate() {
-                        let x0 = bx * bs;
-                        let x1 = ((bx + 1) * bs).min(w);
-                        let u = (x0 + x1) as f32 * 0.5 / w as f32;
-                        add_block(&mut sums, equirect_to_dir(Vec2::new(u, v)), *lw);
-                    }
-                    sums
-                })
-                .reduce(|| [[0.0; 3]; 9], add_sums)
+            let p = PanoramaProjection::with_blocks(img.width, img.height, panorama_blocks);
+            let band_texels = p.band_rows() * img.width as usize;
+            img.pixels
+                .par_chunks(band_texels)
+                .enumerate()
+                .map(|(band, rows)| p.band(band, rows))
+                .reduce(|| ShSums::ZERO, ShSums::add)
+                .irradiance()
         }
         EnvironmentSource::CubeFaces(faces) => {
+            let p = CubeProjection::with_blocks(faces[0].width, face_blocks);
             let n = faces[0].width as usize;
-            let bs = block_size(faces[0].width, face_blocks);
-            let blocks_per_side = n.div_ceil(bs);
-            // The corner function whose differences are texel solid angles.
-            let corner = |x: usize, y: usize| {
-                let s = |k: usize| 2.0 * k as f64 / n as f64 - 1.0;
-                let (u, v) = (s(x), s(y));
-                (u * v).atan2((u * u + v * v + 1.0).sqrt())
-            };
-            // A row of blocks at a time, of all six faces at once: the faces
-            // share their texels' solid angles, computed once a row.
-            (0..blocks_per_side)
+            let band_texels = p.band_rows() * n;
+            (0..p.bands())
                 .into_par_iter()
-                .map(|by| {
-                    let rows = by * bs..((by + 1) * bs).min(n);
-                    let mut blocks = vec![[[0.0f64; 3]; 6]; blocks_per_side];
-                    let mut above: Vec<f64> = (0..=n).map(|x| corner(x, rows.start)).collect();
-                    let mut omega = vec![0.0f32; n];
-                    for y in rows.clone() {
-                        let below: Vec<f64> = (0..=n).map(|x| corner(x, y + 1)).collect();
-                        for (x, w) in omega.iter_mut().enumerate() {
-                            *w = ((below[x + 1] - below[x]) - (above[x + 1] - above[x])) as f32;
-                        }
-                        above = below;
-                        for (f, img) in faces.iter().enumerate() {
-                            let row = &img.pixels[y * n..(y + 1) * n];
-                            for ((block, texels), ws) in
-                                blocks.iter_mut().zip(row.chunks(bs)).zip(omega.chunks(bs))
-                            {
-                                let mut l = [0.0f32; 3];
-                                for (p, w) in texels.iter().zip(ws) {
-                                    l[0] += p[0] * w;
-                                    l[1] += p[1] * w;
-                                    l[2] += p[2] * w;
-                                }
-                                for k in 0..3 {
-                                    block[f][k] += f64::from(l[k]);
-                                }
-                            }
-                        }
-                    }
-                    let mut sums = [[0.0; 3]; 9];
-                    let v = (rows.start + rows.end) as f32 * 0.5 / n as f32;
-                    for (bx, per_face) in blocks.iter().enumerate() {
-                        let x0 = bx * bs;
-                        let x1 = ((bx + 1) * bs).min(n);
-                        let u = (x0 + x1) as f32 * 0.5 / n as f32;
-                        for (f, lw) in per_face.iter().enumerate() {
-                            add_block(&mut sums, cube_to_dir(f, Vec2::new(u, v)).normalize(), *lw);
-                        }
-                    }
-                    sums
+                .map(|band| {
+                    let texels = band * band_texels..((band + 1) * band_texels).min(n * n);
+                    p.band(band, std::array::from_fn(|f| &faces[f].pixels[texels.clone()]))
                 })
-                .reduce(|| [[0.0; 3]; 9], add_sums)
-        }
-    };
-    let mut coefficients = radiance_sh.map(|c| Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32));
-    for (c, w) in coefficients.iter_mut().zip(BAND_WEIGHT) {
-        *c *= w;
-    }
-    if let EnvironmentSource::Uniform(_) = env.source {
-        // Only the constant band is non-zero; the sample direction above set
-        // band 1 and 2 terms that a uniform field does not have.
-        for c in coefficients.iter_mut().skip(1) {
-            *c = Vec3::ZERO;
+                .reduce(|| ShSums::ZERO, ShSums::add)
+                .irradiance()
         }
     }
-    IrradianceSh { coefficients }
 }
 
 #[cfg(test)]

@@ -1,0 +1,228 @@
+//! The CPU half of an environment's upload: the source box-filtered to the
+//! size the GPU gets, as half floats, and the order-2 SH projected from the
+//! same filtered rows while they are in cache, in one pass over the source
+//! texels shared among the CPU's threads.
+//!
+//! The SH comes from the filtered texels rather than the full-resolution
+//! source: a box filter of a few texels leaves an order-2 projection (whose
+//! finest band spans a quarter turn) all but unchanged, and the projection
+//! then reads a quarter or less of the texels.
+
+use ssdo_scene::environment::{CubeProjection, PanoramaProjection, ShSums};
+use ssdo_scene::{HdrImage, IrradianceSh};
+
+/// RGBA16F texels ready for upload, and the SH irradiance of what they hold.
+pub struct Prepared {
+    pub texels: Vec<[u16; 4]>,
+    pub irradiance: IrradianceSh,
+}
+
+/// A panorama as `width` x `height` half-float texels, each the mean of the
+/// `k` x `k` square of source texels it covers (k = 1: a plain conversion),
+/// with the SH of the result.
+pub fn prepare_panorama(img: &HdrImage, k: u32, width: u32, height: u32) -> Prepared {
+    let projection = PanoramaProjection::new(width, height);
+    let w = width as usize;
+    let rows_per_band = projection.band_rows();
+    let mut texels = vec![[0u16; 4]; w * height as usize];
+    let mut bands: Vec<(usize, &mut [[u16; 4]])> =
+        texels.chunks_mut(rows_per_band * w).enumerate().collect();
+    let sums = in_parallel(&mut bands, |(band, out), filtered: &mut Vec<[f32; 3]>| {
+        filtered.resize(out.len(), [0.0; 3]);
+        box_filter_rows(img, k as usize, w, *band * rows_per_band, filtered);
+        to_halves(filtered, out);
+        projection.band(*band, filtered)
+    });
+    Prepared {
+        texels,
+        irradiance: sums.irradiance(),
+    }
+}
+
+/// Six square faces as `size`-sided half-float faces, layer after layer,
+/// each texel the mean of the k x k square of source texels it covers
+/// (k = source / size; see `face_size_for_faces`), with the SH of the
+/// result.
+pub fn prepare_faces(faces: &[HdrImage; 6], size: u32) -> Prepared {
+    let n = size as usize;
+    let k = (faces[0].width / size) as usize;
+    let projection = CubeProjection::new(size);
+    let rows_per_band = projection.band_rows();
+    let mut texels = vec![[0u16; 4]; 6 * n * n];
+    // Band b of every face together: the SH of a band reads all six.
+    let mut per_face: Vec<_> = texels
+        .chunks_mut(n * n)
+        .map(|face| face.chunks_mut(rows_per_band * n))
+        .collect();
+    let mut bands: Vec<(usize, Vec<&mut [[u16; 4]]>)> = (0..projection.bands())
+        .map(|band| (band, per_face.iter_mut().filter_map(Iterator::next).collect()))
+        .collect();
+    let sums = in_parallel(
+        &mut bands,
+        |(band, outs), filtered: &mut [Vec<[f32; 3]>; 6]| {
+            for ((face, out), rows) in faces.iter().zip(outs.iter_mut()).zip(filtered.iter_mut()) {
+                rows.resize(out.len(), [0.0; 3]);
+                box_filter_rows(face, k, n, *band * rows_per_band, rows);
+                to_halves(rows, out);
+            }
+            projection.band(*band, std::array::from_fn(|f| filtered[f].as_slice()))
+        },
+    );
+    Prepared {
+        texels,
+        irradiance: sums.irradiance(),
+    }
+}
+
+/// Runs `work` on every item, the items shared among the CPU's threads in
+/// contiguous runs, each thread with its own scratch `S`; adds up the sums.
+fn in_parallel<T: Send, S: Default>(
+    items: &mut [T],
+    work: impl Fn(&mut T, &mut S) -> ShSums + Sync,
+) -> ShSums {
+    let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
+    let per_thread = items.len().div_ceil(threads).max(1);
+    let work = &work;
+    std::thread::scope(|scope| {
+        let runs: Vec<_> = items
+            .chunks_mut(per_thread)
+            .map(|run| {
+                scope.spawn(move || {
+                    let mut scratch = S::default();
+                    run.iter_mut()
+                        .fold(ShSums::ZERO, |acc, item| acc.add(work(item, &mut scratch)))
+                })
+            })
+            .collect();
+        runs.into_iter()
+            .map(|run| run.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .fold(ShSums::ZERO, ShSums::add)
+    })
+}
+
+/// Rows `first` on of `img` box-filtered by `k`, `width` texels a row, into
+/// `out` (as many rows as it holds). Where k does not divide the source,
+/// its last columns and rows (fewer than k) are left out.
+fn box_filter_rows(img: &HdrImage, k: usize, width: usize, first: usize, out: &mut [[f32; 3]]) {
+    let src_w = img.width as usize;
+    let scale = 1.0 / (k * k) as f32;
+    for (i, row) in out.chunks_exact_mut(width).enumerate() {
+        let y = first + i;
+        if k == 1 {
+            row.copy_from_slice(&img.pixels[y * src_w..y * src_w + width]);
+            continue;
+        }
+        row.fill([0.0; 3]);
+        for sy in y * k..(y + 1) * k {
+            let src = &img.pixels[sy * src_w..sy * src_w + width * k];
+            for (sum, square) in row.iter_mut().zip(src.chunks_exact(k)) {
+                for p in square {
+                    sum[0] += p[0];
+                    sum[1] += p[1];
+                    sum[2] += p[2];
+                }
+            }
+        }
+        for sum in row {
+            *sum = sum.map(|c| c * scale);
+        }
+    }
+}
+
+fn to_halves(rgb: &[[f32; 3]], out: &mut [[u16; 4]]) {
+    let one = f32_to_f16(1.0);
+    for (h, p) in out.iter_mut().zip(rgb) {
+        *h = [f32_to_f16(p[0]), f32_to_f16(p[1]), f32_to_f16(p[2]), one];
+    }
+}
+
+/// The IEEE half float nearest to `v` (ties to even), as its bits. Radiance
+/// above the largest half (65504) is held at it rather than made infinite.
+pub fn f32_to_f16(v: f32) -> u16 {
+    let sign = ((v.to_bits() >> 16) & 0x8000) as u16;
+    if v.is_nan() {
+        return sign | 0x7e00;
+    }
+    let a = v.abs().min(65504.0);
+    if a < 6.103_515_6e-5 {
+        // Subnormal (or zero): a multiple of 2^-24.
+        return sign | (a * 16_777_216.0).round_ties_even() as u16;
+    }
+    let bits = a.to_bits();
+    let exponent = (bits >> 23) as i32 - 127 + 15;
+    let mantissa = bits & 0x7f_ffff;
+    let mut h = ((exponent as u32) << 10) | (mantissa >> 13);
+    let rest = mantissa & 0x1fff;
+    if rest > 0x1000 || (rest == 0x1000 && h & 1 == 1) {
+        // A carry out of the mantissa steps the exponent, as it should.
+        h += 1;
+    }
+    sign | h as u16
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn f16_to_f32(h: u16) -> f32 {
+        let sign = if h & 0x8000 != 0 { -1.0 } else { 1.0 };
+        let e = i32::from((h >> 10) & 0x1f);
+        let m = f32::from(h & 0x3ff);
+        sign * match e {
+            0 => m * 2f32.powi(-24),
+            31 => f32::INFINITY,
+            _ => (1.0 + m / 1024.0) * 2f32.powi(e - 15),
+        }
+    }
+
+    #[test]
+    fn box_filtering_averages_whole_squares() {
+        let img = HdrImage::new(
+            4,
+            2,
+            (0..8).map(|i| [i as f32, 1.0, 2.0 * i as f32]).collect(),
+        );
+        let same = prepare_panorama(&img, 1, 4, 2).texels;
+        assert_eq!(
+            same[5],
+            [
+                f32_to_f16(5.0),
+                f32_to_f16(1.0),
+                f32_to_f16(10.0),
+                f32_to_f16(1.0)
+            ]
+        );
+        let down = prepare_panorama(&img, 2, 2, 1).texels;
+        // Texels 0, 1, 4, 5 and 2, 3, 6, 7.
+        assert_eq!(down[0][0], f32_to_f16(2.5));
+        assert_eq!(down[1][0], f32_to_f16(4.5));
+        assert_eq!(down[1][2], f32_to_f16(9.0));
+    }
+
+    #[test]
+    fn half_floats_round_to_nearest() {
+        for (v, h) in [
+            (0.0, 0x0000),
+            (1.0, 0x3c00),
+            (0.5, 0x3800),
+            (-2.0, 0xc000),
+            (65504.0, 0x7bff),
+            (1e9, 0x7bff),
+            (2f32.powi(-24), 0x0001),
+            (2f32.powi(-14), 0x0400),
+            (0.1, 0x2e66),
+            // Halfway between 1 and the next half: ties to even (1).
+            (1.0 + 2f32.powi(-11), 0x3c00),
+            (1.0 + 3.0 * 2f32.powi(-11), 0x3c02),
+        ] {
+            assert_eq!(f32_to_f16(v), h, "{v}");
+        }
+        let mut x = 1.0e-6f32;
+        while x < 6.0e4 {
+            let back = f16_to_f32(f32_to_f16(x));
+            let tolerance = (x * 2f32.powi(-11)).max(2f32.powi(-25));
+            assert!((back - x).abs() <= tolerance, "{x} -> {back}");
+            x *= 1.037;
+        }
+    }
+}
