@@ -55,7 +55,12 @@ pub fn prepare_faces(faces: &[HdrImage; 6], size: u32) -> Prepared {
         .map(|face| face.chunks_mut(rows_per_band * n))
         .collect();
     let mut bands: Vec<(usize, Vec<&mut [[u16; 4]]>)> = (0..projection.bands())
-        .map(|band| (band, per_face.iter_mut().filter_map(Iterator::next).collect()))
+        .map(|band| {
+            (
+                band,
+                per_face.iter_mut().filter_map(Iterator::next).collect(),
+            )
+        })
         .collect();
     let sums = in_parallel(
         &mut bands,
@@ -138,31 +143,62 @@ fn to_halves(rgb: &[[f32; 3]], out: &mut [[u16; 4]]) {
 
 /// The IEEE half float nearest to `v` (ties to even), as its bits. Radiance
 /// above the largest half (65504) is held at it rather than made infinite.
+/// Written without branches on the value (the compiler turns the choices
+/// into selects): it runs for every channel of every texel uploaded.
 pub fn f32_to_f16(v: f32) -> u16 {
-    let sign = ((v.to_bits() >> 16) & 0x8000) as u16;
-    if v.is_nan() {
-        return sign | 0x7e00;
-    }
-    let a = v.abs().min(65504.0);
-    if a < 6.103_515_6e-5 {
-        // Subnormal (or zero): a multiple of 2^-24.
-        return sign | (a * 16_777_216.0).round_ties_even() as u16;
-    }
-    let bits = a.to_bits();
-    let exponent = (bits >> 23) as i32 - 127 + 15;
-    let mantissa = bits & 0x7f_ffff;
-    let mut h = ((exponent as u32) << 10) | (mantissa >> 13);
-    let rest = mantissa & 0x1fff;
-    if rest > 0x1000 || (rest == 0x1000 && h & 1 == 1) {
-        // A carry out of the mantissa steps the exponent, as it should.
-        h += 1;
-    }
+    let bits = v.to_bits();
+    let sign = ((bits >> 16) & 0x8000) as u16;
+    // `min` returns 65504 for NaN, which is told apart at the end.
+    let a = f32::from_bits(bits & 0x7fff_ffff).min(65504.0);
+    let a_bits = a.to_bits();
+    // Normal halves: rebias the exponent and round the 13 dropped mantissa
+    // bits to nearest, ties to the even result (a carry steps the exponent,
+    // as it should).
+    let odd = (a_bits >> 13) & 1;
+    let normal = a_bits
+        .wrapping_sub((127 - 15) << 23)
+        .wrapping_add(0xfff + odd)
+        >> 13;
+    // Subnormals (and zero), below 2^-14: adding ½ leaves a's multiple of
+    // 2^-24, rounded to nearest even, in the low mantissa bits.
+    let subnormal = (a + 0.5).to_bits().wrapping_sub(0.5f32.to_bits());
+    let h = if a_bits < (113 << 23) {
+        subnormal
+    } else {
+        normal
+    };
+    let h = if v.is_nan() { 0x7e00 } else { h };
     sign | h as u16
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_half_and_every_midpoint_between_two_rounds_as_ieee_says() {
+        // Each finite half converts back to itself; a value halfway between
+        // two neighbours goes to the one with the even mantissa, and a value
+        // just either side of the midpoint to the nearer one.
+        for h in 0u16..0x7c00 {
+            for sign in [0u16, 0x8000] {
+                let v = f16_to_f32(h | sign);
+                assert_eq!(f32_to_f16(v), h | sign, "{v}");
+            }
+            if h + 1 < 0x7c00 {
+                let (lo, hi) = (f16_to_f32(h), f16_to_f32(h + 1));
+                let mid = 0.5 * (lo + hi);
+                let even = if h & 1 == 0 { h } else { h + 1 };
+                assert_eq!(f32_to_f16(mid), even, "{mid}");
+                assert_eq!(f32_to_f16(mid.next_down()), h, "{mid}");
+                assert_eq!(f32_to_f16(mid.next_up()), h + 1, "{mid}");
+            }
+        }
+        assert_eq!(f32_to_f16(f32::INFINITY), 0x7bff);
+        assert_eq!(f32_to_f16(f32::NEG_INFINITY), 0xfbff);
+        assert_eq!(f32_to_f16(65519.0), 0x7bff);
+        assert_eq!(f32_to_f16(f32::NAN) & 0x7fff, 0x7e00);
+    }
 
     fn f16_to_f32(h: u16) -> f32 {
         let sign = if h & 0x8000 != 0 { -1.0 } else { 1.0 };

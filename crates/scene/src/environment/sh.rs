@@ -329,7 +329,10 @@ fn project_in_blocks(env: &Environment, panorama_blocks: u32, face_blocks: u32) 
                 .into_par_iter()
                 .map(|band| {
                     let texels = band * band_texels..((band + 1) * band_texels).min(n * n);
-                    p.band(band, std::array::from_fn(|f| &faces[f].pixels[texels.clone()]))
+                    p.band(
+                        band,
+                        std::array::from_fn(|f| &faces[f].pixels[texels.clone()]),
+                    )
                 })
                 .reduce(|| ShSums::ZERO, ShSums::add)
                 .irradiance()
