@@ -108,3 +108,89 @@ fn a_panorama_becomes_the_cube_of_its_bilinear_lookups() {
         assert!(mean < 0.003, "{w} x {h}: mean texel error {mean}");
     }
 }
+
+/// Six `n`-sided faces of `radiance`, written by the OpenGL table.
+fn gl_faces(n: u32, radiance: impl Fn(Vec3) -> Vec3 + Sync) -> EnvironmentSource {
+    let faces: [HdrImage; 6] = std::array::from_fn(|f| {
+        let pixels = (0..n * n)
+            .map(|i| {
+                let s = ((i % n) as f32 + 0.5) / n as f32;
+                let t = ((i / n) as f32 + 0.5) / n as f32;
+                radiance(gl_direction(f, s, t).normalize()).to_array()
+            })
+            .collect();
+        HdrImage::new(n, n, pixels)
+    });
+    EnvironmentSource::CubeFaces(Arc::new(faces))
+}
+
+/// A `w` x `h` panorama of `radiance`: −Z at the centre column, +X at
+/// three quarters, +Y along the top row.
+fn panorama(w: u32, h: u32, radiance: impl Fn(Vec3) -> Vec3) -> EnvironmentSource {
+    let pixels = (0..w * h)
+        .map(|i| {
+            let phi = (((i % w) as f32 + 0.5) / w as f32 - 0.5) * TAU;
+            let theta = ((i / w) as f32 + 0.5) / h as f32 * PI;
+            let d = Vec3::new(
+                theta.sin() * phi.sin(),
+                theta.cos(),
+                -theta.sin() * phi.cos(),
+            );
+            radiance(d).to_array()
+        })
+        .collect();
+    EnvironmentSource::Equirect(Arc::new(HdrImage::new(w, h, pixels)))
+}
+
+/// `smooth_sky` with a small bright spot, which a box filter spreads.
+fn sky_with_a_spot(d: Vec3) -> Vec3 {
+    let spot = if d.dot(Vec3::new(0.6, 0.7, -0.4).normalize()) > 0.998 {
+        20.0
+    } else {
+        0.0
+    };
+    smooth_sky(d) + Vec3::splat(spot)
+}
+
+#[test]
+fn the_sh_of_box_filtered_faces_is_the_closed_form_and_the_full_resolution_one() {
+    // 1100² faces go up as 550², and the SH is projected from those.
+    let gpu = gpu();
+    let coded = test_environment(gl_faces(1100, direction_colour));
+    let cube = EnvironmentGpu::new(&gpu.device, &gpu.queue, &coded);
+    assert_eq!(cube.face_size, 550);
+    // Radiance (d + 1)/2 gives E(n) = π/2 + (π/3) n in each channel, which
+    // an order-2 SH holds exactly.
+    let mut worst = 0.0f32;
+    for d in probe_directions() {
+        let n = d.normalize();
+        let want = Vec3::splat(PI / 2.0) + n * (PI / 3.0);
+        worst = worst.max((cube.irradiance.irradiance(n) - want).abs().max_element());
+    }
+    println!("box-filtered coded faces: worst SH irradiance error {worst:.6}");
+    assert!(worst < 1e-4, "worst irradiance error {worst}");
+    // Against the projection of the full-resolution faces.
+    for source in [
+        gl_faces(1100, sky_with_a_spot),
+        panorama(4100, 2050, sky_with_a_spot),
+    ] {
+        let env = test_environment(source);
+        let full = env.irradiance_sh();
+        let filtered = EnvironmentGpu::new(&gpu.device, &gpu.queue, &env).irradiance;
+        let scale = full.coefficients[0].max_element();
+        let worst = full
+            .coefficients
+            .iter()
+            .zip(filtered.coefficients)
+            .map(|(a, b)| (*a - b).abs().max_element())
+            .fold(0.0f32, f32::max);
+        println!(
+            "SH from the filtered texels: worst coefficient difference {:.2e} of the first",
+            worst / scale
+        );
+        assert!(
+            worst < 1e-5 * scale,
+            "worst coefficient difference {worst} (first {scale})"
+        );
+    }
+}
