@@ -204,11 +204,16 @@ impl PanoramaProjection {
 /// The SH projection of six square cube faces (in the layout of
 /// [`super::CUBE_FACE_NAMES`]), a band of rows of all six at a time, as
 /// [`PanoramaProjection`] does for a panorama. The faces share their
-/// texels' solid angles, computed once a row.
-#[derive(Debug, Clone, Copy)]
+/// texels' solid angles, each exact (from the corners' solid-angle
+/// function) and computed once, for one quadrant.
+#[derive(Debug, Clone)]
 pub struct CubeProjection {
     size: usize,
     block: usize,
+    /// Texel solid angles of a face's first quadrant, `half` x `half`,
+    /// row by row (see [`Self::solid_angles`]).
+    quadrant: Vec<f32>,
+    half: usize,
 }
 
 impl CubeProjection {
@@ -218,9 +223,44 @@ impl CubeProjection {
     }
 
     fn with_blocks(size: u32, blocks_across: u32) -> Self {
+        let n = size as usize;
+        // A face's texel solid angles are symmetric about its centre lines:
+        // texel x and texel n − 1 − x have the same. One quadrant (rows and
+        // columns 0 to ⌈n/2⌉ − 1, the corner's) is computed, a row of
+        // corners at a time, and read back mirrored.
+        let half = n.div_ceil(2);
+        let corner = |x: usize, y: usize| {
+            let s = |k: usize| 2.0 * k as f64 / n as f64 - 1.0;
+            let (u, v) = (s(x), s(y));
+            (u * v).atan2((u * u + v * v + 1.0).sqrt())
+        };
+        let mut quadrant = vec![0.0f32; half * half];
+        quadrant
+            .par_chunks_mut(half)
+            .enumerate()
+            .for_each(|(y, row)| {
+                let above: Vec<f64> = (0..=half).map(|x| corner(x, y)).collect();
+                let below: Vec<f64> = (0..=half).map(|x| corner(x, y + 1)).collect();
+                for (x, w) in row.iter_mut().enumerate() {
+                    *w = ((below[x + 1] - below[x]) - (above[x + 1] - above[x])) as f32;
+                }
+            });
         CubeProjection {
-            size: size as usize,
+            size: n,
             block: block_size(size, blocks_across),
+            quadrant,
+            half,
+        }
+    }
+
+    /// The solid angles of row `y`'s texels into `omega` (n of them).
+    fn solid_angles(&self, y: usize, omega: &mut [f32]) {
+        let (n, half) = (self.size, self.half);
+        let row = &self.quadrant[y.min(n - 1 - y) * half..][..half];
+        let (near, far) = omega.split_at_mut(half);
+        near.copy_from_slice(row);
+        for (w, mirrored) in far.iter_mut().rev().zip(row) {
+            *w = *mirrored;
         }
     }
 
@@ -241,24 +281,10 @@ impl CubeProjection {
         let first = band * bs;
         let count = rows[0].len() / n;
         let blocks_per_side = n.div_ceil(bs);
-        // The corner function whose differences are texel solid angles.
-        let corner = |x: usize, y: usize| {
-            let s = |k: usize| 2.0 * k as f64 / n as f64 - 1.0;
-            let (u, v) = (s(x), s(y));
-            (u * v).atan2((u * u + v * v + 1.0).sqrt())
-        };
         let mut blocks = vec![[[0.0f64; 3]; 6]; blocks_per_side];
-        let mut above: Vec<f64> = (0..=n).map(|x| corner(x, first)).collect();
-        let mut below = vec![0.0f64; n + 1];
         let mut omega = vec![0.0f32; n];
         for i in 0..count {
-            for (x, c) in below.iter_mut().enumerate() {
-                *c = corner(x, first + i + 1);
-            }
-            for (x, w) in omega.iter_mut().enumerate() {
-                *w = ((below[x + 1] - below[x]) - (above[x + 1] - above[x])) as f32;
-            }
-            std::mem::swap(&mut above, &mut below);
+            self.solid_angles(first + i, &mut omega);
             for (f, face_rows) in rows.iter().enumerate() {
                 let row = &face_rows[i * n..(i + 1) * n];
                 for ((block, texels), ws) in
