@@ -109,14 +109,61 @@ fn in_parallel<T: Send, S: Default>(
 /// `out` (as many rows as it holds). Where k does not divide the source,
 /// its last columns and rows (fewer than k) are left out.
 fn box_filter_rows(img: &HdrImage, k: usize, width: usize, first: usize, out: &mut [[f32; 3]]) {
+    // The common factors with the square's width known to the compiler,
+    // which then unrolls and vectorises the sums.
+    match k {
+        1 => {
+            let src_w = img.width as usize;
+            for (i, row) in out.chunks_exact_mut(width).enumerate() {
+                let y = first + i;
+                row.copy_from_slice(&img.pixels[y * src_w..y * src_w + width]);
+            }
+        }
+        2 => box_filter_rows_by::<2>(img, width, first, out),
+        3 => box_filter_rows_by::<3>(img, width, first, out),
+        4 => box_filter_rows_by::<4>(img, width, first, out),
+        _ => box_filter_rows_by_any(img, k, width, first, out),
+    }
+}
+
+fn box_filter_rows_by<const K: usize>(
+    img: &HdrImage,
+    width: usize,
+    first: usize,
+    out: &mut [[f32; 3]],
+) {
+    let src_w = img.width as usize;
+    let scale = 1.0 / (K * K) as f32;
+    for (i, row) in out.chunks_exact_mut(width).enumerate() {
+        let y = first + i;
+        row.fill([0.0; 3]);
+        for sy in y * K..(y + 1) * K {
+            let src = img.pixels[sy * src_w..sy * src_w + width * K].as_flattened();
+            for (sum, square) in row.iter_mut().zip(src.chunks_exact(3 * K)) {
+                for p in square.chunks_exact(3) {
+                    sum[0] += p[0];
+                    sum[1] += p[1];
+                    sum[2] += p[2];
+                }
+            }
+        }
+        for sum in row {
+            *sum = sum.map(|c| c * scale);
+        }
+    }
+}
+
+fn box_filter_rows_by_any(
+    img: &HdrImage,
+    k: usize,
+    width: usize,
+    first: usize,
+    out: &mut [[f32; 3]],
+) {
     let src_w = img.width as usize;
     let scale = 1.0 / (k * k) as f32;
     for (i, row) in out.chunks_exact_mut(width).enumerate() {
         let y = first + i;
-        if k == 1 {
-            row.copy_from_slice(&img.pixels[y * src_w..y * src_w + width]);
-            continue;
-        }
         row.fill([0.0; 3]);
         for sy in y * k..(y + 1) * k {
             let src = &img.pixels[sy * src_w..sy * src_w + width * k];
@@ -135,9 +182,8 @@ fn box_filter_rows(img: &HdrImage, k: usize, width: usize, first: usize, out: &m
 }
 
 fn to_halves(rgb: &[[f32; 3]], out: &mut [[u16; 4]]) {
-    let one = f32_to_f16(1.0);
     for (h, p) in out.iter_mut().zip(rgb) {
-        *h = [f32_to_f16(p[0]), f32_to_f16(p[1]), f32_to_f16(p[2]), one];
+        *h = [p[0], p[1], p[2], 1.0].map(f32_to_f16);
     }
 }
 
@@ -174,6 +220,45 @@ pub fn f32_to_f16(v: f32) -> u16 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_box_size_takes_the_mean_of_its_square() {
+        // 23 x 17 texels of distinct values; each k's output texel against
+        // the mean of its k x k square summed here.
+        let (w, h) = (23u32, 17u32);
+        let img = HdrImage::new(
+            w,
+            h,
+            (0..w * h)
+                .map(|i| [i as f32, (i % 7) as f32, 0.5 * (i / w) as f32])
+                .collect(),
+        );
+        for k in 1..=5usize {
+            let (ow, oh) = (w as usize / k, h as usize / k);
+            let mut out = vec![[0.0f32; 3]; ow * (oh - 1)];
+            box_filter_rows(&img, k, ow, 1, &mut out);
+            for y in 0..oh - 1 {
+                for x in 0..ow {
+                    let mut want = [0.0f64; 3];
+                    for sy in (y + 1) * k..(y + 2) * k {
+                        for sx in x * k..(x + 1) * k {
+                            let p = img.pixels[sy * w as usize + sx];
+                            for c in 0..3 {
+                                want[c] += f64::from(p[c]) / (k * k) as f64;
+                            }
+                        }
+                    }
+                    let got = out[y * ow + x];
+                    for c in 0..3 {
+                        assert!(
+                            (f64::from(got[c]) - want[c]).abs() < 1e-4 * (1.0 + want[c]),
+                            "k {k}, ({x}, {y}): {got:?} vs {want:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn every_half_and_every_midpoint_between_two_rounds_as_ieee_says() {
