@@ -208,6 +208,59 @@ fn dropped_files_open_and_bad_ones_are_reported_without_a_crash() {
 }
 
 #[test]
+fn a_dropped_panorama_lights_the_scene_as_render_env_does() {
+    // The environment's GPU form is made on the loading thread and handed
+    // to the window's renderer: the frame after it must be what `render
+    // --env` makes of the same file.
+    if !has_display() {
+        return;
+    }
+    let dir = temp_dir("drop-env");
+    let (w, h) = (128usize, 64usize);
+    let pixels: Vec<image::Rgb<f32>> = (0..w * h)
+        .map(|i| {
+            let (u, v) = ((i % w) as f32 / w as f32, (i / w) as f32 / h as f32);
+            image::Rgb([0.2 + 1.5 * u, 1.2 * (1.0 - v), 0.4 + 0.8 * v * u])
+        })
+        .collect();
+    let file = std::fs::File::create(dir.join("sky.hdr")).unwrap();
+    image::codecs::hdr::HdrEncoder::new(std::io::BufWriter::new(file))
+        .encode(&pixels, w, h)
+        .unwrap();
+    let size = ["--width", "160", "--height", "120"];
+    let mut args = vec!["view", "default"];
+    args.extend(size);
+    args.extend([
+        "--frames",
+        "2",
+        "--test-drop",
+        "sky.hdr",
+        "--screenshot",
+        "view.png",
+    ]);
+    succeed(&ssdo(&args, &dir), "ssdo view with a dropped panorama");
+    let mut args = vec!["render", "default", "--env", "sky.hdr", "-o", "render.png"];
+    args.extend(size);
+    succeed(&ssdo(&args, &dir), "ssdo render --env sky.hdr");
+    let mut args = vec!["render", "default", "-o", "default.png"];
+    args.extend(size);
+    succeed(&ssdo(&args, &dir), "ssdo render default");
+    assert_flip_close(&dir.join("render.png"), &dir.join("view.png"), (160, 120));
+    // And the panorama did change the picture.
+    let (a, b) = (rgb8(&dir.join("default.png")), rgb8(&dir.join("view.png")));
+    let changed = a
+        .as_raw()
+        .iter()
+        .zip(b.as_raw())
+        .filter(|(x, y)| x.abs_diff(**y) > 20)
+        .count();
+    assert!(
+        changed > a.as_raw().len() / 4,
+        "only {changed} channels changed"
+    );
+}
+
+#[test]
 fn an_opened_scene_shows_with_its_own_settings_not_the_ones_started_with() {
     if !has_display() {
         return;

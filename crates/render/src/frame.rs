@@ -167,7 +167,13 @@ impl Renderer {
 
     /// Replaces the environment (cube map, mips, sample map and SH).
     pub fn set_environment(&mut self, gpu: &Gpu, env: &Environment) {
-        self.env = EnvironmentGpu::new(&gpu.device, &gpu.queue, env);
+        self.set_environment_gpu(gpu, EnvironmentGpu::new(&gpu.device, &gpu.queue, env));
+    }
+
+    /// Replaces the environment with one already on the GPU (made on
+    /// another thread, say, so that a window stays responsive meanwhile).
+    pub fn set_environment_gpu(&mut self, gpu: &Gpu, env: EnvironmentGpu) {
+        self.env = env;
         self.rebuild_frame_bindings(gpu);
     }
 

@@ -1,12 +1,14 @@
 //! Opening files while the window stays responsive: scenes, meshes and
-//! environments load on a worker thread that wakes the event loop when done;
+//! environments load on a worker thread that wakes the event loop when done
+//! (an environment's GPU form, its cube, mips and SH, is made there too);
 //! dropped files are sorted into the one or the other.
 
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 
 use ssdo_render::Settings;
-use ssdo_scene::{EnvironmentSource, Scene};
+use ssdo_render::env::EnvironmentGpu;
+use ssdo_scene::{Environment, EnvironmentSource, Scene};
 use winit::event_loop::EventLoopProxy;
 
 use super::app::Viewer;
@@ -25,6 +27,7 @@ pub enum Loaded {
     Environment {
         source: EnvironmentSource,
         path: PathBuf,
+        gpu: Box<EnvironmentGpu>,
     },
 }
 
@@ -82,14 +85,29 @@ impl Loader {
         })
     }
 
-    /// Starts loading an environment: a panorama or a folder of cube faces.
-    pub fn load_environment(&mut self, path: PathBuf) -> Result<(), String> {
+    /// Starts loading an environment: a panorama or a folder of cube faces,
+    /// decoded and made into its GPU form on `device` and `queue`.
+    pub fn load_environment(
+        &mut self,
+        path: PathBuf,
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+    ) -> Result<(), String> {
         if path.as_os_str().is_empty() {
             return Err("name an environment file (.hdr, .exr) or a folder of cube faces".into());
         }
         self.spawn(path.display().to_string(), move || {
             let source = ssdo_scene::loaders::load_environment(&path).map_err(|e| e.to_string())?;
-            Ok(Loaded::Environment { source, path })
+            // The GPU form depends on the radiance alone, not on the
+            // intensity or the name the window gives it.
+            let env = Environment {
+                source: source.clone(),
+                sky: None,
+                intensity: 1.0,
+                description: String::new(),
+            };
+            let gpu = Box::new(EnvironmentGpu::new(&device, &queue, &env));
+            Ok(Loaded::Environment { source, path, gpu })
         })
     }
 
@@ -147,7 +165,8 @@ impl Viewer {
     }
 
     pub(super) fn open_environment(&mut self, path: PathBuf) {
-        if let Err(e) = self.loader.load_environment(path) {
+        let (device, queue) = (self.gpu.device.clone(), self.gpu.queue.clone());
+        if let Err(e) = self.loader.load_environment(path, device, queue) {
             self.ui.panel.fail(e);
         }
     }
@@ -161,12 +180,11 @@ impl Viewer {
         match outcome {
             Err(e) => self.ui.panel.fail(e),
             Ok(Loaded::Scene { scene, source }) => self.show_scene(*scene, source),
-            Ok(Loaded::Environment { source, path }) => {
+            Ok(Loaded::Environment { source, path, gpu }) => {
                 let intensity = self.ui.panel.settings.environment_intensity;
                 self.shown.set_environment_file(source, &path, intensity);
                 self.ui.panel.show_environment(&self.shown.env);
-                self.renderer
-                    .set_environment(&self.gpu, &self.shown.scene.environment);
+                self.renderer.set_environment_gpu(&self.gpu, *gpu);
                 self.ui
                     .panel
                     .note(format!("environment {}", path.display()));
