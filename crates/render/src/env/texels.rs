@@ -95,13 +95,13 @@ fn in_parallel<T: Send, S: Default>(
                 scope.spawn(move || {
                     let mut scratch = S::default();
                     run.iter_mut()
-                        .fold(ShSums::ZERO, |acc, item| acc.add(work(item, &mut scratch)))
+                        .fold(ShSums::ZERO, |acc, item| acc + work(item, &mut scratch))
                 })
             })
             .collect();
         runs.into_iter()
             .map(|run| run.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
-            .fold(ShSums::ZERO, ShSums::add)
+            .fold(ShSums::ZERO, |a, b| a + b)
     })
 }
 

@@ -96,16 +96,6 @@ pub struct ShSums(Sums);
 impl ShSums {
     pub const ZERO: ShSums = ShSums([[0.0; 3]; 9]);
 
-    /// The sums of both parts.
-    pub fn add(mut self, other: ShSums) -> ShSums {
-        for (x, y) in self.0.iter_mut().zip(other.0) {
-            for k in 0..3 {
-                x[k] += y[k];
-            }
-        }
-        self
-    }
-
     /// The irradiance of the whole environment, once every part is added.
     pub fn irradiance(self) -> IrradianceSh {
         let mut coefficients = self
@@ -115,6 +105,20 @@ impl ShSums {
             *c *= w;
         }
         IrradianceSh { coefficients }
+    }
+}
+
+impl std::ops::Add for ShSums {
+    type Output = ShSums;
+
+    /// The sums of both parts.
+    fn add(mut self, other: ShSums) -> ShSums {
+        for (x, y) in self.0.iter_mut().zip(other.0) {
+            for k in 0..3 {
+                x[k] += y[k];
+            }
+        }
+        self
     }
 }
 
@@ -344,7 +348,7 @@ fn project_in_blocks(env: &Environment, panorama_blocks: u32, face_blocks: u32) 
                 .par_chunks(band_texels)
                 .enumerate()
                 .map(|(band, rows)| p.band(band, rows))
-                .reduce(|| ShSums::ZERO, ShSums::add)
+                .reduce(|| ShSums::ZERO, |a, b| a + b)
                 .irradiance()
         }
         EnvironmentSource::CubeFaces(faces) => {
@@ -360,7 +364,7 @@ fn project_in_blocks(env: &Environment, panorama_blocks: u32, face_blocks: u32) 
                         std::array::from_fn(|f| &faces[f].pixels[texels.clone()]),
                     )
                 })
-                .reduce(|| ShSums::ZERO, ShSums::add)
+                .reduce(|| ShSums::ZERO, |a, b| a + b)
                 .irradiance()
         }
     }
