@@ -79,23 +79,32 @@ pub fn prepare_faces(faces: &[HdrImage; 6], size: u32) -> Prepared {
     }
 }
 
-/// Runs `work` on every item, the items shared among the CPU's threads in
-/// contiguous runs, each thread with its own scratch `S`; adds up the sums.
+/// Runs `work` on every item on all of the CPU's threads, each thread
+/// taking the next item when done with one (so that a thread the system
+/// holds back leaves the others more, not its share undone), each with its
+/// own scratch `S`; adds up the sums.
 fn in_parallel<T: Send, S: Default>(
     items: &mut [T],
     work: impl Fn(&mut T, &mut S) -> ShSums + Sync,
 ) -> ShSums {
-    let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
-    let per_thread = items.len().div_ceil(threads).max(1);
-    let work = &work;
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |t| t.get())
+        .min(items.len());
+    let next = std::sync::Mutex::new(items.iter_mut());
+    let (work, next) = (&work, &next);
     std::thread::scope(|scope| {
-        let runs: Vec<_> = items
-            .chunks_mut(per_thread)
-            .map(|run| {
+        let runs: Vec<_> = (0..threads)
+            .map(|_| {
                 scope.spawn(move || {
                     let mut scratch = S::default();
-                    run.iter_mut()
-                        .fold(ShSums::ZERO, |acc, item| acc + work(item, &mut scratch))
+                    let mut sums = ShSums::ZERO;
+                    loop {
+                        let item = next.lock().unwrap_or_else(|e| e.into_inner()).next();
+                        let Some(item) = item else {
+                            return sums;
+                        };
+                        sums = sums + work(item, &mut scratch);
+                    }
                 })
             })
             .collect();
