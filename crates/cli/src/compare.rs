@@ -14,6 +14,7 @@ use ssdo_reference::{ReferenceImage, TermErrors};
 use ssdo_render::{Gpu, Headless, Method, Settings, View};
 use ssdo_scene::{EnvironmentSource, Scene};
 
+use crate::accumulate::{self, AccumulateArgs};
 use crate::args::{self, ParamArgs, SceneArgs};
 use crate::figure::{self, Cell};
 use crate::output;
@@ -54,6 +55,9 @@ pub struct CompareArgs {
     pub cache_dir: Option<PathBuf>,
     #[command(flatten)]
     pub params: ParamArgs,
+    /// With `--orbit`, the reference is of the last frame's pose.
+    #[command(flatten)]
+    pub accumulate: AccumulateArgs,
 }
 
 /// One row of the JSON table.
@@ -152,7 +156,14 @@ pub struct Comparison {
 pub fn run(a: CompareArgs) -> Result<()> {
     let start = Instant::now();
     let visibility = reference::parse_visibility(&a.visibility)?;
-    let scene = args::load_scene(&a.scene)?;
+    a.accumulate.validate()?;
+    let mut scene = args::load_scene(&a.scene)?;
+    // The frames orbit towards the scene's camera turned by --orbit: the
+    // reference is of that pose, and the accumulation starts from the pose
+    // turned back.
+    let acc = a.accumulate;
+    let first_pose = accumulate::orbit(&scene.camera, -acc.orbit);
+    scene.camera = acc.last_camera(&first_pose);
     scene
         .require_objects("compare")
         .map_err(anyhow::Error::msg)?;
@@ -173,7 +184,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
     let rs = reference::reference_settings(&settings, a.width, a.height, a.spp, visibility, a.seed);
     let cache_dir = a.cache_dir.clone().unwrap_or_else(default_cache_dir);
     let reference = cached_reference(&scene, &rs, &cache_dir)?;
-    let cmp = compare(&gpu, &scene, &settings, &reference)?;
+    let cmp = compare_accumulated(&gpu, &scene, &settings, &reference, &acc, &first_pose)?;
 
     write_images(&out_dir, &settings, &cmp)?;
     let se = &cmp.reference.standard_error;
@@ -222,12 +233,16 @@ pub fn run(a: CompareArgs) -> Result<()> {
     Ok(())
 }
 
-/// Renders every method at the reference's size and measures each term.
-pub fn compare(
+/// Renders every method at the reference's size and measures each term,
+/// each term's image the last of `acc`'s frames, the first
+/// seen from `start` (the last one from the scene's camera, the reference's).
+pub fn compare_accumulated(
     gpu: &Gpu,
     scene: &Scene,
     settings: &Settings,
     reference: &ReferenceImage,
+    acc: &AccumulateArgs,
+    start: &ssdo_scene::Camera,
 ) -> Result<Comparison> {
     let (w, h) = (reference.width, reference.height);
     let mut frame = Headless::new(gpu, scene, settings, w, h)?;
@@ -246,7 +261,8 @@ pub fn compare(
         frame.renderer.set_settings(gpu, &s);
         let mut terms = Vec::new();
         for term in Term::ALL {
-            let test = measure::render_rgb(&mut frame, gpu, camera, term.view());
+            accumulate::render(&mut frame, gpu, start, &s, term.view(), acc);
+            let test = measure::read_rgb(&frame, gpu);
             let m = metrics(term.of(reference), &test, &mask, w, h, settings.exposure);
             rows.push(Row {
                 method: method.name().to_string(),

@@ -1,5 +1,6 @@
 //! `ssdo`: render, view, reference, compare and bench.
 
+mod accumulate;
 mod args;
 mod bench;
 mod compare;

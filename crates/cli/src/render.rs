@@ -5,9 +5,10 @@ use std::time::Instant;
 
 use anyhow::{Result, bail};
 use clap::Args;
-use ssdo_render::{Gpu, Headless, Method, Settings, Timing, View};
+use ssdo_render::{Gpu, Headless, Method, Settings, View};
 use ssdo_scene::Scene;
 
+use crate::accumulate::{self, AccumulateArgs};
 use crate::args::{self, ParamArgs, SceneArgs, SizeArgs};
 use crate::figure::{self, Cell};
 use crate::output::{self, ImageKind};
@@ -30,6 +31,8 @@ pub struct RenderArgs {
     pub view: String,
     #[command(flatten)]
     pub params: ParamArgs,
+    #[command(flatten)]
+    pub accumulate: AccumulateArgs,
     /// Say where the time went: loading (files read and decoded), the
     /// environment's SH, upload and prefiltering, the rest of the set-up,
     /// the frame.
@@ -65,6 +68,7 @@ impl Stages {
 
 pub fn run(mut a: RenderArgs) -> Result<()> {
     let start = Instant::now();
+    a.accumulate.validate()?;
     let views = a
         .view
         .split(',')
@@ -106,7 +110,7 @@ pub fn run(mut a: RenderArgs) -> Result<()> {
         setup: setup.elapsed(),
     };
     let rest = Instant::now();
-    frame.render(&gpu, &scene.camera, view, Timing::Off);
+    accumulate::render(&mut frame, &gpu, &scene.camera, &settings, view, &a.accumulate);
     let (w, h) = (frame.width(), frame.height());
     match kind {
         ImageKind::Png => output::write_png(&out, w, h, &frame.read_display(&gpu))?,
@@ -122,8 +126,12 @@ pub fn run(mut a: RenderArgs) -> Result<()> {
     if a.verbose {
         stages.report(&frame, rest.elapsed());
     }
+    let frames = match a.accumulate.accumulate {
+        1 => String::new(),
+        k => format!(", {k} frames"),
+    };
     eprintln!(
-        "wrote {} ({}x{}, {} of '{}', {} N={}) in {:.2} s on {}",
+        "wrote {} ({}x{}, {} of '{}', {} N={}{frames}) in {:.2} s on {}",
         out.display(),
         w,
         h,
@@ -168,7 +176,7 @@ fn render_figure(
         frame.renderer.set_settings(&gpu, &settings);
         let mut row = Vec::with_capacity(views.len());
         for &view in views {
-            frame.render(&gpu, &scene.camera, view, Timing::Off);
+            accumulate::render(&mut frame, &gpu, &scene.camera, &settings, view, &a.accumulate);
             let (w, h) = (frame.width(), frame.height());
             let image = image::RgbaImage::from_raw(w, h, frame.read_display(&gpu))
                 .expect("a read-back frame holds width x height RGBA8 pixels");

@@ -25,6 +25,7 @@ use crate::shared::{self, FrameBindings};
 use crate::ssao::SsaoPasses;
 use crate::ssdo::SsdoPasses;
 use crate::targets::Target;
+use crate::temporal::{FrameCamera, TemporalHistory, TemporalPass, TemporalViews};
 use crate::uniforms::{FrameInputs, FrameUniforms};
 use crate::util::HDR_FORMAT;
 
@@ -318,6 +319,8 @@ struct BoundInputs {
     albedo: wgpu::Texture,
     light_diffuse: Option<wgpu::Texture>,
     binds: EstimatorBindings,
+    /// The temporal pass's history over these inputs (reset with them).
+    history: TemporalHistory,
 }
 
 impl BoundInputs {
@@ -355,6 +358,7 @@ pub struct SsdoEffect {
     ssdo: SsdoPasses,
     ssao: SsaoPasses,
     blur: BlurPass,
+    temporal: TemporalPass,
     env: EnvironmentGpu,
     sample_map: SampleMap,
     frame: FrameBindings,
@@ -394,6 +398,7 @@ impl SsdoEffect {
             ssdo: SsdoPasses::new(device, &frame_layout),
             ssao: SsaoPasses::new(device, &frame_layout),
             blur: BlurPass::new(device, &frame_layout),
+            temporal: TemporalPass::new(device, &frame_layout),
             env,
             sample_map,
             frame,
@@ -441,6 +446,19 @@ impl SsdoEffect {
     ) {
         self.env = EnvironmentGpu::new(device, queue, environment);
         self.rebuild_frame_group(device, queue);
+        self.reset_history();
+    }
+
+    /// Forgets the temporal history (`Settings::temporal`): the next frame
+    /// is its own result. Call it when the scene or its lights change; the
+    /// effect resets by itself on a new environment, size, input textures
+    /// or setting (other than `frame`, `exposure`, `temporal_blend`), and
+    /// never on camera motion: the previous frame's view-projection, the
+    /// [`CameraMatrices`] of the previous `record`, reprojects the history.
+    pub fn reset_history(&mut self) {
+        if let Some(b) = &mut self.bound {
+            b.history.reset();
+        }
     }
 
     fn rebuild_frame_group(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) {
@@ -531,6 +549,15 @@ impl SsdoEffect {
         }
         let u = self.frame_uniforms(camera);
         queue.write_buffer(&self.frame.uniforms, 0, bytemuck::bytes_of(&u));
+        let s = &self.settings;
+        self.frame.use_frame(queue, s.samples, s.frame);
+        let history = &mut self.bound.as_mut().expect("inputs bound").history;
+        if s.temporal {
+            let seen = FrameCamera::new(camera.view_from_world, camera.clip_from_view);
+            history.begin_frame(queue, &seen, s);
+        } else {
+            history.reset();
+        }
         // world_from_view's rotation: the transpose of view_from_world's.
         self.sample_map
             .update(queue, Mat3::from_mat4(camera.view_from_world).transpose());
@@ -603,12 +630,27 @@ impl SsdoEffect {
                 indirect_half: &t.indirect_half.view,
             },
         );
+        let history = self.temporal.bind(
+            device,
+            t.width,
+            t.height,
+            &TemporalViews {
+                depth: &depth,
+                normal: &normal,
+                albedo: &albedo,
+                direct: &t.direct.view,
+                indirect: &t.indirect.view,
+                direct_raw: &t.direct_raw.view,
+                indirect_raw: &t.indirect_raw.view,
+            },
+        );
         self.bound = Some(BoundInputs {
             depth: inputs.depth.clone(),
             normal: inputs.normal.clone(),
             albedo: inputs.albedo.clone(),
             light_diffuse: inputs.light_diffuse.cloned(),
             binds,
+            history,
         });
         self.input_bindings_built += 1;
         Ok(())
@@ -658,7 +700,8 @@ impl SsdoEffect {
     /// Rows 3 to 6 of the pass table, as [`crate::Renderer`] records them,
     /// on the bound inputs.
     fn record_rows(&self, rec: &mut Recorder) {
-        let b = &self.bound.as_ref().expect("inputs bound").binds;
+        let bound = self.bound.as_ref().expect("inputs bound");
+        let b = &bound.binds;
         let (f, s, t) = (&self.frame.bind_group, &self.settings, &self.targets);
         let rows = frame::EstimatorRows {
             sample_map: &self.sample_map,
@@ -672,6 +715,10 @@ impl SsdoEffect {
             size: (t.width, t.height),
         };
         let bounced = rows.record(rec, f, b, s, self.lookup(), &out);
+        // The temporal pass after rows 4 and 6, as in the renderer.
+        if s.temporal {
+            self.temporal.record(rec, f, &bound.history, bounced);
+        }
         if !bounced {
             // No bounce this frame: `indirect` holds zero, not a stale one.
             clear(rec, "clear-indirect", &t.indirect.view);

@@ -19,6 +19,7 @@ use crate::sky::SkyPass;
 use crate::ssao::SsaoPasses;
 use crate::ssdo::{SsdoBindings, SsdoInputs, SsdoPasses};
 use crate::targets::{FrameTargets, half_size};
+use crate::temporal::{FrameCamera, TemporalHistory, TemporalPass, TemporalViews};
 use crate::uniforms::{self, FrameInputs, FrameUniforms};
 
 /// Why a frame cannot be set up.
@@ -73,6 +74,8 @@ pub struct Renderer {
     frame: FrameBindings,
     targets: FrameTargets,
     binds: PassBindings,
+    temporal: TemporalPass,
+    history: TemporalHistory,
     settings: Settings,
     lights: Vec<ssdo_scene::PointLight>,
     bounds: ssdo_scene::Aabb,
@@ -111,6 +114,8 @@ impl Renderer {
         let blur = BlurPass::new(device, &frame_layout);
         let sky = SkyPass::new(device, &frame_layout);
         let composite = CompositePass::new(device, &frame_layout, display_format);
+        let temporal = TemporalPass::new(device, &frame_layout);
+        let history = bind_history(device, &targets, &temporal);
         let binds = bind_passes(
             device,
             &targets,
@@ -135,6 +140,8 @@ impl Renderer {
             frame,
             targets,
             binds,
+            temporal,
+            history,
             settings: *settings,
             lights: scene.lights.clone(),
             bounds: scene.bounds(),
@@ -156,7 +163,9 @@ impl Renderer {
         &self.env
     }
 
-    /// Changes parameters; the sample sets are rebuilt when N changes.
+    /// Changes parameters; the sample sets are rebuilt when N changes. The
+    /// temporal history resets when a setting other than `frame`,
+    /// `exposure` or `temporal_blend` changes.
     pub fn set_settings(&mut self, gpu: &Gpu, settings: &Settings) {
         let rebuild = settings.samples != self.settings.samples;
         self.settings = *settings;
@@ -169,6 +178,14 @@ impl Renderer {
     pub fn set_environment(&mut self, gpu: &Gpu, env: &Environment) {
         self.env = EnvironmentGpu::new(&gpu.device, &gpu.queue, env);
         self.rebuild_frame_bindings(gpu);
+        self.history.reset();
+    }
+
+    /// Forgets the temporal history: the next frame is its own result. For
+    /// changes the renderer cannot see (it resets itself on a new scene,
+    /// environment, size or setting, never on camera motion).
+    pub fn reset_history(&mut self) {
+        self.history.reset();
     }
 
     /// The environment's sample map for the current N.
@@ -204,6 +221,7 @@ impl Renderer {
             return Ok(());
         }
         self.targets = FrameTargets::new(&gpu.device, width, height);
+        self.history = bind_history(&gpu.device, &self.targets, &self.temporal);
         self.binds = bind_passes(
             &gpu.device,
             &self.targets,
@@ -230,6 +248,15 @@ impl Renderer {
         timing: Timing,
     ) -> Vec<PassTime> {
         self.upload_frame_uniforms(gpu, camera, view);
+        let s = &self.settings;
+        self.frame.use_frame(&gpu.queue, s.samples, s.frame);
+        if s.temporal {
+            let aspect = self.targets.width as f32 / self.targets.height as f32;
+            let seen = FrameCamera::new(camera.view_matrix(), camera.projection(aspect));
+            self.history.begin_frame(&gpu.queue, &seen, s);
+        } else {
+            self.history.reset();
+        }
         let mut rec = Recorder::new(&gpu.device, &gpu.queue, timing);
         let hdr_view = hdr.then_some(&self.targets.hdr.view);
         self.record_frame(&mut rec, display, hdr_view);
@@ -308,7 +335,7 @@ impl Renderer {
         self.lighting.record(rec, f, &b.lighting, t);
         // 3-6 SSDO direct and indirect, each blurred (or their SSAO /
         // unoccluded replacement) → direct, indirect
-        self.estimator_rows().record(
+        let bounce = self.estimator_rows().record(
             rec,
             f,
             &b.estimators,
@@ -320,6 +347,10 @@ impl Renderer {
                 size: (t.width, t.height),
             },
         );
+        // 6b temporal: direct, indirect and their history → direct, indirect
+        if s.temporal {
+            self.temporal.record(rec, f, &self.history, bounce);
+        }
         // 7 sky: environment where no geometry is → sky
         self.sky.record(rec, f, &b.sky, &t.sky.view);
         // 8 composite: everything → the chosen view, HDR and display
@@ -330,6 +361,25 @@ impl Renderer {
     pub fn target_bytes(&self) -> u64 {
         self.targets.bytes()
     }
+}
+
+/// A reset temporal history over the frame's targets.
+fn bind_history(device: &wgpu::Device, t: &FrameTargets, temporal: &TemporalPass) -> TemporalHistory {
+    let g = &t.gbuffer;
+    temporal.bind(
+        device,
+        t.width,
+        t.height,
+        &TemporalViews {
+            depth: &g.depth.view,
+            normal: &g.normal.view,
+            albedo: &g.albedo.view,
+            direct: &t.direct.view,
+            indirect: &t.indirect.view,
+            direct_raw: &t.direct_raw.view,
+            indirect_raw: &t.indirect_raw.view,
+        },
+    )
 }
 
 #[allow(clippy::too_many_arguments)]

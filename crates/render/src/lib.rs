@@ -26,6 +26,7 @@ mod shared;
 mod sky;
 mod ssao;
 mod targets;
+mod temporal;
 mod util;
 
 pub mod readback;

@@ -75,6 +75,10 @@ pub fn frame_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
 pub struct FrameBindings {
     pub uniforms: wgpu::Buffer,
     pub lights: wgpu::Buffer,
+    /// The interleaved sample sets, rewritten when the frame index changes.
+    pub samples: wgpu::Buffer,
+    /// The frame whose sample sets `samples` holds.
+    pub samples_frame: u32,
     pub bind_group: wgpu::BindGroup,
 }
 
@@ -96,7 +100,7 @@ impl FrameBindings {
         let samples = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("sample sets"),
             contents: bytemuck::cast_slice(samples),
-            usage: wgpu::BufferUsages::STORAGE,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         });
         let lights = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("point lights"),
@@ -143,13 +147,25 @@ impl FrameBindings {
         FrameBindings {
             uniforms,
             lights,
+            samples,
+            samples_frame: 0,
             bind_group,
+        }
+    }
+
+    /// Writes the sample sets of `frame` at N = `samples_per_set` (the N
+    /// the buffer was made for) unless they are already there.
+    pub fn use_frame(&mut self, queue: &wgpu::Queue, samples_per_set: u32, frame: u32) {
+        if frame != self.samples_frame {
+            let sets = samples::sample_sets_of_frame(samples_per_set, frame);
+            queue.write_buffer(&self.samples, 0, bytemuck::cast_slice(&sets));
+            self.samples_frame = frame;
         }
     }
 }
 
 /// Group 0 for `env` at N = `samples_per_set`: the environment's sample map
-/// for N and the frame bindings over it, the light buffer sized for `lights`
+/// for N and the frame bindings over it (with frame 0's sample sets), the light buffer sized for `lights`
 /// (their view-space positions are written each frame).
 pub fn frame_group(
     device: &wgpu::Device,

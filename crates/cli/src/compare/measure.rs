@@ -9,6 +9,11 @@ use ssdo_scene::Camera;
 /// one entry per pixel, row by row.
 pub fn render_rgb(frame: &mut Headless, gpu: &Gpu, camera: &Camera, view: View) -> Vec<[f32; 3]> {
     frame.render(gpu, camera, view, Timing::Off);
+    read_rgb(frame, gpu)
+}
+
+/// The last frame's view as linear RGB, one entry per pixel, row by row.
+pub fn read_rgb(frame: &Headless, gpu: &Gpu) -> Vec<[f32; 3]> {
     frame
         .read_hdr(gpu)
         .iter()

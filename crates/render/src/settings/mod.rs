@@ -252,6 +252,34 @@ declare_settings! {
             range: closed(-20.0, 20.0),
             slider: linear("exposure (EV)", -20.0, 20.0),
         },
+        /// Temporal accumulation of `direct` and `indirect` over frames
+        /// (the `temporal` pass, crate::temporal): each frame's result is
+        /// blended with the previous frames' reprojected history. The first
+        /// frame after a reset is the frame alone, so a single-frame render
+        /// is unaffected.
+        pub temporal: bool = true => {
+            meaning: "accumulate `direct` and `indirect` over frames: reproject the history with the previous camera, reject it where depth or normal disagree, clamp it to the current neighbourhood, blend (a single frame is unaffected)",
+            unit: "",
+        },
+        /// Smallest weight of the current frame in the temporal blend: the
+        /// k-th frame since a reset weighs max(1/k, this), so a still
+        /// averages its first 1/temporal_blend frames equally and then
+        /// keeps an exponential window of about 2/temporal_blend frames.
+        pub temporal_blend: f32 = 0.05 => {
+            meaning: "smallest weight of the current frame in the temporal blend: the k-th frame since a reset weighs max(1/k, this)",
+            unit: "",
+            range: open_closed(0.0, 1.0),
+            slider: log("temporal blend (min weight)", 0.005, 1.0),
+        },
+        /// The frame index that picks the sample sets: frame f uses the
+        /// sequence's points after those of frames 0 to f - 1, so every
+        /// frame samples new directions (crate::samples).
+        pub frame: u32 = 0 => {
+            meaning: "frame index that picks the sample sets (each frame takes the next points of the low-discrepancy sequence)",
+            unit: "",
+            range: closed(0.0, u32::MAX as f64),
+            slider: linear("frame index", 0.0, 1000.0),
+        },
     }
 }
 
