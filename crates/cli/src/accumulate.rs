@@ -128,7 +128,21 @@ mod tests {
             orbit: 90.0,
         };
         assert!((one.last_camera(&start).position - end).length() < 1e-5);
-        assert!(AccumulateArgs { accumulate: 0, orbit: 0.0 }.validate().is_err());
-        assert!(AccumulateArgs { accumulate: 2, orbit: f32::NAN }.validate().is_err());
+        assert!(
+            AccumulateArgs {
+                accumulate: 0,
+                orbit: 0.0
+            }
+            .validate()
+            .is_err()
+        );
+        assert!(
+            AccumulateArgs {
+                accumulate: 2,
+                orbit: f32::NAN
+            }
+            .validate()
+            .is_err()
+        );
     }
 }

@@ -110,7 +110,14 @@ pub fn run(mut a: RenderArgs) -> Result<()> {
         setup: setup.elapsed(),
     };
     let rest = Instant::now();
-    accumulate::render(&mut frame, &gpu, &scene.camera, &settings, view, &a.accumulate);
+    accumulate::render(
+        &mut frame,
+        &gpu,
+        &scene.camera,
+        &settings,
+        view,
+        &a.accumulate,
+    );
     let (w, h) = (frame.width(), frame.height());
     match kind {
         ImageKind::Png => output::write_png(&out, w, h, &frame.read_display(&gpu))?,
@@ -176,7 +183,14 @@ fn render_figure(
         frame.renderer.set_settings(&gpu, &settings);
         let mut row = Vec::with_capacity(views.len());
         for &view in views {
-            accumulate::render(&mut frame, &gpu, &scene.camera, &settings, view, &a.accumulate);
+            accumulate::render(
+                &mut frame,
+                &gpu,
+                &scene.camera,
+                &settings,
+                view,
+                &a.accumulate,
+            );
             let (w, h) = (frame.width(), frame.height());
             let image = image::RgbaImage::from_raw(w, h, frame.read_display(&gpu))
                 .expect("a read-back frame holds width x height RGBA8 pixels");

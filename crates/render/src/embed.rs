@@ -294,7 +294,8 @@ struct EffectTargets {
 impl EffectTargets {
     fn new(device: &wgpu::Device, width: u32, height: u32) -> EffectTargets {
         use wgpu::TextureUsages as U;
-        let usage = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
+        // COPY_DST: the temporal pass copies its result into the outputs.
+        let usage = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC | U::COPY_DST;
         let t = |label| Target::new(device, label, width, height, HDR_FORMAT, usage);
         EffectTargets {
             width,

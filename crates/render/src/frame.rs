@@ -364,7 +364,11 @@ impl Renderer {
 }
 
 /// A reset temporal history over the frame's targets.
-fn bind_history(device: &wgpu::Device, t: &FrameTargets, temporal: &TemporalPass) -> TemporalHistory {
+fn bind_history(
+    device: &wgpu::Device,
+    t: &FrameTargets,
+    temporal: &TemporalPass,
+) -> TemporalHistory {
     let g = &t.gbuffer;
     temporal.bind(
         device,

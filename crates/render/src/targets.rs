@@ -98,7 +98,9 @@ impl FrameTargets {
     pub fn new(device: &wgpu::Device, width: u32, height: u32) -> FrameTargets {
         use wgpu::TextureUsages as U;
         let attach = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
-        let intermediate = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
+        // COPY_DST: the temporal pass copies its result into `direct` and
+        // `indirect`.
+        let intermediate = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC | U::COPY_DST;
         let t = |label, format, usage| Target::new(device, label, width, height, format, usage);
         FrameTargets {
             width,

@@ -33,7 +33,8 @@ struct TemporalUniforms {
     prev_proj_offset: [f32; 2],
     min_weight: f32,
     has_history: u32,
-    _pad: [u32; 2],
+    frame_index: u32,
+    _pad: u32,
 }
 
 /// The camera of one frame, as the passes saw it.
@@ -55,13 +56,10 @@ impl FrameCamera {
 /// The pipelines of the pass.
 pub struct TemporalPass {
     accumulate_layout: wgpu::BindGroupLayout,
-    resolve_layout: wgpu::BindGroupLayout,
     /// Direct and indirect.
     accumulate: wgpu::RenderPipeline,
     /// Direct alone (no bounce this frame).
     accumulate_direct: wgpu::RenderPipeline,
-    resolve: wgpu::RenderPipeline,
-    resolve_direct: wgpu::RenderPipeline,
 }
 
 /// What the pass reads of the frame and writes: the G-buffer, the blurred
@@ -89,10 +87,9 @@ pub struct TemporalHistory {
     uniforms: wgpu::Buffer,
     /// Set i: writes targets[i], reads targets[1 - i].
     accumulate: [wgpu::BindGroup; 2],
-    /// Set i: reads targets[i].
-    resolve: [wgpu::BindGroup; 2],
-    direct: wgpu::TextureView,
-    indirect: wgpu::TextureView,
+    /// Where the accumulated terms are copied to.
+    direct: wgpu::Texture,
+    indirect: wgpu::Texture,
     /// The set this frame writes.
     current: usize,
     /// The last frame's camera and history key; `None` after a reset.
@@ -129,10 +126,6 @@ impl TemporalPass {
             label: Some("temporal"),
             entries: &entries,
         });
-        let resolve_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("temporal resolve"),
-            entries: &(0..3).map(util::float_texture).collect::<Vec<_>>(),
-        });
         let module = util::shader(device, "temporal", include_str!("temporal.wgsl"));
         let accumulate = |with_indirect: bool| {
             util::fullscreen_variant(
@@ -148,25 +141,10 @@ impl TemporalPass {
                 &[HISTORY_FORMAT; 3],
             )
         };
-        let resolve_module = util::shader(device, "temporal resolve", include_str!("resolve.wgsl"));
-        let resolve = |entry, targets: &[wgpu::TextureFormat]| {
-            util::fullscreen_pipeline(
-                device,
-                "temporal resolve",
-                &resolve_module,
-                entry,
-                frame_layout,
-                &resolve_layout,
-                targets,
-            )
-        };
         TemporalPass {
             accumulate: accumulate(true),
             accumulate_direct: accumulate(false),
-            resolve: resolve("resolve", &[HDR_FORMAT; 2]),
-            resolve_direct: resolve("resolve_direct", &[HDR_FORMAT]),
             accumulate_layout,
-            resolve_layout,
         }
     }
 
@@ -211,42 +189,38 @@ impl TemporalPass {
                 binding: 0,
                 resource: uniforms.as_entire_binding(),
             }];
-            entries.extend(views.iter().enumerate().map(|(k, view)| {
-                wgpu::BindGroupEntry {
-                    binding: k as u32 + 1,
-                    resource: wgpu::BindingResource::TextureView(view),
-                }
-            }));
+            entries.extend(
+                views
+                    .iter()
+                    .enumerate()
+                    .map(|(k, view)| wgpu::BindGroupEntry {
+                        binding: k as u32 + 1,
+                        resource: wgpu::BindingResource::TextureView(view),
+                    }),
+            );
             device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("temporal"),
                 layout: &self.accumulate_layout,
                 entries: &entries,
             })
         };
-        let resolve = |i: usize| {
-            let t = &targets[i];
-            util::texture_bind_group(
-                device,
-                "temporal resolve",
-                &self.resolve_layout,
-                &[&t.direct.view, &t.indirect.view, &t.geometry.view],
-            )
-        };
         TemporalHistory {
             accumulate: [accumulate(0), accumulate(1)],
-            resolve: [resolve(0), resolve(1)],
             uniforms,
             targets,
-            direct: v.direct.clone(),
-            indirect: v.indirect.clone(),
+            direct: v.direct.texture().clone(),
+            indirect: v.indirect.texture().clone(),
             current: 0,
             previous: None,
         }
     }
 
     /// Records the pass for the frame [`TemporalHistory::begin_frame`]
-    /// prepared: the accumulated terms into the history, then into
-    /// `direct` (and `indirect` when `with_indirect`).
+    /// prepared: the accumulated terms into the history, then copied into
+    /// `direct` (and `indirect` when `with_indirect`). The copies are
+    /// recorded after the draw, outside any render pass: a wall-clock
+    /// timing counts them in the next pass (a few memory copies against a
+    /// full-screen pass).
     pub fn record(
         &self,
         rec: &mut Recorder,
@@ -256,10 +230,10 @@ impl TemporalPass {
     ) {
         let i = history.current;
         let t = &history.targets[i];
-        let (accumulate, resolve) = if with_indirect {
-            (&self.accumulate, &self.resolve)
+        let accumulate = if with_indirect {
+            &self.accumulate
         } else {
-            (&self.accumulate_direct, &self.resolve_direct)
+            &self.accumulate_direct
         };
         util::draw_fullscreen(
             rec,
@@ -269,19 +243,18 @@ impl TemporalPass {
             frame,
             &history.accumulate[i],
         );
-        let outputs: &[&wgpu::TextureView] = if with_indirect {
-            &[&history.direct, &history.indirect]
-        } else {
-            &[&history.direct]
+        let encoder = rec.encoder();
+        let copy = |encoder: &mut wgpu::CommandEncoder, from: &Target, to: &wgpu::Texture| {
+            encoder.copy_texture_to_texture(
+                from.texture.as_image_copy(),
+                to.as_image_copy(),
+                from.texture.size(),
+            );
         };
-        util::draw_fullscreen(
-            rec,
-            "temporal",
-            outputs,
-            resolve,
-            frame,
-            &history.resolve[i],
-        );
+        copy(encoder, &t.direct, &history.direct);
+        if with_indirect {
+            copy(encoder, &t.indirect, &history.indirect);
+        }
     }
 }
 
@@ -315,7 +288,8 @@ impl TemporalHistory {
             prev_proj_offset: [p.z_axis.x, p.z_axis.y],
             min_weight: settings.temporal_blend,
             has_history: has_history as u32,
-            _pad: [0; 2],
+            frame_index: settings.frame,
+            _pad: 0,
         };
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
         self.current = 1 - self.current;
@@ -340,7 +314,7 @@ mod tests {
     fn uniforms_match_the_wgsl_struct() {
         let rust = fields!(TemporalUniforms:
             prev_clip_from_world, prev_world_from_view, prev_proj_scale,
-            prev_proj_offset, min_weight, has_history,
+            prev_proj_offset, min_weight, has_history, frame_index,
         );
         let source = crate::util::shader_source(&[include_str!("temporal.wgsl")]);
         assert_same_layout(&source, "Temporal", rust, size_of::<TemporalUniforms>());

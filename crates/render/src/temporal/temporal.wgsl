@@ -6,13 +6,22 @@
 //      bilinearly, each only where the surface it saw lies in this pixel's
 //      tangent plane and faces its way (the blur's tolerances, blur_depth and
 //      blur_normal): a disocclusion finds no texel and starts afresh;
-//   3. the history is clamped to the range of this frame's raw estimates in
-//      the 3 x 3 neighbourhood (times this pixel's albedo, as the blur
+//   3. unless it was seen from this very pixel (a still camera), the history
+//      is clamped to the range of this frame's raw estimates at the pixel
+//      and its four edge neighbours (times this pixel's albedo, as the blur
 //      multiplies it), so a history that no longer fits is pulled back;
 //   4. the k-th frame since that pixel's reset weighs max(1/k, min_weight).
-// The accumulated values (alpha: k) and the geometry they were seen on go to
-// the history targets; `resolve` copies the values to `direct` and
-// `indirect`, which composite and the application read.
+// The accumulated values (alpha 1 on geometry, 0 elsewhere, as the blur
+// leaves them) and the geometry they were seen on (with k) go to the history
+// targets, which are then copied to `direct` and `indirect`, what composite
+// and the application read.
+//
+// The history is half floats: an update of a few tenths of a percent (the
+// 32nd frame's share of a 3 % noise) is below half a unit in the last place,
+// and plain rounding would drop it, so that a still stops converging after
+// some 20 frames (or drift, where the conversion truncates). The written
+// values are rounded stochastically to half floats instead, which keeps
+// every update in expectation.
 
 struct Temporal {
     // the previous frame's world to clip space
@@ -26,6 +35,8 @@ struct Temporal {
     min_weight: f32,
     // 0 right after a reset: the frame alone
     has_history: u32,
+    // the frame index, seeding the stochastic rounding
+    frame_index: u32,
 };
 
 @group(1) @binding(0) var<uniform> temporal: Temporal;
@@ -37,8 +48,9 @@ struct Temporal {
 @group(1) @binding(5) var indirect_tex: texture_2d<f32>;
 @group(1) @binding(6) var direct_raw_tex: texture_2d<f32>;
 @group(1) @binding(7) var indirect_raw_tex: texture_2d<f32>;
-// the previous frame's accumulated terms (alpha: frames accumulated) and
-// the geometry they were seen on (world normal, view distance; 0: none)
+// the previous frame's accumulated terms and the geometry they were seen on:
+// the world normal octahedrally encoded (xy), the view distance (z, 0 where
+// no geometry is) and the frames accumulated (w)
 @group(1) @binding(8) var history_direct: texture_2d<f32>;
 @group(1) @binding(9) var history_indirect: texture_2d<f32>;
 @group(1) @binding(10) var history_geometry: texture_2d<f32>;
@@ -48,7 +60,7 @@ struct Temporal {
 override WITH_INDIRECT: bool = true;
 
 // Largest frame count kept: beyond 1 / min_weight it no longer matters.
-const MAX_COUNT: f32 = 4096.0;
+const MAX_COUNT: f32 = 2048.0;
 
 struct Accumulated {
     @location(0) direct: vec4<f32>,
@@ -67,20 +79,54 @@ fn previous_view_position(sc: Screen, t: vec2<i32>, d: f32) -> vec3<f32> {
     return vec3<f32>(xy, -d);
 }
 
-// min (in the first) and max (in the second) of a raw estimate over the
-// 3 x 3 texels around t (texel t stands for pixel t · stride).
+// min (in the first) and max (in the second) of a raw estimate over texel
+// t and its four edge neighbours (texel t stands for pixel t · stride): a
+// plus rather than the 3 x 3 square, for five texture reads instead of nine
+// (the four interleaved sets it holds spread about as wide).
 fn raw_range(tex: texture_2d<f32>, t: vec2<i32>, max_texel: vec2<i32>) -> array<vec3<f32>, 2> {
-    var lo = vec3<f32>(3.4e38);
-    var hi = vec3<f32>(0.0);
-    for (var dy = -1; dy <= 1; dy++) {
-        for (var dx = -1; dx <= 1; dx++) {
-            let u = clamp(t + vec2<i32>(dx, dy), vec2<i32>(0), max_texel);
-            let v = textureLoad(tex, u, 0).rgb;
-            lo = min(lo, v);
-            hi = max(hi, v);
-        }
+    var lo = textureLoad(tex, t, 0).rgb;
+    var hi = lo;
+    let offsets = array<vec2<i32>, 4>(vec2<i32>(-1, 0), vec2<i32>(1, 0), vec2<i32>(0, -1), vec2<i32>(0, 1));
+    for (var k = 0; k < 4; k++) {
+        let u = clamp(t + offsets[k], vec2<i32>(0), max_texel);
+        let v = textureLoad(tex, u, 0).rgb;
+        lo = min(lo, v);
+        hi = max(hi, v);
     }
     return array<vec3<f32>, 2>(lo, hi);
+}
+
+// Inverse of oct_encode (common.wgsl).
+fn oct_decode(e: vec2<f32>) -> vec3<f32> {
+    let f = e * 2.0 - 1.0;
+    var n = vec3<f32>(f, 1.0 - abs(f.x) - abs(f.y));
+    let t = max(-n.z, 0.0);
+    n.x += select(t, -t, n.x >= 0.0);
+    n.y += select(t, -t, n.y >= 0.0);
+    return normalize(n);
+}
+
+// A hash of three integers to [0, 1)^3 (PCG-style mixing).
+fn hash3(v: vec3<u32>) -> vec3<f32> {
+    var x = v * 1664525u + 1013904223u;
+    x.x += x.y * x.z;
+    x.y += x.z * x.x;
+    x.z += x.x * x.y;
+    x ^= x >> vec3<u32>(16u);
+    x.x += x.y * x.z;
+    x.y += x.z * x.x;
+    x.z += x.x * x.y;
+    return vec3<f32>(x >> vec3<u32>(8u)) * (1.0 / 16777216.0);
+}
+
+// `v` (≥ 0) rounded stochastically to a neighbouring half float: down or
+// up with the probabilities that keep its expectation, `u` uniform in
+// [0, 1). The result is exactly representable, so the target's own
+// conversion (which rounds to nearest on some adapters and truncates on
+// others, lavapipe among them) leaves it as it is.
+fn dither_to_half(v: vec3<f32>, u: vec3<f32>) -> vec3<f32> {
+    let ulp = exp2(floor(log2(max(v, vec3<f32>(6.1e-5)))) - 10.0);
+    return floor(v / ulp + u) * ulp;
 }
 
 fn blend(current: vec3<f32>, history: vec3<f32>, range: array<vec3<f32>, 2>, albedo: vec3<f32>, w: f32) -> vec3<f32> {
@@ -106,7 +152,7 @@ fn accumulate(@builtin(position) frag: vec4<f32>) -> Accumulated {
     let n = normalize(mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz) * textureLoad(normal_tex, p, 0).xyz);
     let world = (m * vec4<f32>(pos, 1.0)).xyz;
     let distance = -pos.z;
-    out.geometry = vec4<f32>(n, distance);
+    out.geometry = vec4<f32>(oct_encode(n), distance, 1.0);
 
     let current_direct = textureLoad(direct_tex, p, 0).rgb;
     var current_indirect = vec3<f32>(0.0);
@@ -140,14 +186,14 @@ fn accumulate(@builtin(position) frag: vec4<f32>) -> Accumulated {
             continue;
         }
         let g = textureLoad(history_geometry, t, 0);
-        if g.w <= 0.0 {
+        if g.z <= 0.0 {
             continue;
         }
-        let q = (temporal.prev_world_from_view * vec4<f32>(previous_view_position(sc, t, g.w), 1.0)).xyz;
-        if abs(dot(n, q - world)) > plane_tolerance || dot(n, g.xyz) < frame.blur_normal {
+        let q = (temporal.prev_world_from_view * vec4<f32>(previous_view_position(sc, t, g.z), 1.0)).xyz;
+        if abs(dot(n, q - world)) > plane_tolerance || dot(n, oct_decode(g.xy)) < frame.blur_normal {
             continue;
         }
-        history_d += bilinear * textureLoad(history_direct, t, 0);
+        history_d += bilinear * vec4<f32>(textureLoad(history_direct, t, 0).rgb, g.w);
         if WITH_INDIRECT {
             history_i += bilinear * textureLoad(history_indirect, t, 0);
         }
@@ -162,13 +208,28 @@ fn accumulate(@builtin(position) frag: vec4<f32>) -> Accumulated {
     // 3-4: clamp to this frame's neighbourhood and blend
     let count = min(history_d.a + 1.0, MAX_COUNT);
     let w = max(1.0 / count, temporal.min_weight);
-    let albedo = textureLoad(albedo_tex, p, 0).rgb;
-    let range_d = raw_range(direct_raw_tex, p, sc.max_pixel);
-    out.direct = vec4<f32>(blend(current_direct, history_d.rgb, range_d, albedo, w), count);
+    out.geometry.w = count;
+    // A history seen from this very pixel (a still camera) is the same
+    // surface seen the same way: it is not clamped, so a still converges to
+    // the mean of its frames. Anywhere else the screen-space estimate of the
+    // other view may differ, and the clamp bounds it.
+    let seen_here = all(abs(at - vec2<f32>(p)) < vec2<f32>(0.01));
+    var d = mix(history_d.rgb, current_direct, w);
+    var i = mix(history_i.rgb, current_indirect, w);
+    if !seen_here {
+        let albedo = textureLoad(albedo_tex, p, 0).rgb;
+        let range_d = raw_range(direct_raw_tex, p, sc.max_pixel);
+        d = blend(current_direct, history_d.rgb, range_d, albedo, w);
+        if WITH_INDIRECT {
+            let stride = i32(frame.bounce_stride);
+            let range_i = raw_range(indirect_raw_tex, p / stride, sc.max_pixel / stride);
+            i = blend(current_indirect, history_i.rgb, range_i, albedo, w);
+        }
+    }
+    let seed = vec3<u32>(vec2<u32>(p), temporal.frame_index);
+    out.direct = vec4<f32>(dither_to_half(d, hash3(seed)), 1.0);
     if WITH_INDIRECT {
-        let stride = i32(frame.bounce_stride);
-        let range_i = raw_range(indirect_raw_tex, p / stride, sc.max_pixel / stride);
-        out.indirect = vec4<f32>(blend(current_indirect, history_i.rgb, range_i, albedo, w), count);
+        out.indirect = vec4<f32>(dither_to_half(i, hash3(seed ^ vec3<u32>(0x9e3779b9u))), 1.0);
     }
     return out;
 }
