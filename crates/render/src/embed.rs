@@ -6,6 +6,9 @@
 //! targets of those names. Every parameter is in the plain [`Settings`]
 //! struct. See `examples/embed.rs` for a complete program.
 //!
+//! With `Settings::temporal` on (the default) the temporal pass follows
+//! rows 4 and 6 ([`EffectOutputs`], [`SsdoEffect::reset_history`]).
+//!
 //! The effect owns what the passes need besides the G-buffer: the
 //! environment cube and its prefiltered levels, the interleaved sample sets,
 //! the environment's sample map, the frame uniforms, its output targets and
@@ -217,15 +220,23 @@ impl<'a> EffectInputs<'a> {
 
 /// The effect's outputs: `Rgba16Float` textures of the effect's size holding
 /// linear radiance in rgb (alpha 1 on geometry, 0 elsewhere), with
-/// `TEXTURE_BINDING | RENDER_ATTACHMENT | COPY_SRC`; the same textures every
-/// frame until a resize. `view.texture()` gives the texture.
+/// `TEXTURE_BINDING | RENDER_ATTACHMENT | COPY_SRC | COPY_DST`; the same
+/// textures every frame until a resize. `view.texture()` gives the texture.
+///
+/// With `Settings::temporal` (the default) both hold the temporal pass's
+/// accumulation over frames: each frame blended with the previous ones,
+/// reprojected through the previous `record`'s [`CameraMatrices`]; the
+/// first frame after a reset ([`SsdoEffect::reset_history`]) is the frame
+/// alone. Give each frame new sample sets by counting `Settings::frame` up
+/// (the history survives that change), or the frames repeat one estimate.
 pub struct EffectOutputs<'a> {
     /// Blurred environment light with directional occlusion, albedo
     /// included: pass 4's output (or, with `method = ssao | none`, the
-    /// blurred ambient term that replaces it). Zero where no geometry is.
+    /// blurred ambient term that replaces it), accumulated. Zero where no
+    /// geometry is.
     pub direct: &'a wgpu::TextureView,
-    /// Blurred one-bounce indirect light, albedo included: pass 6's output;
-    /// all zero unless `method = ssdo` and `indirect` is on.
+    /// Blurred one-bounce indirect light, albedo included: pass 6's output,
+    /// accumulated; all zero unless `method = ssdo` and `indirect` is on.
     pub indirect: &'a wgpu::TextureView,
 }
 

@@ -164,6 +164,8 @@ pub struct Viewer {
     pub(super) fatal: Fatal,
     /// Something changed that the next frame shows.
     pub(super) redraw_wanted: bool,
+    /// Temporal accumulation's side of the frame loop.
+    pub(super) accumulation: Accumulation,
     /// Set to leave the event loop, with the outcome.
     pub(super) exit: Option<Result<()>>,
 }
@@ -212,6 +214,7 @@ impl Viewer {
             stats: FrameStats::default(),
             fatal,
             redraw_wanted: true,
+            accumulation: Accumulation::default(),
             exit: None,
         })
     }
@@ -230,6 +233,7 @@ impl Viewer {
         let flying = !self.controls.fly_input(self.shown.camera.mode).is_idle();
         let counted = self.script.frames.is_some();
         let busy = counted
+            || self.accumulation.wants_frames(&self.ui.panel.settings)
             || self.ui.panel.continuous
             || flying
             || self.redraw_wanted
@@ -355,6 +359,9 @@ impl Viewer {
     fn render_scene(&mut self, target: &wgpu::TextureView) -> Vec<PassTime> {
         let camera = self.shown.camera.camera();
         let timing = stats::timing(&self.gpu, self.ui.panel.time_passes);
+        if let Some(s) = self.accumulation.next(&self.ui.panel.settings, &camera) {
+            self.renderer.set_settings(&self.gpu, &s);
+        }
         self.renderer.render(
             &self.gpu,
             &camera,
@@ -363,5 +370,93 @@ impl Viewer {
             false,
             timing,
         )
+    }
+}
+
+/// How many frames the viewer draws by itself once the camera and settings
+/// are still, as a multiple of 1 / temporal_blend (about where the blend's
+/// window stops shrinking the noise), and at most.
+const STILL_FRAMES_PER_WINDOW: f32 = 2.0;
+const MAX_STILL_FRAMES: u32 = 256;
+
+/// Temporal accumulation in the viewer: every drawn frame takes the next
+/// sample sets (the `frame` setting counts on from the panel's), and while
+/// the camera and settings stay still the viewer keeps drawing until the
+/// history has converged. Camera motion does not reset the history (the
+/// temporal pass reprojects it), it only restarts the count of still frames.
+#[derive(Default)]
+pub struct Accumulation {
+    /// Frames drawn with accumulation on: the offset of the sample sets.
+    drawn: u32,
+    /// Frames since the camera or the settings last changed.
+    still: u32,
+    last: Option<(ssdo_scene::Camera, Settings)>,
+}
+
+impl Accumulation {
+    /// The settings of the next frame (`None` with accumulation off), and
+    /// counts it.
+    pub fn next(&mut self, panel: &Settings, camera: &ssdo_scene::Camera) -> Option<Settings> {
+        if !panel.temporal {
+            self.still = 0;
+            self.last = None;
+            return None;
+        }
+        let now = (*camera, *panel);
+        if self.last.as_ref() == Some(&now) {
+            self.still = self.still.saturating_add(1);
+        } else {
+            self.still = 0;
+            self.last = Some(now);
+        }
+        self.drawn = self.drawn.wrapping_add(1);
+        Some(Settings {
+            frame: panel.frame.wrapping_add(self.drawn),
+            ..*panel
+        })
+    }
+
+    /// Whether the still image has not converged yet, so the viewer should
+    /// draw another frame without being asked.
+    pub fn wants_frames(&self, panel: &Settings) -> bool {
+        let window = (STILL_FRAMES_PER_WINDOW / panel.temporal_blend).ceil() as u32;
+        panel.temporal && self.still < window.min(MAX_STILL_FRAMES)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_still_view_draws_new_samples_until_the_blend_window_is_full() {
+        let panel = Settings {
+            temporal_blend: 0.25,
+            frame: 10,
+            ..Settings::default()
+        };
+        let camera = ssdo_scene::Camera::default();
+        let mut a = Accumulation::default();
+        let mut frames = vec![];
+        while a.wants_frames(&panel) {
+            frames.push(a.next(&panel, &camera).unwrap().frame);
+            assert!(frames.len() < 100);
+        }
+        // 2 / 0.25 = 8 still frames after the first, each with new samples.
+        assert_eq!(frames, (11..=19).collect::<Vec<_>>());
+        // A moved camera draws again (the history itself is kept).
+        let moved = ssdo_scene::Camera {
+            fov_y_deg: 50.0,
+            ..camera
+        };
+        a.next(&panel, &moved);
+        assert!(a.wants_frames(&panel));
+        // With accumulation off nothing changes and nothing is drawn.
+        let off = Settings {
+            temporal: false,
+            ..panel
+        };
+        assert!(a.next(&off, &camera).is_none());
+        assert!(!a.wants_frames(&off));
     }
 }

@@ -56,10 +56,19 @@ impl FrameCamera {
 /// The pipelines of the pass.
 pub struct TemporalPass {
     accumulate_layout: wgpu::BindGroupLayout,
-    /// Direct and indirect.
-    accumulate: wgpu::RenderPipeline,
-    /// Direct alone (no bounce this frame).
-    accumulate_direct: wgpu::RenderPipeline,
+    /// By [`Mode`], then with the bounce (1) or direct alone (0).
+    accumulate: [[wgpu::RenderPipeline; 2]; 3],
+}
+
+/// What the host knows of a frame (temporal.wgsl's `MODE_*`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    /// After a reset: the frame alone.
+    Reset = 0,
+    /// The camera did not move: no reprojection, no tests, no clamp.
+    Still = 1,
+    /// The camera moved.
+    Moved = 2,
 }
 
 /// What the pass reads of the frame and writes: the G-buffer, the blurred
@@ -92,6 +101,8 @@ pub struct TemporalHistory {
     indirect: wgpu::Texture,
     /// The set this frame writes.
     current: usize,
+    /// What this frame is.
+    mode: Mode,
     /// The last frame's camera and history key; `None` after a reset.
     previous: Option<(FrameCamera, Settings)>,
 }
@@ -127,14 +138,17 @@ impl TemporalPass {
             entries: &entries,
         });
         let module = util::shader(device, "temporal", include_str!("temporal.wgsl"));
-        let accumulate = |with_indirect: bool| {
+        let accumulate = |mode: u32, with_indirect: bool| {
             util::fullscreen_variant(
                 device,
                 "temporal",
                 &module,
                 &util::Variant {
                     entry_point: "accumulate",
-                    constants: &[("WITH_INDIRECT", with_indirect as u32 as f64)],
+                    constants: &[
+                        ("MODE", mode as f64),
+                        ("WITH_INDIRECT", with_indirect as u32 as f64),
+                    ],
                 },
                 frame_layout,
                 &accumulate_layout,
@@ -142,8 +156,12 @@ impl TemporalPass {
             )
         };
         TemporalPass {
-            accumulate: accumulate(true),
-            accumulate_direct: accumulate(false),
+            accumulate: std::array::from_fn(|mode| {
+                [
+                    accumulate(mode as u32, false),
+                    accumulate(mode as u32, true),
+                ]
+            }),
             accumulate_layout,
         }
     }
@@ -211,6 +229,7 @@ impl TemporalPass {
             direct: v.direct.texture().clone(),
             indirect: v.indirect.texture().clone(),
             current: 0,
+            mode: Mode::Reset,
             previous: None,
         }
     }
@@ -230,11 +249,7 @@ impl TemporalPass {
     ) {
         let i = history.current;
         let t = &history.targets[i];
-        let accumulate = if with_indirect {
-            &self.accumulate
-        } else {
-            &self.accumulate_direct
-        };
+        let accumulate = &self.accumulate[history.mode as usize][with_indirect as usize];
         util::draw_fullscreen(
             rec,
             "temporal",
@@ -292,6 +307,11 @@ impl TemporalHistory {
             _pad: 0,
         };
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
+        self.mode = match &self.previous {
+            _ if !has_history => Mode::Reset,
+            Some((c, _)) if c == camera => Mode::Still,
+            _ => Mode::Moved,
+        };
         self.current = 1 - self.current;
         self.previous = Some((*camera, history_key(settings)));
     }

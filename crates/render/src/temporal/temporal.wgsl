@@ -6,8 +6,7 @@
 //      bilinearly, each only where the surface it saw lies in this pixel's
 //      tangent plane and faces its way (the blur's tolerances, blur_depth and
 //      blur_normal): a disocclusion finds no texel and starts afresh;
-//   3. unless it was seen from this very pixel (a still camera), the history
-//      is clamped to the range of this frame's raw estimates at the pixel
+//   3. unless the camera stood still (MODE_STILL), the history is clamped to the range of this frame's raw estimates at the pixel
 //      and its four edge neighbours (times this pixel's albedo, as the blur
 //      multiplies it), so a history that no longer fits is pulled back;
 //   4. the k-th frame since that pixel's reset weighs max(1/k, min_weight).
@@ -58,6 +57,20 @@ struct Temporal {
 // The bounce ran this frame (a pipeline constant: without it the indirect
 // reads are compiled out).
 override WITH_INDIRECT: bool = true;
+
+// What the host knows of the frame, a pipeline constant because CPU
+// rasterisers run both sides of every branch under a mask: a branch not
+// taken costs as much as one taken unless it is compiled out.
+// After a reset: the frame alone.
+const MODE_RESET: u32 = 0u;
+// The camera has not moved since the previous frame: each pixel's history
+// is its own texel, seen the same way (a still camera sees the same
+// geometry: the scene is static between resets), so neither reprojection,
+// nor the geometry tests, nor the clamp is needed.
+const MODE_STILL: u32 = 1u;
+// The camera moved: everything above.
+const MODE_MOVED: u32 = 2u;
+override MODE: u32 = MODE_MOVED;
 
 // Largest frame count kept: beyond 1 / min_weight it no longer matters.
 const MAX_COUNT: f32 = 2048.0;
@@ -135,9 +148,33 @@ fn blend(current: vec3<f32>, history: vec3<f32>, range: array<vec3<f32>, 2>, alb
     return mix(clamp(history, lo, hi), current, w);
 }
 
+// MODE_STILL: the history at the pixel itself, blended with weight
+// max(1/k, min_weight), never clamped, so a still converges to the mean of
+// its frames.
+fn accumulate_still(p: vec2<i32>) -> Accumulated {
+    var out: Accumulated;
+    let g = textureLoad(history_geometry, p, 0);
+    let a = select(0.0, 1.0, g.z > 0.0);
+    let count = min(g.w + 1.0, MAX_COUNT);
+    let w = max(1.0 / count, temporal.min_weight);
+    out.geometry = vec4<f32>(g.xyz, count * a);
+    let seed = vec3<u32>(vec2<u32>(p), temporal.frame_index);
+    let d = mix(textureLoad(history_direct, p, 0).rgb, textureLoad(direct_tex, p, 0).rgb, w);
+    out.direct = vec4<f32>(dither_to_half(d, hash3(seed)), a);
+    out.indirect = vec4<f32>(0.0);
+    if WITH_INDIRECT {
+        let i = mix(textureLoad(history_indirect, p, 0).rgb, textureLoad(indirect_tex, p, 0).rgb, w);
+        out.indirect = vec4<f32>(dither_to_half(i, hash3(seed ^ vec3<u32>(0x9e3779b9u))), a);
+    }
+    return out;
+}
+
 @fragment
 fn accumulate(@builtin(position) frag: vec4<f32>) -> Accumulated {
     let p = vec2<i32>(frag.xy);
+    if MODE == MODE_STILL {
+        return accumulate_still(p);
+    }
     let sc = load_screen();
     var out: Accumulated;
     out.direct = vec4<f32>(0.0);
@@ -161,7 +198,7 @@ fn accumulate(@builtin(position) frag: vec4<f32>) -> Accumulated {
     }
     out.direct = vec4<f32>(current_direct, 1.0);
     out.indirect = vec4<f32>(current_indirect, 1.0);
-    if temporal.has_history == 0u {
+    if MODE == MODE_RESET {
         return out;
     }
 
@@ -172,13 +209,19 @@ fn accumulate(@builtin(position) frag: vec4<f32>) -> Accumulated {
     }
     let ndc = clip.xy / clip.w;
     let at = vec2<f32>((ndc.x * 0.5 + 0.5) * sc.size.x, (0.5 - ndc.y * 0.5) * sc.size.y) - 0.5;
-    let t0 = vec2<i32>(floor(at));
-    let f = at - floor(at);
+    // On a texel centre (a still camera, or one moved by whole pixels) one
+    // texel is the whole footprint: the loop stops after it, for every pixel
+    // alike, which a CPU rasteriser's SIMD lanes need to skip the rest.
+    let nearest = round(at);
+    let on_texel = all(abs(at - nearest) < vec2<f32>(0.01));
+    let t0 = vec2<i32>(select(floor(at), nearest, on_texel));
+    let f = select(at - floor(at), vec2<f32>(0.0), on_texel);
+    let taps = select(4, 1, on_texel);
     let plane_tolerance = frame.blur_depth * distance;
     var history_d = vec4<f32>(0.0);
     var history_i = vec4<f32>(0.0);
     var weight = 0.0;
-    for (var k = 0; k < 4; k++) {
+    for (var k = 0; k < taps; k++) {
         let step = vec2<i32>(k & 1, k >> 1);
         let t = t0 + step;
         let bilinear = select(1.0 - f.x, f.x, step.x == 1) * select(1.0 - f.y, f.y, step.y == 1);
@@ -209,22 +252,16 @@ fn accumulate(@builtin(position) frag: vec4<f32>) -> Accumulated {
     let count = min(history_d.a + 1.0, MAX_COUNT);
     let w = max(1.0 / count, temporal.min_weight);
     out.geometry.w = count;
-    // A history seen from this very pixel (a still camera) is the same
-    // surface seen the same way: it is not clamped, so a still converges to
-    // the mean of its frames. Anywhere else the screen-space estimate of the
-    // other view may differ, and the clamp bounds it.
-    let seen_here = all(abs(at - vec2<f32>(p)) < vec2<f32>(0.01));
-    var d = mix(history_d.rgb, current_direct, w);
-    var i = mix(history_i.rgb, current_indirect, w);
-    if !seen_here {
-        let albedo = textureLoad(albedo_tex, p, 0).rgb;
-        let range_d = raw_range(direct_raw_tex, p, sc.max_pixel);
-        d = blend(current_direct, history_d.rgb, range_d, albedo, w);
-        if WITH_INDIRECT {
-            let stride = i32(frame.bounce_stride);
-            let range_i = raw_range(indirect_raw_tex, p / stride, sc.max_pixel / stride);
-            i = blend(current_indirect, history_i.rgb, range_i, albedo, w);
-        }
+    // Seen from another pose, the screen-space estimate may differ: the
+    // clamp bounds it.
+    let albedo = textureLoad(albedo_tex, p, 0).rgb;
+    let range_d = raw_range(direct_raw_tex, p, sc.max_pixel);
+    let d = blend(current_direct, history_d.rgb, range_d, albedo, w);
+    var i = vec3<f32>(0.0);
+    if WITH_INDIRECT {
+        let stride = i32(frame.bounce_stride);
+        let range_i = raw_range(indirect_raw_tex, p / stride, sc.max_pixel / stride);
+        i = blend(current_indirect, history_i.rgb, range_i, albedo, w);
     }
     let seed = vec3<u32>(vec2<u32>(p), temporal.frame_index);
     out.direct = vec4<f32>(dither_to_half(d, hash3(seed)), 1.0);
