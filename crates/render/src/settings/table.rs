@@ -228,10 +228,14 @@ impl Param {
                 text.parse()
                     .map_err(|_| format!("{key} = '{text}': expected a number"))?,
             ),
-            Kind::Whole => Value::Whole(
-                text.parse()
-                    .map_err(|_| format!("{key} = '{text}': expected a whole number"))?,
-            ),
+            Kind::Whole => Value::Whole(text.parse().map_err(|_| {
+                // A whole number beyond u32 (a negative frame index) is out
+                // of range rather than malformed.
+                match (text.parse::<i128>(), self.range) {
+                    (Ok(_), Some(r)) => format!("{key} = {text} is outside {r}"),
+                    _ => format!("{key} = '{text}': expected a whole number"),
+                }
+            })?),
             Kind::Bool => Value::Bool(match text {
                 "true" | "1" | "on" => true,
                 "false" | "0" | "off" => false,
