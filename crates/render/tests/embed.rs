@@ -439,7 +439,8 @@ fn timing_names_the_passes_and_records_nothing_extra() {
             "ssdo-direct",
             "blur-direct",
             "ssdo-indirect",
-            "blur-indirect"
+            "blur-indirect",
+            "temporal"
         ]
     );
     assert!(times.iter().all(|t| t.ms > 0.0), "{times:?}");
