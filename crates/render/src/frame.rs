@@ -357,9 +357,10 @@ impl Renderer {
         self.composite.record(rec, f, &b.composite, display, hdr);
     }
 
-    /// GPU memory of the frame's render targets, bytes.
+    /// GPU memory of the frame's render targets and the temporal history,
+    /// bytes.
     pub fn target_bytes(&self) -> u64 {
-        self.targets.bytes()
+        self.targets.bytes() + self.history.bytes()
     }
 }
 

@@ -274,6 +274,15 @@ impl TemporalPass {
 }
 
 impl TemporalHistory {
+    /// GPU memory of the history targets, bytes.
+    pub fn bytes(&self) -> u64 {
+        self.targets
+            .iter()
+            .flat_map(|t| [&t.direct, &t.indirect, &t.geometry])
+            .map(|t| t.bytes())
+            .sum()
+    }
+
     /// Forgets the history: the next frame is its own result.
     pub fn reset(&mut self) {
         self.previous = None;
