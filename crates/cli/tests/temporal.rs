@@ -320,3 +320,34 @@ fn uncovered_floor_forgets_the_object_after_one_frame() {
         "the pillar's light {trace:.4}, noise {noise:.4}"
     );
 }
+
+#[test]
+fn bad_accumulate_and_orbit_values_are_one_line_and_no_file() {
+    let dir = temp_dir("bad");
+    for (args, says) in [
+        (
+            &["--accumulate", "0"][..],
+            "--accumulate 0 is outside [1, 4096]",
+        ),
+        (
+            &["--accumulate", "5000"][..],
+            "--accumulate 5000 is outside",
+        ),
+        (
+            &["--orbit", "nan"][..],
+            "--orbit NaN is not a finite number",
+        ),
+        (&["--set", "frame=-1"][..], "frame = -1 is outside"),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_ssdo"))
+            .args([&["render"], args, &["-o", "x.png"]].concat())
+            .current_dir(&dir)
+            .output()
+            .expect("run ssdo");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(!dir.join("x.png").exists());
+    }
+}
