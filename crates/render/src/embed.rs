@@ -462,7 +462,9 @@ impl SsdoEffect {
     }
 
     /// Forgets the temporal history (`Settings::temporal`): the next frame
-    /// is its own result. Call it when the scene or its lights change; the
+    /// is its own result. Call it when the scene's geometry, materials or
+    /// lights change (while the camera stands still the history of each
+    /// pixel is taken untested, as the same surface seen the same way); the
     /// effect resets by itself on a new environment, size, input textures
     /// or setting (other than `frame`, `exposure`, `temporal_blend`), and
     /// never on camera motion: the previous frame's view-projection, the
