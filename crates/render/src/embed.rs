@@ -6,6 +6,9 @@
 //! targets of those names. Every parameter is in the plain [`Settings`]
 //! struct. See `examples/embed.rs` for a complete program.
 //!
+//! With `Settings::temporal` on (the default) the temporal pass follows
+//! rows 4 and 6 ([`EffectOutputs`], [`SsdoEffect::reset_history`]).
+//!
 //! The effect owns what the passes need besides the G-buffer: the
 //! environment cube and its prefiltered levels, the interleaved sample sets,
 //! the environment's sample map, the frame uniforms, its output targets and
@@ -25,6 +28,7 @@ use crate::shared::{self, FrameBindings};
 use crate::ssao::SsaoPasses;
 use crate::ssdo::SsdoPasses;
 use crate::targets::Target;
+use crate::temporal::{FrameCamera, TemporalHistory, TemporalPass, TemporalViews};
 use crate::uniforms::{FrameInputs, FrameUniforms};
 use crate::util::HDR_FORMAT;
 
@@ -216,15 +220,23 @@ impl<'a> EffectInputs<'a> {
 
 /// The effect's outputs: `Rgba16Float` textures of the effect's size holding
 /// linear radiance in rgb (alpha 1 on geometry, 0 elsewhere), with
-/// `TEXTURE_BINDING | RENDER_ATTACHMENT | COPY_SRC`; the same textures every
-/// frame until a resize. `view.texture()` gives the texture.
+/// `TEXTURE_BINDING | RENDER_ATTACHMENT | COPY_SRC | COPY_DST`; the same
+/// textures every frame until a resize. `view.texture()` gives the texture.
+///
+/// With `Settings::temporal` (the default) both hold the temporal pass's
+/// accumulation over frames: each frame blended with the previous ones,
+/// reprojected through the previous `record`'s [`CameraMatrices`]; the
+/// first frame after a reset ([`SsdoEffect::reset_history`]) is the frame
+/// alone. Give each frame new sample sets by counting `Settings::frame` up
+/// (the history survives that change), or the frames repeat one estimate.
 pub struct EffectOutputs<'a> {
     /// Blurred environment light with directional occlusion, albedo
     /// included: pass 4's output (or, with `method = ssao | none`, the
-    /// blurred ambient term that replaces it). Zero where no geometry is.
+    /// blurred ambient term that replaces it), accumulated. Zero where no
+    /// geometry is.
     pub direct: &'a wgpu::TextureView,
-    /// Blurred one-bounce indirect light, albedo included: pass 6's output;
-    /// all zero unless `method = ssdo` and `indirect` is on.
+    /// Blurred one-bounce indirect light, albedo included: pass 6's output,
+    /// accumulated; all zero unless `method = ssdo` and `indirect` is on.
     pub indirect: &'a wgpu::TextureView,
 }
 
@@ -293,7 +305,8 @@ struct EffectTargets {
 impl EffectTargets {
     fn new(device: &wgpu::Device, width: u32, height: u32) -> EffectTargets {
         use wgpu::TextureUsages as U;
-        let usage = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
+        // COPY_DST: the temporal pass copies its result into the outputs.
+        let usage = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC | U::COPY_DST;
         let t = |label| Target::new(device, label, width, height, HDR_FORMAT, usage);
         EffectTargets {
             width,
@@ -318,6 +331,8 @@ struct BoundInputs {
     albedo: wgpu::Texture,
     light_diffuse: Option<wgpu::Texture>,
     binds: EstimatorBindings,
+    /// The temporal pass's history over these inputs (reset with them).
+    history: TemporalHistory,
 }
 
 impl BoundInputs {
@@ -355,6 +370,7 @@ pub struct SsdoEffect {
     ssdo: SsdoPasses,
     ssao: SsaoPasses,
     blur: BlurPass,
+    temporal: TemporalPass,
     env: EnvironmentGpu,
     sample_map: SampleMap,
     frame: FrameBindings,
@@ -394,6 +410,7 @@ impl SsdoEffect {
             ssdo: SsdoPasses::new(device, &frame_layout),
             ssao: SsaoPasses::new(device, &frame_layout),
             blur: BlurPass::new(device, &frame_layout),
+            temporal: TemporalPass::new(device, &frame_layout),
             env,
             sample_map,
             frame,
@@ -441,6 +458,21 @@ impl SsdoEffect {
     ) {
         self.env = EnvironmentGpu::new(device, queue, environment);
         self.rebuild_frame_group(device, queue);
+        self.reset_history();
+    }
+
+    /// Forgets the temporal history (`Settings::temporal`): the next frame
+    /// is its own result. Call it when the scene's geometry, materials or
+    /// lights change (while the camera stands still the history of each
+    /// pixel is taken untested, as the same surface seen the same way); the
+    /// effect resets by itself on a new environment, size, input textures
+    /// or setting (other than `frame`, `exposure`, `temporal_blend`), and
+    /// never on camera motion: the previous frame's view-projection, the
+    /// [`CameraMatrices`] of the previous `record`, reprojects the history.
+    pub fn reset_history(&mut self) {
+        if let Some(b) = &mut self.bound {
+            b.history.reset();
+        }
     }
 
     fn rebuild_frame_group(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) {
@@ -531,6 +563,15 @@ impl SsdoEffect {
         }
         let u = self.frame_uniforms(camera);
         queue.write_buffer(&self.frame.uniforms, 0, bytemuck::bytes_of(&u));
+        let s = &self.settings;
+        self.frame.use_frame(queue, s.samples, s.frame);
+        let history = &mut self.bound.as_mut().expect("inputs bound").history;
+        if s.temporal {
+            let seen = FrameCamera::new(camera.view_from_world, camera.clip_from_view);
+            history.begin_frame(queue, &seen, s);
+        } else {
+            history.reset();
+        }
         // world_from_view's rotation: the transpose of view_from_world's.
         self.sample_map
             .update(queue, Mat3::from_mat4(camera.view_from_world).transpose());
@@ -603,12 +644,27 @@ impl SsdoEffect {
                 indirect_half: &t.indirect_half.view,
             },
         );
+        let history = self.temporal.bind(
+            device,
+            t.width,
+            t.height,
+            &TemporalViews {
+                depth: &depth,
+                normal: &normal,
+                albedo: &albedo,
+                direct: &t.direct.view,
+                indirect: &t.indirect.view,
+                direct_raw: &t.direct_raw.view,
+                indirect_raw: &t.indirect_raw.view,
+            },
+        );
         self.bound = Some(BoundInputs {
             depth: inputs.depth.clone(),
             normal: inputs.normal.clone(),
             albedo: inputs.albedo.clone(),
             light_diffuse: inputs.light_diffuse.cloned(),
             binds,
+            history,
         });
         self.input_bindings_built += 1;
         Ok(())
@@ -658,7 +714,8 @@ impl SsdoEffect {
     /// Rows 3 to 6 of the pass table, as [`crate::Renderer`] records them,
     /// on the bound inputs.
     fn record_rows(&self, rec: &mut Recorder) {
-        let b = &self.bound.as_ref().expect("inputs bound").binds;
+        let bound = self.bound.as_ref().expect("inputs bound");
+        let b = &bound.binds;
         let (f, s, t) = (&self.frame.bind_group, &self.settings, &self.targets);
         let rows = frame::EstimatorRows {
             sample_map: &self.sample_map,
@@ -672,6 +729,10 @@ impl SsdoEffect {
             size: (t.width, t.height),
         };
         let bounced = rows.record(rec, f, b, s, self.lookup(), &out);
+        // The temporal pass after rows 4 and 6, as in the renderer.
+        if s.temporal {
+            self.temporal.record(rec, f, &bound.history, bounced);
+        }
         if !bounced {
             // No bounce this frame: `indirect` holds zero, not a stale one.
             clear(rec, "clear-indirect", &t.indirect.view);

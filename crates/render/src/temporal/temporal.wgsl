@@ -1,0 +1,272 @@
+// The temporal pass: each frame's blurred `direct` and `indirect` blended
+// with the previous frames', reprojected. For every pixel with geometry:
+//   1. its world-space point goes through the previous frame's
+//      view-projection to a position in the previous image;
+//   2. the four history texels around that position are weighed
+//      bilinearly, each only where the surface it saw lies in this pixel's
+//      tangent plane and faces its way (the blur's tolerances, blur_depth and
+//      blur_normal): a disocclusion finds no texel and starts afresh;
+//   3. unless the camera stood still (MODE_STILL), the history is clamped to the range of this frame's raw estimates at the pixel
+//      and its four edge neighbours (times this pixel's albedo, as the blur
+//      multiplies it), so a history that no longer fits is pulled back;
+//   4. the k-th frame since that pixel's reset weighs max(1/k, min_weight).
+// The accumulated values (alpha 1 on geometry, 0 elsewhere, as the blur
+// leaves them) and the geometry they were seen on (with k) go to the history
+// targets, which are then copied to `direct` and `indirect`, what composite
+// and the application read.
+//
+// The history is half floats: an update of a few tenths of a percent (the
+// 32nd frame's share of a 3 % noise) is below half a unit in the last place,
+// and plain rounding would drop it, so that a still stops converging after
+// some 20 frames (or drift, where the conversion truncates). The written
+// values are rounded stochastically to half floats instead, which keeps
+// every update in expectation.
+
+struct Temporal {
+    // the previous frame's world to clip space
+    prev_clip_from_world: mat4x4<f32>,
+    // the previous frame's view to world space
+    prev_world_from_view: mat4x4<f32>,
+    // the previous projection's x and y scale and offset (Frame's proj_*)
+    prev_proj_scale: vec2<f32>,
+    prev_proj_offset: vec2<f32>,
+    // smallest weight of the current frame (temporal_blend)
+    min_weight: f32,
+    // 0 right after a reset: the frame alone
+    has_history: u32,
+    // the frame index, seeding the stochastic rounding
+    frame_index: u32,
+};
+
+@group(1) @binding(0) var<uniform> temporal: Temporal;
+@group(1) @binding(1) var depth_tex: texture_depth_2d;
+@group(1) @binding(2) var normal_tex: texture_2d<f32>;
+@group(1) @binding(3) var albedo_tex: texture_2d<f32>;
+// this frame's blurred terms and their raw estimates
+@group(1) @binding(4) var direct_tex: texture_2d<f32>;
+@group(1) @binding(5) var indirect_tex: texture_2d<f32>;
+@group(1) @binding(6) var direct_raw_tex: texture_2d<f32>;
+@group(1) @binding(7) var indirect_raw_tex: texture_2d<f32>;
+// the previous frame's accumulated terms and the geometry they were seen on:
+// the world normal octahedrally encoded (xy), the view distance (z, 0 where
+// no geometry is) and the frames accumulated (w)
+@group(1) @binding(8) var history_direct: texture_2d<f32>;
+@group(1) @binding(9) var history_indirect: texture_2d<f32>;
+@group(1) @binding(10) var history_geometry: texture_2d<f32>;
+
+// The bounce ran this frame (a pipeline constant: without it the indirect
+// reads are compiled out).
+override WITH_INDIRECT: bool = true;
+
+// What the host knows of the frame, a pipeline constant because CPU
+// rasterisers run both sides of every branch under a mask: a branch not
+// taken costs as much as one taken unless it is compiled out.
+// After a reset: the frame alone.
+const MODE_RESET: u32 = 0u;
+// The camera has not moved since the previous frame: each pixel's history
+// is its own texel, seen the same way (a still camera sees the same
+// geometry: the scene is static between resets), so neither reprojection,
+// nor the geometry tests, nor the clamp is needed.
+const MODE_STILL: u32 = 1u;
+// The camera moved: everything above.
+const MODE_MOVED: u32 = 2u;
+override MODE: u32 = MODE_MOVED;
+
+// Largest frame count kept: beyond 1 / min_weight it no longer matters.
+const MAX_COUNT: f32 = 2048.0;
+
+struct Accumulated {
+    @location(0) direct: vec4<f32>,
+    @location(1) indirect: vec4<f32>,
+    @location(2) geometry: vec4<f32>,
+};
+
+// View-space point of the previous frame at the centre of texel t, at view
+// distance d (view_position with the previous projection).
+fn previous_view_position(sc: Screen, t: vec2<i32>, d: f32) -> vec3<f32> {
+    let ndc = vec2<f32>(
+        (f32(t.x) + 0.5) * sc.inv_size.x * 2.0 - 1.0,
+        1.0 - (f32(t.y) + 0.5) * sc.inv_size.y * 2.0,
+    );
+    let xy = (ndc * d + temporal.prev_proj_offset * d) / temporal.prev_proj_scale;
+    return vec3<f32>(xy, -d);
+}
+
+// min (in the first) and max (in the second) of a raw estimate over texel
+// t and its four edge neighbours (texel t stands for pixel t · stride): a
+// plus rather than the 3 x 3 square, for five texture reads instead of nine
+// (the four interleaved sets it holds spread about as wide).
+fn raw_range(tex: texture_2d<f32>, t: vec2<i32>, max_texel: vec2<i32>) -> array<vec3<f32>, 2> {
+    var lo = textureLoad(tex, t, 0).rgb;
+    var hi = lo;
+    let offsets = array<vec2<i32>, 4>(vec2<i32>(-1, 0), vec2<i32>(1, 0), vec2<i32>(0, -1), vec2<i32>(0, 1));
+    for (var k = 0; k < 4; k++) {
+        let u = clamp(t + offsets[k], vec2<i32>(0), max_texel);
+        let v = textureLoad(tex, u, 0).rgb;
+        lo = min(lo, v);
+        hi = max(hi, v);
+    }
+    return array<vec3<f32>, 2>(lo, hi);
+}
+
+// Inverse of oct_encode (common.wgsl).
+fn oct_decode(e: vec2<f32>) -> vec3<f32> {
+    let f = e * 2.0 - 1.0;
+    var n = vec3<f32>(f, 1.0 - abs(f.x) - abs(f.y));
+    let t = max(-n.z, 0.0);
+    n.x += select(t, -t, n.x >= 0.0);
+    n.y += select(t, -t, n.y >= 0.0);
+    return normalize(n);
+}
+
+// A hash of three integers to [0, 1)^3 (PCG-style mixing).
+fn hash3(v: vec3<u32>) -> vec3<f32> {
+    var x = v * 1664525u + 1013904223u;
+    x.x += x.y * x.z;
+    x.y += x.z * x.x;
+    x.z += x.x * x.y;
+    x ^= x >> vec3<u32>(16u);
+    x.x += x.y * x.z;
+    x.y += x.z * x.x;
+    x.z += x.x * x.y;
+    return vec3<f32>(x >> vec3<u32>(8u)) * (1.0 / 16777216.0);
+}
+
+// `v` (≥ 0) rounded stochastically to a neighbouring half float: down or
+// up with the probabilities that keep its expectation, `u` uniform in
+// [0, 1). The result is exactly representable, so the target's own
+// conversion (which rounds to nearest on some adapters and truncates on
+// others, lavapipe among them) leaves it as it is.
+fn dither_to_half(v: vec3<f32>, u: vec3<f32>) -> vec3<f32> {
+    let ulp = exp2(floor(log2(max(v, vec3<f32>(6.1e-5)))) - 10.0);
+    return floor(v / ulp + u) * ulp;
+}
+
+fn blend(current: vec3<f32>, history: vec3<f32>, range: array<vec3<f32>, 2>, albedo: vec3<f32>, w: f32) -> vec3<f32> {
+    let lo = min(range[0] * albedo, current);
+    let hi = max(range[1] * albedo, current);
+    return mix(clamp(history, lo, hi), current, w);
+}
+
+// MODE_STILL: the history at the pixel itself, blended with weight
+// max(1/k, min_weight), never clamped, so a still converges to the mean of
+// its frames.
+fn accumulate_still(p: vec2<i32>) -> Accumulated {
+    var out: Accumulated;
+    let g = textureLoad(history_geometry, p, 0);
+    let a = select(0.0, 1.0, g.z > 0.0);
+    let count = min(g.w + 1.0, MAX_COUNT);
+    let w = max(1.0 / count, temporal.min_weight);
+    out.geometry = vec4<f32>(g.xyz, count * a);
+    let seed = vec3<u32>(vec2<u32>(p), temporal.frame_index);
+    let d = mix(textureLoad(history_direct, p, 0).rgb, textureLoad(direct_tex, p, 0).rgb, w);
+    out.direct = vec4<f32>(dither_to_half(d, hash3(seed)), a);
+    out.indirect = vec4<f32>(0.0);
+    if WITH_INDIRECT {
+        let i = mix(textureLoad(history_indirect, p, 0).rgb, textureLoad(indirect_tex, p, 0).rgb, w);
+        out.indirect = vec4<f32>(dither_to_half(i, hash3(seed ^ vec3<u32>(0x9e3779b9u))), a);
+    }
+    return out;
+}
+
+@fragment
+fn accumulate(@builtin(position) frag: vec4<f32>) -> Accumulated {
+    let p = vec2<i32>(frag.xy);
+    if MODE == MODE_STILL {
+        return accumulate_still(p);
+    }
+    let sc = load_screen();
+    var out: Accumulated;
+    out.direct = vec4<f32>(0.0);
+    out.indirect = vec4<f32>(0.0);
+    out.geometry = vec4<f32>(0.0);
+    let depth = textureLoad(depth_tex, p, 0);
+    if !has_geometry(sc, depth) {
+        return out;
+    }
+    let pos = view_position(sc, p, depth);
+    let m = frame.world_from_view;
+    let n = normalize(mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz) * textureLoad(normal_tex, p, 0).xyz);
+    let world = (m * vec4<f32>(pos, 1.0)).xyz;
+    let distance = -pos.z;
+    out.geometry = vec4<f32>(oct_encode(n), distance, 1.0);
+
+    let current_direct = textureLoad(direct_tex, p, 0).rgb;
+    var current_indirect = vec3<f32>(0.0);
+    if WITH_INDIRECT {
+        current_indirect = textureLoad(indirect_tex, p, 0).rgb;
+    }
+    out.direct = vec4<f32>(current_direct, 1.0);
+    out.indirect = vec4<f32>(current_indirect, 1.0);
+    if MODE == MODE_RESET {
+        return out;
+    }
+
+    // 1-2: reproject, and weigh the four texels around the previous position
+    let clip = temporal.prev_clip_from_world * vec4<f32>(world, 1.0);
+    if clip.w <= 0.0 {
+        return out;
+    }
+    let ndc = clip.xy / clip.w;
+    let at = vec2<f32>((ndc.x * 0.5 + 0.5) * sc.size.x, (0.5 - ndc.y * 0.5) * sc.size.y) - 0.5;
+    // On a texel centre (a still camera, or one moved by whole pixels) one
+    // texel is the whole footprint: the loop stops after it, for every pixel
+    // alike, which a CPU rasteriser's SIMD lanes need to skip the rest.
+    let nearest = round(at);
+    let on_texel = all(abs(at - nearest) < vec2<f32>(0.01));
+    let t0 = vec2<i32>(select(floor(at), nearest, on_texel));
+    let f = select(at - floor(at), vec2<f32>(0.0), on_texel);
+    let taps = select(4, 1, on_texel);
+    let plane_tolerance = frame.blur_depth * distance;
+    var history_d = vec4<f32>(0.0);
+    var history_i = vec4<f32>(0.0);
+    var weight = 0.0;
+    for (var k = 0; k < taps; k++) {
+        let step = vec2<i32>(k & 1, k >> 1);
+        let t = t0 + step;
+        let bilinear = select(1.0 - f.x, f.x, step.x == 1) * select(1.0 - f.y, f.y, step.y == 1);
+        if bilinear <= 1e-4 || any(t < vec2<i32>(0)) || any(t > sc.max_pixel) {
+            continue;
+        }
+        let g = textureLoad(history_geometry, t, 0);
+        if g.z <= 0.0 {
+            continue;
+        }
+        let q = (temporal.prev_world_from_view * vec4<f32>(previous_view_position(sc, t, g.z), 1.0)).xyz;
+        if abs(dot(n, q - world)) > plane_tolerance || dot(n, oct_decode(g.xy)) < frame.blur_normal {
+            continue;
+        }
+        history_d += bilinear * vec4<f32>(textureLoad(history_direct, t, 0).rgb, g.w);
+        if WITH_INDIRECT {
+            history_i += bilinear * textureLoad(history_indirect, t, 0);
+        }
+        weight += bilinear;
+    }
+    if weight < 0.01 {
+        return out;
+    }
+    history_d /= weight;
+    history_i /= weight;
+
+    // 3-4: clamp to this frame's neighbourhood and blend
+    let count = min(history_d.a + 1.0, MAX_COUNT);
+    let w = max(1.0 / count, temporal.min_weight);
+    out.geometry.w = count;
+    // Seen from another pose, the screen-space estimate may differ: the
+    // clamp bounds it.
+    let albedo = textureLoad(albedo_tex, p, 0).rgb;
+    let range_d = raw_range(direct_raw_tex, p, sc.max_pixel);
+    let d = blend(current_direct, history_d.rgb, range_d, albedo, w);
+    var i = vec3<f32>(0.0);
+    if WITH_INDIRECT {
+        let stride = i32(frame.bounce_stride);
+        let range_i = raw_range(indirect_raw_tex, p / stride, sc.max_pixel / stride);
+        i = blend(current_indirect, history_i.rgb, range_i, albedo, w);
+    }
+    let seed = vec3<u32>(vec2<u32>(p), temporal.frame_index);
+    out.direct = vec4<f32>(dither_to_half(d, hash3(seed)), 1.0);
+    if WITH_INDIRECT {
+        out.indirect = vec4<f32>(dither_to_half(i, hash3(seed ^ vec3<u32>(0x9e3779b9u))), 1.0);
+    }
+    return out;
+}
