@@ -196,6 +196,31 @@ pub struct EffectInputs<'a> {
     /// in the renderer): what an occluder sends in the bounce besides its own
     /// `direct` light. `None`: no point lights (black).
     pub light_diffuse: Option<&'a wgpu::Texture>,
+    /// The layers behind this G-buffer that `layers = 2` reads
+    /// (docs/design.md section 9.2). `None`: the search reads one layer
+    /// whatever `layers` says.
+    pub layers: Option<LayerInputs<'a>>,
+}
+
+/// What lies behind the G-buffer at each pixel, for `layers = 2`: the same
+/// size and rules as [`EffectInputs`]. The renderer draws these with two
+/// more rasterisations of the scene (its layers.wgsl shows how).
+#[derive(Clone, Copy)]
+pub struct LayerInputs<'a> {
+    /// Depth-buffer values, through the same matrices and convention as
+    /// `depth`, in a float-sampled colour texture with at least r and g
+    /// (`Rg32Float` in the renderer): r the nearest back face behind the
+    /// G-buffer's surface that belongs to the same object, where that
+    /// surface faces the camera (the object's measured thickness); g layer
+    /// 2, the nearest camera-facing surface at least `layer_separation`
+    /// behind it. [`DepthConvention::clear_depth`] where there is none.
+    pub depths: &'a wgpu::Texture,
+    /// Layer 2's unit view-space normal, facing the camera, in rgb.
+    pub normal: &'a wgpu::Texture,
+    /// Layer 2's outgoing diffuse radiance in rgb, albedo included: what it
+    /// sends in the bounce (the renderer's: point lights and unoccluded
+    /// environment light).
+    pub radiance: &'a wgpu::Texture,
 }
 
 impl<'a> EffectInputs<'a> {
@@ -210,6 +235,7 @@ impl<'a> EffectInputs<'a> {
             normal,
             albedo,
             light_diffuse: None,
+            layers: None,
         }
     }
 }
@@ -288,6 +314,8 @@ struct EffectTargets {
     /// Black sender light for applications without point lights; made on
     /// first use.
     no_light: Option<Target>,
+    /// Stand-ins bound where no [`LayerInputs`] come (never read).
+    no_layers: Option<[Target; 3]>,
 }
 
 impl EffectTargets {
@@ -305,6 +333,7 @@ impl EffectTargets {
             blur_scratch: t("blur scratch"),
             indirect_half: crate::targets::half_target(device, "indirect half", width, height),
             no_light: None,
+            no_layers: None,
         }
     }
 }
@@ -317,6 +346,7 @@ struct BoundInputs {
     normal: wgpu::Texture,
     albedo: wgpu::Texture,
     light_diffuse: Option<wgpu::Texture>,
+    layers: Option<[wgpu::Texture; 3]>,
     binds: EstimatorBindings,
 }
 
@@ -326,6 +356,11 @@ impl BoundInputs {
             && self.normal == *i.normal
             && self.albedo == *i.albedo
             && self.light_diffuse.as_ref() == i.light_diffuse
+            && match (&self.layers, &i.layers) {
+                (None, None) => true,
+                (Some([d, n, r]), Some(l)) => d == l.depths && n == l.normal && r == l.radiance,
+                _ => false,
+            }
     }
 }
 
@@ -550,6 +585,11 @@ impl SsdoEffect {
         if let Some(light) = inputs.light_diffuse {
             check_input("light_diffuse", light, size, false)?;
         }
+        if let Some(l) = &inputs.layers {
+            check_texture("layers.depths", l.depths, size, 2)?;
+            check_input("layers.normal", l.normal, size, false)?;
+            check_input("layers.radiance", l.radiance, size, false)?;
+        }
 
         let view = |t: &wgpu::Texture, aspect| {
             t.create_view(&wgpu::TextureViewDescriptor {
@@ -584,6 +624,29 @@ impl SsdoEffect {
                 black.view.clone()
             }
         };
+        let [layer_depths, normal2, radiance2] = match &inputs.layers {
+            Some(l) => [l.depths, l.normal, l.radiance].map(|t| view(t, colour)),
+            None => {
+                let stand_in = |label, format| {
+                    Target::new(
+                        device,
+                        label,
+                        1,
+                        1,
+                        format,
+                        wgpu::TextureUsages::TEXTURE_BINDING,
+                    )
+                };
+                let none = self.targets.no_layers.get_or_insert_with(|| {
+                    [
+                        stand_in("no layer depths", crate::targets::LAYER_DEPTHS_FORMAT),
+                        stand_in("no layer normal", HDR_FORMAT),
+                        stand_in("no layer radiance", HDR_FORMAT),
+                    ]
+                });
+                [0, 1, 2].map(|i| none[i].view.clone())
+            }
+        };
         let t = &self.targets;
         let binds = frame::bind_estimators(
             device,
@@ -601,6 +664,9 @@ impl SsdoEffect {
                 indirect: &t.indirect.view,
                 blur_scratch: &t.blur_scratch.view,
                 indirect_half: &t.indirect_half.view,
+                layer_depths: &layer_depths,
+                normal2: &normal2,
+                radiance2: &radiance2,
             },
         );
         self.bound = Some(BoundInputs {
@@ -608,6 +674,9 @@ impl SsdoEffect {
             normal: inputs.normal.clone(),
             albedo: inputs.albedo.clone(),
             light_diffuse: inputs.light_diffuse.cloned(),
+            layers: inputs
+                .layers
+                .map(|l| [l.depths.clone(), l.normal.clone(), l.radiance.clone()]),
             binds,
         });
         self.input_bindings_built += 1;
@@ -658,7 +727,14 @@ impl SsdoEffect {
     /// Rows 3 to 6 of the pass table, as [`crate::Renderer`] records them,
     /// on the bound inputs.
     fn record_rows(&self, rec: &mut Recorder) {
-        let b = &self.bound.as_ref().expect("inputs bound").binds;
+        let bound = self.bound.as_ref().expect("inputs bound");
+        let b = &bound.binds;
+        // Without layer inputs the search has one layer to read.
+        let layers = if bound.layers.is_some() {
+            self.settings.layers
+        } else {
+            1
+        };
         let (f, s, t) = (&self.frame.bind_group, &self.settings, &self.targets);
         let rows = frame::EstimatorRows {
             sample_map: &self.sample_map,
@@ -671,7 +747,7 @@ impl SsdoEffect {
             indirect_raw: &t.indirect_raw.view,
             size: (t.width, t.height),
         };
-        let bounced = rows.record(rec, f, b, s, self.lookup(), &out);
+        let bounced = rows.record(rec, f, b, s, self.lookup(), layers, &out);
         if !bounced {
             // No bounce this frame: `indirect` holds zero, not a stale one.
             clear(rec, "clear-indirect", &t.indirect.view);
@@ -693,9 +769,21 @@ fn check_settings(s: &Settings) -> Result<(), EffectError> {
 fn check_input(
     input: &'static str,
     t: &wgpu::Texture,
-    (width, height): (u32, u32),
+    size: (u32, u32),
     depth: bool,
 ) -> Result<(), EffectError> {
+    check_texture(input, t, size, if depth { 0 } else { 3 })
+}
+
+/// The checks of [`check_input`], for a float-sampled colour input with at
+/// least `components` channels; 0 asks for a depth format instead.
+fn check_texture(
+    input: &'static str,
+    t: &wgpu::Texture,
+    (width, height): (u32, u32),
+    components: u8,
+) -> Result<(), EffectError> {
+    let depth = components == 0;
     let fail = |problem: String| Err(EffectError::Input { input, problem });
     let format = t.format();
     if (t.width(), t.height()) != (width, height) {
@@ -722,13 +810,13 @@ fn check_input(
         matches!(
             format.sample_type(None, None),
             Some(wgpu::TextureSampleType::Float { .. })
-        ) && format.components() >= 3
+        ) && format.components() >= components
     };
     if !fits {
-        let want = if depth {
-            "a depth format (Depth32Float)"
-        } else {
-            "a float-sampled colour format with rgb (such as Rgba16Float)"
+        let want = match components {
+            0 => "a depth format (Depth32Float)",
+            2 => "a float-sampled colour format with r and g (such as Rg32Float)",
+            _ => "a float-sampled colour format with rgb (such as Rgba16Float)",
         };
         return fail(format!("format {format:?} is not {want}"));
     }

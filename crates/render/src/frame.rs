@@ -10,6 +10,7 @@ use crate::device::Gpu;
 use crate::env::EnvironmentGpu;
 use crate::env::sample_map::SampleMap;
 use crate::gbuffer::GeometryPass;
+use crate::layers::LayerPasses;
 use crate::lighting::LightingPass;
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::scene_gpu::{self, SceneGpu};
@@ -51,6 +52,8 @@ pub fn check_size(device: &wgpu::Device, width: u32, height: u32) -> Result<(), 
 
 /// Per-size bind groups of the passes.
 struct PassBindings {
+    /// Layer 1's depth and object ids, for the layer passes.
+    layer1: wgpu::BindGroup,
     lighting: wgpu::BindGroup,
     estimators: EstimatorBindings,
     sky: wgpu::BindGroup,
@@ -61,6 +64,7 @@ pub struct Renderer {
     frame_layout: wgpu::BindGroupLayout,
     material_layout: wgpu::BindGroupLayout,
     geometry: GeometryPass,
+    layers: LayerPasses,
     lighting: LightingPass,
     ssdo: SsdoPasses,
     ssao_passes: SsaoPasses,
@@ -111,9 +115,11 @@ impl Renderer {
         let blur = BlurPass::new(device, &frame_layout);
         let sky = SkyPass::new(device, &frame_layout);
         let composite = CompositePass::new(device, &frame_layout, display_format);
+        let layers = LayerPasses::new(device, &frame_layout, &material_layout);
         let binds = bind_passes(
             device,
             &targets,
+            &layers,
             &lighting,
             &ssdo,
             &ssao_passes,
@@ -123,6 +129,7 @@ impl Renderer {
         );
         Ok(Renderer {
             geometry: GeometryPass::new(device, &frame_layout, &material_layout),
+            layers,
             scene: SceneGpu::new(device, &gpu.queue, &material_layout, scene),
             lighting,
             ssdo,
@@ -207,6 +214,7 @@ impl Renderer {
         self.binds = bind_passes(
             &gpu.device,
             &self.targets,
+            &self.layers,
             &self.lighting,
             &self.ssdo,
             &self.ssao_passes,
@@ -302,8 +310,15 @@ impl Renderer {
             &self.targets,
         );
 
-        // 1 geometry: meshes → depth, normal, albedo
-        self.geometry.record(rec, f, &self.scene, &t.gbuffer);
+        // 1 geometry: meshes → depth, normal, albedo (and the object ids)
+        let two_layers = s.layers >= 2;
+        let ids = two_layers.then_some(&t.layers.object_id.view);
+        self.geometry.record(rec, f, &self.scene, &t.gbuffer, ids);
+        // 1b with two layers: the back faces and layer 2 behind layer 1
+        if two_layers {
+            self.layers
+                .record(rec, f, &b.layer1, &self.scene, &t.layers);
+        }
         // 2 lighting: G-buffer, lights → light
         self.lighting.record(rec, f, &b.lighting, t);
         // 3-6 SSDO direct and indirect, each blurred (or their SSAO /
@@ -314,6 +329,7 @@ impl Renderer {
             &b.estimators,
             s,
             self.lookup(),
+            s.layers,
             &EstimatorOutputs {
                 direct_raw: &t.direct_raw.view,
                 indirect_raw: &t.indirect_raw.view,
@@ -336,6 +352,7 @@ impl Renderer {
 fn bind_passes(
     device: &wgpu::Device,
     t: &FrameTargets,
+    layers: &LayerPasses,
     lighting: &LightingPass,
     ssdo: &SsdoPasses,
     ssao: &SsaoPasses,
@@ -360,9 +377,13 @@ fn bind_passes(
             indirect: &t.indirect.view,
             blur_scratch: &t.blur_scratch.view,
             indirect_half: &t.indirect_half.view,
+            layer_depths: &t.layers.depths.view,
+            normal2: &t.layers.normal2.view,
+            radiance2: &t.layers.radiance2.view,
         },
     );
     PassBindings {
+        layer1: layers.bind(device, g, &t.layers),
         lighting: lighting.bind(device, t),
         estimators,
         sky: sky.bind(device, &g.depth.view),
@@ -385,6 +406,11 @@ pub(crate) struct EstimatorViews<'a> {
     pub blur_scratch: &'a wgpu::TextureView,
     /// The blurred bounce at half resolution ([`crate::targets::half_size`]).
     pub indirect_half: &'a wgpu::TextureView,
+    /// What the `layers = 2` search and bounce read behind layer 1
+    /// ([`crate::ssdo::SsdoInputs`]).
+    pub layer_depths: &'a wgpu::TextureView,
+    pub normal2: &'a wgpu::TextureView,
+    pub radiance2: &'a wgpu::TextureView,
 }
 
 /// The bind groups of passes 3 to 6: SSDO direct and indirect, their SSAO /
@@ -417,9 +443,12 @@ pub(crate) fn bind_estimators(
                 normal: v.normal,
                 light_diffuse: v.light_diffuse,
                 direct: v.direct,
+                layer_depths: v.layer_depths,
+                normal2: v.normal2,
+                radiance2: v.radiance2,
             },
         ),
-        ssao: ssao.bind(device, v.depth, v.normal),
+        ssao: ssao.bind(device, v.depth, v.normal, v.layer_depths),
         blur_direct: blur.bind(device, &geometry, v.direct_raw, v.blur_scratch, v.direct),
         blur_indirect: blur.bind(
             device,
@@ -451,8 +480,10 @@ pub(crate) struct EstimatorOutputs<'a> {
 }
 
 impl EstimatorRows<'_> {
-    /// Rows 3 to 6 of the pass table for the method in `s`; returns whether
-    /// the bounce ran (otherwise `indirect` was not written).
+    /// Rows 3 to 6 of the pass table for the method in `s`, searching
+    /// `layers` depth layers (1 or 2); returns whether the bounce ran
+    /// (otherwise `indirect` was not written).
+    #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
         rec: &mut Recorder,
@@ -460,6 +491,7 @@ impl EstimatorRows<'_> {
         b: &EstimatorBindings,
         s: &Settings,
         lookup: Lookup,
+        layers: u32,
         out: &EstimatorOutputs,
     ) -> bool {
         match s.method {
@@ -469,7 +501,7 @@ impl EstimatorRows<'_> {
                     self.sample_map.record(rec, "ssdo-direct");
                 }
                 self.ssdo
-                    .record_direct(rec, f, &b.ssdo, lookup, out.direct_raw);
+                    .record_direct(rec, f, &b.ssdo, lookup, layers, out.direct_raw);
                 // 4 blur direct: direct-raw, G-buffer → direct
                 self.blur
                     .record(rec, "blur-direct", f, &b.blur_direct, s.blur);
@@ -481,7 +513,7 @@ impl EstimatorRows<'_> {
                 let half = s.indirect_resolution == Resolution::Half;
                 let area = half.then(|| half_size(out.size.0, out.size.1));
                 self.ssdo
-                    .record_indirect(rec, f, &b.ssdo, out.indirect_raw, area);
+                    .record_indirect(rec, f, &b.ssdo, layers, out.indirect_raw, area);
                 // 6 blur indirect: indirect-raw, G-buffer → indirect
                 match area {
                     Some(area) => self.blur.record_half(
@@ -501,7 +533,8 @@ impl EstimatorRows<'_> {
             }
             Method::Ssao => {
                 // 3-6 replaced: SSAO × irradiance → direct-raw, blurred → direct
-                self.ssao.record_ssao(rec, f, &b.ssao, out.direct_raw);
+                self.ssao
+                    .record_ssao(rec, f, &b.ssao, layers, out.direct_raw);
                 self.blur
                     .record(rec, "blur-ssao", f, &b.blur_direct, s.blur);
                 false

@@ -19,6 +19,7 @@ mod embed;
 mod frame;
 mod gbuffer;
 mod headless;
+mod layers;
 mod lighting;
 mod recorder;
 mod scene_gpu;
@@ -47,11 +48,12 @@ pub mod uniforms;
 pub use composite::display_srgb8;
 pub use device::{Gpu, GpuError};
 pub use embed::{
-    CameraMatrices, DepthConvention, EffectError, EffectInputs, EffectOutputs, SsdoEffect,
+    CameraMatrices, DepthConvention, EffectError, EffectInputs, EffectOutputs, LayerInputs,
+    SsdoEffect,
 };
 pub use frame::{FrameError, Renderer, check_size};
 pub use headless::Headless;
 pub use recorder::{PassTime, Timing};
 pub use settings::{Lookup, Method, Resolution, Settings, View};
-pub use targets::{FrameTargets, GBuffer, Target};
+pub use targets::{FrameTargets, GBuffer, LayerTargets, Target};
 pub use uniforms::CLEAR_DEPTH;

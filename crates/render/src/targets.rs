@@ -8,6 +8,12 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 pub const NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 /// Linear albedo (rgb) and specular strength (a).
 pub const ALBEDO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// Layer 1's object (1 + the scene object's index, times 2, plus 1 where
+/// the visible face is a front face); 0 where no geometry is.
+pub const OBJECT_ID_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
+/// The depth-buffer values of the layers behind layer 1: r the back face
+/// closing layer 1's object, g layer 2 (the clear depth where none).
+pub const LAYER_DEPTHS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg32Float;
 /// Linear HDR copy of the displayed view, for EXR output.
 pub const HDR_OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
@@ -59,6 +65,46 @@ pub struct GBuffer {
     pub albedo: Target,
 }
 
+/// What the layer passes write behind layer 1 (`layers = 2`): the back-face
+/// and layer-2 depths, layer 2's normal and the radiance it sends, layer 1's
+/// object ids, and the depth buffer each peel tests against.
+pub struct LayerTargets {
+    pub object_id: Target,
+    pub depths: Target,
+    /// Layer 2's unit view-space normal, facing the camera (rgb).
+    pub normal2: Target,
+    /// Layer 2's outgoing diffuse radiance (rgb): its albedo times the point
+    /// lights' and the unoccluded environment's irradiance over π.
+    pub radiance2: Target,
+    /// The depth test of the back-face and the layer-2 pass (not read).
+    pub peel_depth: Target,
+}
+
+impl LayerTargets {
+    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> LayerTargets {
+        use wgpu::TextureUsages as U;
+        let attach = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
+        let t = |label, format, usage| Target::new(device, label, width, height, format, usage);
+        LayerTargets {
+            object_id: t("object id", OBJECT_ID_FORMAT, attach),
+            depths: t("layer depths", LAYER_DEPTHS_FORMAT, attach),
+            normal2: t("normal2", NORMAL_FORMAT, attach),
+            radiance2: t("radiance2", HDR_FORMAT, attach),
+            peel_depth: t("peel depth", DEPTH_FORMAT, U::RENDER_ATTACHMENT),
+        }
+    }
+
+    fn all(&self) -> [&Target; 5] {
+        [
+            &self.object_id,
+            &self.depths,
+            &self.normal2,
+            &self.radiance2,
+            &self.peel_depth,
+        ]
+    }
+}
+
 /// Size of a half-resolution image: one texel per 2 x 2 block of pixels,
 /// partial blocks at the right and bottom included.
 pub fn half_size(width: u32, height: u32) -> (u32, u32) {
@@ -92,6 +138,7 @@ pub struct FrameTargets {
     pub indirect_half: Target,
     pub sky: Target,
     pub hdr: Target,
+    pub layers: LayerTargets,
 }
 
 impl FrameTargets {
@@ -122,6 +169,7 @@ impl FrameTargets {
                 HDR_OUTPUT_FORMAT,
                 U::RENDER_ATTACHMENT | U::COPY_SRC,
             ),
+            layers: LayerTargets::new(device, width, height),
         }
     }
 
@@ -143,6 +191,7 @@ impl FrameTargets {
             &self.hdr,
         ]
         .iter()
+        .chain(self.layers.all().iter())
         .map(|t| t.bytes())
         .sum()
     }

@@ -76,6 +76,9 @@ pub struct FrameUniforms {
     /// The environment's order-2 SH radiance as a quadratic polynomial in
     /// the view-space direction ([`radiance_polynomial`]), rgb in xyz.
     pub radiance: [[f32; 4]; 10],
+    /// Least distance of layer 2 behind layer 1, world units.
+    pub layer_separation: f32,
+    pub _pad_layers: [u32; 3],
 }
 
 #[repr(C)]
@@ -163,6 +166,8 @@ impl FrameUniforms {
             _pad: [0; 3],
             sh,
             radiance: radiance_polynomial(f.irradiance, view.inverse()),
+            layer_separation: s.layer_separation * r,
+            _pad_layers: [0; 3],
         }
     }
 }
@@ -261,7 +266,7 @@ mod tests {
             thickness, distance_clamp, bounce_area, environment_lod, blur_depth,
             blur_normal, environment_intensity, light_intensity, exposure_scale,
             max_depth, samples, light_count, shown_view, bounce_stride, indirect,
-            encode_srgb, sh, radiance,
+            encode_srgb, sh, radiance, layer_separation,
         );
         let source = crate::util::shader_source(&[]);
         assert_same_layout(&source, "Frame", rust, size_of::<FrameUniforms>());

@@ -11,6 +11,10 @@
 @group(1) @binding(7) var indirect_raw_tex: texture_2d<f32>;
 @group(1) @binding(8) var indirect_tex: texture_2d<f32>;
 @group(1) @binding(9) var sky_tex: texture_2d<f32>;
+// The layers behind layer 1 (layers/): back-face and layer-2 depth values,
+// layer 2's normal.
+@group(1) @binding(10) var layer_depths_tex: texture_2d<f32>;
+@group(1) @binding(11) var normal2_tex: texture_2d<f32>;
 
 // VIEW_* (the view indices) are generated from View::ALL (util.rs).
 
@@ -56,8 +60,16 @@ fn view_value(p: vec2<i32>) -> vec3<f32> {
             return vec3<f32>(0.0);
         }
         case VIEW_AMBIENT: { return direct + indirect; }
+        case VIEW_DEPTH2: { return vec3<f32>(layer_distance(sc, textureLoad(layer_depths_tex, p, 0).g)); }
+        case VIEW_DEPTH_BACK: { return vec3<f32>(layer_distance(sc, textureLoad(layer_depths_tex, p, 0).r)); }
+        case VIEW_NORMAL2: { return textureLoad(normal2_tex, p, 0).xyz; }
         default: { return light + direct + indirect; }
     }
+}
+
+// The view distance of a layer's depth value, 0 where the layer is empty.
+fn layer_distance(sc: Screen, depth: f32) -> f32 {
+    return select(0.0, -view_z_from_depth(sc, depth), has_geometry(sc, depth));
 }
 
 // ACES filmic curve, Narkowicz's fit.
@@ -80,13 +92,13 @@ fn display_value(p: vec2<i32>, v: vec3<f32>) -> vec3<f32> {
     var shown: vec3<f32>;
     if view == VIEW_ALBEDO {
         shown = clamp(v, vec3<f32>(0.0), vec3<f32>(1.0));
-    } else if view == VIEW_NORMAL {
+    } else if view == VIEW_NORMAL || view == VIEW_NORMAL2 {
         // Stored bytes are n · ½ + ½, so undo the sRGB encode to come.
         shown = srgb_to_linear(clamp(v * 0.5 + 0.5, vec3<f32>(0.0), vec3<f32>(1.0)));
-        if !has_geometry(load_screen(), textureLoad(depth_tex, p, 0)) {
+        if !has_geometry(load_screen(), textureLoad(depth_tex, p, 0)) || all(v == vec3<f32>(0.0)) {
             shown = vec3<f32>(0.0);
         }
-    } else if view == VIEW_DEPTH {
+    } else if view == VIEW_DEPTH || view == VIEW_DEPTH2 || view == VIEW_DEPTH_BACK {
         // Near is white, the far end of the scene black.
         let g = select(0.0, clamp(1.0 - v.x / frame.max_depth, 0.0, 1.0), v.x > 0.0);
         shown = srgb_to_linear(vec3<f32>(g));

@@ -19,7 +19,7 @@ impl CompositePass {
         display_format: wgpu::TextureFormat,
     ) -> Self {
         let mut entries = vec![util::depth_texture(0)];
-        entries.extend((1..10).map(util::float_texture));
+        entries.extend((1..12).map(util::float_texture));
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("composite"),
             entries: &entries,
@@ -61,6 +61,8 @@ impl CompositePass {
                 &t.indirect_raw.view,
                 &t.indirect.view,
                 &t.sky.view,
+                &t.layers.depths.view,
+                &t.layers.normal2.view,
             ],
         )
     }

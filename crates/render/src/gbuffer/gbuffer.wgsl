@@ -1,5 +1,9 @@
 // Pass 1, geometry: rasterise the meshes into depth, view-space normal and
-// albedo. Positions are not stored; later passes rebuild them from depth.
+// albedo (and, with `layers = 2`, the object each pixel shows). Positions
+// are not stored; later passes rebuild them from depth. Each object is
+// drawn as instance <its index in the scene>, so the fragment knows its
+// object without a per-object uniform. The layer passes (layers/) draw with
+// this vertex shader and material too.
 
 // scene_gpu.rs MaterialGpu, field for field.
 struct Material {
@@ -27,15 +31,18 @@ struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) normal_view: vec3<f32>,
     @location(1) uv: vec2<f32>,
+    // the object's index in the scene
+    @location(2) @interpolate(flat) object: u32,
 };
 
 @vertex
-fn vs_main(v: VertexIn) -> VertexOut {
+fn vs_main(v: VertexIn, @builtin(instance_index) object: u32) -> VertexOut {
     var out: VertexOut;
     let view = frame.view_from_world * vec4<f32>(v.position, 1.0);
     out.clip = frame.clip_from_view * view;
     out.normal_view = (frame.view_from_world * vec4<f32>(v.normal, 0.0)).xyz;
     out.uv = v.uv;
+    out.object = object;
     return out;
 }
 
@@ -46,19 +53,48 @@ struct GBufferOut {
     @location(1) albedo: vec4<f32>,
 };
 
-@fragment
-fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
-    var n = normalize(in.normal_view);
-    // Surfaces are two-sided: seen from behind, the normal turns to the viewer.
-    if !front {
-        n = -n;
-    }
+// The normal turned to the viewer: surfaces are two-sided.
+fn facing_normal(in: VertexOut, front: bool) -> vec3<f32> {
+    let n = normalize(in.normal_view);
+    return select(-n, n, front);
+}
+
+fn surface_albedo(in: VertexOut) -> vec3<f32> {
     var albedo = material.albedo;
     if material.has_texture != 0u {
         albedo *= textureSample(albedo_texture, albedo_sampler, in.uv).rgb;
     }
+    return albedo;
+}
+
+fn surface(in: VertexOut, front: bool) -> GBufferOut {
     var out: GBufferOut;
-    out.normal = vec4<f32>(n, material.shininess);
-    out.albedo = vec4<f32>(albedo, material.specular);
+    out.normal = vec4<f32>(facing_normal(in, front), material.shininess);
+    out.albedo = vec4<f32>(surface_albedo(in), material.specular);
     return out;
+}
+
+// The code the object-id target holds for object `object` seen from the
+// front (or not): 0 stays free for empty pixels.
+fn object_code(object: u32, front: bool) -> u32 {
+    return (object + 1u) * 2u + u32(front);
+}
+
+@fragment
+fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
+    return surface(in, front);
+}
+
+struct GBufferIdOut {
+    @location(0) normal: vec4<f32>,
+    @location(1) albedo: vec4<f32>,
+    // object_code of the surface
+    @location(2) object: u32,
+};
+
+// `layers = 2`: the G-buffer and the object id the back-face pass matches.
+@fragment
+fn fs_main_ids(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferIdOut {
+    let g = surface(in, front);
+    return GBufferIdOut(g.normal, g.albedo, object_code(in.object, front));
 }

@@ -3,12 +3,120 @@
 
 use crate::recorder::Recorder;
 use crate::scene_gpu::{SceneGpu, Vertex};
-use crate::targets::{ALBEDO_FORMAT, DEPTH_FORMAT, GBuffer, NORMAL_FORMAT};
+use crate::targets::{ALBEDO_FORMAT, DEPTH_FORMAT, GBuffer, NORMAL_FORMAT, OBJECT_ID_FORMAT};
 use crate::uniforms::CLEAR_DEPTH;
 use crate::util;
 
+/// The WGSL of the geometry pass: its vertex shader, material and surface
+/// functions, which the layer passes are built on.
+pub const GBUFFER_WGSL: &str = include_str!("gbuffer.wgsl");
+
 pub struct GeometryPass {
     pipeline: wgpu::RenderPipeline,
+    /// The same with the object-id target (`layers = 2`).
+    pipeline_ids: wgpu::RenderPipeline,
+}
+
+/// A pipeline rasterising the scene's meshes two-sided with groups 0
+/// (frame) and 1 (material) and the nearest-wins reversed-Z depth test:
+/// `fragment` of `module` into `targets`.
+pub(crate) fn mesh_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    layouts: &[Option<&wgpu::BindGroupLayout>],
+    fragment: &str,
+    targets: &[Option<wgpu::ColorTargetState>],
+) -> wgpu::RenderPipeline {
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: layouts,
+        ..Default::default()
+    });
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<Vertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2],
+            })],
+        },
+        primitive: wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            front_face: wgpu::FrontFace::Ccw,
+            // Two-sided: open meshes and planes are seen from both sides.
+            cull_mode: None,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            // Reversed Z: nearer is larger.
+            depth_compare: Some(wgpu::CompareFunction::Greater),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(fragment),
+            compilation_options: Default::default(),
+            targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// Draws every object of `scene` as instance <its index> (the object id of
+/// gbuffer.wgsl), its material in group 1.
+pub(crate) fn draw_objects(pass: &mut wgpu::RenderPass<'_>, scene: &SceneGpu) {
+    pass.set_vertex_buffer(0, scene.vertices.slice(..));
+    pass.set_index_buffer(scene.indices.slice(..), wgpu::IndexFormat::Uint32);
+    for (i, o) in scene.objects.iter().enumerate() {
+        let i = i as u32;
+        pass.set_bind_group(1, &o.material, &[]);
+        pass.draw_indexed(
+            o.first_index..o.first_index + o.index_count,
+            o.base_vertex,
+            i..i + 1,
+        );
+    }
+}
+
+/// A colour attachment cleared to `colour` and stored.
+pub(crate) fn cleared(
+    view: &wgpu::TextureView,
+    colour: wgpu::Color,
+) -> Option<wgpu::RenderPassColorAttachment<'_>> {
+    Some(wgpu::RenderPassColorAttachment {
+        view,
+        depth_slice: None,
+        resolve_target: None,
+        ops: wgpu::Operations {
+            load: wgpu::LoadOp::Clear(colour),
+            store: wgpu::StoreOp::Store,
+        },
+    })
+}
+
+/// A depth attachment cleared to the empty depth and stored.
+pub(crate) fn cleared_depth(
+    view: &wgpu::TextureView,
+) -> Option<wgpu::RenderPassDepthStencilAttachment<'_>> {
+    Some(wgpu::RenderPassDepthStencilAttachment {
+        view,
+        depth_ops: Some(wgpu::Operations {
+            load: wgpu::LoadOp::Clear(CLEAR_DEPTH),
+            store: wgpu::StoreOp::Store,
+        }),
+        stencil_ops: None,
+    })
 }
 
 impl GeometryPass {
@@ -17,95 +125,55 @@ impl GeometryPass {
         frame_layout: &wgpu::BindGroupLayout,
         material_layout: &wgpu::BindGroupLayout,
     ) -> Self {
-        let module = util::shader(device, "geometry", include_str!("gbuffer.wgsl"));
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("geometry"),
-            bind_group_layouts: &[Some(frame_layout), Some(material_layout)],
-            ..Default::default()
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("geometry"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<Vertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2],
-                })],
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                front_face: wgpu::FrontFace::Ccw,
-                // Two-sided: open meshes and planes are seen from both sides.
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                // Reversed Z: nearer is larger.
-                depth_compare: Some(wgpu::CompareFunction::Greater),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(NORMAL_FORMAT.into()), Some(ALBEDO_FORMAT.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        GeometryPass { pipeline }
+        let module = util::shader(device, "geometry", GBUFFER_WGSL);
+        let layouts = [Some(frame_layout), Some(material_layout)];
+        let gbuffer = [Some(NORMAL_FORMAT.into()), Some(ALBEDO_FORMAT.into())];
+        let with_ids = [
+            Some(NORMAL_FORMAT.into()),
+            Some(ALBEDO_FORMAT.into()),
+            Some(OBJECT_ID_FORMAT.into()),
+        ];
+        GeometryPass {
+            pipeline: mesh_pipeline(device, "geometry", &module, &layouts, "fs_main", &gbuffer),
+            pipeline_ids: mesh_pipeline(
+                device,
+                "geometry",
+                &module,
+                &layouts,
+                "fs_main_ids",
+                &with_ids,
+            ),
+        }
     }
 
+    /// Pass 1; with `object_id`, also each pixel's object for the layer
+    /// passes.
     pub fn record(
         &self,
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
         scene: &SceneGpu,
         gbuffer: &GBuffer,
+        object_id: Option<&wgpu::TextureView>,
     ) {
-        let clear = |view| {
-            Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                    store: wgpu::StoreOp::Store,
-                },
-            })
+        let clear = wgpu::Color::TRANSPARENT;
+        let mut colour = vec![
+            cleared(&gbuffer.normal.view, clear),
+            cleared(&gbuffer.albedo.view, clear),
+        ];
+        colour.extend(object_id.map(|v| cleared(v, clear)));
+        let pipeline = match object_id {
+            Some(_) => &self.pipeline_ids,
+            None => &self.pipeline,
         };
         rec.render(
             "geometry",
-            &[clear(&gbuffer.normal.view), clear(&gbuffer.albedo.view)],
-            Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &gbuffer.depth.view,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(CLEAR_DEPTH),
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
+            &colour,
+            cleared_depth(&gbuffer.depth.view),
             |pass| {
-                pass.set_pipeline(&self.pipeline);
+                pass.set_pipeline(pipeline);
                 pass.set_bind_group(0, frame, &[]);
-                pass.set_vertex_buffer(0, scene.vertices.slice(..));
-                pass.set_index_buffer(scene.indices.slice(..), wgpu::IndexFormat::Uint32);
-                for o in &scene.objects {
-                    pass.set_bind_group(1, &o.material, &[]);
-                    pass.draw_indexed(
-                        o.first_index..o.first_index + o.index_count,
-                        o.base_vertex,
-                        0..1,
-                    );
-                }
+                draw_objects(pass, scene);
             },
         );
     }

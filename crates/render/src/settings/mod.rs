@@ -113,6 +113,14 @@ named_enum! {
         /// Everything the method adds to `light`: direct + indirect.
         Ambient = "ambient",
         Sky = "sky",
+        /// Layer 2's view-space distance along -Z, world units (0 where
+        /// there is none; `layers = 2`).
+        Depth2 = "depth2",
+        /// Layer 2's view-space normal (`layers = 2`).
+        Normal2 = "normal2",
+        /// View-space distance of the back face closing layer 1's object
+        /// (0 where none does: the constant `thickness` applies there).
+        DepthBack = "depth-back",
     }
 }
 
@@ -120,7 +128,15 @@ impl View {
     /// Views that hold data rather than radiance: shown without exposure and
     /// tonemapping.
     pub fn is_data(self) -> bool {
-        matches!(self, View::Albedo | View::Normal | View::Depth)
+        matches!(
+            self,
+            View::Albedo
+                | View::Normal
+                | View::Depth
+                | View::Depth2
+                | View::Normal2
+                | View::DepthBack
+        )
     }
     /// Index the composite shader switches on.
     pub(crate) fn index(self) -> u32 {
@@ -251,6 +267,25 @@ declare_settings! {
             unit: "stops (EV)",
             range: closed(-20.0, 20.0),
             slider: linear("exposure (EV)", -20.0, 20.0),
+        },
+        /// Depth layers the occlusion test reads: 1, the visible surface
+        /// with the constant `thickness` behind it; 2 adds the back face
+        /// closing each visible object (its measured thickness) and the
+        /// second layer, whose surfaces occlude and send light too
+        /// (docs/design.md section 9.2).
+        pub layers: u32 = 1 => {
+            meaning: "depth layers: 1, the visible surface with `thickness` behind it; 2 adds each visible object's back face (its measured thickness) and a second layer of surfaces that occlude and send light",
+            unit: "",
+            range: closed(1.0, 2.0),
+            slider: linear("layers", 1.0, 2.0),
+        },
+        /// Least distance of layer 2 behind layer 1, × radius: nearer
+        /// surfaces (decals, coplanar duplicates) are skipped.
+        pub layer_separation: f32 = 0.1 => {
+            meaning: "layer 2 is the nearest camera-facing surface at least this far behind layer 1",
+            unit: "× r",
+            range: closed(0.0, 10.0),
+            slider: log("layer separation (× r)", 0.0, 10.0),
         },
     }
 }
@@ -605,7 +640,7 @@ mod tests {
         for m in Method::ALL {
             assert_eq!(m.name().parse::<Method>().unwrap(), m);
         }
-        assert_eq!(View::ALL.len(), 11);
+        assert_eq!(View::ALL.len(), 14);
         assert_eq!(View::NAMES[6], "direct-raw");
         assert_eq!(
             "hbao".parse::<Method>().unwrap_err(),

@@ -64,6 +64,8 @@ struct Frame {
     // the environment's order-2 SH radiance as a quadratic polynomial in the
     // view-space direction (uniforms.rs radiance_polynomial), rgb in xyz
     radiance: array<vec4<f32>, 10>,
+    // least distance of layer 2 behind layer 1 (layers.wgsl)
+    layer_separation: f32,
 };
 
 struct PointLight {

@@ -1,7 +1,7 @@
 // The occluder search of SSDO direct, its bounce and the SSAO baseline: how
 // one sample direction of a receiver is tested against what the camera saw.
 // Prepended (after common.wgsl) to the passes that sample, which leave
-// group 1 bindings 0 and 1 to it. Every caller starts from `load_receiver`
+// group 1 bindings 0 to 2 to it. Every caller starts from `load_receiver`
 // and tests its samples with `search`, so a refinement of the search (points
 // along the direction, a second depth layer, another view) changes this
 // file only.
@@ -9,6 +9,15 @@
 // The G-buffer of view 0, the camera's: depth and unit view-space normals.
 @group(1) @binding(0) var depth_tex: texture_depth_2d;
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
+// With LAYERS = 2, the depth-buffer values behind layer 1 (layers/): r the
+// back face closing layer 1's object, g layer 2; the clear depth where none.
+@group(1) @binding(2) var layer_depths_tex: texture_2d<f32>;
+
+// The depth layers the search reads (the `layers` setting), a pipeline
+// constant so each pipeline compiles only its own test: 1, the visible
+// surface with the constant thickness behind it; 2, the solid intervals
+// of the layers behind it too.
+override LAYERS: u32 = 1u;
 
 // A view the search looks through: the screen it projects samples to and
 // reads depth from. Only the camera's (view 0, `depth_tex`) exists today.
@@ -29,12 +38,21 @@ struct Occluder {
     pixel: vec2<i32>,
     // that surface's view-space point Q
     point: vec3<f32>,
+    // Q lies on layer 2 (LAYERS = 2): the sender is layer 2's surface
+    layer2: bool,
 };
 
 // Tests the sample S = p + dir · reach of the receiver at p (normal n) in
-// view `v`: S is projected to the screen, the surface Q seen at its pixel is
-// read back, and `occlusion_weight` decides. Samples behind the camera, off
-// screen or over empty pixels are unoccluded (weight 0).
+// view `v`: S is projected to the screen, the surfaces seen at its pixel
+// are read back, and S occludes where it lies inside a solid. With one
+// layer that is the visible surface Q and the constant thickness behind it.
+// With two, the surfaces along the pixel's ray are layer 1's front face Q,
+// the back face closing Q's object (where one does) and layer 2's front
+// face Q2, and S is inside a solid when an odd number of them lie in front
+// of it (the parity test): between Q and its back face, or behind Q2 (whose
+// own back face is not known: the constant thickness applies, and behind
+// Q where no back face closes it). Samples behind the camera, off screen
+// or over empty pixels are unoccluded (weight 0).
 //
 // Written without branches: the pixel is clamped to the screen and read
 // whatever the sample, and the tests only zero the weight. A CPU rasteriser
@@ -55,7 +73,22 @@ fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir:
     let depth = textureLoad(depth_tex, pixel, 0);
     let q = view_position(sc, pixel, depth);
     let seen = in_front && on_screen && has_geometry(sc, depth);
-    return Occluder(select(0.0, occlusion_weight(o, p, n, s, q), seen), pixel, q);
+    let gap = q.z - s.z;
+    if LAYERS == 1u {
+        let w1 = select(0.0, occlusion_weight(o, p, n, s, q) * thickness_fade(o, gap), seen);
+        return Occluder(w1, pixel, q, false);
+    }
+    let behind = textureLoad(layer_depths_tex, pixel, 0).rg;
+    // Layer 1 to its back face: the object's measured thickness.
+    let back_z = view_z_from_depth(sc, behind.r);
+    let fade1 = select(thickness_fade(o, gap), interval_fade(o, gap, q.z - back_z), has_geometry(sc, behind.r));
+    let w1 = select(0.0, occlusion_weight(o, p, n, s, q) * fade1, seen);
+    let q2 = view_position(sc, pixel, behind.g);
+    let seen2 = in_front && on_screen && has_geometry(sc, behind.g);
+    let w2 = select(0.0, occlusion_weight(o, p, n, s, q2) * thickness_fade(o, q2.z - s.z), seen2);
+    // Layer 1's interval first: it is the nearer sender.
+    let on2 = !(w1 > 0.0) && w2 > 0.0;
+    return Occluder(select(w1, w2, on2), pixel, select(q, q2, on2), on2);
 }
 
 // The occlusion rule's constants, read once per pixel like Screen.
@@ -69,23 +102,34 @@ fn load_occlusion() -> Occlusion {
     return Occlusion(frame.bias, 1.0 / max(frame.bias, 1e-20), 1.0 / frame.thickness);
 }
 
-// Occlusion weight of sample S for the receiver at P (normal n), given the
-// surface point Q seen at S's pixel (all view space). S occludes when it lies
-// behind Q (gap along the view axis) and Q rises above P's tangent plane;
-// both tests ramp in linearly over one bias length beyond the bias, so tiny
-// depth or normal differences never flip a sample. The tangent-plane test
-// keeps a flat surface from occluding itself at grazing angles, where the
-// depth at a pixel's centre can lie far in front of a sample projected near
-// the pixel's edge. A surface far in front of S is a separate foreground
-// object, not an occluder (no halos): the weight fades linearly from 1 at a
-// gap of `thickness` to 0 at twice that.
+// Occlusion weight of sample S for the receiver at P (normal n) against the
+// front face Q seen at S's pixel (all view space), before the fade at the
+// solid's far side. S occludes when it lies behind Q (gap along the view
+// axis) and Q rises above P's tangent plane; both tests ramp in linearly
+// over one bias length beyond the bias, so tiny depth or normal differences
+// never flip a sample. The tangent-plane test keeps a flat surface from
+// occluding itself at grazing angles, where the depth at a pixel's centre
+// can lie far in front of a sample projected near the pixel's edge.
 fn occlusion_weight(o: Occlusion, p: vec3<f32>, n: vec3<f32>, s: vec3<f32>, q: vec3<f32>) -> f32 {
     let gap = q.z - s.z;
     let height = dot(n, q - p);
     let behind = clamp((gap - o.bias) * o.inv_bias, 0.0, 1.0);
     let above = clamp((height - o.bias) * o.inv_bias, 0.0, 1.0);
-    let fade_out = clamp(2.0 - gap * o.inv_thickness, 0.0, 1.0);
-    return behind * above * fade_out;
+    return behind * above;
+}
+
+// The far side of a solid of unknown depth, S lying `gap` behind its front
+// face: a surface far in front of S is a separate foreground object, not an
+// occluder (no halos), so the weight fades linearly from 1 at a gap of
+// `thickness` to 0 at twice that.
+fn thickness_fade(o: Occlusion, gap: f32) -> f32 {
+    return clamp(2.0 - gap * o.inv_thickness, 0.0, 1.0);
+}
+
+// The far side of a solid `depth` deep along the view axis (its back face
+// measured): full weight inside, none beyond one bias length past the back.
+fn interval_fade(o: Occlusion, gap: f32, depth: f32) -> f32 {
+    return clamp((depth - gap) * o.inv_bias + 1.0, 0.0, 1.0);
 }
 
 // A receiver of the sample loop: the surface seen at a pixel, its tangent

@@ -9,7 +9,8 @@ use crate::util::{self, HDR_FORMAT};
 /// unoccluded environment light of `--method none`.
 pub struct SsaoPasses {
     layout: wgpu::BindGroupLayout,
-    ssao: wgpu::RenderPipeline,
+    /// By layer count ([`crate::ssdo::layer_variant`]).
+    ssao: [wgpu::RenderPipeline; 2],
     unoccluded: wgpu::RenderPipeline,
 }
 
@@ -17,39 +18,47 @@ impl SsaoPasses {
     pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("ssao"),
-            entries: &[util::depth_texture(0), util::float_texture(1)],
+            entries: &[
+                util::depth_texture(0),
+                util::float_texture(1),
+                util::float_texture(2),
+            ],
         });
         let module = util::shader_from(
             device,
             "ssao",
             &[util::OCCLUSION_WGSL, include_str!("ssao.wgsl")],
         );
-        let pipeline = |entry| {
-            util::fullscreen_pipeline(
+        let pipeline = |entry_point, layers: usize| {
+            util::fullscreen_variant(
                 device,
                 "ssao",
                 &module,
-                entry,
+                &util::Variant {
+                    entry_point,
+                    constants: &[("LAYERS", layers as f64)],
+                },
                 frame_layout,
                 &layout,
                 &[HDR_FORMAT],
             )
         };
         SsaoPasses {
-            ssao: pipeline("main"),
-            unoccluded: pipeline("unoccluded"),
+            ssao: [pipeline("main", 1), pipeline("main", 2)],
+            unoccluded: pipeline("unoccluded", 1),
             layout,
         }
     }
 
-    /// Reads depth and normal.
+    /// Reads depth, normal and the layer depths (`layers = 2`).
     pub fn bind(
         &self,
         device: &wgpu::Device,
         depth: &wgpu::TextureView,
         normal: &wgpu::TextureView,
+        layer_depths: &wgpu::TextureView,
     ) -> wgpu::BindGroup {
-        util::texture_bind_group(device, "ssao", &self.layout, &[depth, normal])
+        util::texture_bind_group(device, "ssao", &self.layout, &[depth, normal, layer_depths])
     }
 
     /// SSAO × irradiance → `output` (the raw ambient term).
@@ -58,9 +67,11 @@ impl SsaoPasses {
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
         bind: &wgpu::BindGroup,
+        layers: u32,
         output: &wgpu::TextureView,
     ) {
-        util::draw_fullscreen(rec, "ssao", &[output], &self.ssao, frame, bind);
+        let pipeline = &self.ssao[crate::ssdo::layer_variant(layers)];
+        util::draw_fullscreen(rec, "ssao", &[output], pipeline, frame, bind);
     }
 
     /// Unoccluded irradiance → `output`.

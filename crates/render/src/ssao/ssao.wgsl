@@ -6,7 +6,8 @@
 //
 // Written without ρ (the blur multiplies it in).
 
-// Group 1: bindings 0 and 1, the depth and normals, are occlusion.wgsl's.
+// Group 1: bindings 0 to 2, the depth, normals and layer depths, are
+// occlusion.wgsl's.
 
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {

@@ -1,7 +1,8 @@
 //! A CPU port of the SSDO direct and indirect estimators, line for line the
 //! maths of direct.wgsl, indirect.wgsl and the occluder search they share
 //! (occlusion.wgsl), run on a read-back G-buffer with
-//! the same frame uniforms and sample sets. The tests hold the shaders to it;
+//! the same frame uniforms and sample sets, with one depth layer or (given
+//! [`CpuLayers`]) the two of `layers = 2`. The tests hold the shaders to it;
 //! it is also the readable reference for embedding the method elsewhere.
 
 use glam::{IVec2, Mat3, Vec2, Vec3, Vec4};
@@ -18,6 +19,20 @@ pub struct CpuGBuffer {
     pub light_diffuse: Vec<Vec3>,
     /// Blurred direct light with albedo (for the bounce).
     pub direct: Vec<Vec3>,
+    /// The layers behind layer 1: with them the search is the `layers = 2`
+    /// one.
+    pub layers: Option<CpuLayers>,
+}
+
+/// The read-back layer targets ([`crate::targets::LayerTargets`]).
+pub struct CpuLayers {
+    /// Depth-buffer value of the back face closing layer 1's object.
+    pub back_depth: Vec<f32>,
+    /// Depth-buffer value of layer 2.
+    pub depth2: Vec<f32>,
+    pub normal2: Vec<Vec3>,
+    /// Layer 2's outgoing diffuse radiance.
+    pub radiance2: Vec<Vec3>,
 }
 
 /// The frame constants the estimators use, from the same uniforms the GPU
@@ -35,12 +50,15 @@ struct Occluder {
     pixel: IVec2,
     /// Its surface point Q, view space.
     point: Vec3,
+    /// Q lies on layer 2.
+    layer2: bool,
 }
 
 const NO_OCCLUDER: Occluder = Occluder {
     weight: 0.0,
     pixel: IVec2::splat(-1),
     point: Vec3::ZERO,
+    layer2: false,
 };
 
 impl Frame<'_> {
@@ -72,18 +90,30 @@ impl Frame<'_> {
         let max_pixel = IVec2::new(self.g.width as i32 - 1, self.g.height as i32 - 1);
         (q.cmpge(IVec2::ZERO).all() && q.cmple(max_pixel).all()).then_some(q)
     }
+    fn inv_bias(&self) -> f32 {
+        1.0 / self.u.bias.max(1e-20)
+    }
+    /// Behind Q and Q above P's tangent plane, before the far-side fade.
     fn occlusion_weight(&self, p: Vec3, n: Vec3, s: Vec3, q: Vec3) -> f32 {
-        let (bias, thickness) = (self.u.bias, self.u.thickness);
-        let inv_bias = 1.0 / bias.max(1e-20);
+        let bias = self.u.bias;
         let gap = q.z - s.z;
         let height = n.dot(q - p);
-        let behind = ((gap - bias) * inv_bias).clamp(0.0, 1.0);
-        let above = ((height - bias) * inv_bias).clamp(0.0, 1.0);
-        let fade_out = (2.0 - gap / thickness).clamp(0.0, 1.0);
-        behind * above * fade_out
+        let behind = ((gap - bias) * self.inv_bias()).clamp(0.0, 1.0);
+        let above = ((height - bias) * self.inv_bias()).clamp(0.0, 1.0);
+        behind * above
+    }
+    /// `thickness_fade`: the far side of a solid of unknown depth.
+    fn thickness_fade(&self, gap: f32) -> f32 {
+        (2.0 - gap / self.u.thickness).clamp(0.0, 1.0)
+    }
+    /// `interval_fade`: the far side of a solid `depth` deep.
+    fn interval_fade(&self, gap: f32, depth: f32) -> f32 {
+        ((depth - gap) * self.inv_bias() + 1.0).clamp(0.0, 1.0)
     }
     /// `find_occluder` of occlusion.wgsl: the sample p + dir · reach of the
-    /// receiver at p (normal n), tested against the depth seen at its pixel.
+    /// receiver at p (normal n), tested against the surfaces seen at its
+    /// pixel: layer 1 and its constant thickness, or, with the layers, the
+    /// solid intervals of layer 1 (to its back face) and layer 2.
     fn find_occluder(&self, p: Vec3, n: Vec3, dir: Vec3, reach: f32) -> Occluder {
         let s = p + dir * reach;
         if s.z >= 0.0 {
@@ -92,15 +122,44 @@ impl Frame<'_> {
         let Some(pixel) = self.project_to_pixel(s) else {
             return NO_OCCLUDER;
         };
-        let depth = self.g.depth[index(self.g, pixel)];
-        if !self.has_geometry(depth) {
-            return NO_OCCLUDER;
-        }
+        let i = index(self.g, pixel);
+        let depth = self.g.depth[i];
         let point = self.view_position(pixel, depth);
-        Occluder {
-            weight: self.occlusion_weight(p, n, s, point),
+        let gap = point.z - s.z;
+        let w1 = if self.has_geometry(depth) {
+            let fade = match &self.g.layers {
+                Some(l) if self.has_geometry(l.back_depth[i]) => {
+                    self.interval_fade(gap, point.z - self.view_z(l.back_depth[i]))
+                }
+                _ => self.thickness_fade(gap),
+            };
+            self.occlusion_weight(p, n, s, point) * fade
+        } else {
+            0.0
+        };
+        let layer1 = Occluder {
+            weight: w1,
             pixel,
             point,
+            layer2: false,
+        };
+        let Some(l) = &self.g.layers else {
+            return layer1;
+        };
+        if w1 > 0.0 || !self.has_geometry(l.depth2[i]) {
+            return layer1;
+        }
+        let q2 = self.view_position(pixel, l.depth2[i]);
+        let w2 = self.occlusion_weight(p, n, s, q2) * self.thickness_fade(q2.z - s.z);
+        if w2 > 0.0 {
+            Occluder {
+                weight: w2,
+                pixel,
+                point: q2,
+                layer2: true,
+            }
+        } else {
+            layer1
         }
     }
     fn set(&self, p: IVec2) -> usize {
@@ -262,10 +321,13 @@ pub fn indirect_raw(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
                 let to_receiver = r.pos - occluder.point;
                 let dist = to_receiver.length();
                 let w = to_receiver / dist.max(1e-20);
-                let cos_s = g.normal[qidx].dot(w).max(0.0);
+                let (n_s, l_s) = match &g.layers {
+                    Some(l) if occluder.layer2 => (l.normal2[qidx], l.radiance2[qidx]),
+                    _ => (g.normal[qidx], g.light_diffuse[qidx] + g.direct[qidx]),
+                };
+                let cos_s = n_s.dot(w).max(0.0);
                 let cos_r = r.n.dot(-w).max(0.0);
                 let d = dist.max(u.distance_clamp);
-                let l_s = g.light_diffuse[qidx] + g.direct[qidx];
                 sum += l_s * (occluder.weight * cos_s * cos_r / (d * d));
             }
             sum * u.bounce_area

@@ -23,7 +23,8 @@
 // without the receiver's albedo ρ: the blur multiplies it in after
 // filtering, so texture detail is not blurred.
 
-// Group 1: bindings 0 and 1, the depth and normals, are occlusion.wgsl's.
+// Group 1: bindings 0 to 2, the depth, normals and layer depths, are
+// occlusion.wgsl's.
 
 // The lookup is the pipeline constant LOOKUP (common.wgsl): with
 // LOOKUP_SH the environment read per occluded sample compiles away, and

@@ -13,12 +13,17 @@
 // the top-left quarter of its target: texel t stands for the full-resolution
 // pixel 2t, whose G-buffer it reads, and takes its interleaved sample set
 // from t, so the pattern repeats every 4 texels as at full resolution.
-// Senders are still read at full resolution.
+// Senders are still read at full resolution. With `layers = 2` an occluder
+// the search found on layer 2 sends layer 2's own normal and radiance (a
+// wall hidden behind a pillar still lights the floor beside the pillar).
 
-// Group 1: bindings 0 and 1, the depth and normals, are occlusion.wgsl's;
-// then the senders' point light and their blurred direct light.
-@group(1) @binding(2) var light_diffuse_tex: texture_2d<f32>;
-@group(1) @binding(3) var direct_tex: texture_2d<f32>;
+// Group 1: bindings 0 to 2, the depth, normals and layer depths, are
+// occlusion.wgsl's; then the senders' point light and their blurred direct
+// light, and layer 2's normal and outgoing radiance (layers/).
+@group(1) @binding(3) var light_diffuse_tex: texture_2d<f32>;
+@group(1) @binding(4) var direct_tex: texture_2d<f32>;
+@group(1) @binding(5) var normal2_tex: texture_2d<f32>;
+@group(1) @binding(6) var radiance2_tex: texture_2d<f32>;
 
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
@@ -37,14 +42,18 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
             continue;
         }
         let qi = occluder.pixel;
-        let n_s = textureLoad(normal_tex, qi, 0).xyz;
+        var n_s = textureLoad(normal_tex, qi, 0).xyz;
+        var l_s = textureLoad(light_diffuse_tex, qi, 0).rgb + textureLoad(direct_tex, qi, 0).rgb;
+        if LAYERS == 2u {
+            n_s = select(n_s, textureLoad(normal2_tex, qi, 0).xyz, occluder.layer2);
+            l_s = select(l_s, textureLoad(radiance2_tex, qi, 0).rgb, occluder.layer2);
+        }
         let to_receiver = r.pos - occluder.point;
         let dist = length(to_receiver);
         let w = to_receiver / max(dist, 1e-20);
         let cos_s = max(dot(n_s, w), 0.0);
         let cos_r = max(dot(r.n, -w), 0.0);
         let d = max(dist, min_distance);
-        let l_s = textureLoad(light_diffuse_tex, qi, 0).rgb + textureLoad(direct_tex, qi, 0).rgb;
         sum += l_s * (occluder.weight * cos_s * cos_r / (d * d));
     }
     // ρ/π · A_s with A_s = π r² bounce / N: the π cancels; ρ comes in the blur.

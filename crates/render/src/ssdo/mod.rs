@@ -24,15 +24,29 @@ pub struct SsdoInputs<'a> {
     pub light_diffuse: &'a wgpu::TextureView,
     /// Blurred direct light with albedo (pass 4's output).
     pub direct: &'a wgpu::TextureView,
+    /// The layers behind layer 1 ([`crate::targets::LayerTargets`]): the
+    /// back-face and layer-2 depths (`Rg32Float`), layer 2's normal and
+    /// its outgoing radiance. Read only by the `layers = 2` pipelines.
+    pub layer_depths: &'a wgpu::TextureView,
+    pub normal2: &'a wgpu::TextureView,
+    pub radiance2: &'a wgpu::TextureView,
+}
+
+/// The `LAYERS` pipeline constant of occlusion.wgsl for a layer count
+/// (1 or 2), and the index of its pipeline variant.
+pub(crate) fn layer_variant(layers: u32) -> usize {
+    if layers >= 2 { 1 } else { 0 }
 }
 
 pub struct SsdoPasses {
     direct_layout: wgpu::BindGroupLayout,
     indirect_layout: wgpu::BindGroupLayout,
-    /// Pass 3 for each resolved lookup, by [`Lookup::shader_index`]: the
-    /// pipeline constant `LOOKUP` compiles only that lookup in.
-    direct: Vec<wgpu::RenderPipeline>,
-    indirect: wgpu::RenderPipeline,
+    /// Pass 3 for each layer count ([`layer_variant`]) and resolved lookup
+    /// ([`Lookup::shader_index`]): the pipeline constants `LAYERS` and
+    /// `LOOKUP` compile only that search and lookup in.
+    direct: [Vec<wgpu::RenderPipeline>; 2],
+    /// Pass 5 for each layer count.
+    indirect: [wgpu::RenderPipeline; 2],
 }
 
 pub struct SsdoBindings {
@@ -44,7 +58,11 @@ impl SsdoPasses {
     pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout) -> Self {
         let direct_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("ssdo direct"),
-            entries: &[util::depth_texture(0), util::float_texture(1)],
+            entries: &[
+                util::depth_texture(0),
+                util::float_texture(1),
+                util::float_texture(2),
+            ],
         });
         let indirect_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("ssdo indirect"),
@@ -53,6 +71,9 @@ impl SsdoPasses {
                 util::float_texture(1),
                 util::float_texture(2),
                 util::float_texture(3),
+                util::float_texture(4),
+                util::float_texture(5),
+                util::float_texture(6),
             ],
         });
         let direct_module = util::shader_from(
@@ -65,33 +86,42 @@ impl SsdoPasses {
             "ssdo indirect",
             &[util::OCCLUSION_WGSL, include_str!("indirect.wgsl")],
         );
-        let direct = (0..=Lookup::Sh.shader_index())
-            .map(|index| {
-                util::fullscreen_variant(
-                    device,
-                    "ssdo direct",
-                    &direct_module,
-                    &util::Variant {
-                        entry_point: "main",
-                        constants: &[("LOOKUP", index as f64)],
-                    },
-                    frame_layout,
-                    &direct_layout,
-                    &[HDR_FORMAT],
-                )
-            })
-            .collect();
-        SsdoPasses {
-            direct,
-            indirect: util::fullscreen_pipeline(
+        let layers = |variant: usize| (variant + 1) as f64;
+        let direct = std::array::from_fn(|variant| {
+            (0..=Lookup::Sh.shader_index())
+                .map(|index| {
+                    util::fullscreen_variant(
+                        device,
+                        "ssdo direct",
+                        &direct_module,
+                        &util::Variant {
+                            entry_point: "main",
+                            constants: &[("LOOKUP", index as f64), ("LAYERS", layers(variant))],
+                        },
+                        frame_layout,
+                        &direct_layout,
+                        &[HDR_FORMAT],
+                    )
+                })
+                .collect()
+        });
+        let indirect = std::array::from_fn(|variant| {
+            util::fullscreen_variant(
                 device,
                 "ssdo indirect",
                 &indirect_module,
-                "main",
+                &util::Variant {
+                    entry_point: "main",
+                    constants: &[("LAYERS", layers(variant))],
+                },
                 frame_layout,
                 &indirect_layout,
                 &[HDR_FORMAT],
-            ),
+            )
+        });
+        SsdoPasses {
+            direct,
+            indirect,
             direct_layout,
             indirect_layout,
         }
@@ -103,13 +133,21 @@ impl SsdoPasses {
                 device,
                 "ssdo direct",
                 &self.direct_layout,
-                &[i.depth, i.normal],
+                &[i.depth, i.normal, i.layer_depths],
             ),
             indirect: util::texture_bind_group(
                 device,
                 "ssdo indirect",
                 &self.indirect_layout,
-                &[i.depth, i.normal, i.light_diffuse, i.direct],
+                &[
+                    i.depth,
+                    i.normal,
+                    i.layer_depths,
+                    i.light_diffuse,
+                    i.direct,
+                    i.normal2,
+                    i.radiance2,
+                ],
             ),
         }
     }
@@ -121,13 +159,14 @@ impl SsdoPasses {
         frame: &wgpu::BindGroup,
         b: &SsdoBindings,
         lookup: Lookup,
+        layers: u32,
         direct_raw: &wgpu::TextureView,
     ) {
         util::draw_fullscreen(
             rec,
             "ssdo-direct",
             &[direct_raw],
-            &self.direct[lookup.shader_index() as usize],
+            &self.direct[layer_variant(layers)][lookup.shader_index() as usize],
             frame,
             &b.direct,
         );
@@ -140,6 +179,7 @@ impl SsdoPasses {
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
         b: &SsdoBindings,
+        layers: u32,
         indirect_raw: &wgpu::TextureView,
         area: Option<(u32, u32)>,
     ) {
@@ -147,7 +187,7 @@ impl SsdoPasses {
             rec,
             "ssdo-indirect",
             &[indirect_raw],
-            &self.indirect,
+            &self.indirect[layer_variant(layers)],
             frame,
             &b.indirect,
             area,

@@ -173,6 +173,7 @@ impl Frame {
             normal: self.normal.clone(),
             light_diffuse: self.light_diffuse.clone(),
             direct: self.direct.clone(),
+            layers: None,
         }
     }
 

@@ -1,0 +1,74 @@
+// The layer passes behind layer 1 (`layers = 2`), drawn after pass 1 with
+// its vertex shader and material (gbuffer.wgsl, prepended). Each rasterises
+// the scene again, keeps only the fragments of its own layer and lets the
+// reversed-Z depth test (its own depth buffer) keep the nearest of them:
+//
+// - `fs_back`: the back face closing layer 1's object. A fragment counts
+//   when it faces away from the camera, lies behind layer 1 and belongs to
+//   the object layer 1 shows there, seen from the front. The rasteriser is
+//   two-sided, so the object id is what keeps the back of a plank from
+//   closing the box below it into one solid. Layer 1 to this depth is the
+//   object's measured thickness at the pixel.
+// - `fs_layer2`: layer 2, the nearest camera-facing surface at least
+//   `layer_separation` behind layer 1 (the deep G-buffer's minimum
+//   separation: no thin duplicates of layer 1). Only front faces: a back
+//   face is the inside of a solid, which sends no light; the back-face pass
+//   covers what it bounds. Layer 2 stores its depth, normal and the diffuse
+//   radiance it sends in the bounce: albedo times the point lights'
+//   irradiance (unshadowed) and the unoccluded environment's, over π.
+//
+// Both write the fragment's depth-buffer value into their channel of the
+// layer-depth target (r: back face, g: layer 2; write masks keep the other).
+
+@group(2) @binding(0) var layer1_depth: texture_depth_2d;
+@group(2) @binding(1) var layer1_object: texture_2d<u32>;
+
+@fragment
+fn fs_back(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    // In the fragment stage the clip position is the fragment's window
+    // position and depth-buffer value.
+    let frag = in.clip;
+    let p = vec2<i32>(frag.xy);
+    let same_object = textureLoad(layer1_object, p, 0).r == object_code(in.object, true);
+    // Reversed Z: behind is smaller.
+    let behind = frag.z < textureLoad(layer1_depth, p, 0);
+    if front || !same_object || !behind {
+        discard;
+    }
+    return vec4<f32>(frag.z, 0.0, 0.0, 0.0);
+}
+
+struct Layer2Out {
+    // g: the depth-buffer value (r is the back-face pass's)
+    @location(0) depths: vec4<f32>,
+    // view-space normal, facing the camera
+    @location(1) normal: vec4<f32>,
+    // outgoing diffuse radiance
+    @location(2) radiance: vec4<f32>,
+};
+
+@fragment
+fn fs_layer2(in: VertexOut, @builtin(front_facing) front: bool) -> Layer2Out {
+    let frag = in.clip;
+    let p = vec2<i32>(frag.xy);
+    let sc = load_screen();
+    let z1 = view_z_from_depth(sc, textureLoad(layer1_depth, p, 0));
+    let z = view_z_from_depth(sc, frag.z);
+    if !front || z > z1 - frame.layer_separation {
+        discard;
+    }
+    let n = facing_normal(in, front);
+    let pos = view_position(sc, p, frag.z);
+    var e = irradiance(n) * frame.environment_intensity;
+    for (var i = 0u; i < frame.light_count; i++) {
+        let to_light = lights[i].position.xyz - pos;
+        let d2 = max(dot(to_light, to_light), 1e-8);
+        let n_dot_l = max(dot(n, to_light * inverseSqrt(d2)), 0.0);
+        e += lights[i].intensity.rgb * frame.light_intensity * (n_dot_l / d2);
+    }
+    var out: Layer2Out;
+    out.depths = vec4<f32>(0.0, frag.z, 0.0, 0.0);
+    out.normal = vec4<f32>(n, 0.0);
+    out.radiance = vec4<f32>(surface_albedo(in) * e / PI, 1.0);
+    return out;
+}

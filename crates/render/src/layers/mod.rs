@@ -1,0 +1,145 @@
+//! The layer passes behind layer 1 (`layers = 2`, docs/design.md section
+//! 9.2): after pass 1, the scene is rasterised twice more against its depth
+//! and object ids, once for the back face closing each visible object (its
+//! measured thickness) and once for layer 2, the nearest camera-facing
+//! surface at least `layer_separation` behind layer 1, with its normal and
+//! the radiance it sends in the bounce. layers.wgsl says how; the occluder
+//! search (shaders/occlusion.wgsl) reads the result.
+
+use crate::gbuffer::{self, GBUFFER_WGSL};
+use crate::recorder::Recorder;
+use crate::scene_gpu::SceneGpu;
+use crate::targets::{GBuffer, LAYER_DEPTHS_FORMAT, LayerTargets, NORMAL_FORMAT};
+use crate::util::{self, HDR_FORMAT};
+
+pub struct LayerPasses {
+    layout: wgpu::BindGroupLayout,
+    back: wgpu::RenderPipeline,
+    layer2: wgpu::RenderPipeline,
+}
+
+impl LayerPasses {
+    pub fn new(
+        device: &wgpu::Device,
+        frame_layout: &wgpu::BindGroupLayout,
+        material_layout: &wgpu::BindGroupLayout,
+    ) -> Self {
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("layer 1"),
+            entries: &[
+                util::depth_texture(0),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Uint,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+            ],
+        });
+        let module = util::shader_from(
+            device,
+            "layers",
+            &[GBUFFER_WGSL, include_str!("layers.wgsl")],
+        );
+        let layouts = [Some(frame_layout), Some(material_layout), Some(&layout)];
+        let channel = |write_mask| {
+            Some(wgpu::ColorTargetState {
+                format: LAYER_DEPTHS_FORMAT,
+                blend: None,
+                write_mask,
+            })
+        };
+        let back = gbuffer::mesh_pipeline(
+            device,
+            "geometry-back",
+            &module,
+            &layouts,
+            "fs_back",
+            &[channel(wgpu::ColorWrites::RED)],
+        );
+        let layer2 = gbuffer::mesh_pipeline(
+            device,
+            "geometry-layer2",
+            &module,
+            &layouts,
+            "fs_layer2",
+            &[
+                channel(wgpu::ColorWrites::GREEN),
+                Some(NORMAL_FORMAT.into()),
+                Some(HDR_FORMAT.into()),
+            ],
+        );
+        LayerPasses {
+            layout,
+            back,
+            layer2,
+        }
+    }
+
+    /// Reads layer 1's depth and object ids.
+    pub fn bind(
+        &self,
+        device: &wgpu::Device,
+        gbuffer: &GBuffer,
+        layers: &LayerTargets,
+    ) -> wgpu::BindGroup {
+        util::texture_bind_group(
+            device,
+            "layer 1",
+            &self.layout,
+            &[&gbuffer.depth.view, &layers.object_id.view],
+        )
+    }
+
+    /// The back-face pass, then layer 2 → `layers`.
+    pub fn record(
+        &self,
+        rec: &mut Recorder,
+        frame: &wgpu::BindGroup,
+        layer1: &wgpu::BindGroup,
+        scene: &SceneGpu,
+        layers: &LayerTargets,
+    ) {
+        let none = wgpu::Color::TRANSPARENT;
+        // The clear colour is the clear depth (0, reversed Z) in both channels.
+        rec.render(
+            "geometry-back",
+            &[gbuffer::cleared(&layers.depths.view, none)],
+            gbuffer::cleared_depth(&layers.peel_depth.view),
+            |pass| {
+                pass.set_pipeline(&self.back);
+                pass.set_bind_group(0, frame, &[]);
+                pass.set_bind_group(2, layer1, &[]);
+                gbuffer::draw_objects(pass, scene);
+            },
+        );
+        let keep = Some(wgpu::RenderPassColorAttachment {
+            view: &layers.depths.view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Load,
+                store: wgpu::StoreOp::Store,
+            },
+        });
+        rec.render(
+            "geometry-layer2",
+            &[
+                keep,
+                gbuffer::cleared(&layers.normal2.view, none),
+                gbuffer::cleared(&layers.radiance2.view, none),
+            ],
+            gbuffer::cleared_depth(&layers.peel_depth.view),
+            |pass| {
+                pass.set_pipeline(&self.layer2);
+                pass.set_bind_group(0, frame, &[]);
+                pass.set_bind_group(2, layer1, &[]);
+                gbuffer::draw_objects(pass, scene);
+            },
+        );
+    }
+}
