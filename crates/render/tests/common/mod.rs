@@ -4,7 +4,7 @@
 
 use glam::{Mat4, Vec3, Vec4};
 use ssdo_render::readback;
-use ssdo_render::ssdo::cpu::CpuGBuffer;
+use ssdo_render::ssdo::cpu::{CpuGBuffer, CpuLayers};
 use ssdo_render::uniforms::FrameUniforms;
 use ssdo_render::{Gpu, Headless, Settings, Timing, View};
 use ssdo_scene::mesh::{Material, Object};
@@ -86,6 +86,18 @@ pub struct Frame {
     pub camera: Camera,
     /// The environment's sample map (RGBA, row-major).
     pub sample_map: Vec<[f32; 4]>,
+    /// The layer targets, read back where `layers = 2`.
+    pub layers: Option<LayerFrame>,
+}
+
+/// The layer targets of a `layers = 2` frame, read back.
+pub struct LayerFrame {
+    /// Depth-buffer values of the back face closing layer 1's object.
+    pub back_depth: Vec<f32>,
+    /// Depth-buffer values of layer 2.
+    pub depth2: Vec<f32>,
+    pub normal2: Vec<Vec3>,
+    pub radiance2: Vec<Vec3>,
 }
 
 pub fn render(
@@ -106,6 +118,23 @@ pub fn render(
             .collect()
     };
     let normal_rgba = readback::read_float_texture(gpu, &t.gbuffer.normal.texture);
+    let layers = (settings.layers == 2).then(|| {
+        let l = &t.layers;
+        let pairs: Vec<[f32; 2]> =
+            readback::read_texture_bytes(gpu, &l.depths.texture, wgpu::TextureAspect::All)
+                .chunks_exact(8)
+                .map(|c| {
+                    let f = |b: &[u8]| f32::from_le_bytes([b[0], b[1], b[2], b[3]]);
+                    [f(&c[..4]), f(&c[4..])]
+                })
+                .collect();
+        LayerFrame {
+            back_depth: pairs.iter().map(|p| p[0]).collect(),
+            depth2: pairs.iter().map(|p| p[1]).collect(),
+            normal2: rgb(&l.normal2.texture),
+            radiance2: rgb(&l.radiance2.texture),
+        }
+    });
     let albedo: Vec<Vec4> =
         readback::read_texture_bytes(gpu, &t.gbuffer.albedo.texture, wgpu::TextureAspect::All)
             .chunks_exact(4)
@@ -136,6 +165,7 @@ pub fn render(
         display: h.read_display(gpu),
         camera: scene.camera,
         sample_map: readback::read_float_texture(gpu, &h.renderer.sample_map().texture),
+        layers,
     }
 }
 
@@ -173,7 +203,12 @@ impl Frame {
             normal: self.normal.clone(),
             light_diffuse: self.light_diffuse.clone(),
             direct: self.direct.clone(),
-            layers: None,
+            layers: self.layers.as_ref().map(|l| CpuLayers {
+                back_depth: l.back_depth.clone(),
+                depth2: l.depth2.clone(),
+                normal2: l.normal2.clone(),
+                radiance2: l.radiance2.clone(),
+            }),
         }
     }
 

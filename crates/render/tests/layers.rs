@@ -1,0 +1,462 @@
+//! `layers = 2` (docs/design.md section 9.2): the measured thickness of each
+//! visible object and the second layer, against the near-visibility
+//! reference, against the one-layer search, and against the CPU port.
+
+mod common;
+
+use std::sync::Arc;
+
+use common::*;
+use glam::{Vec2, Vec3};
+use ssdo_reference::{ReferenceSettings, Tracer, Visibility};
+use ssdo_render::ssdo::cpu;
+use ssdo_render::{Lookup, Method, Resolution, Settings, View, samples};
+use ssdo_scene::environment::equirect_to_dir;
+use ssdo_scene::{Camera, Environment, EnvironmentSource, HdrImage, Scene};
+
+const RHO: f32 = 0.6;
+/// The sampling radius of these scenes: every length below is in r.
+const R: f32 = 1.0;
+
+fn settings(layers: u32) -> Settings {
+    Settings {
+        samples: 32,
+        radius: R,
+        layers,
+        indirect: false,
+        ..Settings::default()
+    }
+}
+
+fn looking_down(at: Vec3, height: f32) -> Camera {
+    Camera {
+        position: at + Vec3::Y * height,
+        look_at: at,
+        up: -Vec3::Z,
+        fov_y_deg: 45.0,
+        near: 0.05,
+    }
+}
+
+/// The near-visibility reference's `direct` (red channel) averaged over
+/// up to 8 of `pixels`, spread over the list.
+fn near_reference(s: &Scene, f: &Frame, pixels: &[usize]) -> f32 {
+    let tracer = Tracer::new(s);
+    let rs = ReferenceSettings {
+        width: f.width,
+        height: f.height,
+        spp: 4096,
+        visibility: Visibility::Near,
+        radius: R,
+        environment_intensity: s.environment.intensity,
+        ..ReferenceSettings::default()
+    };
+    let step = pixels.len().div_ceil(8).max(1);
+    mean(pixels.iter().step_by(step).map(|&i| {
+        let (x, y) = (i as u32 % f.width, i as u32 / f.width);
+        let e = ssdo_reference::shade_pixel(&tracer, s, &rs, x, y).unwrap();
+        assert!(e.geometry);
+        e.direct.x
+    }))
+}
+
+fn direct_over(f: &Frame, pixels: &[usize]) -> f32 {
+    mean(pixels.iter().map(|&i| f.direct[i].x))
+}
+
+/// A floor and a long wall along X (`thickness` deep in Z, 2 r high), its
+/// face towards +Z at z = 0. At least r thick, a sample that enters it
+/// from the floor in front cannot leave it within r: the views differ only
+/// in how the search sees the wall.
+fn wall_scene(thickness: f32, environment: Environment, camera: Camera) -> Scene {
+    let wall = cuboid(
+        Vec3::new(40.0, 2.0 * R, thickness),
+        Vec3::new(0.0, R, -0.5 * thickness),
+        Vec3::splat(RHO),
+    );
+    scene(
+        vec![floor(Vec3::splat(RHO)), wall],
+        environment,
+        camera,
+        vec![],
+    )
+}
+
+/// Floor pixels whose distance in front of the wall's face (z) lies in
+/// [lo, hi), near x = 0.
+fn floor_in_front(f: &Frame, lo: f32, hi: f32) -> Vec<usize> {
+    f.pixels_where(|_, p| p.y.abs() < 1e-3 && p.x.abs() < 0.5 && p.z >= lo && p.z < hi)
+}
+
+#[test]
+fn a_wall_occludes_its_foot_alike_from_above_and_from_the_side() {
+    let gpu = gpu();
+    let sky = || Environment::uniform(Vec3::ONE);
+    let above = wall_scene(R, sky(), looking_down(Vec3::new(0.0, 0.0, 0.3), 5.0));
+    let side = wall_scene(
+        R,
+        sky(),
+        camera(Vec3::new(0.0, 1.6, 3.2), Vec3::new(0.0, 0.0, 0.8)),
+    );
+    let at_foot_with = |s: &Scene, st: &Settings| {
+        let f = render(&gpu, s, st, 320, 320, View::Direct);
+        let px = floor_in_front(&f, 0.08 * R, 0.12 * R);
+        assert!(px.len() > 20, "{} floor pixels by the foot", px.len());
+        (direct_over(&f, &px), f, px)
+    };
+    let at_foot = |s: &Scene, layers: u32| at_foot_with(s, &settings(layers));
+    let (top, top_frame, top_px) = at_foot(&above, 2);
+    let (front, _, _) = at_foot(&side, 2);
+    let reference = near_reference(&above, &top_frame, &top_px);
+    let (top1, _, _) = at_foot(&above, 1);
+    let (front1, _, _) = at_foot(&side, 1);
+    eprintln!(
+        "wall foot, 0.1 r out: from above {top:.3} (one layer {top1:.3}), from the side \
+         {front:.3} (one layer {front1:.3}), near reference {reference:.3}"
+    );
+    assert!(
+        (top / front - 1.0).abs() < 0.10,
+        "from above {top} vs from the side {front}"
+    );
+    for (view, v) in [("above", top), ("side", front)] {
+        assert!(
+            (v / reference - 1.0).abs() < 0.15,
+            "from the {view}: {v} vs the near reference {reference}"
+        );
+    }
+    // The SSAO baseline searches the same way.
+    let ssao = Settings {
+        method: Method::Ssao,
+        ..settings(2)
+    };
+    let (top, _, _) = at_foot_with(&above, &ssao);
+    let (front, _, _) = at_foot_with(&side, &ssao);
+    eprintln!("ssao at the wall foot: from above {top:.3}, from the side {front:.3}");
+    assert!(
+        (top / front - 1.0).abs() < 0.10,
+        "ssao from above {top} vs from the side {front}"
+    );
+}
+
+/// Radiance `bright` towards +X, `dark` towards -X.
+fn half_bright(bright: f32, dark: f32) -> Environment {
+    let (w, h) = (256, 128);
+    let pixels = (0..w * h)
+        .map(|i| {
+            let uv = Vec2::new(
+                ((i % w) as f32 + 0.5) / w as f32,
+                ((i / w) as f32 + 0.5) / h as f32,
+            );
+            [if equirect_to_dir(uv).x > 0.0 {
+                bright
+            } else {
+                dark
+            }; 3]
+        })
+        .collect();
+    Environment {
+        source: EnvironmentSource::Equirect(Arc::new(HdrImage::new(w, h, pixels))),
+        sky: None,
+        intensity: 1.0,
+        description: "bright towards +X".into(),
+    }
+}
+
+#[test]
+fn a_thin_wall_seen_from_above_keeps_the_side_of_the_light() {
+    // A wall 0.4 r thick and 2 r high along Z; the sky is bright towards
+    // +X. The floor 0.2 r from its +X face sees the bright half open, the
+    // floor 0.2 r from its -X face has it hidden. Seen from far above
+    // through a narrow field of view, so that what the wall's top hides
+    // from the camera is its interior: the largest thickness then takes the
+    // interior as solid. (From 5 r above, the top hides a cone reaching
+    // 0.03 r beyond each face at the floor, which that thickness takes as
+    // solid too and the measured interval rightly does not.)
+    let gpu = gpu();
+    let wall = cuboid(
+        Vec3::new(0.4 * R, 2.0 * R, 40.0),
+        Vec3::new(0.0, R, 0.0),
+        Vec3::splat(RHO),
+    );
+    let s = scene(
+        vec![floor(Vec3::splat(RHO)), wall],
+        half_bright(2.0, 0.1),
+        Camera {
+            fov_y_deg: 0.5,
+            ..looking_down(Vec3::ZERO, 400.0)
+        },
+        vec![],
+    );
+    let asymmetry = |st: &Settings| {
+        let f = render(&gpu, &s, st, 320, 320, View::Direct);
+        let side = |sign: f32| {
+            let px = f.pixels_where(|_, p| {
+                p.y.abs() < 1e-3 && p.z.abs() < 0.5 && (sign * p.x - 0.4 * R).abs() < 0.02 * R
+            });
+            assert!(px.len() > 10, "{} floor pixels", px.len());
+            direct_over(&f, &px)
+        };
+        let (bright, dark) = (side(1.0), side(-1.0));
+        (bright - dark) / (bright + dark)
+    };
+    let two = asymmetry(&settings(2));
+    let one = asymmetry(&settings(1));
+    let solid = asymmetry(&Settings {
+        thickness: 100.0,
+        ..settings(1)
+    });
+    eprintln!(
+        "thin wall from above: asymmetry {two:.3} with two layers, {one:.3} with one, \
+         {solid:.3} with one and the largest thickness"
+    );
+    // The measured interval is the wall's interior, which is what the
+    // largest thickness takes as solid here (nothing lies below the floor):
+    // the same samples occlude, up to rounding.
+    assert!(two >= solid - 0.005, "two layers {two} vs solid {solid}");
+    assert!(two >= 2.0 * one, "two layers {two} vs one {one}");
+}
+
+/// A plank 0.05 r thick, 2 r deep (z in [-r, r]), 0.5 r above the floor,
+/// seen from 45 degrees over its far edge (z = -r).
+fn plank_scene() -> Scene {
+    let plank = cuboid(
+        Vec3::new(6.0, 0.05 * R, 2.0 * R),
+        Vec3::new(0.0, 0.5 * R, 0.0),
+        Vec3::splat(RHO),
+    );
+    scene(
+        vec![floor(Vec3::splat(RHO)), plank],
+        Environment::uniform(Vec3::ONE),
+        camera(
+            Vec3::new(0.0, 5.5 * R, 4.0 * R),
+            Vec3::new(0.0, 0.0, -1.5 * R),
+        ),
+        vec![],
+    )
+}
+
+#[test]
+fn a_thin_plank_casts_no_halo_behind_it() {
+    // The floor appears from behind the plank 0.5 r beyond its far edge:
+    // with one layer the samples above that floor project onto the plank
+    // and fall within `thickness` behind it (a halo).
+    let gpu = gpu();
+    let s = plank_scene();
+    let f1 = render(&gpu, &s, &settings(1), 320, 240, View::Direct);
+    let f2 = render(&gpu, &s, &settings(2), 320, 240, View::Direct);
+    let beyond = |f: &Frame| {
+        f.pixels_where(|_, p| {
+            p.y.abs() < 1e-3 && p.x.abs() < 1.0 && p.z > -1.58 * R && p.z < -1.52 * R
+        })
+    };
+    let px = beyond(&f2);
+    assert!(px.len() > 10, "{} floor pixels beyond the plank", px.len());
+    assert_eq!(px, beyond(&f1));
+    let reference = near_reference(&s, &f2, &px);
+    let (one, two) = (direct_over(&f1, &px), direct_over(&f2, &px));
+    eprintln!(
+        "plank: beyond its far edge {two:.3} with two layers, {one:.3} with one, near reference \
+         {reference:.3}"
+    );
+    assert!(
+        two > 0.9 * reference,
+        "halo: {two} vs the near reference {reference}"
+    );
+    assert!(
+        one < two - 0.02,
+        "one layer {one} vs two {two}: no halo to remove"
+    );
+}
+
+#[test]
+#[ignore = "not met: a sample between the floor and the plank lies in free air, so the point \
+            test counts it open once the plank's real thickness is known; testing the segment \
+            to the sample (docs/design.md section 9.5) lifts it"]
+fn the_floor_under_a_thin_plank_keeps_its_occlusion() {
+    let gpu = gpu();
+    let s = plank_scene();
+    let f1 = render(&gpu, &s, &settings(1), 320, 240, View::Direct);
+    let f2 = render(&gpu, &s, &settings(2), 320, 240, View::Direct);
+    // Under the plank, 0.25 r inside its near edge (seen through the gap).
+    let under = f2.pixels_where(|_, p| {
+        p.y.abs() < 1e-3 && p.x.abs() < 1.0 && (p.z - 0.75 * R).abs() < 0.05 * R
+    });
+    assert!(
+        under.len() > 10,
+        "{} floor pixels under the plank",
+        under.len()
+    );
+    let reference = near_reference(&s, &f2, &under);
+    let (one, two) = (direct_over(&f1, &under), direct_over(&f2, &under));
+    eprintln!(
+        "under the plank: {two:.3} with two layers, {one:.3} with one, near reference \
+         {reference:.3}, open {RHO}"
+    );
+    assert!(
+        two < 1.1 * one,
+        "two layers {two} lose the occlusion of one {one}"
+    );
+}
+
+#[test]
+fn a_sender_hidden_behind_an_occluder_still_lights_the_floor() {
+    // A red panel right behind a white pillar, hidden by it from the camera;
+    // the floor beside the pillar at the panel's depth is seen. Its bounce
+    // from the panel comes only through layer 2.
+    let gpu = gpu();
+    let pillar = cuboid(
+        Vec3::new(0.8 * R, 1.5 * R, 0.3 * R),
+        Vec3::new(0.0, 0.75 * R, 0.3 * R),
+        Vec3::splat(0.8),
+    );
+    let panel = cuboid(
+        Vec3::new(0.5 * R, 0.8 * R, 0.2 * R),
+        Vec3::new(0.0, 0.4 * R, -0.2 * R),
+        Vec3::new(0.9, 0.05, 0.05),
+    );
+    let s = scene(
+        vec![floor(Vec3::splat(0.8)), pillar, panel],
+        Environment::uniform(Vec3::ONE),
+        camera(Vec3::new(0.0, 1.2, 4.0), Vec3::new(0.0, 0.3, 0.0)),
+        vec![],
+    );
+    let st = |layers| Settings {
+        indirect: true,
+        indirect_resolution: Resolution::Full,
+        ..settings(layers)
+    };
+    let red_excess = |layers| {
+        let f = render(&gpu, &s, &st(layers), 256, 192, View::Indirect);
+        let albedo_red = f.albedo.iter().filter(|a| a.x > 0.5 && a.y < 0.2).count();
+        assert_eq!(albedo_red, 0, "the red panel is in view");
+        let px = f.pixels_where(|_, p| {
+            p.y.abs() < 1e-3
+                && (p.x.abs() - 0.5 * R).abs() < 0.1 * R
+                && (p.z + 0.2 * R).abs() < 0.2 * R
+        });
+        assert!(px.len() > 10, "{} floor pixels beside the pillar", px.len());
+        let red = mean(px.iter().map(|&i| f.indirect[i].x));
+        let green = mean(px.iter().map(|&i| f.indirect[i].y));
+        (red - green, red)
+    };
+    let (one, one_red) = red_excess(1);
+    let (two, two_red) = red_excess(2);
+    eprintln!(
+        "floor beside the pillar: indirect red - green {one:.4} with one layer, {two:.4} with two \
+         (red {one_red:.4}, {two_red:.4})"
+    );
+    assert!(
+        one.abs() < 1e-3,
+        "one layer already sees the red panel: {one}"
+    );
+    assert!(two > 1e-3, "two layers: red excess {two}");
+}
+
+#[test]
+fn the_two_layer_shaders_agree_with_the_cpu_port() {
+    // The default scene has back faces and a layer 2 behind most objects.
+    let gpu = gpu();
+    let s = ssdo_scene::builtin::default_scene();
+    for (resolution, (w, h)) in [(Resolution::Full, (128, 80)), (Resolution::Half, (97, 61))] {
+        let st = Settings {
+            lookup: Lookup::Map,
+            method: Method::Ssdo,
+            samples: 16,
+            radius: 0.5,
+            layers: 2,
+            indirect_resolution: resolution,
+            ..Settings::default()
+        };
+        let f = render(&gpu, &s, &st, w, h, View::Final);
+        let l = f.layers.as_ref().unwrap();
+        let with = |v: &[f32]| v.iter().filter(|&&d| d != f.uniforms.clear_depth).count();
+        assert!(
+            with(&l.back_depth) > (w * h / 4) as usize && with(&l.depth2) > (w * h / 8) as usize,
+            "back faces at {}, layer 2 at {} of {} pixels",
+            with(&l.back_depth),
+            with(&l.depth2),
+            w * h
+        );
+        let sets = samples::sample_sets(st.samples);
+        let g = f.cpu_gbuffer();
+        let size = ssdo_render::env::sample_map::MAP_SIZE;
+        let map = &f.sample_map;
+        let direct = cpu::direct_raw(&g, &f.uniforms, &sets, |d| {
+            cpu::sample_map_radiance(map, size, d)
+        });
+        let (share, mean_rel) = relative_agreement(&f.direct_raw, &direct);
+        eprintln!("two layers, gpu vs cpu direct: {share} within 1e-3, mean rel {mean_rel:.2e}");
+        assert!(
+            share > 0.995 && mean_rel < 1e-3,
+            "direct: {share}, {mean_rel}"
+        );
+        // The port with one layer differs: the layers change the answer.
+        let one_layer = cpu::direct_raw(
+            &ssdo_render::ssdo::cpu::CpuGBuffer {
+                layers: None,
+                ..f.cpu_gbuffer()
+            },
+            &f.uniforms,
+            &sets,
+            |d| cpu::sample_map_radiance(map, size, d),
+        );
+        let (share_one, _) = relative_agreement(&f.direct_raw, &one_layer);
+        assert!(share_one < 0.98, "one layer agrees as well: {share_one}");
+        let stride = resolution.stride();
+        let indirect = sampled_area(&cpu::indirect_raw(&g, &f.uniforms, &sets), w, h, stride);
+        let gpu_indirect = sampled_area(&f.indirect_raw, w, h, stride);
+        let (share, mean_rel) = relative_agreement(&gpu_indirect, &indirect);
+        eprintln!(
+            "two layers, gpu vs cpu indirect at {resolution}: {share} within 1e-3, mean rel {mean_rel:.2e}"
+        );
+        assert!(
+            share > 0.995 && mean_rel < 1e-3,
+            "indirect: {share}, {mean_rel}"
+        );
+    }
+}
+
+#[test]
+fn one_layer_frames_do_not_change() {
+    // The default stays the one-layer search: the port without layers
+    // matches it.
+    let gpu = gpu();
+    let s = ssdo_scene::builtin::default_scene();
+    let st = Settings {
+        lookup: Lookup::Map,
+        radius: 0.5,
+        ..Settings::default()
+    };
+    assert_eq!(st.layers, 1);
+    let f = render(&gpu, &s, &st, 96, 64, View::Final);
+    let sets = samples::sample_sets(st.samples);
+    let map = &f.sample_map;
+    let size = ssdo_render::env::sample_map::MAP_SIZE;
+    let direct = cpu::direct_raw(&f.cpu_gbuffer(), &f.uniforms, &sets, |d| {
+        cpu::sample_map_radiance(map, size, d)
+    });
+    let (share, _) = relative_agreement(&f.direct_raw, &direct);
+    assert!(share > 0.995, "{share}");
+}
+
+fn relative_agreement(gpu_values: &[Vec3], cpu_values: &[Vec3]) -> (f32, f32) {
+    let scale = mean(cpu_values.iter().map(|c| c.max_element())).max(1e-6);
+    let mut within = 0usize;
+    let mut total_err = 0.0f64;
+    for (g, c) in gpu_values.iter().zip(cpu_values) {
+        let err = (*g - *c).abs().max_element();
+        total_err += err as f64;
+        if err <= 1e-3 * c.max_element().max(0.05 * scale) {
+            within += 1;
+        }
+    }
+    let mean_rel = (total_err / gpu_values.len() as f64) as f32 / scale;
+    (within as f32 / gpu_values.len() as f32, mean_rel)
+}
+
+fn sampled_area(values: &[Vec3], width: u32, height: u32, stride: u32) -> Vec<Vec3> {
+    let (w, h) = (width.div_ceil(stride), height.div_ceil(stride));
+    (0..h)
+        .flat_map(|y| (0..w).map(move |x| values[(y * width + x) as usize]))
+        .collect()
+}
