@@ -14,7 +14,7 @@ use glam::{Mat4, Vec3};
 use host::HostGBuffer;
 use ssdo_render::{
     CameraMatrices, DepthConvention, EffectError, EffectInputs, FrameTargets, Gpu, Headless,
-    Lookup, Method, Resolution, Settings, SsdoEffect, Timing, View, readback,
+    LayerInputs, Lookup, Method, Resolution, Settings, SsdoEffect, Timing, View, readback,
 };
 
 const W: u32 = 96;
@@ -33,6 +33,11 @@ fn inputs(t: &FrameTargets) -> EffectInputs<'_> {
         normal: &t.gbuffer.normal.texture,
         albedo: &t.gbuffer.albedo.texture,
         light_diffuse: Some(&t.light_diffuse.texture),
+        layers: Some(LayerInputs {
+            depths: &t.layers.depths.texture,
+            normal: &t.layers.normal2.texture,
+            radiance: &t.layers.radiance2.texture,
+        }),
     }
 }
 
@@ -132,6 +137,12 @@ fn effect_on_the_renderers_gbuffer_gives_the_renderers_direct_and_indirect() {
             ..base
         },
         Settings {
+            method: Method::Ssao,
+            ..base
+        },
+        Settings { layers: 2, ..base },
+        Settings {
+            layers: 2,
             method: Method::Ssao,
             ..base
         },
@@ -563,6 +574,17 @@ fn bad_sizes_inputs_and_matrices_are_one_line_errors() {
     one_line(
         fails(&mut effect, &cam, &not_bindable),
         "'albedo': needs TextureUsages::TEXTURE_BINDING",
+    );
+    let depth_as_layers = EffectInputs {
+        layers: Some(LayerInputs {
+            depths: &right.gbuffer.depth.texture,
+            ..inputs(&right).layers.unwrap()
+        }),
+        ..inputs(&right)
+    };
+    one_line(
+        fails(&mut effect, &cam, &depth_as_layers),
+        "'layers.depths': format Depth32Float",
     );
     let camera = ssdo_scene::Camera::default();
     let blind = ssdo_scene::Camera {
