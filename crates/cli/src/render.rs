@@ -23,7 +23,8 @@ pub struct RenderArgs {
     #[command(flatten)]
     pub size: SizeArgs,
     /// What to show: final, albedo, normal, depth, light, direct, direct-raw,
-    /// indirect, indirect-raw, ambient, sky. A comma-separated list (and/or
+    /// indirect, indirect-raw, ambient, sky, and with `--set layers=2`
+    /// depth2, normal2, depth-back. A comma-separated list (and/or
     /// several methods, `--method ssdo,ssao`) writes one labelled PNG
     /// figure: a row per method, a column per view.
     #[arg(long, default_value = "final")]

@@ -51,7 +51,8 @@ pub struct ViewArgs {
     #[command(flatten)]
     pub size: SizeArgs,
     /// What to show first: final, albedo, normal, depth, light, direct,
-    /// direct-raw, indirect, indirect-raw, ambient, sky.
+    /// direct-raw, indirect, indirect-raw, ambient, sky, depth2, normal2,
+    /// depth-back (the last three with `layers = 2`).
     #[arg(long, default_value = "final")]
     pub view: String,
     #[command(flatten)]
