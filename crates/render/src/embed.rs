@@ -208,10 +208,11 @@ pub struct EffectInputs<'a> {
 #[derive(Clone, Copy)]
 pub struct LayerInputs<'a> {
     /// Depth-buffer values, through the same matrices and convention as
-    /// `depth`, in a float-sampled colour texture with at least r and g
-    /// (`Rg32Float` in the renderer): r the nearest back face behind the
-    /// G-buffer's surface that belongs to the same object, where that
-    /// surface faces the camera (the object's measured thickness); g layer
+    /// `depth`, in a float-sampled colour texture with at least rgb
+    /// (`Rgba32Float` in the renderer), so that the search reads the three
+    /// in one texel: r the G-buffer's own depth again; g the nearest back
+    /// face behind that surface that belongs to the same object, where the
+    /// surface faces the camera (the object's measured thickness); b layer
     /// 2, the nearest camera-facing surface at least `layer_separation`
     /// behind it. [`DepthConvention::clear_depth`] where there is none.
     pub depths: &'a wgpu::Texture,
@@ -586,7 +587,7 @@ impl SsdoEffect {
             check_input("light_diffuse", light, size, false)?;
         }
         if let Some(l) = &inputs.layers {
-            check_texture("layers.depths", l.depths, size, 2)?;
+            check_texture("layers.depths", l.depths, size, 3)?;
             check_input("layers.normal", l.normal, size, false)?;
             check_input("layers.radiance", l.radiance, size, false)?;
         }
@@ -815,7 +816,6 @@ fn check_texture(
     if !fits {
         let want = match components {
             0 => "a depth format (Depth32Float)",
-            2 => "a float-sampled colour format with r and g (such as Rg32Float)",
             _ => "a float-sampled colour format with rgb (such as Rgba16Float)",
         };
         return fail(format!("format {format:?} is not {want}"));

@@ -312,8 +312,9 @@ impl Renderer {
 
         // 1 geometry: meshes → depth, normal, albedo (and the object ids)
         let two_layers = s.layers >= 2;
-        let ids = two_layers.then_some(&t.layers.object_id.view);
-        self.geometry.record(rec, f, &self.scene, &t.gbuffer, ids);
+        let layers = two_layers.then_some(&t.layers);
+        self.geometry
+            .record(rec, f, &self.scene, &t.gbuffer, layers);
         // 1b with two layers: the back faces and layer 2 behind layer 1
         if two_layers {
             self.layers
@@ -383,7 +384,7 @@ fn bind_passes(
         },
     );
     PassBindings {
-        layer1: layers.bind(device, g, &t.layers),
+        layer1: layers.bind(device, &t.layers),
         lighting: lighting.bind(device, t),
         estimators,
         sky: sky.bind(device, &g.depth.view),

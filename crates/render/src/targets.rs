@@ -8,12 +8,12 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 pub const NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 /// Linear albedo (rgb) and specular strength (a).
 pub const ALBEDO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
-/// Layer 1's object (1 + the scene object's index, times 2, plus 1 where
-/// the visible face is a front face); 0 where no geometry is.
-pub const OBJECT_ID_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
-/// The depth-buffer values of the layers behind layer 1: r the back face
-/// closing layer 1's object, g layer 2 (the clear depth where none).
-pub const LAYER_DEPTHS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg32Float;
+/// The depth-buffer values of the layers at each pixel, so that the search
+/// reads all three in one texel: r layer 1 (a copy of `depth`), g the back
+/// face closing layer 1's object, b layer 2 (the clear depth where none);
+/// a layer 1's object (gbuffer.wgsl `object_code`, exact as a float; 0
+/// where no geometry is).
+pub const LAYER_DEPTHS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 /// Linear HDR copy of the displayed view, for EXR output.
 pub const HDR_OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
@@ -65,12 +65,15 @@ pub struct GBuffer {
     pub albedo: Target,
 }
 
-/// What the layer passes write behind layer 1 (`layers = 2`): the back-face
-/// and layer-2 depths, layer 2's normal and the radiance it sends, layer 1's
-/// object ids, and the depth buffer each peel tests against.
+/// What `layers = 2` writes besides the G-buffer: the three layers' depths
+/// and layer 1's object ids (layer 1's from the geometry pass, the back
+/// face's and layer 2's from the layer passes), layer 2's normal and the
+/// radiance it sends, and the depth buffer each peel tests against.
 pub struct LayerTargets {
-    pub object_id: Target,
     pub depths: Target,
+    /// `depths` as the geometry pass left it: what the layer passes read
+    /// while they write `depths`.
+    pub layer1: Target,
     /// Layer 2's unit view-space normal, facing the camera (rgb).
     pub normal2: Target,
     /// Layer 2's outgoing diffuse radiance (rgb): its albedo times the point
@@ -86,8 +89,12 @@ impl LayerTargets {
         let attach = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
         let t = |label, format, usage| Target::new(device, label, width, height, format, usage);
         LayerTargets {
-            object_id: t("object id", OBJECT_ID_FORMAT, attach),
             depths: t("layer depths", LAYER_DEPTHS_FORMAT, attach),
+            layer1: t(
+                "layer 1 depth and object",
+                LAYER_DEPTHS_FORMAT,
+                U::COPY_DST | U::TEXTURE_BINDING,
+            ),
             normal2: t("normal2", NORMAL_FORMAT, attach),
             radiance2: t("radiance2", HDR_FORMAT, attach),
             peel_depth: t("peel depth", DEPTH_FORMAT, U::RENDER_ATTACHMENT),
@@ -96,8 +103,8 @@ impl LayerTargets {
 
     fn all(&self) -> [&Target; 5] {
         [
-            &self.object_id,
             &self.depths,
+            &self.layer1,
             &self.normal2,
             &self.radiance2,
             &self.peel_depth,

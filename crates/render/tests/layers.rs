@@ -369,6 +369,11 @@ fn the_two_layer_shaders_agree_with_the_cpu_port() {
         };
         let f = render(&gpu, &s, &st, w, h, View::Final);
         let l = f.layers.as_ref().unwrap();
+        // The search reads layer 1 from the layer-depth target.
+        assert!(
+            l.depth1 == f.depth,
+            "the layer-depth target's r is not the depth"
+        );
         let with = |v: &[f32]| v.iter().filter(|&&d| d != f.uniforms.clear_depth).count();
         assert!(
             with(&l.back_depth) > (w * h / 4) as usize && with(&l.depth2) > (w * h / 8) as usize,

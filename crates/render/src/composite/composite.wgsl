@@ -11,8 +11,8 @@
 @group(1) @binding(7) var indirect_raw_tex: texture_2d<f32>;
 @group(1) @binding(8) var indirect_tex: texture_2d<f32>;
 @group(1) @binding(9) var sky_tex: texture_2d<f32>;
-// The layers behind layer 1 (layers/): back-face and layer-2 depth values,
-// layer 2's normal.
+// The layers (layers/): layer-1, back-face and layer-2 depth values in
+// rgb, layer 2's normal.
 @group(1) @binding(10) var layer_depths_tex: texture_2d<f32>;
 @group(1) @binding(11) var normal2_tex: texture_2d<f32>;
 
@@ -60,8 +60,8 @@ fn view_value(p: vec2<i32>) -> vec3<f32> {
             return vec3<f32>(0.0);
         }
         case VIEW_AMBIENT: { return direct + indirect; }
-        case VIEW_DEPTH2: { return vec3<f32>(layer_distance(sc, textureLoad(layer_depths_tex, p, 0).g)); }
-        case VIEW_DEPTH_BACK: { return vec3<f32>(layer_distance(sc, textureLoad(layer_depths_tex, p, 0).r)); }
+        case VIEW_DEPTH2: { return vec3<f32>(layer_distance(sc, textureLoad(layer_depths_tex, p, 0).b)); }
+        case VIEW_DEPTH_BACK: { return vec3<f32>(layer_distance(sc, textureLoad(layer_depths_tex, p, 0).g)); }
         case VIEW_NORMAL2: { return textureLoad(normal2_tex, p, 0).xyz; }
         default: { return light + direct + indirect; }
     }

@@ -37,6 +37,11 @@ struct VertexOut {
 
 @vertex
 fn vs_main(v: VertexIn, @builtin(instance_index) object: u32) -> VertexOut {
+    return transform(v, object);
+}
+
+// Vertex `v` of object `object` into clip and view space.
+fn transform(v: VertexIn, object: u32) -> VertexOut {
     var out: VertexOut;
     let view = frame.view_from_world * vec4<f32>(v.position, 1.0);
     out.clip = frame.clip_from_view * view;
@@ -59,10 +64,10 @@ fn facing_normal(in: VertexOut, front: bool) -> vec3<f32> {
     return select(-n, n, front);
 }
 
-fn surface_albedo(in: VertexOut) -> vec3<f32> {
+fn surface_albedo(uv: vec2<f32>) -> vec3<f32> {
     var albedo = material.albedo;
     if material.has_texture != 0u {
-        albedo *= textureSample(albedo_texture, albedo_sampler, in.uv).rgb;
+        albedo *= textureSample(albedo_texture, albedo_sampler, uv).rgb;
     }
     return albedo;
 }
@@ -70,7 +75,7 @@ fn surface_albedo(in: VertexOut) -> vec3<f32> {
 fn surface(in: VertexOut, front: bool) -> GBufferOut {
     var out: GBufferOut;
     out.normal = vec4<f32>(facing_normal(in, front), material.shininess);
-    out.albedo = vec4<f32>(surface_albedo(in), material.specular);
+    out.albedo = vec4<f32>(surface_albedo(in.uv), material.specular);
     return out;
 }
 
@@ -88,13 +93,17 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
 struct GBufferIdOut {
     @location(0) normal: vec4<f32>,
     @location(1) albedo: vec4<f32>,
-    // object_code of the surface
-    @location(2) object: u32,
+    // the layer-depth target, whose g and b the layer passes fill: r the
+    // depth-buffer value again (the search reads the layers in one texel),
+    // a the object_code of the surface (exact as a float)
+    @location(2) depths: vec4<f32>,
 };
 
-// `layers = 2`: the G-buffer and the object id the back-face pass matches.
+// `layers = 2`: the G-buffer, and layer 1's depth and object for the
+// layer passes.
 @fragment
 fn fs_main_ids(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferIdOut {
     let g = surface(in, front);
-    return GBufferIdOut(g.normal, g.albedo, object_code(in.object, front));
+    let code = f32(object_code(in.object, front));
+    return GBufferIdOut(g.normal, g.albedo, vec4<f32>(in.clip.z, 0.0, 0.0, code));
 }

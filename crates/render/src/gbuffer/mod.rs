@@ -3,7 +3,9 @@
 
 use crate::recorder::Recorder;
 use crate::scene_gpu::{SceneGpu, Vertex};
-use crate::targets::{ALBEDO_FORMAT, DEPTH_FORMAT, GBuffer, NORMAL_FORMAT, OBJECT_ID_FORMAT};
+use crate::targets::{
+    ALBEDO_FORMAT, DEPTH_FORMAT, GBuffer, LAYER_DEPTHS_FORMAT, LayerTargets, NORMAL_FORMAT,
+};
 use crate::uniforms::CLEAR_DEPTH;
 use crate::util;
 
@@ -13,18 +15,20 @@ pub const GBUFFER_WGSL: &str = include_str!("gbuffer.wgsl");
 
 pub struct GeometryPass {
     pipeline: wgpu::RenderPipeline,
-    /// The same with the object-id target (`layers = 2`).
+    /// The same with the layer-depth target (`layers = 2`).
     pipeline_ids: wgpu::RenderPipeline,
 }
 
 /// A pipeline rasterising the scene's meshes two-sided with groups 0
 /// (frame) and 1 (material) and the nearest-wins reversed-Z depth test:
-/// `fragment` of `module` into `targets`.
+/// entry points `vertex` and `fragment` of `module` into `targets`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn mesh_pipeline(
     device: &wgpu::Device,
     label: &str,
     module: &wgpu::ShaderModule,
     layouts: &[Option<&wgpu::BindGroupLayout>],
+    vertex: &str,
     fragment: &str,
     targets: &[Option<wgpu::ColorTargetState>],
 ) -> wgpu::RenderPipeline {
@@ -38,7 +42,7 @@ pub(crate) fn mesh_pipeline(
         layout: Some(&layout),
         vertex: wgpu::VertexState {
             module,
-            entry_point: Some("vs_main"),
+            entry_point: Some(vertex),
             compilation_options: Default::default(),
             buffers: &[Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<Vertex>() as u64,
@@ -131,38 +135,42 @@ impl GeometryPass {
         let with_ids = [
             Some(NORMAL_FORMAT.into()),
             Some(ALBEDO_FORMAT.into()),
-            Some(OBJECT_ID_FORMAT.into()),
+            Some(LAYER_DEPTHS_FORMAT.into()),
         ];
         GeometryPass {
-            pipeline: mesh_pipeline(device, "geometry", &module, &layouts, "fs_main", &gbuffer),
+            pipeline: mesh_pipeline(
+                device, "geometry", &module, &layouts, "vs_main", "fs_main", &gbuffer,
+            ),
             pipeline_ids: mesh_pipeline(
                 device,
                 "geometry",
                 &module,
                 &layouts,
+                "vs_main",
                 "fs_main_ids",
                 &with_ids,
             ),
         }
     }
 
-    /// Pass 1; with `object_id`, also each pixel's object for the layer
-    /// passes.
+    /// Pass 1; with `layers`, also layer 1's depth and object in the
+    /// layer-depth target (whose other channels it clears to the empty
+    /// depth, 0).
     pub fn record(
         &self,
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
         scene: &SceneGpu,
         gbuffer: &GBuffer,
-        object_id: Option<&wgpu::TextureView>,
+        layers: Option<&LayerTargets>,
     ) {
         let clear = wgpu::Color::TRANSPARENT;
         let mut colour = vec![
             cleared(&gbuffer.normal.view, clear),
             cleared(&gbuffer.albedo.view, clear),
         ];
-        colour.extend(object_id.map(|v| cleared(v, clear)));
-        let pipeline = match object_id {
+        colour.extend(layers.map(|l| cleared(&l.depths.view, clear)));
+        let pipeline = match layers {
             Some(_) => &self.pipeline_ids,
             None => &self.pipeline,
         };

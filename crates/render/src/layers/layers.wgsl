@@ -15,13 +15,18 @@
 //   face is the inside of a solid, which sends no light; the back-face pass
 //   covers what it bounds. Layer 2 stores its depth, normal and the diffuse
 //   radiance it sends in the bounce: albedo times the point lights'
-//   irradiance (unshadowed) and the unoccluded environment's, over π.
+//   irradiance (unshadowed) and the unoccluded environment's, over π. The
+//   irradiance is computed per vertex (`vs_layer2`) and interpolated: this
+//   pass shades every fragment of the scene to find the few it keeps, and
+//   a bounce sender's smooth diffuse light loses little by it.
 //
 // Both write the fragment's depth-buffer value into their channel of the
-// layer-depth target (r: back face, g: layer 2; write masks keep the other).
+// layer-depth target (g: back face, b: layer 2; write masks keep the rest;
+// r is layer 1's, from the geometry pass).
 
-@group(2) @binding(0) var layer1_depth: texture_depth_2d;
-@group(2) @binding(1) var layer1_object: texture_2d<u32>;
+// Layer 1 as the geometry pass wrote it: r its depth-buffer value, a its
+// object_code (a float holding the integer).
+@group(2) @binding(0) var layer1: texture_2d<f32>;
 
 @fragment
 fn fs_back(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
@@ -29,17 +34,43 @@ fn fs_back(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     // position and depth-buffer value.
     let frag = in.clip;
     let p = vec2<i32>(frag.xy);
-    let same_object = textureLoad(layer1_object, p, 0).r == object_code(in.object, true);
+    let l1 = textureLoad(layer1, p, 0);
+    let same_object = u32(l1.a) == object_code(in.object, true);
     // Reversed Z: behind is smaller.
-    let behind = frag.z < textureLoad(layer1_depth, p, 0);
+    let behind = frag.z < l1.r;
     if front || !same_object || !behind {
         discard;
     }
-    return vec4<f32>(frag.z, 0.0, 0.0, 0.0);
+    return vec4<f32>(0.0, frag.z, 0.0, 0.0);
+}
+
+// What `vs_layer2` passes on: gbuffer.wgsl's VertexOut and the irradiance
+// at the vertex, over π (environment and point lights, for the side its
+// normal faces; layer 2 keeps front faces only, which show that side).
+struct Layer2VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) normal_view: vec3<f32>,
+    @location(1) uv: vec2<f32>,
+    @location(2) irradiance: vec3<f32>,
+};
+
+@vertex
+fn vs_layer2(v: VertexIn, @builtin(instance_index) object: u32) -> Layer2VertexOut {
+    let g = transform(v, object);
+    let n = normalize(g.normal_view);
+    let pos = (frame.view_from_world * vec4<f32>(v.position, 1.0)).xyz;
+    var e = irradiance(n) * frame.environment_intensity;
+    for (var i = 0u; i < frame.light_count; i++) {
+        let to_light = lights[i].position.xyz - pos;
+        let d2 = max(dot(to_light, to_light), 1e-8);
+        let n_dot_l = max(dot(n, to_light * inverseSqrt(d2)), 0.0);
+        e += lights[i].intensity.rgb * frame.light_intensity * (n_dot_l / d2);
+    }
+    return Layer2VertexOut(g.clip, g.normal_view, g.uv, e / PI);
 }
 
 struct Layer2Out {
-    // g: the depth-buffer value (r is the back-face pass's)
+    // b: the depth-buffer value
     @location(0) depths: vec4<f32>,
     // view-space normal, facing the camera
     @location(1) normal: vec4<f32>,
@@ -48,27 +79,18 @@ struct Layer2Out {
 };
 
 @fragment
-fn fs_layer2(in: VertexOut, @builtin(front_facing) front: bool) -> Layer2Out {
+fn fs_layer2(in: Layer2VertexOut, @builtin(front_facing) front: bool) -> Layer2Out {
     let frag = in.clip;
     let p = vec2<i32>(frag.xy);
     let sc = load_screen();
-    let z1 = view_z_from_depth(sc, textureLoad(layer1_depth, p, 0));
+    let z1 = view_z_from_depth(sc, textureLoad(layer1, p, 0).r);
     let z = view_z_from_depth(sc, frag.z);
     if !front || z > z1 - frame.layer_separation {
         discard;
     }
-    let n = facing_normal(in, front);
-    let pos = view_position(sc, p, frag.z);
-    var e = irradiance(n) * frame.environment_intensity;
-    for (var i = 0u; i < frame.light_count; i++) {
-        let to_light = lights[i].position.xyz - pos;
-        let d2 = max(dot(to_light, to_light), 1e-8);
-        let n_dot_l = max(dot(n, to_light * inverseSqrt(d2)), 0.0);
-        e += lights[i].intensity.rgb * frame.light_intensity * (n_dot_l / d2);
-    }
     var out: Layer2Out;
-    out.depths = vec4<f32>(0.0, frag.z, 0.0, 0.0);
-    out.normal = vec4<f32>(n, 0.0);
-    out.radiance = vec4<f32>(surface_albedo(in) * e / PI, 1.0);
+    out.depths = vec4<f32>(0.0, 0.0, frag.z, 0.0);
+    out.normal = vec4<f32>(normalize(in.normal_view), 0.0);
+    out.radiance = vec4<f32>(surface_albedo(in.uv) * in.irradiance, 1.0);
     return out;
 }

@@ -1,6 +1,7 @@
 //! The layer passes behind layer 1 (`layers = 2`, docs/design.md section
-//! 9.2): after pass 1, the scene is rasterised twice more against its depth
-//! and object ids, once for the back face closing each visible object (its
+//! 9.2): after pass 1, the scene is rasterised twice more against layer 1's
+//! depth and object ids (which pass 1 wrote into the layer-depth target),
+//! once for the back face closing each visible object (its
 //! measured thickness) and once for layer 2, the nearest camera-facing
 //! surface at least `layer_separation` behind layer 1, with its normal and
 //! the radiance it sends in the bounce. layers.wgsl says how; the occluder
@@ -9,7 +10,7 @@
 use crate::gbuffer::{self, GBUFFER_WGSL};
 use crate::recorder::Recorder;
 use crate::scene_gpu::SceneGpu;
-use crate::targets::{GBuffer, LAYER_DEPTHS_FORMAT, LayerTargets, NORMAL_FORMAT};
+use crate::targets::{LAYER_DEPTHS_FORMAT, LayerTargets, NORMAL_FORMAT};
 use crate::util::{self, HDR_FORMAT};
 
 pub struct LayerPasses {
@@ -26,19 +27,7 @@ impl LayerPasses {
     ) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("layer 1"),
-            entries: &[
-                util::depth_texture(0),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Uint,
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-            ],
+            entries: &[util::float_texture(0)],
         });
         let module = util::shader_from(
             device,
@@ -58,17 +47,19 @@ impl LayerPasses {
             "geometry-back",
             &module,
             &layouts,
+            "vs_main",
             "fs_back",
-            &[channel(wgpu::ColorWrites::RED)],
+            &[channel(wgpu::ColorWrites::GREEN)],
         );
         let layer2 = gbuffer::mesh_pipeline(
             device,
             "geometry-layer2",
             &module,
             &layouts,
+            "vs_layer2",
             "fs_layer2",
             &[
-                channel(wgpu::ColorWrites::GREEN),
+                channel(wgpu::ColorWrites::BLUE),
                 Some(NORMAL_FORMAT.into()),
                 Some(HDR_FORMAT.into()),
             ],
@@ -80,22 +71,14 @@ impl LayerPasses {
         }
     }
 
-    /// Reads layer 1's depth and object ids.
-    pub fn bind(
-        &self,
-        device: &wgpu::Device,
-        gbuffer: &GBuffer,
-        layers: &LayerTargets,
-    ) -> wgpu::BindGroup {
-        util::texture_bind_group(
-            device,
-            "layer 1",
-            &self.layout,
-            &[&gbuffer.depth.view, &layers.object_id.view],
-        )
+    /// Reads layer 1's depth and objects (the copy of the layer-depth
+    /// target the passes make first).
+    pub fn bind(&self, device: &wgpu::Device, layers: &LayerTargets) -> wgpu::BindGroup {
+        util::texture_bind_group(device, "layer 1", &self.layout, &[&layers.layer1.view])
     }
 
-    /// The back-face pass, then layer 2 → `layers`.
+    /// The back-face pass, then layer 2 → `layers`. Timed with the first,
+    /// a copy of layer 1's depth and objects for both to read.
     pub fn record(
         &self,
         rec: &mut Recorder,
@@ -105,10 +88,29 @@ impl LayerPasses {
         layers: &LayerTargets,
     ) {
         let none = wgpu::Color::TRANSPARENT;
-        // The clear colour is the clear depth (0, reversed Z) in both channels.
+        // The geometry pass wrote layer 1's depth into the layer-depth
+        // target and cleared the rest to the empty depth: each pass here
+        // fills its own channel.
+        let keep = || {
+            Some(wgpu::RenderPassColorAttachment {
+                view: &layers.depths.view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                },
+            })
+        };
+        let texture = &layers.depths.texture;
+        rec.encoder().copy_texture_to_texture(
+            texture.as_image_copy(),
+            layers.layer1.texture.as_image_copy(),
+            texture.size(),
+        );
         rec.render(
             "geometry-back",
-            &[gbuffer::cleared(&layers.depths.view, none)],
+            &[keep()],
             gbuffer::cleared_depth(&layers.peel_depth.view),
             |pass| {
                 pass.set_pipeline(&self.back);
@@ -117,19 +119,10 @@ impl LayerPasses {
                 gbuffer::draw_objects(pass, scene);
             },
         );
-        let keep = Some(wgpu::RenderPassColorAttachment {
-            view: &layers.depths.view,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Load,
-                store: wgpu::StoreOp::Store,
-            },
-        });
         rec.render(
             "geometry-layer2",
             &[
-                keep,
+                keep(),
                 gbuffer::cleared(&layers.normal2.view, none),
                 gbuffer::cleared(&layers.radiance2.view, none),
             ],

@@ -9,8 +9,9 @@
 // The G-buffer of view 0, the camera's: depth and unit view-space normals.
 @group(1) @binding(0) var depth_tex: texture_depth_2d;
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
-// With LAYERS = 2, the depth-buffer values behind layer 1 (layers/): r the
-// back face closing layer 1's object, g layer 2; the clear depth where none.
+// With LAYERS = 2, the depth-buffer values of the layers (layers/), read
+// in one texel instead of depth_tex: r layer 1, g the back face closing
+// layer 1's object, b layer 2; the clear depth where none.
 @group(1) @binding(2) var layer_depths_tex: texture_2d<f32>;
 
 // The depth layers the search reads (the `layers` setting), a pipeline
@@ -70,21 +71,23 @@ fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir:
     let q_pixel = vec2<i32>(clamp(at, vec2<f32>(-1.0), sc.size));
     let on_screen = all(q_pixel >= vec2<i32>(0)) && all(q_pixel <= sc.max_pixel);
     let pixel = clamp(q_pixel, vec2<i32>(0), sc.max_pixel);
-    let depth = textureLoad(depth_tex, pixel, 0);
-    let q = view_position(sc, pixel, depth);
-    let seen = in_front && on_screen && has_geometry(sc, depth);
-    let gap = q.z - s.z;
     if LAYERS == 1u {
-        let w1 = select(0.0, occlusion_weight(o, p, n, s, q) * thickness_fade(o, gap), seen);
+        let depth = textureLoad(depth_tex, pixel, 0);
+        let q = view_position(sc, pixel, depth);
+        let seen = in_front && on_screen && has_geometry(sc, depth);
+        let w1 = select(0.0, occlusion_weight(o, p, n, s, q) * thickness_fade(o, q.z - s.z), seen);
         return Occluder(w1, pixel, q, false);
     }
-    let behind = textureLoad(layer_depths_tex, pixel, 0).rg;
+    let layers = textureLoad(layer_depths_tex, pixel, 0).rgb;
+    let q = view_position(sc, pixel, layers.r);
+    let seen = in_front && on_screen && has_geometry(sc, layers.r);
+    let gap = q.z - s.z;
     // Layer 1 to its back face: the object's measured thickness.
-    let back_z = view_z_from_depth(sc, behind.r);
-    let fade1 = select(thickness_fade(o, gap), interval_fade(o, gap, q.z - back_z), has_geometry(sc, behind.r));
+    let back_z = view_z_from_depth(sc, layers.g);
+    let fade1 = select(thickness_fade(o, gap), interval_fade(o, gap, q.z - back_z), has_geometry(sc, layers.g));
     let w1 = select(0.0, occlusion_weight(o, p, n, s, q) * fade1, seen);
-    let q2 = view_position(sc, pixel, behind.g);
-    let seen2 = in_front && on_screen && has_geometry(sc, behind.g);
+    let q2 = view_position(sc, pixel, layers.b);
+    let seen2 = in_front && on_screen && has_geometry(sc, layers.b);
     let w2 = select(0.0, occlusion_weight(o, p, n, s, q2) * thickness_fade(o, q2.z - s.z), seen2);
     // Layer 1's interval first: it is the nearer sender.
     let on2 = !(w1 > 0.0) && w2 > 0.0;

@@ -24,9 +24,9 @@ pub struct SsdoInputs<'a> {
     pub light_diffuse: &'a wgpu::TextureView,
     /// Blurred direct light with albedo (pass 4's output).
     pub direct: &'a wgpu::TextureView,
-    /// The layers behind layer 1 ([`crate::targets::LayerTargets`]): the
-    /// back-face and layer-2 depths (`Rg32Float`), layer 2's normal and
-    /// its outgoing radiance. Read only by the `layers = 2` pipelines.
+    /// The layers ([`crate::targets::LayerTargets`]): the layer-1,
+    /// back-face and layer-2 depths in one `Rgba32Float`, layer 2's normal
+    /// and its outgoing radiance. Read only by the `layers = 2` pipelines.
     pub layer_depths: &'a wgpu::TextureView,
     pub normal2: &'a wgpu::TextureView,
     pub radiance2: &'a wgpu::TextureView,

@@ -92,6 +92,8 @@ pub struct Frame {
 
 /// The layer targets of a `layers = 2` frame, read back.
 pub struct LayerFrame {
+    /// Layer 1's depth-buffer values as the layer-depth target holds them.
+    pub depth1: Vec<f32>,
     /// Depth-buffer values of the back face closing layer 1's object.
     pub back_depth: Vec<f32>,
     /// Depth-buffer values of layer 2.
@@ -120,17 +122,12 @@ pub fn render(
     let normal_rgba = readback::read_float_texture(gpu, &t.gbuffer.normal.texture);
     let layers = (settings.layers == 2).then(|| {
         let l = &t.layers;
-        let pairs: Vec<[f32; 2]> =
-            readback::read_texture_bytes(gpu, &l.depths.texture, wgpu::TextureAspect::All)
-                .chunks_exact(8)
-                .map(|c| {
-                    let f = |b: &[u8]| f32::from_le_bytes([b[0], b[1], b[2], b[3]]);
-                    [f(&c[..4]), f(&c[4..])]
-                })
-                .collect();
+        // r layer 1 (the depth again), g the back face, b layer 2.
+        let depths = readback::read_float_texture(gpu, &l.depths.texture);
         LayerFrame {
-            back_depth: pairs.iter().map(|p| p[0]).collect(),
-            depth2: pairs.iter().map(|p| p[1]).collect(),
+            depth1: depths.iter().map(|p| p[0]).collect(),
+            back_depth: depths.iter().map(|p| p[1]).collect(),
+            depth2: depths.iter().map(|p| p[2]).collect(),
             normal2: rgb(&l.normal2.texture),
             radiance2: rgb(&l.radiance2.texture),
         }
