@@ -216,12 +216,12 @@ pub struct LayerInputs<'a> {
     /// 2, the nearest camera-facing surface at least `layer_separation`
     /// behind it. [`DepthConvention::clear_depth`] where there is none.
     pub depths: &'a wgpu::Texture,
-    /// Layer 2's unit view-space normal, facing the camera, in rgb.
-    pub normal: &'a wgpu::Texture,
-    /// Layer 2's outgoing diffuse radiance in rgb, albedo included: what it
-    /// sends in the bounce (the renderer's: point lights and unoccluded
-    /// environment light).
-    pub radiance: &'a wgpu::Texture,
+    /// Layer 2 as a sender, `Rgba32Uint`: its unit view-space normal facing
+    /// the camera and its outgoing diffuse radiance, albedo included (what it
+    /// sends in the bounce; the renderer's: point lights and unoccluded
+    /// environment light), as six halves packed the way
+    /// [`crate::targets::SENDER2_FORMAT`] says.
+    pub sender: &'a wgpu::Texture,
 }
 
 impl<'a> EffectInputs<'a> {
@@ -316,7 +316,7 @@ struct EffectTargets {
     /// first use.
     no_light: Option<Target>,
     /// Stand-ins bound where no [`LayerInputs`] come (never read).
-    no_layers: Option<[Target; 3]>,
+    no_layers: Option<[Target; 2]>,
 }
 
 impl EffectTargets {
@@ -347,7 +347,7 @@ struct BoundInputs {
     normal: wgpu::Texture,
     albedo: wgpu::Texture,
     light_diffuse: Option<wgpu::Texture>,
-    layers: Option<[wgpu::Texture; 3]>,
+    layers: Option<[wgpu::Texture; 2]>,
     binds: EstimatorBindings,
 }
 
@@ -359,7 +359,7 @@ impl BoundInputs {
             && self.light_diffuse.as_ref() == i.light_diffuse
             && match (&self.layers, &i.layers) {
                 (None, None) => true,
-                (Some([d, n, r]), Some(l)) => d == l.depths && n == l.normal && r == l.radiance,
+                (Some([d, s]), Some(l)) => d == l.depths && s == l.sender,
                 _ => false,
             }
     }
@@ -588,8 +588,7 @@ impl SsdoEffect {
         }
         if let Some(l) = &inputs.layers {
             check_texture("layers.depths", l.depths, size, 3)?;
-            check_input("layers.normal", l.normal, size, false)?;
-            check_input("layers.radiance", l.radiance, size, false)?;
+            check_sender("layers.sender", l.sender, size)?;
         }
 
         let view = |t: &wgpu::Texture, aspect| {
@@ -625,8 +624,8 @@ impl SsdoEffect {
                 black.view.clone()
             }
         };
-        let [layer_depths, normal2, radiance2] = match &inputs.layers {
-            Some(l) => [l.depths, l.normal, l.radiance].map(|t| view(t, colour)),
+        let [layer_depths, sender2] = match &inputs.layers {
+            Some(l) => [l.depths, l.sender].map(|t| view(t, colour)),
             None => {
                 let stand_in = |label, format| {
                     Target::new(
@@ -641,11 +640,10 @@ impl SsdoEffect {
                 let none = self.targets.no_layers.get_or_insert_with(|| {
                     [
                         stand_in("no layer depths", crate::targets::LAYER_DEPTHS_FORMAT),
-                        stand_in("no layer normal", HDR_FORMAT),
-                        stand_in("no layer radiance", HDR_FORMAT),
+                        stand_in("no layer 2 sender", crate::targets::SENDER2_FORMAT),
                     ]
                 });
-                [0, 1, 2].map(|i| none[i].view.clone())
+                [0, 1].map(|i| none[i].view.clone())
             }
         };
         let t = &self.targets;
@@ -666,8 +664,7 @@ impl SsdoEffect {
                 blur_scratch: &t.blur_scratch.view,
                 indirect_half: &t.indirect_half.view,
                 layer_depths: &layer_depths,
-                normal2: &normal2,
-                radiance2: &radiance2,
+                sender2: &sender2,
             },
         );
         self.bound = Some(BoundInputs {
@@ -675,9 +672,7 @@ impl SsdoEffect {
             normal: inputs.normal.clone(),
             albedo: inputs.albedo.clone(),
             light_diffuse: inputs.light_diffuse.cloned(),
-            layers: inputs
-                .layers
-                .map(|l| [l.depths.clone(), l.normal.clone(), l.radiance.clone()]),
+            layers: inputs.layers.map(|l| [l.depths.clone(), l.sender.clone()]),
             binds,
         });
         self.input_bindings_built += 1;
@@ -776,6 +771,22 @@ fn check_input(
     check_texture(input, t, size, if depth { 0 } else { 3 })
 }
 
+/// The packed layer-2 sender: [`crate::targets::SENDER2_FORMAT`] exactly.
+fn check_sender(
+    input: &'static str,
+    t: &wgpu::Texture,
+    size: (u32, u32),
+) -> Result<(), EffectError> {
+    let want = crate::targets::SENDER2_FORMAT;
+    if t.format() != want {
+        return Err(EffectError::Input {
+            input,
+            problem: format!("format {:?} is not {want:?}", t.format()),
+        });
+    }
+    check_texture_shape(input, t, size)
+}
+
 /// The checks of [`check_input`], for a float-sampled colour input with at
 /// least `components` channels; 0 asks for a depth format instead.
 fn check_texture(
@@ -784,9 +795,36 @@ fn check_texture(
     (width, height): (u32, u32),
     components: u8,
 ) -> Result<(), EffectError> {
+    check_texture_shape(input, t, (width, height))?;
     let depth = components == 0;
-    let fail = |problem: String| Err(EffectError::Input { input, problem });
     let format = t.format();
+    let fits = if depth {
+        format.sample_type(Some(wgpu::TextureAspect::DepthOnly), None)
+            == Some(wgpu::TextureSampleType::Depth)
+    } else {
+        matches!(
+            format.sample_type(None, None),
+            Some(wgpu::TextureSampleType::Float { .. })
+        ) && format.components() >= components
+    };
+    if !fits {
+        let fail = |problem: String| Err(EffectError::Input { input, problem });
+        let want = match components {
+            0 => "a depth format (Depth32Float)",
+            _ => "a float-sampled colour format with rgb (such as Rgba16Float)",
+        };
+        return fail(format!("format {format:?} is not {want}"));
+    }
+    Ok(())
+}
+
+/// The size, dimension, sample count and usage every input needs.
+fn check_texture_shape(
+    input: &'static str,
+    t: &wgpu::Texture,
+    (width, height): (u32, u32),
+) -> Result<(), EffectError> {
+    let fail = |problem: String| Err(EffectError::Input { input, problem });
     if (t.width(), t.height()) != (width, height) {
         return fail(format!(
             "size {}x{} differs from the effect's {width}x{height} (call resize)",
@@ -803,22 +841,6 @@ fn check_texture(
     }
     if !t.usage().contains(wgpu::TextureUsages::TEXTURE_BINDING) {
         return fail("needs TextureUsages::TEXTURE_BINDING".into());
-    }
-    let fits = if depth {
-        format.sample_type(Some(wgpu::TextureAspect::DepthOnly), None)
-            == Some(wgpu::TextureSampleType::Depth)
-    } else {
-        matches!(
-            format.sample_type(None, None),
-            Some(wgpu::TextureSampleType::Float { .. })
-        ) && format.components() >= components
-    };
-    if !fits {
-        let want = match components {
-            0 => "a depth format (Depth32Float)",
-            _ => "a float-sampled colour format with rgb (such as Rgba16Float)",
-        };
-        return fail(format!("format {format:?} is not {want}"));
     }
     Ok(())
 }

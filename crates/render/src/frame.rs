@@ -379,8 +379,7 @@ fn bind_passes(
             blur_scratch: &t.blur_scratch.view,
             indirect_half: &t.indirect_half.view,
             layer_depths: &t.layers.depths.view,
-            normal2: &t.layers.normal2.view,
-            radiance2: &t.layers.radiance2.view,
+            sender2: &t.layers.sender2.view,
         },
     );
     PassBindings {
@@ -410,8 +409,7 @@ pub(crate) struct EstimatorViews<'a> {
     /// What the `layers = 2` search and bounce read behind layer 1
     /// ([`crate::ssdo::SsdoInputs`]).
     pub layer_depths: &'a wgpu::TextureView,
-    pub normal2: &'a wgpu::TextureView,
-    pub radiance2: &'a wgpu::TextureView,
+    pub sender2: &'a wgpu::TextureView,
 }
 
 /// The bind groups of passes 3 to 6: SSDO direct and indirect, their SSAO /
@@ -445,8 +443,7 @@ pub(crate) fn bind_estimators(
                 light_diffuse: v.light_diffuse,
                 direct: v.direct,
                 layer_depths: v.layer_depths,
-                normal2: v.normal2,
-                radiance2: v.radiance2,
+                sender2: v.sender2,
             },
         ),
         ssao: ssao.bind(device, v.depth, v.normal, v.layer_depths),

@@ -14,6 +14,12 @@ pub const ALBEDO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// a layer 1's object (gbuffer.wgsl `object_code`, exact as a float; 0
 /// where no geometry is).
 pub const LAYER_DEPTHS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+/// Layer 2 as the bounce reads a sender, in one texel: its unit view-space
+/// normal (facing the camera) and outgoing diffuse radiance (its albedo
+/// times the point lights' and the unoccluded environment's irradiance over
+/// π), as six halves: x = (n.x, n.y), y = (n.z, L.r), z = (L.g, L.b)
+/// (WGSL `pack2x16float`, the first in the low bits), w unused.
+pub const SENDER2_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 /// Linear HDR copy of the displayed view, for EXR output.
 pub const HDR_OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
@@ -74,11 +80,8 @@ pub struct LayerTargets {
     /// `depths` as the geometry pass left it: what the layer passes read
     /// while they write `depths`.
     pub layer1: Target,
-    /// Layer 2's unit view-space normal, facing the camera (rgb).
-    pub normal2: Target,
-    /// Layer 2's outgoing diffuse radiance (rgb): its albedo times the point
-    /// lights' and the unoccluded environment's irradiance over π.
-    pub radiance2: Target,
+    /// Layer 2 as a sender ([`SENDER2_FORMAT`]).
+    pub sender2: Target,
     /// The depth test of the back-face and the layer-2 pass (not read).
     pub peel_depth: Target,
 }
@@ -95,20 +98,13 @@ impl LayerTargets {
                 LAYER_DEPTHS_FORMAT,
                 U::COPY_DST | U::TEXTURE_BINDING,
             ),
-            normal2: t("normal2", NORMAL_FORMAT, attach),
-            radiance2: t("radiance2", HDR_FORMAT, attach),
+            sender2: t("sender2", SENDER2_FORMAT, attach),
             peel_depth: t("peel depth", DEPTH_FORMAT, U::RENDER_ATTACHMENT),
         }
     }
 
-    fn all(&self) -> [&Target; 5] {
-        [
-            &self.depths,
-            &self.layer1,
-            &self.normal2,
-            &self.radiance2,
-            &self.peel_depth,
-        ]
+    fn all(&self) -> [&Target; 4] {
+        [&self.depths, &self.layer1, &self.sender2, &self.peel_depth]
     }
 }
 

@@ -85,6 +85,20 @@ pub fn float_texture(binding: u32) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
+/// An unsigned-integer texture read with `textureLoad`.
+pub fn uint_texture(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE | wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Uint,
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
+    }
+}
+
 /// A bind group whose entries are texture views in binding order.
 pub fn texture_bind_group(
     device: &wgpu::Device,

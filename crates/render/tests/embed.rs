@@ -35,8 +35,7 @@ fn inputs(t: &FrameTargets) -> EffectInputs<'_> {
         light_diffuse: Some(&t.light_diffuse.texture),
         layers: Some(LayerInputs {
             depths: &t.layers.depths.texture,
-            normal: &t.layers.normal2.texture,
-            radiance: &t.layers.radiance2.texture,
+            sender: &t.layers.sender2.texture,
         }),
     }
 }

@@ -19,7 +19,8 @@ impl CompositePass {
         display_format: wgpu::TextureFormat,
     ) -> Self {
         let mut entries = vec![util::depth_texture(0)];
-        entries.extend((1..12).map(util::float_texture));
+        entries.extend((1..11).map(util::float_texture));
+        entries.push(util::uint_texture(11));
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("composite"),
             entries: &entries,
@@ -62,7 +63,7 @@ impl CompositePass {
                 &t.indirect.view,
                 &t.sky.view,
                 &t.layers.depths.view,
-                &t.layers.normal2.view,
+                &t.layers.sender2.view,
             ],
         )
     }

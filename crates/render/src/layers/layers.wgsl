@@ -13,8 +13,8 @@
 //   `layer_separation` behind layer 1 (the deep G-buffer's minimum
 //   separation: no thin duplicates of layer 1). Only front faces: a back
 //   face is the inside of a solid, which sends no light; the back-face pass
-//   covers what it bounds. Layer 2 stores its depth, normal and the diffuse
-//   radiance it sends in the bounce: albedo times the point lights'
+//   covers what it bounds. Layer 2 stores its depth, and its normal and the
+//   diffuse radiance it sends in the bounce packed in one texel: albedo times the point lights'
 //   irradiance (unshadowed) and the unoccluded environment's, over π. The
 //   irradiance is computed per vertex (`vs_layer2`) and interpolated: this
 //   pass shades every fragment of the scene to find the few it keeps, and
@@ -72,10 +72,9 @@ fn vs_layer2(v: VertexIn, @builtin(instance_index) object: u32) -> Layer2VertexO
 struct Layer2Out {
     // b: the depth-buffer value
     @location(0) depths: vec4<f32>,
-    // view-space normal, facing the camera
-    @location(1) normal: vec4<f32>,
-    // outgoing diffuse radiance
-    @location(2) radiance: vec4<f32>,
+    // normal and outgoing diffuse radiance as targets.rs SENDER2_FORMAT
+    // packs them
+    @location(1) sender: vec4<u32>,
 };
 
 @fragment
@@ -90,7 +89,8 @@ fn fs_layer2(in: Layer2VertexOut, @builtin(front_facing) front: bool) -> Layer2O
     }
     var out: Layer2Out;
     out.depths = vec4<f32>(0.0, 0.0, frag.z, 0.0);
-    out.normal = vec4<f32>(normalize(in.normal_view), 0.0);
-    out.radiance = vec4<f32>(surface_albedo(in.uv) * in.irradiance, 1.0);
+    let n = normalize(in.normal_view);
+    let l = surface_albedo(in.uv) * in.irradiance;
+    out.sender = vec4<u32>(pack2x16float(n.xy), pack2x16float(vec2<f32>(n.z, l.r)), pack2x16float(l.gb), 0u);
     return out;
 }

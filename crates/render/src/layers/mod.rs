@@ -10,8 +10,8 @@
 use crate::gbuffer::{self, GBUFFER_WGSL};
 use crate::recorder::Recorder;
 use crate::scene_gpu::SceneGpu;
-use crate::targets::{LAYER_DEPTHS_FORMAT, LayerTargets, NORMAL_FORMAT};
-use crate::util::{self, HDR_FORMAT};
+use crate::targets::{LAYER_DEPTHS_FORMAT, LayerTargets, SENDER2_FORMAT};
+use crate::util;
 
 pub struct LayerPasses {
     layout: wgpu::BindGroupLayout,
@@ -60,8 +60,7 @@ impl LayerPasses {
             "fs_layer2",
             &[
                 channel(wgpu::ColorWrites::BLUE),
-                Some(NORMAL_FORMAT.into()),
-                Some(HDR_FORMAT.into()),
+                Some(SENDER2_FORMAT.into()),
             ],
         );
         LayerPasses {
@@ -121,11 +120,7 @@ impl LayerPasses {
         );
         rec.render(
             "geometry-layer2",
-            &[
-                keep(),
-                gbuffer::cleared(&layers.normal2.view, none),
-                gbuffer::cleared(&layers.radiance2.view, none),
-            ],
+            &[keep(), gbuffer::cleared(&layers.sender2.view, none)],
             gbuffer::cleared_depth(&layers.peel_depth.view),
             |pass| {
                 pass.set_pipeline(&self.layer2);

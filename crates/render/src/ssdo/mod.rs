@@ -26,10 +26,10 @@ pub struct SsdoInputs<'a> {
     pub direct: &'a wgpu::TextureView,
     /// The layers ([`crate::targets::LayerTargets`]): the layer-1,
     /// back-face and layer-2 depths in one `Rgba32Float`, layer 2's normal
-    /// and its outgoing radiance. Read only by the `layers = 2` pipelines.
+    /// and outgoing radiance packed ([`crate::targets::SENDER2_FORMAT`]).
+    /// Read only by the `layers = 2` pipelines.
     pub layer_depths: &'a wgpu::TextureView,
-    pub normal2: &'a wgpu::TextureView,
-    pub radiance2: &'a wgpu::TextureView,
+    pub sender2: &'a wgpu::TextureView,
 }
 
 /// The `LAYERS` pipeline constant of occlusion.wgsl for a layer count
@@ -72,8 +72,7 @@ impl SsdoPasses {
                 util::float_texture(2),
                 util::float_texture(3),
                 util::float_texture(4),
-                util::float_texture(5),
-                util::float_texture(6),
+                util::uint_texture(5),
             ],
         });
         let direct_module = util::shader_from(
@@ -145,8 +144,7 @@ impl SsdoPasses {
                     i.layer_depths,
                     i.light_diffuse,
                     i.direct,
-                    i.normal2,
-                    i.radiance2,
+                    i.sender2,
                 ],
             ),
         }
