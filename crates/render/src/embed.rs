@@ -214,7 +214,10 @@ pub struct LayerInputs<'a> {
     /// face behind that surface that belongs to the same object, where the
     /// surface faces the camera (the object's measured thickness); b layer
     /// 2, the nearest camera-facing surface at least `layer_separation`
-    /// behind it. [`DepthConvention::clear_depth`] where there is none.
+    /// behind it; [`DepthConvention::clear_depth`] where there is none. a:
+    /// where g holds a back face, the G-buffer's normal at the pixel as the
+    /// integer u · 2048 + v of its octahedral coordinates (u, v) quantised
+    /// to 0..=2047 (the renderer's common.wgsl `normal_code`).
     pub depths: &'a wgpu::Texture,
     /// Layer 2 as a sender, `Rgba32Uint`: its unit view-space normal facing
     /// the camera and its outgoing diffuse radiance, albedo included (what it

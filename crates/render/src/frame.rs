@@ -383,7 +383,7 @@ fn bind_passes(
         },
     );
     PassBindings {
-        layer1: layers.bind(device, &t.layers),
+        layer1: layers.bind(device, g, &t.layers),
         lighting: lighting.bind(device, t),
         estimators,
         sky: sky.bind(device, &g.depth.view),

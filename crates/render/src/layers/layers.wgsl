@@ -22,11 +22,14 @@
 //
 // Both write the fragment's depth-buffer value into their channel of the
 // layer-depth target (g: back face, b: layer 2; write masks keep the rest;
-// r is layer 1's, from the geometry pass).
+// r is layer 1's, from the geometry pass). Where it finds a back face, the
+// back-face pass also writes layer 1's normal into a (normal_code), so the
+// search reads it in the same texel.
 
 // Layer 1 as the geometry pass wrote it: r its depth-buffer value, a its
-// object_code (a float holding the integer).
+// object_code (a float holding the integer); and its normal.
 @group(2) @binding(0) var layer1: texture_2d<f32>;
+@group(2) @binding(1) var layer1_normal: texture_2d<f32>;
 
 @fragment
 fn fs_back(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
@@ -41,7 +44,9 @@ fn fs_back(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     if front || !same_object || !behind {
         discard;
     }
-    return vec4<f32>(0.0, frag.z, 0.0, 0.0);
+    // a: layer 1's normal for the search's crossing test (where a back face
+    // was found; the object code elsewhere).
+    return vec4<f32>(0.0, frag.z, 0.0, normal_code(textureLoad(layer1_normal, p, 0).xyz));
 }
 
 // What `vs_layer2` passes on: gbuffer.wgsl's VertexOut and the irradiance

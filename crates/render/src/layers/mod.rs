@@ -10,7 +10,7 @@
 use crate::gbuffer::{self, GBUFFER_WGSL};
 use crate::recorder::Recorder;
 use crate::scene_gpu::SceneGpu;
-use crate::targets::{LAYER_DEPTHS_FORMAT, LayerTargets, SENDER2_FORMAT};
+use crate::targets::{GBuffer, LAYER_DEPTHS_FORMAT, LayerTargets, SENDER2_FORMAT};
 use crate::util;
 
 pub struct LayerPasses {
@@ -27,7 +27,7 @@ impl LayerPasses {
     ) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("layer 1"),
-            entries: &[util::float_texture(0)],
+            entries: &[util::float_texture(0), util::float_texture(1)],
         });
         let module = util::shader_from(
             device,
@@ -49,7 +49,7 @@ impl LayerPasses {
             &layouts,
             "vs_main",
             "fs_back",
-            &[channel(wgpu::ColorWrites::GREEN)],
+            &[channel(wgpu::ColorWrites::GREEN | wgpu::ColorWrites::ALPHA)],
         );
         let layer2 = gbuffer::mesh_pipeline(
             device,
@@ -71,9 +71,19 @@ impl LayerPasses {
     }
 
     /// Reads layer 1's depth and objects (the copy of the layer-depth
-    /// target the passes make first).
-    pub fn bind(&self, device: &wgpu::Device, layers: &LayerTargets) -> wgpu::BindGroup {
-        util::texture_bind_group(device, "layer 1", &self.layout, &[&layers.layer1.view])
+    /// target the passes make first) and its normals.
+    pub fn bind(
+        &self,
+        device: &wgpu::Device,
+        gbuffer: &GBuffer,
+        layers: &LayerTargets,
+    ) -> wgpu::BindGroup {
+        util::texture_bind_group(
+            device,
+            "layer 1",
+            &self.layout,
+            &[&layers.layer1.view, &gbuffer.normal.view],
+        )
     }
 
     /// The back-face pass, then layer 2 → `layers`. Timed with the first,

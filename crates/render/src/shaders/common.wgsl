@@ -193,6 +193,29 @@ fn oct_encode(d: vec3<f32>) -> vec2<f32> {
     return e * 0.5 + 0.5;
 }
 
+// A unit vector from oct_encode's square.
+fn oct_decode(e: vec2<f32>) -> vec3<f32> {
+    let f = e * 2.0 - 1.0;
+    var n = vec3<f32>(f, 1.0 - abs(f.x) - abs(f.y));
+    if n.z < 0.0 {
+        let s = select(vec2<f32>(-1.0), vec2<f32>(1.0), n.xy >= vec2<f32>(0.0));
+        n = vec3<f32>((1.0 - abs(n.yx)) * s, n.z);
+    }
+    return normalize(n);
+}
+
+// A unit normal as one float holding an integer below 2^22 (exact in f32):
+// its octahedral coordinates, 11 bits each.
+fn normal_code(n: vec3<f32>) -> f32 {
+    let q = round(clamp(oct_encode(n), vec2<f32>(0.0), vec2<f32>(1.0)) * 2047.0);
+    return q.x * 2048.0 + q.y;
+}
+
+fn decode_normal(code: f32) -> vec3<f32> {
+    let u = floor(code / 2048.0);
+    return oct_decode(vec2<f32>(u, code - u * 2048.0) / 2047.0);
+}
+
 // The environment as occluded SSDO samples read it, held in locals (see
 // Screen); `lookup` is the pipeline constant LOOKUP.
 struct SampleEnvironment {

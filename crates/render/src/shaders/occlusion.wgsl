@@ -11,7 +11,8 @@
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
 // With LAYERS = 2, the depth-buffer values of the layers (layers/), read
 // in one texel instead of depth_tex: r layer 1, g the back face closing
-// layer 1's object, b layer 2; the clear depth where none.
+// layer 1's object, b layer 2, the clear depth where none; and, where g
+// holds a back face, a layer 1's normal (common.wgsl normal_code).
 @group(1) @binding(2) var layer_depths_tex: texture_2d<f32>;
 
 // The depth layers the search reads (the `layers` setting), a pipeline
@@ -52,7 +53,8 @@ struct Occluder {
 // face Q2, and S is inside a solid when an odd number of them lie in front
 // of it (the parity test): between Q and its back face, or behind Q2 (whose
 // own back face is not known: the constant thickness applies, and behind
-// Q where no back face closes it). Samples behind the camera, off screen
+// Q where no back face closes it). A thin solid whose surface separates the
+// receiver from S still occludes S behind it (the crossing test below). Samples behind the camera, off screen
 // or over empty pixels are unoccluded (weight 0).
 //
 // Written without branches: the pixel is clamped to the screen and read
@@ -78,13 +80,20 @@ fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir:
         let w1 = select(0.0, occlusion_weight(o, p, n, s, q) * thickness_fade(o, q.z - s.z), seen);
         return Occluder(w1, pixel, q, false);
     }
-    let layers = textureLoad(layer_depths_tex, pixel, 0).rgb;
+    let layers = textureLoad(layer_depths_tex, pixel, 0);
     let q = view_position(sc, pixel, layers.r);
     let seen = in_front && on_screen && has_geometry(sc, layers.r);
     let gap = q.z - s.z;
-    // Layer 1 to its back face: the object's measured thickness.
+    // Layer 1 to its back face: the object's measured thickness. Beyond the
+    // back face S is outside the solid, but still counts (up to the
+    // constant thickness) where P lies in front of Q's surface: the way
+    // from P to S then crosses that surface, a thin wall between them (a
+    // room's wall seen from inside), not an object that only hides S from
+    // the camera.
     let back_z = view_z_from_depth(sc, layers.g);
-    let fade1 = select(thickness_fade(o, gap), interval_fade(o, gap, q.z - back_z), has_geometry(sc, layers.g));
+    let crosses = dot(decode_normal(layers.a), p - q) > o.bias;
+    let measured = max(interval_fade(o, gap, q.z - back_z), select(0.0, thickness_fade(o, gap), crosses));
+    let fade1 = select(thickness_fade(o, gap), measured, has_geometry(sc, layers.g));
     let w1 = select(0.0, occlusion_weight(o, p, n, s, q) * fade1, seen);
     let q2 = view_position(sc, pixel, layers.b);
     let seen2 = in_front && on_screen && has_geometry(sc, layers.b);

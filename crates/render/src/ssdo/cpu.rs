@@ -30,6 +30,9 @@ pub struct CpuLayers {
     pub back_depth: Vec<f32>,
     /// Depth-buffer value of layer 2.
     pub depth2: Vec<f32>,
+    /// Layer 1's normal as `normal_code` (common.wgsl) holds it, where a
+    /// back face was found.
+    pub normal_code: Vec<f32>,
     pub normal2: Vec<Vec3>,
     /// Layer 2's outgoing diffuse radiance.
     pub radiance2: Vec<Vec3>,
@@ -129,7 +132,13 @@ impl Frame<'_> {
         let w1 = if self.has_geometry(depth) {
             let fade = match &self.g.layers {
                 Some(l) if self.has_geometry(l.back_depth[i]) => {
-                    self.interval_fade(gap, point.z - self.view_z(l.back_depth[i]))
+                    let inside = self.interval_fade(gap, point.z - self.view_z(l.back_depth[i]));
+                    let crosses = decode_normal(l.normal_code[i]).dot(p - point) > self.u.bias;
+                    inside.max(if crosses {
+                        self.thickness_fade(gap)
+                    } else {
+                        0.0
+                    })
                 }
                 _ => self.thickness_fade(gap),
             };
@@ -199,6 +208,22 @@ struct Receiver {
     n: Vec3,
     basis: Mat3,
     first: usize,
+}
+
+/// `decode_normal` of common.wgsl: a unit normal from its octahedral code.
+pub fn decode_normal(code: f32) -> Vec3 {
+    let u = (code / 2048.0).floor();
+    let f = Vec2::new(u, code - u * 2048.0) / 2047.0 * 2.0 - Vec2::ONE;
+    let mut n = Vec3::new(f.x, f.y, 1.0 - f.x.abs() - f.y.abs());
+    if n.z < 0.0 {
+        let sign = |x: f32| if x >= 0.0 { 1.0 } else { -1.0 };
+        n = Vec3::new(
+            (1.0 - n.y.abs()) * sign(n.x),
+            (1.0 - n.x.abs()) * sign(n.y),
+            n.z,
+        );
+    }
+    n.normalize()
 }
 
 /// Duff et al.'s branchless tangent frame, as in common.wgsl.

@@ -98,6 +98,8 @@ pub struct LayerFrame {
     pub back_depth: Vec<f32>,
     /// Depth-buffer values of layer 2.
     pub depth2: Vec<f32>,
+    /// Layer 1's normal code where a back face was found.
+    pub normal_code: Vec<f32>,
     pub normal2: Vec<Vec3>,
     pub radiance2: Vec<Vec3>,
 }
@@ -138,6 +140,7 @@ pub fn render(
             depth1: depths.iter().map(|p| p[0]).collect(),
             back_depth: depths.iter().map(|p| p[1]).collect(),
             depth2: depths.iter().map(|p| p[2]).collect(),
+            normal_code: depths.iter().map(|p| p[3]).collect(),
             normal2: halves.iter().map(|h| Vec3::new(h[0], h[1], h[2])).collect(),
             radiance2: halves.iter().map(|h| Vec3::new(h[3], h[4], h[5])).collect(),
         }
@@ -213,6 +216,7 @@ impl Frame {
             layers: self.layers.as_ref().map(|l| CpuLayers {
                 back_depth: l.back_depth.clone(),
                 depth2: l.depth2.clone(),
+                normal_code: l.normal_code.clone(),
                 normal2: l.normal2.clone(),
                 radiance2: l.radiance2.clone(),
             }),
