@@ -54,8 +54,9 @@ struct Occluder {
 // of it (the parity test): between Q and its back face, or behind Q2 (whose
 // own back face is not known: the constant thickness applies, and behind
 // Q where no back face closes it). A thin solid whose surface separates the
-// receiver from S still occludes S behind it (the crossing test below). Samples behind the camera, off screen
-// or over empty pixels are unoccluded (weight 0).
+// receiver from S still occludes S behind it (the crossing test below).
+// Samples behind the camera, off screen or over empty pixels are
+// unoccluded (weight 0).
 //
 // Written without branches: the pixel is clamped to the screen and read
 // whatever the sample, and the tests only zero the weight. A CPU rasteriser
