@@ -19,7 +19,7 @@ use crate::shared::{self, FrameBindings};
 use crate::sky::SkyPass;
 use crate::ssao::SsaoPasses;
 use crate::ssdo::{SsdoBindings, SsdoInputs, SsdoPasses};
-use crate::targets::{FrameTargets, half_size};
+use crate::targets::{FrameTargets, LayerTargets, half_size};
 use crate::uniforms::{self, FrameInputs, FrameUniforms};
 
 /// Why a frame cannot be set up.
@@ -108,7 +108,7 @@ impl Renderer {
             settings.samples,
             &scene.lights,
         );
-        let targets = FrameTargets::new(device, width, height);
+        let targets = FrameTargets::new(device, width, height, settings.layers >= 2);
         let lighting = LightingPass::new(device, &frame_layout);
         let ssdo = SsdoPasses::new(device, &frame_layout);
         let ssao_passes = SsaoPasses::new(device, &frame_layout);
@@ -163,13 +163,36 @@ impl Renderer {
         &self.env
     }
 
-    /// Changes parameters; the sample sets are rebuilt when N changes.
+    /// Changes parameters; the sample sets are rebuilt when N changes, the
+    /// layer targets when `layers` turns them on or off.
     pub fn set_settings(&mut self, gpu: &Gpu, settings: &Settings) {
         let rebuild = settings.samples != self.settings.samples;
+        let relayer = (settings.layers >= 2) != (self.settings.layers >= 2);
         self.settings = *settings;
         if rebuild {
             self.rebuild_frame_bindings(gpu);
         }
+        if relayer {
+            let device = &gpu.device;
+            let t = &mut self.targets;
+            t.layers = LayerTargets::new(device, t.width, t.height, settings.layers >= 2);
+            self.rebind(gpu);
+        }
+    }
+
+    /// Rebuilds the per-size bind groups for the current targets.
+    fn rebind(&mut self, gpu: &Gpu) {
+        self.binds = bind_passes(
+            &gpu.device,
+            &self.targets,
+            &self.layers,
+            &self.lighting,
+            &self.ssdo,
+            &self.ssao_passes,
+            &self.blur,
+            &self.sky,
+            &self.composite,
+        );
     }
 
     /// Replaces the environment (cube map, mips, sample map and SH).
@@ -210,18 +233,8 @@ impl Renderer {
         if (width, height) == (self.targets.width, self.targets.height) {
             return Ok(());
         }
-        self.targets = FrameTargets::new(&gpu.device, width, height);
-        self.binds = bind_passes(
-            &gpu.device,
-            &self.targets,
-            &self.layers,
-            &self.lighting,
-            &self.ssdo,
-            &self.ssao_passes,
-            &self.blur,
-            &self.sky,
-            &self.composite,
-        );
+        self.targets = FrameTargets::new(&gpu.device, width, height, self.settings.layers >= 2);
+        self.rebind(gpu);
         Ok(())
     }
 

@@ -87,7 +87,10 @@ pub struct LayerTargets {
 }
 
 impl LayerTargets {
-    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> LayerTargets {
+    /// The targets at the frame's size, or at 1 x 1 where `layers = 1`
+    /// never writes or reads them (they are bound all the same).
+    pub fn new(device: &wgpu::Device, width: u32, height: u32, in_use: bool) -> LayerTargets {
+        let (width, height) = if in_use { (width, height) } else { (1, 1) };
         use wgpu::TextureUsages as U;
         let attach = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
         let t = |label, format, usage| Target::new(device, label, width, height, format, usage);
@@ -145,7 +148,9 @@ pub struct FrameTargets {
 }
 
 impl FrameTargets {
-    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> FrameTargets {
+    /// All targets of a `width` x `height` frame, the layer targets at that
+    /// size only with `layers` (otherwise 1 x 1 stand-ins).
+    pub fn new(device: &wgpu::Device, width: u32, height: u32, layers: bool) -> FrameTargets {
         use wgpu::TextureUsages as U;
         let attach = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
         let intermediate = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
@@ -172,7 +177,7 @@ impl FrameTargets {
                 HDR_OUTPUT_FORMAT,
                 U::RENDER_ATTACHMENT | U::COPY_SRC,
             ),
-            layers: LayerTargets::new(device, width, height),
+            layers: LayerTargets::new(device, width, height, layers),
         }
     }
 

@@ -33,7 +33,9 @@ fn inputs(t: &FrameTargets) -> EffectInputs<'_> {
         normal: &t.gbuffer.normal.texture,
         albedo: &t.gbuffer.albedo.texture,
         light_diffuse: Some(&t.light_diffuse.texture),
-        layers: Some(LayerInputs {
+        // The renderer sizes its layer targets to the frame only while
+        // `layers = 2` uses them.
+        layers: (t.layers.depths.texture.width() == t.width).then_some(LayerInputs {
             depths: &t.layers.depths.texture,
             sender: &t.layers.sender2.texture,
         }),
@@ -170,9 +172,9 @@ fn effect_on_the_renderers_gbuffer_gives_the_renderers_direct_and_indirect() {
             assert!(e_indirect.iter().all(|c| *c == Vec3::ZERO));
         }
     }
-    // The same textures all along (the settings changed, not the inputs):
-    // bound once.
-    assert_eq!(effect.input_bindings_built(), 1);
+    // The same textures all along (the settings changed, not the inputs),
+    // but for the layer targets `layers = 2` brought: bound twice.
+    assert_eq!(effect.input_bindings_built(), 2);
 }
 
 #[test]
@@ -548,8 +550,8 @@ fn bad_sizes_inputs_and_matrices_are_one_line_errors() {
     one_line(effect.resize(d, 0, 0).unwrap_err(), "0x0");
     assert_eq!(effect.size(), (W, H));
 
-    let small = FrameTargets::new(d, 32, 32);
-    let right = FrameTargets::new(d, W, H);
+    let small = FrameTargets::new(d, 32, 32, true);
+    let right = FrameTargets::new(d, W, H, true);
     let cam = matrices(&ssdo_scene::Camera::default());
     let fails = |effect: &mut SsdoEffect, camera: &CameraMatrices, inputs: &EffectInputs| {
         run(&gpu, effect, camera, inputs).err().unwrap()
