@@ -348,7 +348,14 @@ fn moved(p: &ssdo_render::settings::table::Param) -> Value {
         Kind::Enum(names) => {
             Value::Name(names.iter().copied().find(|n| Value::Name(n) != d).unwrap())
         }
-        Kind::Whole => Value::Whole(if d == Value::Whole(3) { 5 } else { 3 }),
+        Kind::Whole => {
+            let v = if d == Value::Whole(3) { 5 } else { 3 };
+            // A narrow range (layers: 1 or 2) takes its other end instead.
+            let r = p.range.unwrap();
+            let s = p.slider.unwrap();
+            let other = if d == Value::Whole(s.max as u32) { s.min } else { s.max };
+            Value::Whole(if r.contains(v as f64) { v } else { other as u32 })
+        }
         Kind::Float => {
             let s = p.slider.unwrap();
             // An awkward decimal inside the slider, so it must come back bit
