@@ -353,8 +353,16 @@ fn moved(p: &ssdo_render::settings::table::Param) -> Value {
             // A narrow range (layers: 1 or 2) takes its other end instead.
             let r = p.range.unwrap();
             let s = p.slider.unwrap();
-            let other = if d == Value::Whole(s.max as u32) { s.min } else { s.max };
-            Value::Whole(if r.contains(v as f64) { v } else { other as u32 })
+            let other = if d == Value::Whole(s.max as u32) {
+                s.min
+            } else {
+                s.max
+            };
+            Value::Whole(if r.contains(v as f64) {
+                v
+            } else {
+                other as u32
+            })
         }
         Kind::Float => {
             let s = p.slider.unwrap();

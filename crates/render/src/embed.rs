@@ -219,11 +219,10 @@ pub struct LayerInputs<'a> {
     /// integer u · 2048 + v of its octahedral coordinates (u, v) quantised
     /// to 0..=2047 (the renderer's common.wgsl `normal_code`).
     pub depths: &'a wgpu::Texture,
-    /// Layer 2 as a sender, `Rgba32Uint`: its unit view-space normal facing
-    /// the camera and its outgoing diffuse radiance, albedo included (what it
-    /// sends in the bounce; the renderer's: point lights and unoccluded
-    /// environment light), as six halves packed the way
-    /// [`crate::targets::SENDER2_FORMAT`] says.
+    /// Layer 2 as a sender, `Rgba32Float`: x its unit view-space normal
+    /// facing the camera, coded as the a of `depths` is; yzw its outgoing
+    /// diffuse radiance, albedo included (what it sends in the bounce; the
+    /// renderer's: point lights and unoccluded environment light).
     pub sender: &'a wgpu::Texture,
 }
 

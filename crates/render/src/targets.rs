@@ -14,12 +14,11 @@ pub const ALBEDO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// a layer 1's object (gbuffer.wgsl `object_code`, exact as a float; 0
 /// where no geometry is).
 pub const LAYER_DEPTHS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
-/// Layer 2 as the bounce reads a sender, in one texel: its unit view-space
-/// normal (facing the camera) and outgoing diffuse radiance (its albedo
-/// times the point lights' and the unoccluded environment's irradiance over
-/// π), as six halves: x = (n.x, n.y), y = (n.z, L.r), z = (L.g, L.b)
-/// (WGSL `pack2x16float`, the first in the low bits), w unused.
-pub const SENDER2_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
+/// Layer 2 as the bounce reads a sender, in one texel: x its unit
+/// view-space normal (facing the camera) as common.wgsl `normal_code`, yzw
+/// its outgoing diffuse radiance (its albedo times the point lights' and
+/// the unoccluded environment's irradiance over π).
+pub const SENDER2_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 /// Linear HDR copy of the displayed view, for EXR output.
 pub const HDR_OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 

@@ -85,20 +85,6 @@ pub fn float_texture(binding: u32) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
-/// An unsigned-integer texture read with `textureLoad`.
-pub fn uint_texture(binding: u32) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE | wgpu::ShaderStages::FRAGMENT,
-        ty: wgpu::BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Uint,
-            view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled: false,
-        },
-        count: None,
-    }
-}
-
 /// A bind group whose entries are texture views in binding order.
 pub fn texture_bind_group(
     device: &wgpu::Device,
@@ -353,8 +339,15 @@ mod tests {
     #[test]
     fn every_pass_shader_validates() {
         use wgpu::naga;
-        let passes: [(&str, &[&str]); 8] = [
+        let passes: [(&str, &[&str]); 9] = [
             ("geometry", &[include_str!("gbuffer/gbuffer.wgsl")]),
+            (
+                "layers",
+                &[
+                    include_str!("gbuffer/gbuffer.wgsl"),
+                    include_str!("layers/layers.wgsl"),
+                ],
+            ),
             ("lighting", &[include_str!("lighting/lighting.wgsl")]),
             (
                 "ssdo direct",

@@ -14,7 +14,7 @@
 // The layers (layers/): layer-1, back-face and layer-2 depth values in
 // rgb, layer 2's normal and radiance packed (targets.rs SENDER2_FORMAT).
 @group(1) @binding(10) var layer_depths_tex: texture_2d<f32>;
-@group(1) @binding(11) var sender2_tex: texture_2d<u32>;
+@group(1) @binding(11) var sender2_tex: texture_2d<f32>;
 
 // VIEW_* (the view indices) are generated from View::ALL (util.rs).
 
@@ -63,9 +63,9 @@ fn view_value(p: vec2<i32>) -> vec3<f32> {
         case VIEW_DEPTH2: { return vec3<f32>(layer_distance(sc, textureLoad(layer_depths_tex, p, 0).b)); }
         case VIEW_DEPTH_BACK: { return vec3<f32>(layer_distance(sc, textureLoad(layer_depths_tex, p, 0).g)); }
         case VIEW_NORMAL2: {
-            // targets.rs SENDER2_FORMAT: the normal in the first three halves
-            let packed = textureLoad(sender2_tex, p, 0);
-            return vec3<f32>(unpack2x16float(packed.x), unpack2x16float(packed.y).x);
+            // targets.rs SENDER2_FORMAT: the normal's code in x
+            let sender2 = textureLoad(sender2_tex, p, 0);
+            return select(decode_normal(sender2.x), vec3<f32>(0.0), sender2.x == 0.0 && all(sender2.yzw == vec3<f32>(0.0)));
         }
         default: { return light + direct + indirect; }
     }

@@ -19,8 +19,7 @@ impl CompositePass {
         display_format: wgpu::TextureFormat,
     ) -> Self {
         let mut entries = vec![util::depth_texture(0)];
-        entries.extend((1..11).map(util::float_texture));
-        entries.push(util::uint_texture(11));
+        entries.extend((1..12).map(util::float_texture));
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("composite"),
             entries: &entries,

@@ -79,7 +79,7 @@ struct Layer2Out {
     @location(0) depths: vec4<f32>,
     // normal and outgoing diffuse radiance as targets.rs SENDER2_FORMAT
     // packs them
-    @location(1) sender: vec4<u32>,
+    @location(1) sender: vec4<f32>,
 };
 
 @fragment
@@ -96,6 +96,6 @@ fn fs_layer2(in: Layer2VertexOut, @builtin(front_facing) front: bool) -> Layer2O
     out.depths = vec4<f32>(0.0, 0.0, frag.z, 0.0);
     let n = normalize(in.normal_view);
     let l = surface_albedo(in.uv) * in.irradiance;
-    out.sender = vec4<u32>(pack2x16float(n.xy), pack2x16float(vec2<f32>(n.z, l.r)), pack2x16float(l.gb), 0u);
+    out.sender = vec4<f32>(normal_code(n), l);
     return out;
 }

@@ -23,7 +23,7 @@
 // (layers/, targets.rs SENDER2_FORMAT).
 @group(1) @binding(3) var light_diffuse_tex: texture_2d<f32>;
 @group(1) @binding(4) var direct_tex: texture_2d<f32>;
-@group(1) @binding(5) var sender2_tex: texture_2d<u32>;
+@group(1) @binding(5) var sender2_tex: texture_2d<f32>;
 
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
@@ -45,11 +45,9 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         var n_s = textureLoad(normal_tex, qi, 0).xyz;
         var l_s = textureLoad(light_diffuse_tex, qi, 0).rgb + textureLoad(direct_tex, qi, 0).rgb;
         if LAYERS == 2u {
-            let packed = textureLoad(sender2_tex, qi, 0);
-            let n_xy = unpack2x16float(packed.x);
-            let nz_r = unpack2x16float(packed.y);
-            n_s = select(n_s, vec3<f32>(n_xy, nz_r.x), occluder.layer2);
-            l_s = select(l_s, vec3<f32>(nz_r.y, unpack2x16float(packed.z)), occluder.layer2);
+            let sender2 = textureLoad(sender2_tex, qi, 0);
+            n_s = select(n_s, decode_normal(sender2.x), occluder.layer2);
+            l_s = select(l_s, sender2.yzw, occluder.layer2);
         }
         let to_receiver = r.pos - occluder.point;
         let dist = length(to_receiver);

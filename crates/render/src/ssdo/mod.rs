@@ -72,7 +72,7 @@ impl SsdoPasses {
                 util::float_texture(2),
                 util::float_texture(3),
                 util::float_texture(4),
-                util::uint_texture(5),
+                util::float_texture(5),
             ],
         });
         let direct_module = util::shader_from(

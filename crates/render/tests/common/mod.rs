@@ -126,23 +126,21 @@ pub fn render(
         let l = &t.layers;
         // r layer 1 (the depth again), g the back face, b layer 2.
         let depths = readback::read_float_texture(gpu, &l.depths.texture);
-        // targets.rs SENDER2_FORMAT: six halves, the first in the low bits.
-        let halves: Vec<[f32; 6]> =
-            readback::read_texture_bytes(gpu, &l.sender2.texture, wgpu::TextureAspect::All)
-                .chunks_exact(16)
-                .map(|c| {
-                    std::array::from_fn(|k| {
-                        readback::f16_to_f32(u16::from_le_bytes([c[2 * k], c[2 * k + 1]]))
-                    })
-                })
-                .collect();
+        // targets.rs SENDER2_FORMAT: the normal's code, then the radiance.
+        let sender2 = readback::read_float_texture(gpu, &l.sender2.texture);
         LayerFrame {
             depth1: depths.iter().map(|p| p[0]).collect(),
             back_depth: depths.iter().map(|p| p[1]).collect(),
             depth2: depths.iter().map(|p| p[2]).collect(),
             normal_code: depths.iter().map(|p| p[3]).collect(),
-            normal2: halves.iter().map(|h| Vec3::new(h[0], h[1], h[2])).collect(),
-            radiance2: halves.iter().map(|h| Vec3::new(h[3], h[4], h[5])).collect(),
+            normal2: sender2
+                .iter()
+                .map(|s| ssdo_render::ssdo::cpu::decode_normal(s[0]))
+                .collect(),
+            radiance2: sender2
+                .iter()
+                .map(|s| Vec3::new(s[1], s[2], s[3]))
+                .collect(),
         }
     });
     let albedo: Vec<Vec4> =
