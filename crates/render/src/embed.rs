@@ -200,6 +200,34 @@ pub struct EffectInputs<'a> {
     /// in the renderer): what an occluder sends in the bounce besides its own
     /// `direct` light. `None`: no point lights (black).
     pub light_diffuse: Option<&'a wgpu::Texture>,
+    /// The layers behind this G-buffer that `layers = 2` reads
+    /// (docs/design.md section 9.2). `None`: the search reads one layer
+    /// whatever `layers` says.
+    pub layers: Option<LayerInputs<'a>>,
+}
+
+/// What lies behind the G-buffer at each pixel, for `layers = 2`: the same
+/// size and rules as [`EffectInputs`]. The renderer draws these with two
+/// more rasterisations of the scene (its layers.wgsl shows how).
+#[derive(Clone, Copy)]
+pub struct LayerInputs<'a> {
+    /// Depth-buffer values, through the same matrices and convention as
+    /// `depth`, in a float-sampled colour texture with at least rgb
+    /// (`Rgba32Float` in the renderer), so that the search reads the three
+    /// in one texel: r the G-buffer's own depth again; g the nearest back
+    /// face behind that surface that belongs to the same object, where the
+    /// surface faces the camera (the object's measured thickness); b layer
+    /// 2, the nearest camera-facing surface at least `layer_separation`
+    /// behind it; [`DepthConvention::clear_depth`] where there is none. a:
+    /// where g holds a back face, the G-buffer's normal at the pixel as the
+    /// integer u · 2048 + v of its octahedral coordinates (u, v) quantised
+    /// to 0..=2047 (the renderer's common.wgsl `normal_code`).
+    pub depths: &'a wgpu::Texture,
+    /// Layer 2 as a sender, `Rgba32Float`: x its unit view-space normal
+    /// facing the camera, coded as the a of `depths` is; yzw its outgoing
+    /// diffuse radiance, albedo included (what it sends in the bounce; the
+    /// renderer's: point lights and unoccluded environment light).
+    pub sender: &'a wgpu::Texture,
 }
 
 impl<'a> EffectInputs<'a> {
@@ -214,6 +242,7 @@ impl<'a> EffectInputs<'a> {
             normal,
             albedo,
             light_diffuse: None,
+            layers: None,
         }
     }
 }
@@ -300,6 +329,8 @@ struct EffectTargets {
     /// Black sender light for applications without point lights; made on
     /// first use.
     no_light: Option<Target>,
+    /// Stand-ins bound where no [`LayerInputs`] come (never read).
+    no_layers: Option<[Target; 2]>,
 }
 
 impl EffectTargets {
@@ -318,6 +349,7 @@ impl EffectTargets {
             blur_scratch: t("blur scratch"),
             indirect_half: crate::targets::half_target(device, "indirect half", width, height),
             no_light: None,
+            no_layers: None,
         }
     }
 }
@@ -330,6 +362,7 @@ struct BoundInputs {
     normal: wgpu::Texture,
     albedo: wgpu::Texture,
     light_diffuse: Option<wgpu::Texture>,
+    layers: Option<[wgpu::Texture; 2]>,
     binds: EstimatorBindings,
     /// The temporal pass's history over these inputs (reset with them).
     history: TemporalHistory,
@@ -341,6 +374,11 @@ impl BoundInputs {
             && self.normal == *i.normal
             && self.albedo == *i.albedo
             && self.light_diffuse.as_ref() == i.light_diffuse
+            && match (&self.layers, &i.layers) {
+                (None, None) => true,
+                (Some([d, s]), Some(l)) => d == l.depths && s == l.sender,
+                _ => false,
+            }
     }
 }
 
@@ -591,6 +629,10 @@ impl SsdoEffect {
         if let Some(light) = inputs.light_diffuse {
             check_input("light_diffuse", light, size, false)?;
         }
+        if let Some(l) = &inputs.layers {
+            check_texture("layers.depths", l.depths, size, 3)?;
+            check_sender("layers.sender", l.sender, size)?;
+        }
 
         let view = |t: &wgpu::Texture, aspect| {
             t.create_view(&wgpu::TextureViewDescriptor {
@@ -625,6 +667,28 @@ impl SsdoEffect {
                 black.view.clone()
             }
         };
+        let [layer_depths, sender2] = match &inputs.layers {
+            Some(l) => [l.depths, l.sender].map(|t| view(t, colour)),
+            None => {
+                let stand_in = |label, format| {
+                    Target::new(
+                        device,
+                        label,
+                        1,
+                        1,
+                        format,
+                        wgpu::TextureUsages::TEXTURE_BINDING,
+                    )
+                };
+                let none = self.targets.no_layers.get_or_insert_with(|| {
+                    [
+                        stand_in("no layer depths", crate::targets::LAYER_DEPTHS_FORMAT),
+                        stand_in("no layer 2 sender", crate::targets::SENDER2_FORMAT),
+                    ]
+                });
+                [0, 1].map(|i| none[i].view.clone())
+            }
+        };
         let t = &self.targets;
         let binds = frame::bind_estimators(
             device,
@@ -642,6 +706,8 @@ impl SsdoEffect {
                 indirect: &t.indirect.view,
                 blur_scratch: &t.blur_scratch.view,
                 indirect_half: &t.indirect_half.view,
+                layer_depths: &layer_depths,
+                sender2: &sender2,
             },
         );
         let history = self.temporal.bind(
@@ -663,6 +729,7 @@ impl SsdoEffect {
             normal: inputs.normal.clone(),
             albedo: inputs.albedo.clone(),
             light_diffuse: inputs.light_diffuse.cloned(),
+            layers: inputs.layers.map(|l| [l.depths.clone(), l.sender.clone()]),
             binds,
             history,
         });
@@ -716,6 +783,12 @@ impl SsdoEffect {
     fn record_rows(&self, rec: &mut Recorder) {
         let bound = self.bound.as_ref().expect("inputs bound");
         let b = &bound.binds;
+        // Without layer inputs the search has one layer to read.
+        let layers = if bound.layers.is_some() {
+            self.settings.layers
+        } else {
+            1
+        };
         let (f, s, t) = (&self.frame.bind_group, &self.settings, &self.targets);
         let rows = frame::EstimatorRows {
             sample_map: &self.sample_map,
@@ -728,7 +801,7 @@ impl SsdoEffect {
             indirect_raw: &t.indirect_raw.view,
             size: (t.width, t.height),
         };
-        let bounced = rows.record(rec, f, b, s, self.lookup(), &out);
+        let bounced = rows.record(rec, f, b, s, self.lookup(), layers, &out);
         // The temporal pass after rows 4 and 6, as in the renderer.
         if s.temporal {
             self.temporal.record(rec, f, &bound.history, bounced);
@@ -754,11 +827,66 @@ fn check_settings(s: &Settings) -> Result<(), EffectError> {
 fn check_input(
     input: &'static str,
     t: &wgpu::Texture,
-    (width, height): (u32, u32),
+    size: (u32, u32),
     depth: bool,
 ) -> Result<(), EffectError> {
-    let fail = |problem: String| Err(EffectError::Input { input, problem });
+    check_texture(input, t, size, if depth { 0 } else { 3 })
+}
+
+/// The packed layer-2 sender: [`crate::targets::SENDER2_FORMAT`] exactly.
+fn check_sender(
+    input: &'static str,
+    t: &wgpu::Texture,
+    size: (u32, u32),
+) -> Result<(), EffectError> {
+    let want = crate::targets::SENDER2_FORMAT;
+    if t.format() != want {
+        return Err(EffectError::Input {
+            input,
+            problem: format!("format {:?} is not {want:?}", t.format()),
+        });
+    }
+    check_texture_shape(input, t, size)
+}
+
+/// The checks of [`check_input`], for a float-sampled colour input with at
+/// least `components` channels; 0 asks for a depth format instead.
+fn check_texture(
+    input: &'static str,
+    t: &wgpu::Texture,
+    (width, height): (u32, u32),
+    components: u8,
+) -> Result<(), EffectError> {
+    check_texture_shape(input, t, (width, height))?;
+    let depth = components == 0;
     let format = t.format();
+    let fits = if depth {
+        format.sample_type(Some(wgpu::TextureAspect::DepthOnly), None)
+            == Some(wgpu::TextureSampleType::Depth)
+    } else {
+        matches!(
+            format.sample_type(None, None),
+            Some(wgpu::TextureSampleType::Float { .. })
+        ) && format.components() >= components
+    };
+    if !fits {
+        let fail = |problem: String| Err(EffectError::Input { input, problem });
+        let want = match components {
+            0 => "a depth format (Depth32Float)",
+            _ => "a float-sampled colour format with rgb (such as Rgba16Float)",
+        };
+        return fail(format!("format {format:?} is not {want}"));
+    }
+    Ok(())
+}
+
+/// The size, dimension, sample count and usage every input needs.
+fn check_texture_shape(
+    input: &'static str,
+    t: &wgpu::Texture,
+    (width, height): (u32, u32),
+) -> Result<(), EffectError> {
+    let fail = |problem: String| Err(EffectError::Input { input, problem });
     if (t.width(), t.height()) != (width, height) {
         return fail(format!(
             "size {}x{} differs from the effect's {width}x{height} (call resize)",
@@ -775,23 +903,6 @@ fn check_input(
     }
     if !t.usage().contains(wgpu::TextureUsages::TEXTURE_BINDING) {
         return fail("needs TextureUsages::TEXTURE_BINDING".into());
-    }
-    let fits = if depth {
-        format.sample_type(Some(wgpu::TextureAspect::DepthOnly), None)
-            == Some(wgpu::TextureSampleType::Depth)
-    } else {
-        matches!(
-            format.sample_type(None, None),
-            Some(wgpu::TextureSampleType::Float { .. })
-        ) && format.components() >= 3
-    };
-    if !fits {
-        let want = if depth {
-            "a depth format (Depth32Float)"
-        } else {
-            "a float-sampled colour format with rgb (such as Rgba16Float)"
-        };
-        return fail(format!("format {format:?} is not {want}"));
     }
     Ok(())
 }

@@ -10,6 +10,7 @@ use crate::device::Gpu;
 use crate::env::EnvironmentGpu;
 use crate::env::sample_map::SampleMap;
 use crate::gbuffer::GeometryPass;
+use crate::layers::LayerPasses;
 use crate::lighting::LightingPass;
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::scene_gpu::{self, SceneGpu};
@@ -18,7 +19,7 @@ use crate::shared::{self, FrameBindings};
 use crate::sky::SkyPass;
 use crate::ssao::SsaoPasses;
 use crate::ssdo::{SsdoBindings, SsdoInputs, SsdoPasses};
-use crate::targets::{FrameTargets, half_size};
+use crate::targets::{FrameTargets, LayerTargets, half_size};
 use crate::temporal::{FrameCamera, TemporalHistory, TemporalPass, TemporalViews};
 use crate::uniforms::{self, FrameInputs, FrameUniforms};
 
@@ -52,6 +53,8 @@ pub fn check_size(device: &wgpu::Device, width: u32, height: u32) -> Result<(), 
 
 /// Per-size bind groups of the passes.
 struct PassBindings {
+    /// Layer 1's depth and object ids, for the layer passes.
+    layer1: wgpu::BindGroup,
     lighting: wgpu::BindGroup,
     estimators: EstimatorBindings,
     sky: wgpu::BindGroup,
@@ -62,6 +65,7 @@ pub struct Renderer {
     frame_layout: wgpu::BindGroupLayout,
     material_layout: wgpu::BindGroupLayout,
     geometry: GeometryPass,
+    layers: LayerPasses,
     lighting: LightingPass,
     ssdo: SsdoPasses,
     ssao_passes: SsaoPasses,
@@ -107,7 +111,7 @@ impl Renderer {
             settings.samples,
             &scene.lights,
         );
-        let targets = FrameTargets::new(device, width, height);
+        let targets = FrameTargets::new(device, width, height, settings.layers >= 2);
         let lighting = LightingPass::new(device, &frame_layout);
         let ssdo = SsdoPasses::new(device, &frame_layout);
         let ssao_passes = SsaoPasses::new(device, &frame_layout);
@@ -116,9 +120,11 @@ impl Renderer {
         let composite = CompositePass::new(device, &frame_layout, display_format);
         let temporal = TemporalPass::new(device, &frame_layout);
         let history = bind_history(device, &targets, &temporal);
+        let layers = LayerPasses::new(device, &frame_layout, &material_layout);
         let binds = bind_passes(
             device,
             &targets,
+            &layers,
             &lighting,
             &ssdo,
             &ssao_passes,
@@ -128,6 +134,7 @@ impl Renderer {
         );
         Ok(Renderer {
             geometry: GeometryPass::new(device, &frame_layout, &material_layout),
+            layers,
             scene: SceneGpu::new(device, &gpu.queue, &material_layout, scene),
             lighting,
             ssdo,
@@ -163,15 +170,38 @@ impl Renderer {
         &self.env
     }
 
-    /// Changes parameters; the sample sets are rebuilt when N changes. The
-    /// temporal history resets when a setting other than `frame`,
-    /// `exposure` or `temporal_blend` changes.
+    /// Changes parameters; the sample sets are rebuilt when N changes, the
+    /// layer targets when `layers` turns them on or off. The temporal
+    /// history resets when a setting other than `frame`, `exposure` or
+    /// `temporal_blend` changes.
     pub fn set_settings(&mut self, gpu: &Gpu, settings: &Settings) {
         let rebuild = settings.samples != self.settings.samples;
+        let relayer = (settings.layers >= 2) != (self.settings.layers >= 2);
         self.settings = *settings;
         if rebuild {
             self.rebuild_frame_bindings(gpu);
         }
+        if relayer {
+            let device = &gpu.device;
+            let t = &mut self.targets;
+            t.layers = LayerTargets::new(device, t.width, t.height, settings.layers >= 2);
+            self.rebind(gpu);
+        }
+    }
+
+    /// Rebuilds the per-size bind groups for the current targets.
+    fn rebind(&mut self, gpu: &Gpu) {
+        self.binds = bind_passes(
+            &gpu.device,
+            &self.targets,
+            &self.layers,
+            &self.lighting,
+            &self.ssdo,
+            &self.ssao_passes,
+            &self.blur,
+            &self.sky,
+            &self.composite,
+        );
     }
 
     /// Replaces the environment (cube map, mips, sample map and SH).
@@ -226,18 +256,9 @@ impl Renderer {
         if (width, height) == (self.targets.width, self.targets.height) {
             return Ok(());
         }
-        self.targets = FrameTargets::new(&gpu.device, width, height);
+        self.targets = FrameTargets::new(&gpu.device, width, height, self.settings.layers >= 2);
         self.history = bind_history(&gpu.device, &self.targets, &self.temporal);
-        self.binds = bind_passes(
-            &gpu.device,
-            &self.targets,
-            &self.lighting,
-            &self.ssdo,
-            &self.ssao_passes,
-            &self.blur,
-            &self.sky,
-            &self.composite,
-        );
+        self.rebind(gpu);
         Ok(())
     }
 
@@ -335,8 +356,16 @@ impl Renderer {
             &self.targets,
         );
 
-        // 1 geometry: meshes → depth, normal, albedo
-        self.geometry.record(rec, f, &self.scene, &t.gbuffer);
+        // 1 geometry: meshes → depth, normal, albedo (and the object ids)
+        let two_layers = s.layers >= 2;
+        let layers = two_layers.then_some(&t.layers);
+        self.geometry
+            .record(rec, f, &self.scene, &t.gbuffer, layers);
+        // 1b with two layers: the back faces and layer 2 behind layer 1
+        if two_layers {
+            self.layers
+                .record(rec, f, &b.layer1, &self.scene, &t.layers);
+        }
         // 2 lighting: G-buffer, lights → light
         self.lighting.record(rec, f, &b.lighting, t);
         // 3-6 SSDO direct and indirect, each blurred (or their SSAO /
@@ -347,6 +376,7 @@ impl Renderer {
             &b.estimators,
             s,
             self.lookup(),
+            s.layers,
             &EstimatorOutputs {
                 direct_raw: &t.direct_raw.view,
                 indirect_raw: &t.indirect_raw.view,
@@ -397,6 +427,7 @@ fn bind_history(
 fn bind_passes(
     device: &wgpu::Device,
     t: &FrameTargets,
+    layers: &LayerPasses,
     lighting: &LightingPass,
     ssdo: &SsdoPasses,
     ssao: &SsaoPasses,
@@ -421,9 +452,12 @@ fn bind_passes(
             indirect: &t.indirect.view,
             blur_scratch: &t.blur_scratch.view,
             indirect_half: &t.indirect_half.view,
+            layer_depths: &t.layers.depths.view,
+            sender2: &t.layers.sender2.view,
         },
     );
     PassBindings {
+        layer1: layers.bind(device, g, &t.layers),
         lighting: lighting.bind(device, t),
         estimators,
         sky: sky.bind(device, &g.depth.view),
@@ -446,6 +480,10 @@ pub(crate) struct EstimatorViews<'a> {
     pub blur_scratch: &'a wgpu::TextureView,
     /// The blurred bounce at half resolution ([`crate::targets::half_size`]).
     pub indirect_half: &'a wgpu::TextureView,
+    /// What the `layers = 2` search and bounce read behind layer 1
+    /// ([`crate::ssdo::SsdoInputs`]).
+    pub layer_depths: &'a wgpu::TextureView,
+    pub sender2: &'a wgpu::TextureView,
 }
 
 /// The bind groups of passes 3 to 6: SSDO direct and indirect, their SSAO /
@@ -478,9 +516,11 @@ pub(crate) fn bind_estimators(
                 normal: v.normal,
                 light_diffuse: v.light_diffuse,
                 direct: v.direct,
+                layer_depths: v.layer_depths,
+                sender2: v.sender2,
             },
         ),
-        ssao: ssao.bind(device, v.depth, v.normal),
+        ssao: ssao.bind(device, v.depth, v.normal, v.layer_depths),
         blur_direct: blur.bind(device, &geometry, v.direct_raw, v.blur_scratch, v.direct),
         blur_indirect: blur.bind(
             device,
@@ -512,8 +552,10 @@ pub(crate) struct EstimatorOutputs<'a> {
 }
 
 impl EstimatorRows<'_> {
-    /// Rows 3 to 6 of the pass table for the method in `s`; returns whether
-    /// the bounce ran (otherwise `indirect` was not written).
+    /// Rows 3 to 6 of the pass table for the method in `s`, searching
+    /// `layers` depth layers (1 or 2); returns whether the bounce ran
+    /// (otherwise `indirect` was not written).
+    #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
         rec: &mut Recorder,
@@ -521,6 +563,7 @@ impl EstimatorRows<'_> {
         b: &EstimatorBindings,
         s: &Settings,
         lookup: Lookup,
+        layers: u32,
         out: &EstimatorOutputs,
     ) -> bool {
         match s.method {
@@ -530,7 +573,7 @@ impl EstimatorRows<'_> {
                     self.sample_map.record(rec, "ssdo-direct");
                 }
                 self.ssdo
-                    .record_direct(rec, f, &b.ssdo, lookup, out.direct_raw);
+                    .record_direct(rec, f, &b.ssdo, lookup, layers, out.direct_raw);
                 // 4 blur direct: direct-raw, G-buffer → direct
                 self.blur
                     .record(rec, "blur-direct", f, &b.blur_direct, s.blur);
@@ -542,7 +585,7 @@ impl EstimatorRows<'_> {
                 let half = s.indirect_resolution == Resolution::Half;
                 let area = half.then(|| half_size(out.size.0, out.size.1));
                 self.ssdo
-                    .record_indirect(rec, f, &b.ssdo, out.indirect_raw, area);
+                    .record_indirect(rec, f, &b.ssdo, layers, out.indirect_raw, area);
                 // 6 blur indirect: indirect-raw, G-buffer → indirect
                 match area {
                     Some(area) => self.blur.record_half(
@@ -562,7 +605,8 @@ impl EstimatorRows<'_> {
             }
             Method::Ssao => {
                 // 3-6 replaced: SSAO × irradiance → direct-raw, blurred → direct
-                self.ssao.record_ssao(rec, f, &b.ssao, out.direct_raw);
+                self.ssao
+                    .record_ssao(rec, f, &b.ssao, layers, out.direct_raw);
                 self.blur
                     .record(rec, "blur-ssao", f, &b.blur_direct, s.blur);
                 false

@@ -8,6 +8,17 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 pub const NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 /// Linear albedo (rgb) and specular strength (a).
 pub const ALBEDO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// The depth-buffer values of the layers at each pixel, so that the search
+/// reads all three in one texel: r layer 1 (a copy of `depth`), g the back
+/// face closing layer 1's object, b layer 2 (the clear depth where none);
+/// a layer 1's object (gbuffer.wgsl `object_code`, exact as a float; 0
+/// where no geometry is).
+pub const LAYER_DEPTHS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+/// Layer 2 as the bounce reads a sender, in one texel: x its unit
+/// view-space normal (facing the camera) as common.wgsl `normal_code`, yzw
+/// its outgoing diffuse radiance (its albedo times the point lights' and
+/// the unoccluded environment's irradiance over π).
+pub const SENDER2_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 /// Linear HDR copy of the displayed view, for EXR output.
 pub const HDR_OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
@@ -59,6 +70,46 @@ pub struct GBuffer {
     pub albedo: Target,
 }
 
+/// What `layers = 2` writes besides the G-buffer: the three layers' depths
+/// and layer 1's object ids (layer 1's from the geometry pass, the back
+/// face's and layer 2's from the layer passes), layer 2's normal and the
+/// radiance it sends, and the depth buffer each peel tests against.
+pub struct LayerTargets {
+    pub depths: Target,
+    /// `depths` as the geometry pass left it: what the layer passes read
+    /// while they write `depths`.
+    pub layer1: Target,
+    /// Layer 2 as a sender ([`SENDER2_FORMAT`]).
+    pub sender2: Target,
+    /// The depth test of the back-face and the layer-2 pass (not read).
+    pub peel_depth: Target,
+}
+
+impl LayerTargets {
+    /// The targets at the frame's size, or at 1 x 1 where `layers = 1`
+    /// never writes or reads them (they are bound all the same).
+    pub fn new(device: &wgpu::Device, width: u32, height: u32, in_use: bool) -> LayerTargets {
+        let (width, height) = if in_use { (width, height) } else { (1, 1) };
+        use wgpu::TextureUsages as U;
+        let attach = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
+        let t = |label, format, usage| Target::new(device, label, width, height, format, usage);
+        LayerTargets {
+            depths: t("layer depths", LAYER_DEPTHS_FORMAT, attach),
+            layer1: t(
+                "layer 1 depth and object",
+                LAYER_DEPTHS_FORMAT,
+                U::COPY_DST | U::TEXTURE_BINDING,
+            ),
+            sender2: t("sender2", SENDER2_FORMAT, attach),
+            peel_depth: t("peel depth", DEPTH_FORMAT, U::RENDER_ATTACHMENT),
+        }
+    }
+
+    fn all(&self) -> [&Target; 4] {
+        [&self.depths, &self.layer1, &self.sender2, &self.peel_depth]
+    }
+}
+
 /// Size of a half-resolution image: one texel per 2 x 2 block of pixels,
 /// partial blocks at the right and bottom included.
 pub fn half_size(width: u32, height: u32) -> (u32, u32) {
@@ -92,10 +143,13 @@ pub struct FrameTargets {
     pub indirect_half: Target,
     pub sky: Target,
     pub hdr: Target,
+    pub layers: LayerTargets,
 }
 
 impl FrameTargets {
-    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> FrameTargets {
+    /// All targets of a `width` x `height` frame, the layer targets at that
+    /// size only with `layers` (otherwise 1 x 1 stand-ins).
+    pub fn new(device: &wgpu::Device, width: u32, height: u32, layers: bool) -> FrameTargets {
         use wgpu::TextureUsages as U;
         let attach = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
         // COPY_DST: the temporal pass copies its result into `direct` and
@@ -124,6 +178,7 @@ impl FrameTargets {
                 HDR_OUTPUT_FORMAT,
                 U::RENDER_ATTACHMENT | U::COPY_SRC,
             ),
+            layers: LayerTargets::new(device, width, height, layers),
         }
     }
 
@@ -145,6 +200,7 @@ impl FrameTargets {
             &self.hdr,
         ]
         .iter()
+        .chain(self.layers.all().iter())
         .map(|t| t.bytes())
         .sum()
     }

@@ -339,8 +339,15 @@ mod tests {
     #[test]
     fn every_pass_shader_validates() {
         use wgpu::naga;
-        let passes: [(&str, &[&str]); 8] = [
+        let passes: [(&str, &[&str]); 9] = [
             ("geometry", &[include_str!("gbuffer/gbuffer.wgsl")]),
+            (
+                "layers",
+                &[
+                    include_str!("gbuffer/gbuffer.wgsl"),
+                    include_str!("layers/layers.wgsl"),
+                ],
+            ),
             ("lighting", &[include_str!("lighting/lighting.wgsl")]),
             (
                 "ssdo direct",

@@ -14,7 +14,7 @@ use glam::{Mat4, Vec3};
 use host::HostGBuffer;
 use ssdo_render::{
     CameraMatrices, DepthConvention, EffectError, EffectInputs, FrameTargets, Gpu, Headless,
-    Lookup, Method, Resolution, Settings, SsdoEffect, Timing, View, readback,
+    LayerInputs, Lookup, Method, Resolution, Settings, SsdoEffect, Timing, View, readback,
 };
 
 const W: u32 = 96;
@@ -33,6 +33,12 @@ fn inputs(t: &FrameTargets) -> EffectInputs<'_> {
         normal: &t.gbuffer.normal.texture,
         albedo: &t.gbuffer.albedo.texture,
         light_diffuse: Some(&t.light_diffuse.texture),
+        // The renderer sizes its layer targets to the frame only while
+        // `layers = 2` uses them.
+        layers: (t.layers.depths.texture.width() == t.width).then_some(LayerInputs {
+            depths: &t.layers.depths.texture,
+            sender: &t.layers.sender2.texture,
+        }),
     }
 }
 
@@ -135,6 +141,12 @@ fn effect_on_the_renderers_gbuffer_gives_the_renderers_direct_and_indirect() {
             method: Method::Ssao,
             ..base
         },
+        Settings { layers: 2, ..base },
+        Settings {
+            layers: 2,
+            method: Method::Ssao,
+            ..base
+        },
     ];
     for settings in variants {
         h.renderer.set_settings(&gpu, &settings);
@@ -160,9 +172,9 @@ fn effect_on_the_renderers_gbuffer_gives_the_renderers_direct_and_indirect() {
             assert!(e_indirect.iter().all(|c| *c == Vec3::ZERO));
         }
     }
-    // The same textures all along (the settings changed, not the inputs):
-    // bound once.
-    assert_eq!(effect.input_bindings_built(), 1);
+    // The same textures all along (the settings changed, not the inputs),
+    // but for the layer targets `layers = 2` brought: bound twice.
+    assert_eq!(effect.input_bindings_built(), 2);
 }
 
 #[test]
@@ -539,8 +551,8 @@ fn bad_sizes_inputs_and_matrices_are_one_line_errors() {
     one_line(effect.resize(d, 0, 0).unwrap_err(), "0x0");
     assert_eq!(effect.size(), (W, H));
 
-    let small = FrameTargets::new(d, 32, 32);
-    let right = FrameTargets::new(d, W, H);
+    let small = FrameTargets::new(d, 32, 32, true);
+    let right = FrameTargets::new(d, W, H, true);
     let cam = matrices(&ssdo_scene::Camera::default());
     let fails = |effect: &mut SsdoEffect, camera: &CameraMatrices, inputs: &EffectInputs| {
         run(&gpu, effect, camera, inputs).err().unwrap()
@@ -564,6 +576,17 @@ fn bad_sizes_inputs_and_matrices_are_one_line_errors() {
     one_line(
         fails(&mut effect, &cam, &not_bindable),
         "'albedo': needs TextureUsages::TEXTURE_BINDING",
+    );
+    let depth_as_layers = EffectInputs {
+        layers: Some(LayerInputs {
+            depths: &right.gbuffer.depth.texture,
+            ..inputs(&right).layers.unwrap()
+        }),
+        ..inputs(&right)
+    };
+    one_line(
+        fails(&mut effect, &cam, &depth_as_layers),
+        "'layers.depths': format Depth32Float",
     );
     let camera = ssdo_scene::Camera::default();
     let blind = ssdo_scene::Camera {

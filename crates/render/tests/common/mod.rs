@@ -4,7 +4,7 @@
 
 use glam::{Mat4, Vec3, Vec4};
 use ssdo_render::readback;
-use ssdo_render::ssdo::cpu::CpuGBuffer;
+use ssdo_render::ssdo::cpu::{CpuGBuffer, CpuLayers};
 use ssdo_render::uniforms::FrameUniforms;
 use ssdo_render::{Gpu, Headless, Settings, Timing, View};
 use ssdo_scene::mesh::{Material, Object};
@@ -86,6 +86,22 @@ pub struct Frame {
     pub camera: Camera,
     /// The environment's sample map (RGBA, row-major).
     pub sample_map: Vec<[f32; 4]>,
+    /// The layer targets, read back where `layers = 2`.
+    pub layers: Option<LayerFrame>,
+}
+
+/// The layer targets of a `layers = 2` frame, read back.
+pub struct LayerFrame {
+    /// Layer 1's depth-buffer values as the layer-depth target holds them.
+    pub depth1: Vec<f32>,
+    /// Depth-buffer values of the back face closing layer 1's object.
+    pub back_depth: Vec<f32>,
+    /// Depth-buffer values of layer 2.
+    pub depth2: Vec<f32>,
+    /// Layer 1's normal code where a back face was found.
+    pub normal_code: Vec<f32>,
+    pub normal2: Vec<Vec3>,
+    pub radiance2: Vec<Vec3>,
 }
 
 pub fn render(
@@ -106,6 +122,27 @@ pub fn render(
             .collect()
     };
     let normal_rgba = readback::read_float_texture(gpu, &t.gbuffer.normal.texture);
+    let layers = (settings.layers == 2).then(|| {
+        let l = &t.layers;
+        // r layer 1 (the depth again), g the back face, b layer 2.
+        let depths = readback::read_float_texture(gpu, &l.depths.texture);
+        // targets.rs SENDER2_FORMAT: the normal's code, then the radiance.
+        let sender2 = readback::read_float_texture(gpu, &l.sender2.texture);
+        LayerFrame {
+            depth1: depths.iter().map(|p| p[0]).collect(),
+            back_depth: depths.iter().map(|p| p[1]).collect(),
+            depth2: depths.iter().map(|p| p[2]).collect(),
+            normal_code: depths.iter().map(|p| p[3]).collect(),
+            normal2: sender2
+                .iter()
+                .map(|s| ssdo_render::ssdo::cpu::decode_normal(s[0]))
+                .collect(),
+            radiance2: sender2
+                .iter()
+                .map(|s| Vec3::new(s[1], s[2], s[3]))
+                .collect(),
+        }
+    });
     let albedo: Vec<Vec4> =
         readback::read_texture_bytes(gpu, &t.gbuffer.albedo.texture, wgpu::TextureAspect::All)
             .chunks_exact(4)
@@ -136,6 +173,7 @@ pub fn render(
         display: h.read_display(gpu),
         camera: scene.camera,
         sample_map: readback::read_float_texture(gpu, &h.renderer.sample_map().texture),
+        layers,
     }
 }
 
@@ -173,6 +211,13 @@ impl Frame {
             normal: self.normal.clone(),
             light_diffuse: self.light_diffuse.clone(),
             direct: self.direct.clone(),
+            layers: self.layers.as_ref().map(|l| CpuLayers {
+                back_depth: l.back_depth.clone(),
+                depth2: l.depth2.clone(),
+                normal_code: l.normal_code.clone(),
+                normal2: l.normal2.clone(),
+                radiance2: l.radiance2.clone(),
+            }),
         }
     }
 
