@@ -476,6 +476,15 @@ pub fn reference_key(scene: &Scene, rs: &ssdo_reference::ReferenceSettings) -> u
             v.to_array().iter().for_each(|x| f(&mut h, *x));
         }
         f(&mut h, l.intensity);
+        f(&mut h, l.radius);
+    }
+    // The reference shadows every light whatever its `shadows` key says.
+    for l in &scene.directional_lights {
+        for v in [l.direction, l.color] {
+            v.to_array().iter().for_each(|x| f(&mut h, *x));
+        }
+        f(&mut h, l.intensity);
+        f(&mut h, l.angle_deg);
     }
     format!("{rs:?}").hash(&mut h);
     h.finish()

@@ -14,7 +14,7 @@ use save::{EnvChoice, SaveInput, SceneSource, relative_to, scene_toml};
 use ssdo_render::settings::PARAMS;
 use ssdo_render::settings::table::{Kind, Value};
 use ssdo_render::{Method, Settings};
-use ssdo_scene::{Camera, PointLight, Scene, SkyParams};
+use ssdo_scene::{Camera, DirectionalLight, PointLight, Scene, SkyParams};
 
 fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("ssdo-save-{name}-{}", std::process::id()));
@@ -112,10 +112,18 @@ fn a_saved_scene_file_loads_back_with_the_viewers_state_and_its_objects() {
         fov_y_deg: 50.0,
         near: 0.02,
     };
-    let lights = [PointLight {
-        position: Vec3::new(-1.0, 4.0, 0.5),
-        color: Vec3::new(1.0, 0.5, 0.25),
-        intensity: 7.0,
+    let lights = [
+        PointLight::new(Vec3::new(-1.0, 4.0, 0.5), Vec3::new(1.0, 0.5, 0.25), 7.0),
+        PointLight {
+            radius: 0.25,
+            shadows: false,
+            ..PointLight::new(Vec3::new(2.0, 1.0, 0.0), Vec3::ONE, 3.0)
+        },
+    ];
+    let suns = [DirectionalLight {
+        angle_deg: 2.5,
+        shadows: false,
+        ..DirectionalLight::new(Vec3::new(0.3, -1.0, 0.2), Vec3::new(1.0, 0.9, 0.8), 2.0)
     }];
     let sky = SkyParams {
         sun_elevation_deg: 12.5,
@@ -130,6 +138,7 @@ fn a_saved_scene_file_loads_back_with_the_viewers_state_and_its_objects() {
         camera,
         environment: &env,
         lights: &lights,
+        directional_lights: &suns,
         settings: &settings,
         source: &source,
     };
@@ -140,6 +149,7 @@ fn a_saved_scene_file_loads_back_with_the_viewers_state_and_its_objects() {
     let after = Scene::load(target.to_str().unwrap()).unwrap_or_else(|e| panic!("{e}\n{text}"));
     assert_eq!(after.camera, camera);
     assert_eq!(after.lights, lights);
+    assert_eq!(after.directional_lights, suns);
     assert_eq!(after.environment.sky, Some(sky));
     assert_eq!(after.environment.intensity, settings.environment_intensity);
     assert_eq!(Settings::for_scene(&after).unwrap(), settings, "{text}");
@@ -205,6 +215,7 @@ fn relative_object_paths_are_re_anchored_at_the_new_file() {
         camera: Camera::default(),
         environment: &env,
         lights: &[],
+        directional_lights: &[],
         settings: &settings,
         source: &source,
     };
@@ -239,6 +250,7 @@ fn built_in_scenes_are_saved_as_the_primitives_they_are_made_of() {
             camera: builtin.camera,
             environment: &env,
             lights: &builtin.lights,
+            directional_lights: &builtin.directional_lights,
             settings: &settings,
             source: &source,
         };
@@ -267,6 +279,7 @@ fn built_in_scenes_are_saved_as_the_primitives_they_are_made_of() {
         camera: Camera::default(),
         environment: &env,
         lights: &[],
+        directional_lights: &[],
         settings: &settings,
         source: &source,
     };
@@ -316,6 +329,7 @@ fn a_mesh_file_is_saved_framed_as_opening_it_frames_it() {
         camera: opened.camera,
         environment: &env,
         lights: &opened.lights,
+        directional_lights: &opened.directional_lights,
         settings: &settings,
         source: &source,
     };
@@ -370,6 +384,8 @@ fn every_setting_that_differs_from_its_default_is_saved_and_loads_back() {
             camera: Camera::default(),
             environment: &env,
             lights: &[],
+            directional_lights: &[],
+            directional_lights: &[],
             settings,
             source: &source,
         };

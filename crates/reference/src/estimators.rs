@@ -42,7 +42,10 @@
 //! Every sample draws the same count of uniform numbers whatever happens to
 //! it, so that renders differing only in visibility or radius use the same
 //! directions: 4 without a distribution (the cosine directions at P and Q)
-//! and 12 with one (then also 4 for each environment direction).
+//! and 12 with one (then also 4 for each environment direction), and in a
+//! scene with lights of some size 2 more per sample (the senders' light
+//! sample) and 2 per pixel (the shift of the `light` term's grid, see
+//! [`crate::lights`]).
 //!
 //! A direction below the geometric surface (a shading normal tilted away
 //! from the face) is blocked by the surface itself: both samples are 0. The
@@ -51,9 +54,10 @@
 use std::f32::consts::PI;
 
 use glam::Vec3;
-use ssdo_scene::{PointLight, Scene};
+use ssdo_scene::Scene;
 
 use crate::env_sampling::EnvironmentDistribution;
+use crate::lights::{self, LightSample};
 use crate::sampling::{Pcg32, cosine_direction};
 use crate::stats::Accumulator;
 use crate::tracer::{Surface, Tracer};
@@ -166,55 +170,96 @@ impl<'a> Shader<'a> {
         }
     }
 
-    /// Irradiance from one point light at a surface, with a shadow ray, and
-    /// the unit direction to the light; `None` when it casts no light there.
-    fn point_light(&mut self, s: &Surface, light: &PointLight) -> Option<(Vec3, Vec3)> {
-        let to_light = light.position - s.position;
-        let d2 = to_light.length_squared();
-        if d2.is_nan() || d2 <= 0.0 {
-            return None;
-        }
-        let l = to_light / d2.sqrt();
+    /// Irradiance from one light sample at a surface, with a shadow ray, and
+    /// the unit direction to the sample; `None` when it casts no light there.
+    fn lit_by(&mut self, s: &Surface, sample: Option<LightSample>) -> Option<(Vec3, Vec3)> {
+        let sample = sample?;
+        let l = sample.direction;
         let cos = s.shading_normal.dot(l);
         if cos <= 0.0 || s.geometric_normal.dot(l) <= 0.0 {
             return None;
         }
         let origin = self.tracer.offset_origin(s, l);
-        let to_light = light.position - origin;
-        let dist = to_light.length();
         self.rays += 1;
-        let t_max = dist - self.tracer.epsilon();
-        if t_max > 0.0 && self.tracer.any(origin, to_light / dist, t_max) {
+        let blocked = if sample.distance.is_finite() {
+            let to_light = s.position + l * sample.distance - origin;
+            let dist = to_light.length();
+            let t_max = dist - self.tracer.epsilon();
+            t_max > 0.0 && self.tracer.any(origin, to_light / dist, t_max)
+        } else {
+            self.tracer.any(origin, l, f32::INFINITY)
+        };
+        if blocked {
             return None;
         }
-        let intensity = light.radiant_intensity() * self.settings.light_intensity;
-        Some((intensity * (cos / d2), l))
+        Some((sample.irradiance * (cos * self.settings.light_intensity), l))
+    }
+
+    /// The sample of the scene's `k`-th light (point lights, then
+    /// directional ones) seen from `s`, from two uniform numbers.
+    fn light_sample(&self, s: &Surface, k: usize, u: [f32; 2]) -> Option<LightSample> {
+        let points = &self.scene.lights;
+        match points.get(k) {
+            Some(l) => lights::sample_point(l, s.position, u),
+            None => Some(lights::sample_directional(
+                &self.scene.directional_lights[k - points.len()],
+                u,
+            )),
+        }
+    }
+
+    /// Whether the scene's `k`-th light has a size (takes several samples).
+    fn has_size(&self, k: usize) -> bool {
+        let points = &self.scene.lights;
+        match points.get(k) {
+            Some(l) => l.radius > 0.0,
+            None => self.scene.directional_lights[k - points.len()].angle_deg > 0.0,
+        }
+    }
+
+    fn light_count(&self) -> usize {
+        self.scene.lights.len() + self.scene.directional_lights.len()
     }
 
     /// The `light` term at a surface seen along `view` (unit, towards the
-    /// eye): energy-normalised Blinn-Phong from every point light, shadowed.
-    pub fn light_term(&mut self, s: &Surface, view: Vec3) -> Vec3 {
+    /// eye): energy-normalised Blinn-Phong from every light, shadowed. A
+    /// light with a size is the mean of [`lights::AREA_SAMPLES_SIDE`]²
+    /// stratified samples shifted by `offset`; a point or a single
+    /// direction is one.
+    pub fn light_term(&mut self, s: &Surface, view: Vec3, offset: [f32; 2]) -> Vec3 {
         let albedo = s.albedo();
         let ks = s.material.specular;
         let shininess = s.material.shininess;
         let mut sum = Vec3::ZERO;
-        for light in &self.scene.lights {
-            let Some((e, l)) = self.point_light(s, light) else {
-                continue;
+        for k in 0..self.light_count() {
+            let n = if self.has_size(k) {
+                lights::AREA_SAMPLES_SIDE * lights::AREA_SAMPLES_SIDE
+            } else {
+                1
             };
-            let h = (l + view).normalize_or_zero();
-            let spec = ks * (shininess + 8.0) / (8.0 * PI)
-                * s.shading_normal.dot(h).max(0.0).powf(shininess);
-            sum += (albedo / PI + Vec3::splat(spec)) * e;
+            let mut light = Vec3::ZERO;
+            for j in 0..n {
+                let sample = self.light_sample(s, k, lights::stratified(j, offset));
+                let Some((e, l)) = self.lit_by(s, sample) else {
+                    continue;
+                };
+                let h = (l + view).normalize_or_zero();
+                let spec = ks * (shininess + 8.0) / (8.0 * PI)
+                    * s.shading_normal.dot(h).max(0.0).powf(shininess);
+                light += (albedo / PI + Vec3::splat(spec)) * e;
+            }
+            sum += light / n as f32;
         }
         sum
     }
 
-    /// Point-light irradiance at a surface, shadowed.
-    fn light_irradiance(&mut self, s: &Surface) -> Vec3 {
+    /// Irradiance from every light at a surface, shadowed: one sample of
+    /// each, drawn from `u`.
+    fn light_irradiance(&mut self, s: &Surface, u: [f32; 2]) -> Vec3 {
         let mut e = Vec3::ZERO;
-        for light in &self.scene.lights {
-            if let Some((irradiance, _)) = self.point_light(s, light) {
+        for k in 0..self.light_count() {
+            let sample = self.light_sample(s, k, u);
+            if let Some((irradiance, _)) = self.lit_by(s, sample) {
                 e += irradiance;
             }
         }
@@ -247,8 +292,14 @@ impl<'a> Shader<'a> {
     }
 
     /// Outgoing diffuse radiance of a sender: ρ_Q/π·(E_lights + E_env).
-    fn sender_radiance(&mut self, q: &Surface, u_cosine: [f32; 2], u_env: [f32; 4]) -> Vec3 {
-        let e = self.light_irradiance(q) + self.environment_irradiance(q, u_cosine, u_env);
+    fn sender_radiance(
+        &mut self,
+        q: &Surface,
+        u_cosine: [f32; 2],
+        u_env: [f32; 4],
+        u_light: [f32; 2],
+    ) -> Vec3 {
+        let e = self.light_irradiance(q, u_light) + self.environment_irradiance(q, u_cosine, u_env);
         q.albedo() / PI * e
     }
 
@@ -264,7 +315,15 @@ impl<'a> Shader<'a> {
         };
         let p = self.tracer.surface(&hit, dir);
         let albedo = p.albedo();
-        let light = self.light_term(&p, -dir);
+        // The shift of the area lights' sample grid: drawn only in scenes
+        // that have such lights, the same count for every pixel.
+        let area_lights = lights::has_area_lights(self.scene);
+        let offset = if area_lights {
+            [rng.next_f32(), rng.next_f32()]
+        } else {
+            [0.5; 2]
+        };
+        let light = self.light_term(&p, -dir, offset);
 
         let spp = self.settings.spp;
         let range = self.range();
@@ -283,6 +342,13 @@ impl<'a> Shader<'a> {
             for x in &mut u[..count] {
                 *x = rng.next_f32();
             }
+            // The senders' light sample, after the others so that scenes
+            // without area lights keep their sequences.
+            let u_light = if area_lights {
+                [rng.next_f32(), rng.next_f32()]
+            } else {
+                [0.5; 2]
+            };
             let [c0, c1, c2, c3, e @ ..] = u;
             let [p0, p1, p2, p3, q0, q1, q2, q3] = e;
             let w = cosine_direction(p.shading_normal, [c0, c1]);
@@ -298,7 +364,7 @@ impl<'a> Shader<'a> {
                     ),
                     Some(h) => {
                         let q = self.tracer.surface(&h, w);
-                        let l_o = self.sender_radiance(&q, [c2, c3], [q0, q1, q2, q3]);
+                        let l_o = self.sender_radiance(&q, [c2, c3], [q0, q1, q2, q3], u_light);
                         (Vec3::ZERO, albedo * l_o)
                     }
                 }

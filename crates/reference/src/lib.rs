@@ -53,6 +53,7 @@
 
 pub mod env_sampling;
 mod estimators;
+pub mod lights;
 pub mod sampling;
 mod stats;
 mod tracer;

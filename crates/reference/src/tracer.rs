@@ -356,6 +356,7 @@ mod tests {
             camera: Camera::default(),
             environment: Environment::uniform(Vec3::ONE),
             lights: vec![],
+            directional_lights: vec![],
             objects: meshes
                 .into_iter()
                 .enumerate()

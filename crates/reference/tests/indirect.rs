@@ -13,11 +13,7 @@ use ssdo_scene::{Environment, PointLight, primitives};
 const FLOOR: Vec3 = Vec3::new(0.8, 0.8, 0.8);
 
 fn lamp() -> PointLight {
-    PointLight {
-        position: Vec3::new(2.0, 3.0, 0.5),
-        color: Vec3::ONE,
-        intensity: 10.0,
-    }
+    PointLight::new(Vec3::new(2.0, 3.0, 0.5), Vec3::ONE, 10.0)
 }
 
 #[test]
@@ -94,11 +90,7 @@ fn light_bounced_off_a_ceiling() {
         Mat4::from_translation(Vec3::Y * height),
         ceiling_albedo,
     );
-    let light = PointLight {
-        position: Vec3::new(0.0, light_y, 0.0),
-        color: Vec3::ONE,
-        intensity,
-    };
+    let light = PointLight::new(Vec3::new(0.0, light_y, 0.0), Vec3::ONE, intensity);
     let s = scene(
         vec![floor(FLOOR), ceiling],
         Environment::uniform(Vec3::ZERO),

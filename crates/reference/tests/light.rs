@@ -35,11 +35,7 @@ fn segment_hits_box(a: Vec3, b: Vec3, min: Vec3, max: Vec3) -> bool {
 fn blinn_phong_on_a_plane_and_shadows_of_a_blocker() {
     let albedo = Vec3::new(0.6, 0.5, 0.4);
     let (ks, shininess) = (0.5, 20.0);
-    let light = PointLight {
-        position: Vec3::new(0.3, 2.0, 0.4),
-        color: Vec3::new(1.0, 0.8, 0.6),
-        intensity: 5.0,
-    };
+    let light = PointLight::new(Vec3::new(0.3, 2.0, 0.4), Vec3::new(1.0, 0.8, 0.6), 5.0);
     let light_scale = 1.5;
     let (box_centre, box_half) = (Vec3::new(0.9, 1.0, 0.6), Vec3::splat(0.15));
     let mut plane = object(primitives::plane(10.0, 10.0), Mat4::IDENTITY, albedo);
@@ -129,11 +125,7 @@ fn blinn_phong_on_a_plane_and_shadows_of_a_blocker() {
 #[test]
 fn light_below_the_surface_casts_nothing_and_scales_linearly() {
     let albedo = Vec3::splat(0.8);
-    let light = PointLight {
-        position: Vec3::new(0.0, -1.0, 0.0),
-        color: Vec3::ONE,
-        intensity: 10.0,
-    };
+    let light = PointLight::new(Vec3::new(0.0, -1.0, 0.0), Vec3::ONE, 10.0);
     // Seen from above, the light is behind the plane.
     let s = scene(
         vec![object(primitives::plane(4.0, 4.0), Mat4::IDENTITY, albedo)],

@@ -183,11 +183,7 @@ fn bounce_scene(wall_albedo: Vec3, camera_pos: Vec3) -> ssdo_scene::Scene {
         vec![floor(Vec3::splat(0.8)), wall],
         Environment::uniform(Vec3::splat(1.0)),
         camera(camera_pos, Vec3::new(0.0, 0.3, 0.0)),
-        vec![PointLight {
-            position: Vec3::new(0.0, 1.5, 2.0),
-            color: Vec3::ONE,
-            intensity: 4.0,
-        }],
+        vec![PointLight::new(Vec3::new(0.0, 1.5, 2.0), Vec3::ONE, 4.0)],
     )
 }
 

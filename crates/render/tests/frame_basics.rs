@@ -24,11 +24,11 @@ fn facing_wall_scene(distance: f32) -> ssdo_scene::Scene {
         vec![wall],
         Environment::uniform(Vec3::ONE),
         camera(Vec3::new(0.0, 0.0, distance), Vec3::ZERO),
-        vec![PointLight {
-            position: Vec3::new(1.0, 2.0, 1.5),
-            color: Vec3::new(1.0, 0.5, 0.25),
-            intensity: 4.0,
-        }],
+        vec![PointLight::new(
+            Vec3::new(1.0, 2.0, 1.5),
+            Vec3::new(1.0, 0.5, 0.25),
+            4.0,
+        )],
     )
 }
 

@@ -114,11 +114,12 @@ pub fn default_scene() -> Scene {
             near: 0.05,
         },
         environment,
-        lights: vec![PointLight {
-            position: Vec3::new(1.2, 2.8, 2.2),
-            color: Vec3::new(1.0, 0.95, 0.88),
-            intensity: 6.0,
-        }],
+        lights: vec![PointLight::new(
+            Vec3::new(1.2, 2.8, 2.2),
+            Vec3::new(1.0, 0.95, 0.88),
+            6.0,
+        )],
+        directional_lights: vec![],
         objects,
         // The sky is bright everywhere; a stop down keeps the creases and
         // the bleeding visible instead of tonemapped towards white.
@@ -198,11 +199,12 @@ pub fn cornell_box() -> Scene {
             near: 0.05,
         },
         environment: Environment::uniform(Vec3::splat(1.0)),
-        lights: vec![PointLight {
-            position: Vec3::new(0.0, 1.85, 0.0),
-            color: Vec3::new(1.0, 0.9, 0.75),
-            intensity: 2.0,
-        }],
+        lights: vec![PointLight::new(
+            Vec3::new(0.0, 1.85, 0.0),
+            Vec3::new(1.0, 0.9, 0.75),
+            2.0,
+        )],
+        directional_lights: vec![],
         objects,
         parameters: vec![],
     }
@@ -218,11 +220,8 @@ pub fn framed(name: String, objects: Vec<Object>) -> Scene {
         name,
         camera,
         environment: Environment::sky(SkyParams::default()),
-        lights: vec![PointLight {
-            position: Vec3::new(2.0, 3.5, 2.5),
-            color: Vec3::ONE,
-            intensity: 8.0,
-        }],
+        lights: vec![PointLight::new(Vec3::new(2.0, 3.5, 2.5), Vec3::ONE, 8.0)],
+        directional_lights: vec![],
         objects,
         parameters: vec![],
     }

@@ -69,12 +69,71 @@ pub struct PointLight {
     pub position: Vec3,
     pub color: Vec3,
     pub intensity: f32,
+    /// Radius of the emitting sphere, world units: 0 is a point (hard
+    /// shadows), larger gives a penumbra.
+    pub radius: f32,
+    /// Whether the renderer's shadow maps shadow it (the reference always
+    /// traces shadow rays: it is the truth).
+    pub shadows: bool,
 }
 
 impl PointLight {
+    /// A point of radius 0 that casts shadows.
+    pub fn new(position: Vec3, color: Vec3, intensity: f32) -> PointLight {
+        PointLight {
+            position,
+            color,
+            intensity,
+            radius: 0.0,
+            shadows: true,
+        }
+    }
+
     /// Radiant intensity per colour channel.
     pub fn radiant_intensity(&self) -> Vec3 {
         self.color * self.intensity
+    }
+}
+
+/// Default angular diameter of a directional light, degrees: the sun's.
+pub const DEFAULT_SUN_ANGLE_DEG: f32 = 0.53;
+
+/// A light at infinity, such as the sun: parallel light travelling along
+/// `direction` from a disc of angular diameter `angle_deg`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DirectionalLight {
+    /// The unit direction the light travels (from the light into the scene).
+    pub direction: Vec3,
+    pub color: Vec3,
+    /// Irradiance on a surface facing the light = `intensity * color`.
+    pub intensity: f32,
+    /// Angular diameter of the light's disc, degrees (the penumbra).
+    pub angle_deg: f32,
+    /// Whether the renderer's shadow maps shadow it.
+    pub shadows: bool,
+}
+
+impl DirectionalLight {
+    /// A light travelling along `direction` (normalised here; it must not
+    /// be zero) with the sun's angular size, casting shadows.
+    pub fn new(direction: Vec3, color: Vec3, intensity: f32) -> DirectionalLight {
+        DirectionalLight {
+            direction: direction.normalize(),
+            color,
+            intensity,
+            angle_deg: DEFAULT_SUN_ANGLE_DEG,
+            shadows: true,
+        }
+    }
+
+    /// Irradiance per colour channel on a surface facing the light.
+    pub fn irradiance(&self) -> Vec3 {
+        self.color * self.intensity
+    }
+
+    /// The unit direction towards the light.
+    pub fn to_light(&self) -> Vec3 {
+        -self.direction
     }
 }
 
@@ -85,7 +144,10 @@ pub struct Scene {
     pub name: String,
     pub camera: Camera,
     pub environment: Environment,
+    /// The point lights.
     pub lights: Vec<PointLight>,
+    /// The directional lights (`type = "directional"` in a scene file).
+    pub directional_lights: Vec<DirectionalLight>,
     pub objects: Vec<Object>,
     /// The `[ssdo]` table as `(key, value)` pairs, values in their TOML text form.
     /// The renderer interprets them; unknown keys are its error to report.

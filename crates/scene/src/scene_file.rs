@@ -8,7 +8,10 @@ use serde::Deserialize;
 
 use crate::environment::{Environment, SkyParams};
 use crate::mesh::{Material, Object};
-use crate::{Camera, PointLight, Scene, SceneError, limits, loaders, primitives};
+use crate::{
+    Camera, DEFAULT_SUN_ANGLE_DEG, DirectionalLight, PointLight, Scene, SceneError, limits,
+    loaders, primitives,
+};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -54,9 +57,13 @@ struct SkyDesc {
 struct LightDesc {
     #[serde(rename = "type")]
     kind: String,
-    position: [f32; 3],
+    position: Option<[f32; 3]>,
+    direction: Option<[f32; 3]>,
     color: Option<[f32; 3]>,
     intensity: Option<f32>,
+    radius: Option<f32>,
+    angle_deg: Option<f32>,
+    shadows: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -143,32 +150,12 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
     // (commands that measure geometry refuse it, see Scene::require_objects).
 
     let mut lights = Vec::new();
+    let mut directional_lights = Vec::new();
     for (i, l) in file.lights.iter().enumerate() {
-        if l.kind != "point" {
-            return Err(bad(format!(
-                "lights[{i}]: unknown type '{}' (known: point)",
-                l.kind
-            )));
+        match build_light(l).map_err(|m| bad(format!("lights[{i}] ({}): {m}", l.kind)))? {
+            Light::Point(p) => lights.push(p),
+            Light::Directional(d) => directional_lights.push(d),
         }
-        let light = PointLight {
-            position: Vec3::from(l.position),
-            color: Vec3::from(l.color.unwrap_or([1.0; 3])),
-            intensity: l.intensity.unwrap_or(10.0),
-        };
-        if !light.position.is_finite()
-            || !light.color.is_finite()
-            || light.color.min_element() < 0.0
-        {
-            return Err(bad(format!(
-                "lights[{i}]: position and color must be finite, color >= 0"
-            )));
-        }
-        if !(light.intensity.is_finite() && light.intensity >= 0.0) {
-            return Err(bad(format!(
-                "lights[{i}]: intensity must be a finite number >= 0"
-            )));
-        }
-        lights.push(light);
     }
 
     let environment = match &file.environment {
@@ -181,6 +168,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
         camera: Camera::default(),
         environment,
         lights,
+        directional_lights,
         objects,
         parameters: Vec::new(),
     };
@@ -215,6 +203,92 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
         }
     }
     Ok(scene)
+}
+
+enum Light {
+    Point(PointLight),
+    Directional(DirectionalLight),
+}
+
+/// One `[[lights]]` entry, checked: keys of the other type, values out of
+/// range and a zero direction are errors.
+fn build_light(l: &LightDesc) -> Result<Light, String> {
+    let not_for = |key: &str, present: bool| {
+        if present {
+            Err(format!("'{key}' does not apply to this type"))
+        } else {
+            Ok(())
+        }
+    };
+    let color = Vec3::from(l.color.unwrap_or([1.0; 3]));
+    if !color.is_finite() || color.min_element() < 0.0 {
+        return Err("color must be three finite numbers >= 0".into());
+    }
+    let intensity = l.intensity.unwrap_or(10.0);
+    if !(intensity.is_finite() && intensity >= 0.0) {
+        return Err("intensity must be a finite number >= 0".into());
+    }
+    let shadows = l.shadows.unwrap_or(true);
+    match l.kind.as_str() {
+        "point" => {
+            not_for("direction", l.direction.is_some())?;
+            not_for("angle_deg", l.angle_deg.is_some())?;
+            let Some(position) = l.position else {
+                return Err("a point light needs a 'position'".into());
+            };
+            let position = Vec3::from(position);
+            if !position.is_finite() {
+                return Err("position must be finite".into());
+            }
+            let radius = l.radius.unwrap_or(0.0);
+            if !(radius.is_finite() && radius >= 0.0) {
+                return Err("radius must be a finite number >= 0".into());
+            }
+            Ok(Light::Point(PointLight {
+                position,
+                color,
+                intensity,
+                radius,
+                shadows,
+            }))
+        }
+        "directional" => {
+            not_for("position", l.position.is_some())?;
+            not_for("radius", l.radius.is_some())?;
+            let Some(direction) = l.direction else {
+                return Err("a directional light needs a 'direction'".into());
+            };
+            let direction = Vec3::from(direction);
+            let length = direction.length();
+            if !(length.is_finite() && length > 0.0) || !direction.is_finite() {
+                return Err(
+                    "direction must be a finite, non-zero vector (the way the light travels)"
+                        .into(),
+                );
+            }
+            let angle_deg = l.angle_deg.unwrap_or(DEFAULT_SUN_ANGLE_DEG);
+            if !(0.0..=90.0).contains(&angle_deg) {
+                return Err("angle_deg must be in [0, 90]".into());
+            }
+            // A unit vector is kept as written, so that a saved scene
+            // loads back bit for bit.
+            let direction = if (length - 1.0).abs() < 1e-6 {
+                direction
+            } else {
+                direction / length
+            };
+            Ok(Light::Directional(DirectionalLight {
+                direction,
+                color,
+                intensity,
+                angle_deg,
+                shadows,
+            }))
+        }
+        other => Err(format!(
+            "unknown type '{other}' (known: point, directional)"
+        )),
+    }
 }
 
 /// Vertices and triangles of the objects so far, against the scene budgets.
@@ -627,6 +701,26 @@ radius = 0.5
         assert!(s.environment.sky.is_some(), "the default sky");
     }
 
+    #[test]
+    fn lights_of_both_types_load_with_their_defaults() {
+        let s = parse_str(
+            "[[lights]]\ntype = \"point\"\nposition = [0,2,0]\n\
+             [[lights]]\ntype = \"point\"\nposition = [1,2,0]\nradius = 0.25\nshadows = false\n\
+             [[lights]]\ntype = \"directional\"\ndirection = [0,-2,0]\nintensity = 3.0\n\
+             [[lights]]\ntype = \"directional\"\ndirection = [3,-4,0]\nangle_deg = 5.0\nshadows = false\n",
+        )
+        .unwrap();
+        assert_eq!(s.lights.len(), 2);
+        assert_eq!((s.lights[0].radius, s.lights[0].shadows), (0.0, true));
+        assert_eq!((s.lights[1].radius, s.lights[1].shadows), (0.25, false));
+        let [a, b] = [s.directional_lights[0], s.directional_lights[1]];
+        assert_eq!(a.direction, Vec3::new(0.0, -1.0, 0.0), "normalised");
+        assert_eq!((a.intensity, a.angle_deg, a.shadows), (3.0, 0.53, true));
+        assert!((b.direction - Vec3::new(0.6, -0.8, 0.0)).length() < 1e-6);
+        assert_eq!((b.angle_deg, b.shadows), (5.0, false));
+        assert_eq!(a.irradiance(), Vec3::splat(3.0));
+    }
+
     fn error_of(text: &str) -> String {
         match parse_str(text) {
             Ok(_) => panic!("accepted: {text}"),
@@ -660,6 +754,36 @@ radius = 0.5
             (
                 "[environment]\nuniform = [1,1,1]\nsky = {}\n[[objects]]\nshape = \"box\"\n",
                 "only one",
+            ),
+            (
+                "[[lights]]\ntype = \"directional\"\ndirection = [0,0,0]\n",
+                "non-zero",
+            ),
+            (
+                "[[lights]]\ntype = \"directional\"\ndirection = [0,-1,0]\nangle_deg = -1.0\n",
+                "angle_deg",
+            ),
+            (
+                "[[lights]]\ntype = \"directional\"\ndirection = [0,-1,0]\nintensity = -2.0\n",
+                "intensity",
+            ),
+            (
+                "[[lights]]\ntype = \"directional\"\nposition = [0,1,0]\ndirection = [0,-1,0]\n",
+                "position",
+            ),
+            ("[[lights]]\ntype = \"directional\"\n", "direction"),
+            (
+                "[[lights]]\ntype = \"point\"\nposition = [0,1,0]\nradius = -0.5\n",
+                "radius",
+            ),
+            (
+                "[[lights]]\ntype = \"point\"\nposition = [0,1,0]\nangle_deg = 1.0\n",
+                "angle_deg",
+            ),
+            ("[[lights]]\ntype = \"point\"\n", "position"),
+            (
+                "[[lights]]\ntype = \"point\"\nposition = [0,1,0]\nshadows = \"yes\"\n",
+                "line 4",
             ),
             (
                 "[camera]\nposition = [0,0,0]\nlook_at = [0,0,0]\n[[objects]]\nshape = \"box\"\n",

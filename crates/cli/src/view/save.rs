@@ -16,7 +16,7 @@ use glam::Vec3;
 use ssdo_render::Settings;
 use ssdo_render::settings::PARAMS;
 use ssdo_render::settings::table::Value as ParamValue;
-use ssdo_scene::{Camera, PointLight, SkyParams};
+use ssdo_scene::{Camera, DirectionalLight, PointLight, SkyParams};
 use toml::{Table, Value};
 
 /// Where the scene on screen came from.
@@ -73,6 +73,7 @@ pub struct SaveInput<'a> {
     pub camera: Camera,
     pub environment: &'a EnvChoice,
     pub lights: &'a [PointLight],
+    pub directional_lights: &'a [DirectionalLight],
     pub settings: &'a Settings,
     pub source: &'a SceneSource,
 }
@@ -128,8 +129,20 @@ pub fn scene_toml(input: &SaveInput<'_>, target: &Path) -> Result<String, String
             t.insert("position".into(), vec3(l.position));
             t.insert("color".into(), vec3(l.color));
             t.insert("intensity".into(), float(l.intensity));
+            t.insert("radius".into(), float(l.radius));
+            t.insert("shadows".into(), Value::Boolean(l.shadows));
             Value::Table(t)
         })
+        .chain(input.directional_lights.iter().map(|l| {
+            let mut t = Table::new();
+            t.insert("type".into(), Value::String("directional".into()));
+            t.insert("direction".into(), vec3(l.direction));
+            t.insert("color".into(), vec3(l.color));
+            t.insert("intensity".into(), float(l.intensity));
+            t.insert("angle_deg".into(), float(l.angle_deg));
+            t.insert("shadows".into(), Value::Boolean(l.shadows));
+            Value::Table(t)
+        }))
         .collect();
     if !lights.is_empty() {
         doc.insert("lights".into(), Value::Array(lights));

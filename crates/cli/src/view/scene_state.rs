@@ -150,6 +150,7 @@ impl SceneState {
             camera: self.camera.camera(),
             environment: &self.env,
             lights: &self.scene.lights,
+            directional_lights: &self.scene.directional_lights,
             settings,
             source: &self.source,
         };

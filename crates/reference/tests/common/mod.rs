@@ -27,6 +27,7 @@ pub fn scene(objects: Vec<Object>, environment: Environment, lights: Vec<PointLi
         camera: Camera::default(),
         environment,
         lights,
+        directional_lights: vec![],
         objects,
         parameters: vec![],
     }

@@ -128,6 +128,29 @@ impl View {
     }
 }
 
+named_enum! {
+    /// Which lights the shadow maps shadow.
+    pub enum Shadows ("shadows") {
+        /// Each light's own `shadows` key.
+        Scene = "scene",
+        /// Every light, whatever its key says.
+        On = "on",
+        /// No light.
+        Off = "off",
+    }
+}
+
+impl Shadows {
+    /// Whether a light whose own key says `light_shadows` is shadowed.
+    pub fn applies(self, light_shadows: bool) -> bool {
+        match self {
+            Shadows::Scene => light_shadows,
+            Shadows::On => true,
+            Shadows::Off => false,
+        }
+    }
+}
+
 /// Largest supported sample count.
 pub const MAX_SAMPLES: u32 = 256;
 
@@ -251,6 +274,30 @@ declare_settings! {
             unit: "stops (EV)",
             range: closed(-20.0, 20.0),
             slider: linear("exposure (EV)", -20.0, 20.0),
+        },
+        /// Which lights cast shadows: each light's own `shadows`, or all of
+        /// them, or none (docs/design.md section 9.1).
+        pub shadows: Shadows = Shadows::Scene => {
+            meaning: "which lights the shadow maps shadow: each light's own `shadows` key (`scene`), every light (`on`) or none (`off`)",
+            unit: "",
+        },
+        /// Texels along each side of a shadow map (each cube face of a
+        /// point light, the orthographic map of a directional light).
+        pub shadow_resolution: u32 = 1024 => {
+            meaning: "texels along each side of a shadow map (a point light's cube face, a directional light's map)",
+            unit: "texels",
+            range: closed(16.0, 4096.0),
+            slider: log("shadow map resolution", 16.0, 4096.0),
+        },
+        /// Shadow bias, in shadow-map texels at the receiver: the lookup
+        /// moves the receiver this many texels (times the filter's reach)
+        /// along its normal, scaled by the sine of the light's incidence
+        /// (slope-scaled), and half a texel towards the light.
+        pub shadow_bias: f32 = 1.5 => {
+            meaning: "shadow bias: the receiver moves this many shadow-map texels (times the filter's reach) along its normal, scaled by the sine of the light's incidence, and half of it towards the light",
+            unit: "texels",
+            range: closed(0.0, 50.0),
+            slider: linear("shadow bias (texels)", 0.0, 10.0),
         },
     }
 }

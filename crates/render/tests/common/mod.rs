@@ -50,6 +50,7 @@ pub fn scene(
         camera,
         environment,
         lights,
+        directional_lights: vec![],
         objects,
         parameters: vec![],
     }
