@@ -14,6 +14,7 @@ use crate::lighting::LightingPass;
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::scene_gpu::{self, SceneGpu};
 use crate::settings::{Lookup, Method, Resolution, Settings, View};
+use crate::shadows::{ShadowMaps, ShadowPass, ShadowScene};
 use crate::shared::{self, FrameBindings};
 use crate::sky::SkyPass;
 use crate::ssao::SsaoPasses;
@@ -67,6 +68,8 @@ pub struct Renderer {
     blur: BlurPass,
     sky: SkyPass,
     composite: CompositePass,
+    shadow_pass: ShadowPass,
+    shadow_maps: ShadowMaps,
     scene: SceneGpu,
     env: EnvironmentGpu,
     sample_map: SampleMap,
@@ -75,6 +78,7 @@ pub struct Renderer {
     binds: PassBindings,
     settings: Settings,
     lights: Vec<ssdo_scene::PointLight>,
+    directional_lights: Vec<ssdo_scene::DirectionalLight>,
     bounds: ssdo_scene::Aabb,
     /// The adapter is a CPU rasteriser (resolves `Lookup::Auto`).
     cpu_adapter: bool,
@@ -105,7 +109,9 @@ impl Renderer {
             &scene.lights,
         );
         let targets = FrameTargets::new(device, width, height);
-        let lighting = LightingPass::new(device, &frame_layout);
+        let shadow_pass = ShadowPass::new(device);
+        let shadow_maps = ShadowMaps::new(device, &shadow_pass, &ShadowScene::of(scene), settings);
+        let lighting = LightingPass::new(device, &frame_layout, &shadow_pass.lookup_layout);
         let ssdo = SsdoPasses::new(device, &frame_layout);
         let ssao_passes = SsaoPasses::new(device, &frame_layout);
         let blur = BlurPass::new(device, &frame_layout);
@@ -130,6 +136,8 @@ impl Renderer {
             blur,
             sky,
             composite,
+            shadow_pass,
+            shadow_maps,
             env,
             sample_map,
             frame,
@@ -137,6 +145,7 @@ impl Renderer {
             binds,
             settings: *settings,
             lights: scene.lights.clone(),
+            directional_lights: scene.directional_lights.clone(),
             bounds: scene.bounds(),
             cpu_adapter: gpu.is_cpu(),
             frame_layout,
@@ -156,9 +165,23 @@ impl Renderer {
         &self.env
     }
 
-    /// Changes parameters; the sample sets are rebuilt when N changes.
+    /// Changes parameters; the sample sets are rebuilt when N changes, the
+    /// shadow maps when a shadow setting does.
     pub fn set_settings(&mut self, gpu: &Gpu, settings: &Settings) {
         let rebuild = settings.samples != self.settings.samples;
+        let shadows = |s: &Settings| (s.shadows, s.shadow_resolution, s.shadow_bias);
+        if shadows(settings) != shadows(&self.settings) {
+            self.shadow_maps = ShadowMaps::new(
+                &gpu.device,
+                &self.shadow_pass,
+                &ShadowScene {
+                    points: &self.lights,
+                    suns: &self.directional_lights,
+                    bounds: self.bounds,
+                },
+                settings,
+            );
+        }
         self.settings = *settings;
         if rebuild {
             self.rebuild_frame_bindings(gpu);
@@ -180,7 +203,14 @@ impl Renderer {
     pub fn set_scene(&mut self, gpu: &Gpu, scene: &Scene) {
         self.scene = SceneGpu::new(&gpu.device, &gpu.queue, &self.material_layout, scene);
         self.lights = scene.lights.clone();
+        self.directional_lights = scene.directional_lights.clone();
         self.bounds = scene.bounds();
+        self.shadow_maps = ShadowMaps::new(
+            &gpu.device,
+            &self.shadow_pass,
+            &ShadowScene::of(scene),
+            &self.settings,
+        );
         self.set_environment(gpu, &scene.environment);
     }
 
@@ -304,8 +334,12 @@ impl Renderer {
 
         // 1 geometry: meshes → depth, normal, albedo
         self.geometry.record(rec, f, &self.scene, &t.gbuffer);
-        // 2 lighting: G-buffer, lights → light
-        self.lighting.record(rec, f, &b.lighting, t);
+        // 2 lighting: G-buffer, lights, shadow maps (drawn first when the
+        // lights or the geometry changed) → light
+        self.shadow_maps
+            .record_if_stale(rec, &self.shadow_pass, &self.scene);
+        let shadow_lookups = &self.shadow_maps.lookup_group;
+        self.lighting.record(rec, f, &b.lighting, shadow_lookups, t);
         // 3-6 SSDO direct and indirect, each blurred (or their SSAO /
         // unoccluded replacement) → direct, indirect
         self.estimator_rows().record(
@@ -324,6 +358,12 @@ impl Renderer {
         self.sky.record(rec, f, &b.sky, &t.sky.view);
         // 8 composite: everything → the chosen view, HDR and display
         self.composite.record(rec, f, &b.composite, display, hdr);
+    }
+
+    /// Has the shadow maps drawn again before the next frame, as when the
+    /// lights or the geometry change (for timing a re-render).
+    pub fn invalidate_shadow_maps(&self) {
+        self.shadow_maps.invalidate();
     }
 
     /// GPU memory of the frame's render targets, bytes.

@@ -22,6 +22,7 @@ mod headless;
 mod lighting;
 mod recorder;
 mod scene_gpu;
+mod shadows;
 mod shared;
 mod sky;
 mod ssao;

@@ -1,6 +1,8 @@
-// Pass 2, lighting: Blinn-Phong from every point light, without shadows.
-// Diffuse and specular go to separate targets: the bounce pass needs the
-// diffuse part alone as its sender radiance.
+// Pass 2, lighting: Blinn-Phong from every point and directional light,
+// each times the fraction of it the shadow maps say the pixel sees
+// (shadows/lookup.wgsl, prepended). Diffuse and specular go to separate
+// targets: the bounce pass needs the diffuse part alone as its sender
+// radiance, so the senders' light is shadowed too.
 
 @group(1) @binding(0) var depth_tex: texture_depth_2d;
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
@@ -25,6 +27,9 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
         let shininess = ns.w;
         let albedo = textureLoad(albedo_tex, p, 0);
         let v = normalize(-pos);
+        // World space, for the shadow lookups.
+        let world_pos = (frame.world_from_view * vec4<f32>(pos, 1.0)).xyz;
+        let world_n = normalize((frame.world_from_view * vec4<f32>(n, 0.0)).xyz);
         // Energy-normalised Blinn-Phong lobe.
         let spec_norm = albedo.a * (shininess + 8.0) / (8.0 * PI);
         for (var i = 0u; i < frame.light_count; i++) {
@@ -35,7 +40,29 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
             if n_dot_l <= 0.0 {
                 continue;
             }
-            let irradiance = lights[i].intensity.rgb * frame.light_intensity * (n_dot_l / d2);
+            let sl = shadow_lights[i];
+            let world_l = normalize(sl.geometry.xyz - world_pos);
+            let seen = shadow_visibility(sl, world_pos, world_n, world_l);
+            if seen <= 0.0 {
+                continue;
+            }
+            let irradiance = lights[i].intensity.rgb * frame.light_intensity * (seen * n_dot_l / d2);
+            let h = normalize(l + v);
+            diffuse += albedo.rgb / PI * irradiance;
+            specular += spec_norm * pow(max(dot(n, h), 0.0), shininess) * irradiance;
+        }
+        for (var j = 0u; j < shadow_params.directional_count; j++) {
+            let sl = shadow_lights[shadow_params.point_count + j];
+            let l = normalize((frame.view_from_world * vec4<f32>(sl.geometry.xyz, 0.0)).xyz);
+            let n_dot_l = dot(n, l);
+            if n_dot_l <= 0.0 {
+                continue;
+            }
+            let seen = shadow_visibility(sl, world_pos, world_n, sl.geometry.xyz);
+            if seen <= 0.0 {
+                continue;
+            }
+            let irradiance = sl.color.rgb * frame.light_intensity * (seen * n_dot_l);
             let h = normalize(l + v);
             diffuse += albedo.rgb / PI * irradiance;
             specular += spec_norm * pow(max(dot(n, h), 0.0), shininess) * irradiance;

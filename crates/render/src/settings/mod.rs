@@ -289,12 +289,13 @@ declare_settings! {
             range: closed(16.0, 4096.0),
             slider: log("shadow map resolution", 16.0, 4096.0),
         },
-        /// Shadow bias, in shadow-map texels at the receiver: the lookup
-        /// moves the receiver this many texels (times the filter's reach)
-        /// along its normal, scaled by the sine of the light's incidence
-        /// (slope-scaled), and half a texel towards the light.
+        /// Shadow bias, in shadow-map texels at the receiver: a plane tilted
+        /// by θ from the light changes depth by (filter reach + 1) × texel ×
+        /// tan θ across the filter, and the lookup moves this many times
+        /// that, three quarters towards the light (slope-scaled depth bias)
+        /// and a quarter along the normal (normal offset).
         pub shadow_bias: f32 = 1.5 => {
-            meaning: "shadow bias: the receiver moves this many shadow-map texels (times the filter's reach) along its normal, scaled by the sine of the light's incidence, and half of it towards the light",
+            meaning: "shadow bias: the lookup moves this many times the depth a plane tilted by θ from the light spans across the filter ((reach + 1) texels × tan θ), ¾ towards the light (slope-scaled) and ¼ along the normal (normal offset)",
             unit: "texels",
             range: closed(0.0, 50.0),
             slider: linear("shadow bias (texels)", 0.0, 10.0),

@@ -1,0 +1,694 @@
+//! Shadow maps (docs/design.md section 9.1): the scene's depth seen from
+//! every shadowed light, in one depth atlas of square tiles: six per point
+//! light (a cube's faces, each a 90° perspective widened by a margin so that
+//! filter taps near a face's border stay on it) and one per directional
+//! light (an orthographic box fitted to the scene's bounds). All tiles are
+//! drawn in one pass, `shadow-maps`, and only when the lights, the geometry
+//! or the shadow settings change: a camera moving through a static scene
+//! pays for the lookups alone (`shadows/lookup.wgsl`, read by the lighting
+//! pass).
+
+use std::cell::Cell;
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Vec3};
+use ssdo_scene::{Aabb, DirectionalLight, PointLight};
+use wgpu::util::DeviceExt;
+
+use crate::recorder::Recorder;
+use crate::scene_gpu::{SceneGpu, Vertex};
+use crate::settings::Settings;
+
+/// shadows/lookup.wgsl: prepended to the lighting pass.
+pub const LOOKUP_WGSL: &str = include_str!("lookup.wgsl");
+
+/// The atlas's format: 32-bit float depth, compared in the lookups.
+pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// Texels at each border of a cube face beyond its 90° (see the module
+/// comment).
+const FACE_MARGIN: f32 = 8.0;
+
+/// "No tile": the light casts no shadow.
+const NO_TILE: u32 = u32::MAX;
+
+/// `ShadowLight` of lookup.wgsl, field for field.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, Debug, PartialEq)]
+pub struct ShadowLightGpu {
+    /// Point: world position, w its radius. Directional: unit world
+    /// direction towards the light, w tan(half its angular diameter).
+    pub geometry: [f32; 4],
+    /// Directional: irradiance times the cone's mean-cosine factor.
+    pub color: [f32; 4],
+    pub first_tile: u32,
+    /// 0 point, 1 directional.
+    pub kind: u32,
+    pub _pad: [u32; 2],
+}
+
+/// `ShadowTile` of lookup.wgsl and render.wgsl, field for field.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, Debug, PartialEq)]
+pub struct ShadowTileGpu {
+    pub clip_from_world: [[f32; 4]; 4],
+    /// Corner and size in atlas uv.
+    pub rect: [f32; 4],
+    /// near, far, 1 when orthographic, texel world size (orthographic) or
+    /// texel size per unit of depth (perspective).
+    pub depth: [f32; 4],
+}
+
+/// `ShadowParams` of lookup.wgsl, field for field.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, Debug, PartialEq)]
+pub struct ShadowParamsGpu {
+    pub point_count: u32,
+    pub directional_count: u32,
+    pub bias: f32,
+    pub _pad: f32,
+    pub atlas_size: [f32; 2],
+    pub inv_atlas_size: [f32; 2],
+}
+
+/// What the shadow maps are made from: a scene's lights and the bounds of
+/// its geometry.
+#[derive(Debug, Clone, Copy)]
+pub struct ShadowScene<'a> {
+    pub points: &'a [PointLight],
+    pub suns: &'a [DirectionalLight],
+    pub bounds: Aabb,
+}
+
+impl<'a> ShadowScene<'a> {
+    pub fn of(scene: &'a ssdo_scene::Scene) -> ShadowScene<'a> {
+        ShadowScene {
+            points: &scene.lights,
+            suns: &scene.directional_lights,
+            bounds: scene.bounds(),
+        }
+    }
+}
+
+/// The lights and tiles of a scene under some settings, before upload.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShadowLayout {
+    pub lights: Vec<ShadowLightGpu>,
+    pub tiles: Vec<ShadowTileGpu>,
+    /// Texels along a tile's side.
+    pub tile_size: u32,
+    /// Tiles per atlas row and rows.
+    pub columns: u32,
+    pub rows: u32,
+}
+
+impl ShadowLayout {
+    /// Lights (point lights first, then directional) and the tiles of the
+    /// shadowed ones, for an atlas no wider than `max_dimension`.
+    pub fn new(scene: &ShadowScene, settings: &Settings, max_dimension: u32) -> ShadowLayout {
+        let shadowed_points: Vec<bool> = scene
+            .points
+            .iter()
+            .map(|l| settings.shadows.applies(l.shadows))
+            .collect();
+        let shadowed_suns: Vec<bool> = scene
+            .suns
+            .iter()
+            .map(|l| settings.shadows.applies(l.shadows))
+            .collect();
+        let count = 6 * shadowed_points.iter().filter(|s| **s).count()
+            + shadowed_suns.iter().filter(|s| **s).count();
+        let columns = (count as f32).sqrt().ceil().max(1.0) as u32;
+        let rows = (count as u32).div_ceil(columns).max(1);
+        let tile_size = settings
+            .shadow_resolution
+            .min(max_dimension / columns.max(rows))
+            .max(1);
+        let (w, h) = ((columns * tile_size) as f32, (rows * tile_size) as f32);
+        let rect = |k: usize| {
+            let (c, r) = (k as u32 % columns, k as u32 / columns);
+            [
+                (c * tile_size) as f32 / w,
+                (r * tile_size) as f32 / h,
+                tile_size as f32 / w,
+                tile_size as f32 / h,
+            ]
+        };
+
+        let bounds = scene.bounds;
+        let mut lights = Vec::new();
+        let mut tiles = Vec::new();
+        for (l, shadowed) in scene.points.iter().zip(&shadowed_points) {
+            let first_tile = if *shadowed && !bounds.is_empty() {
+                let first = tiles.len() as u32;
+                for clip_from_world in cube_faces(l.position, &bounds, tile_size) {
+                    let (clip_from_world, depth) = clip_from_world;
+                    tiles.push(ShadowTileGpu {
+                        clip_from_world: clip_from_world.to_cols_array_2d(),
+                        rect: rect(tiles.len()),
+                        depth,
+                    });
+                }
+                first
+            } else {
+                NO_TILE
+            };
+            lights.push(ShadowLightGpu {
+                geometry: l.position.extend(l.radius).to_array(),
+                color: [0.0; 4],
+                first_tile,
+                kind: 0,
+                _pad: [0; 2],
+            });
+        }
+        for (l, shadowed) in scene.suns.iter().zip(&shadowed_suns) {
+            let half = (0.5 * l.angle_deg).to_radians();
+            let first_tile = if *shadowed && !bounds.is_empty() {
+                let (clip_from_world, depth) = fitted_box(l.direction, &bounds, tile_size);
+                tiles.push(ShadowTileGpu {
+                    clip_from_world: clip_from_world.to_cols_array_2d(),
+                    rect: rect(tiles.len()),
+                    depth,
+                });
+                tiles.len() as u32 - 1
+            } else {
+                NO_TILE
+            };
+            lights.push(ShadowLightGpu {
+                geometry: l.to_light().extend(half.tan()).to_array(),
+                // The mean of cos θ over a cone of half-angle β around a
+                // direction above the horizon: cos θ (1 + cos β)/2.
+                color: (l.irradiance() * (0.5 * (1.0 + half.cos())))
+                    .extend(0.0)
+                    .to_array(),
+                first_tile,
+                kind: 1,
+                _pad: [0; 2],
+            });
+        }
+        ShadowLayout {
+            lights,
+            tiles,
+            tile_size,
+            columns,
+            rows,
+        }
+    }
+
+    fn atlas_size(&self) -> (u32, u32) {
+        if self.tiles.is_empty() {
+            (1, 1)
+        } else {
+            (self.columns * self.tile_size, self.rows * self.tile_size)
+        }
+    }
+}
+
+/// The six faces of a point light's cube (+X, -X, +Y, -Y, +Z, -Z): each a
+/// perspective slightly wider than 90° reaching the farthest corner of
+/// `bounds`, with its depth facts for the lookup.
+fn cube_faces(position: Vec3, bounds: &Aabb, tile_size: u32) -> Vec<(Mat4, [f32; 4])> {
+    let far = corners(bounds)
+        .iter()
+        .map(|c| (*c - position).abs().max_element())
+        .fold(0.0f32, f32::max)
+        .max(1e-3)
+        * 1.01;
+    let near = (far * 1e-4).max(1e-4);
+    let size = tile_size as f32;
+    let tan_half = size / (size - 2.0 * FACE_MARGIN).max(1.0);
+    let fov = 2.0 * tan_half.atan();
+    let faces = [
+        (Vec3::X, Vec3::NEG_Y),
+        (Vec3::NEG_X, Vec3::NEG_Y),
+        (Vec3::Y, Vec3::Z),
+        (Vec3::NEG_Y, Vec3::NEG_Z),
+        (Vec3::Z, Vec3::NEG_Y),
+        (Vec3::NEG_Z, Vec3::NEG_Y),
+    ];
+    faces
+        .iter()
+        .map(|(dir, up)| {
+            let view = look_to(position, *dir, *up);
+            let proj = perspective(fov, 1.0, near, far);
+            (proj * view, [near, far, 0.0, 2.0 * tan_half / size])
+        })
+        .collect()
+}
+
+/// An orthographic box along `direction` (the way the light travels)
+/// holding all of `bounds`, with its depth facts for the lookup.
+fn fitted_box(direction: Vec3, bounds: &Aabb, tile_size: u32) -> (Mat4, [f32; 4]) {
+    let up = if direction.y.abs() > 0.99 {
+        Vec3::Z
+    } else {
+        Vec3::Y
+    };
+    let centre = 0.5 * (bounds.min + bounds.max);
+    let view = look_to(centre, direction, up);
+    let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
+    for c in corners(bounds) {
+        let v = view.transform_point3(c);
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    // A square tile: the larger side, and a little room at each end.
+    let half = 0.5 * (hi.x - lo.x).max(hi.y - lo.y).max(1e-4) * 1.01;
+    let (cx, cy) = (0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y));
+    let depth_room = 0.01 * (hi.z - lo.z).max(1e-3);
+    // View z is negative ahead: near and far are distances along -z.
+    let (near, far) = (-hi.z - depth_room, -lo.z + depth_room);
+    let proj = orthographic(cx - half, cx + half, cy - half, cy + half, near, far);
+    (proj * view, [near, far, 1.0, 2.0 * half / tile_size as f32])
+}
+
+/// World to a light's view: at `eye` looking along `dir`, -Z ahead.
+fn look_to(eye: Vec3, dir: Vec3, up: Vec3) -> Mat4 {
+    let f = dir.normalize();
+    let s = f.cross(up).normalize();
+    let u = s.cross(f);
+    Mat4::from_cols(
+        s.extend(0.0),
+        u.extend(0.0),
+        (-f).extend(0.0),
+        eye.extend(1.0),
+    )
+    .inverse()
+}
+
+/// A right-handed perspective of vertical field `fov` (radians) to wgpu's
+/// [0, 1] depth: `near` at 0, `far` at 1.
+fn perspective(fov: f32, aspect: f32, near: f32, far: f32) -> Mat4 {
+    let f = 1.0 / (0.5 * fov).tan();
+    let r = far / (near - far);
+    Mat4::from_cols(
+        glam::Vec4::new(f / aspect, 0.0, 0.0, 0.0),
+        glam::Vec4::new(0.0, f, 0.0, 0.0),
+        glam::Vec4::new(0.0, 0.0, r, -1.0),
+        glam::Vec4::new(0.0, 0.0, r * near, 0.0),
+    )
+}
+
+/// A right-handed orthographic box to wgpu's [0, 1] depth.
+fn orthographic(left: f32, right: f32, bottom: f32, top: f32, near: f32, far: f32) -> Mat4 {
+    let (w, h, d) = (right - left, top - bottom, near - far);
+    Mat4::from_cols(
+        glam::Vec4::new(2.0 / w, 0.0, 0.0, 0.0),
+        glam::Vec4::new(0.0, 2.0 / h, 0.0, 0.0),
+        glam::Vec4::new(0.0, 0.0, 1.0 / d, 0.0),
+        glam::Vec4::new(-(right + left) / w, -(top + bottom) / h, near / d, 1.0),
+    )
+}
+
+fn corners(b: &Aabb) -> [Vec3; 8] {
+    std::array::from_fn(|i| {
+        Vec3::new(
+            if i & 1 == 0 { b.min.x } else { b.max.x },
+            if i & 2 == 0 { b.min.y } else { b.max.y },
+            if i & 4 == 0 { b.min.z } else { b.max.z },
+        )
+    })
+}
+
+/// The pipeline that draws the atlas and the layouts of its bind groups.
+pub struct ShadowPass {
+    render_layout: wgpu::BindGroupLayout,
+    /// Group 2 of the lighting pass.
+    pub lookup_layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::RenderPipeline,
+    sampler: wgpu::Sampler,
+}
+
+fn storage_entry(
+    binding: u32,
+    stages: wgpu::ShaderStages,
+    size: usize,
+) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: stages,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only: true },
+            has_dynamic_offset: false,
+            min_binding_size: wgpu::BufferSize::new(size as u64),
+        },
+        count: None,
+    }
+}
+
+impl ShadowPass {
+    pub fn new(device: &wgpu::Device) -> ShadowPass {
+        let render_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadow tiles"),
+            entries: &[storage_entry(
+                0,
+                wgpu::ShaderStages::VERTEX,
+                std::mem::size_of::<ShadowTileGpu>(),
+            )],
+        });
+        let fragment = wgpu::ShaderStages::FRAGMENT;
+        let lookup_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadow lookups"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: fragment,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Depth,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: fragment,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+                    count: None,
+                },
+                storage_entry(2, fragment, std::mem::size_of::<ShadowLightGpu>()),
+                storage_entry(3, fragment, std::mem::size_of::<ShadowTileGpu>()),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 4,
+                    visibility: fragment,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: wgpu::BufferSize::new(
+                            std::mem::size_of::<ShadowParamsGpu>() as u64,
+                        ),
+                    },
+                    count: None,
+                },
+            ],
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("shadow maps"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("render.wgsl").into()),
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("shadow maps"),
+            bind_group_layouts: &[Some(&render_layout)],
+            ..Default::default()
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("shadow maps"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<Vertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x3],
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                // Both sides: planes and open meshes cast shadows too.
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: SHADOW_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                // The bias is the lookup's (world units, slope-scaled).
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: None,
+            multiview_mask: None,
+            cache: None,
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("shadow compare"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            // Lit where the receiver is no farther than the stored depth.
+            compare: Some(wgpu::CompareFunction::LessEqual),
+            ..Default::default()
+        });
+        ShadowPass {
+            render_layout,
+            lookup_layout,
+            pipeline,
+            sampler,
+        }
+    }
+}
+
+/// A scene's shadow atlas, its lookup bind group, and whether the atlas
+/// must be drawn again before the next frame reads it.
+pub struct ShadowMaps {
+    layout: ShadowLayout,
+    atlas_view: wgpu::TextureView,
+    render_group: wgpu::BindGroup,
+    pub lookup_group: wgpu::BindGroup,
+    stale: Cell<bool>,
+}
+
+impl ShadowMaps {
+    pub fn new(
+        device: &wgpu::Device,
+        pass: &ShadowPass,
+        scene: &ShadowScene,
+        settings: &Settings,
+    ) -> ShadowMaps {
+        let layout = ShadowLayout::new(scene, settings, device.limits().max_texture_dimension_2d);
+        let (w, h) = layout.atlas_size();
+        let atlas = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("shadow atlas"),
+            size: wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: SHADOW_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let atlas_view = atlas.create_view(&Default::default());
+        // Storage buffers cannot be empty: a placeholder element.
+        let lights = if layout.lights.is_empty() {
+            vec![ShadowLightGpu::zeroed()]
+        } else {
+            layout.lights.clone()
+        };
+        let tiles = if layout.tiles.is_empty() {
+            vec![ShadowTileGpu::zeroed()]
+        } else {
+            layout.tiles.clone()
+        };
+        let buffer = |label, contents: &[u8], usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            })
+        };
+        let light_buffer = buffer(
+            "shadow lights",
+            bytemuck::cast_slice(&lights),
+            wgpu::BufferUsages::STORAGE,
+        );
+        let tile_buffer = buffer(
+            "shadow tiles",
+            bytemuck::cast_slice(&tiles),
+            wgpu::BufferUsages::STORAGE,
+        );
+        let params = ShadowParamsGpu {
+            point_count: scene.points.len() as u32,
+            directional_count: scene.suns.len() as u32,
+            bias: settings.shadow_bias,
+            _pad: 0.0,
+            atlas_size: [w as f32, h as f32],
+            inv_atlas_size: [1.0 / w as f32, 1.0 / h as f32],
+        };
+        let params_buffer = buffer(
+            "shadow params",
+            bytemuck::bytes_of(&params),
+            wgpu::BufferUsages::UNIFORM,
+        );
+        let render_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadow tiles"),
+            layout: &pass.render_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: tile_buffer.as_entire_binding(),
+            }],
+        });
+        let lookup_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadow lookups"),
+            layout: &pass.lookup_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&atlas_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Sampler(&pass.sampler),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: light_buffer.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: tile_buffer.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: params_buffer.as_entire_binding(),
+                },
+            ],
+        });
+        ShadowMaps {
+            layout,
+            atlas_view,
+            render_group,
+            lookup_group,
+            // A fresh atlas holds nothing; one without tiles is never read
+            // but is cleared once so that it holds defined values.
+            stale: Cell::new(true),
+        }
+    }
+
+    /// Marks the atlas to be drawn again before the next frame (what the
+    /// renderer does when lights or geometry change; bench uses it to time
+    /// a re-render).
+    pub fn invalidate(&self) {
+        self.stale.set(true);
+    }
+
+    /// Draws every tile, `shadow-maps`, if the atlas is stale.
+    pub fn record_if_stale(&self, rec: &mut Recorder, pass: &ShadowPass, scene: &SceneGpu) {
+        if !self.stale.replace(false) {
+            return;
+        }
+        let tile_size = self.layout.tile_size as f32;
+        let columns = self.layout.columns;
+        rec.render(
+            "shadow-maps",
+            &[],
+            Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.atlas_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            |rp| {
+                if self.layout.tiles.is_empty() {
+                    return;
+                }
+                rp.set_pipeline(&pass.pipeline);
+                rp.set_bind_group(0, &self.render_group, &[]);
+                rp.set_vertex_buffer(0, scene.vertices.slice(..));
+                rp.set_index_buffer(scene.indices.slice(..), wgpu::IndexFormat::Uint32);
+                for k in 0..self.layout.tiles.len() as u32 {
+                    let (c, r) = (k % columns, k / columns);
+                    rp.set_viewport(
+                        c as f32 * tile_size,
+                        r as f32 * tile_size,
+                        tile_size,
+                        tile_size,
+                        0.0,
+                        1.0,
+                    );
+                    for o in &scene.objects {
+                        rp.draw_indexed(
+                            o.first_index..o.first_index + o.index_count,
+                            o.base_vertex,
+                            k..k + 1,
+                        );
+                    }
+                }
+            },
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::util::layout_test::{assert_same_layout, fields};
+    use ssdo_scene::{DirectionalLight, PointLight};
+
+    #[test]
+    fn the_gpu_structs_match_the_wgsl() {
+        let source = LOOKUP_WGSL;
+        let rust = fields!(ShadowLightGpu: geometry, color, first_tile, kind, _pad);
+        assert_same_layout(source, "ShadowLight", rust, size_of::<ShadowLightGpu>());
+        let rust = fields!(ShadowTileGpu: clip_from_world, rect, depth);
+        assert_same_layout(source, "ShadowTile", rust, size_of::<ShadowTileGpu>());
+        let rust = fields!(ShadowParamsGpu: point_count, directional_count, bias, _pad, atlas_size, inv_atlas_size);
+        assert_same_layout(source, "ShadowParams", rust, size_of::<ShadowParamsGpu>());
+    }
+
+    #[test]
+    fn tiles_hold_the_scene_and_only_shadowed_lights_get_them() {
+        let mut scene = ssdo_scene::builtin::by_name("default").unwrap();
+        scene.lights.push(PointLight {
+            shadows: false,
+            ..PointLight::new(Vec3::new(0.0, 5.0, 0.0), Vec3::ONE, 1.0)
+        });
+        scene.directional_lights = vec![DirectionalLight::new(
+            Vec3::new(0.3, -1.0, 0.2),
+            Vec3::ONE,
+            2.0,
+        )];
+        let settings = Settings::default();
+        let layout = ShadowLayout::new(&ShadowScene::of(&scene), &settings, 16384);
+        assert_eq!(layout.tiles.len(), 7);
+        assert_eq!(layout.lights[0].first_tile, 0);
+        assert_eq!(layout.lights[1].first_tile, NO_TILE);
+        assert_eq!(layout.lights[2].first_tile, 6);
+        // Every corner of the scene lands inside the sun's tile and its depth range.
+        let sun = &layout.tiles[6];
+        let m = Mat4::from_cols_array_2d(&sun.clip_from_world);
+        for c in corners(&scene.bounds()) {
+            let p = m.project_point3(c);
+            assert!(
+                p.x.abs() <= 1.0 && p.y.abs() <= 1.0 && (0.0..=1.0).contains(&p.z),
+                "{p}"
+            );
+        }
+        // The cube faces of the point light: each corner is inside one face.
+        let position = scene.lights[0].position;
+        for c in corners(&scene.bounds()) {
+            let inside = layout.tiles[..6].iter().any(|t| {
+                let p = Mat4::from_cols_array_2d(&t.clip_from_world).project_point3(c);
+                let ahead = (Mat4::from_cols_array_2d(&t.clip_from_world) * c.extend(1.0)).w > 0.0;
+                ahead && p.x.abs() <= 1.0 && p.y.abs() <= 1.0 && (0.0..=1.0).contains(&p.z)
+            });
+            assert!(inside, "{c} from {position}");
+        }
+        let off = Settings {
+            shadows: crate::settings::Shadows::Off,
+            ..settings
+        };
+        assert!(
+            ShadowLayout::new(&ShadowScene::of(&scene), &off, 16384)
+                .tiles
+                .is_empty()
+        );
+        let on = Settings {
+            shadows: crate::settings::Shadows::On,
+            ..settings
+        };
+        assert_eq!(
+            ShadowLayout::new(&ShadowScene::of(&scene), &on, 16384)
+                .tiles
+                .len(),
+            13
+        );
+    }
+}
