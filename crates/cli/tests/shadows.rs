@@ -355,3 +355,80 @@ fn shadowed_light_of_both_types_matches_the_reference() {
         assert!(rel_mae <= 0.05, "{name}: rel MAE {rel_mae}");
     }
 }
+
+#[test]
+fn contact_shadows_bring_a_thin_posts_shadow_back_to_its_foot() {
+    let gpu = Gpu::headless().expect("a GPU adapter (lavapipe: WGPU_BACKEND=vulkan)");
+    let (w, h) = (256, 256);
+    let half_width = 0.04;
+    let post = object(
+        primitives::cuboid(Vec3::new(2.0 * half_width, 1.0, 2.0 * half_width)),
+        Mat4::from_translation(Vec3::new(0.0, 0.5, 0.0)),
+        Vec3::splat(0.5),
+    );
+    let small_floor = object(
+        primitives::plane(4.0, 4.0),
+        Mat4::IDENTITY,
+        Vec3::splat(0.8),
+    );
+    // Seen from the front and above, so the march meets the post's side.
+    let camera = Camera {
+        position: Vec3::new(0.3, 2.0, 3.0),
+        look_at: Vec3::new(0.3, 0.0, 0.0),
+        up: Vec3::Y,
+        fov_y_deg: 40.0,
+        near: 0.05,
+    };
+    let mut s = scene(vec![small_floor, post], camera);
+    let theta = 60.0f32.to_radians();
+    s.directional_lights = vec![DirectionalLight::new(
+        Vec3::new(theta.sin(), -theta.cos(), 0.0),
+        Vec3::ONE,
+        2.0,
+    )];
+    let points = floor_points(&s, w, h);
+    // The floor pixels on the shadow's centre line, nearest the foot first.
+    // A pixel's width at the foot.
+    let foot = Vec3::new(half_width, 0.0, 0.0);
+    let pixel = (camera.position - foot).length() * 2.0 * 20.0f32.to_radians().tan() / h as f32;
+    let mut line: Vec<(f32, usize)> = points
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| {
+            p.filter(|p| p.z.abs() < pixel && p.x > half_width)
+                .map(|p| (p.x - half_width, i))
+        })
+        .collect();
+    line.sort_by(|a, b| a.0.total_cmp(&b.0));
+    assert!(
+        line[0].0 < pixel,
+        "the first floor pixel past the foot is {}",
+        line[0].0
+    );
+    assert!(2.0 * half_width / pixel >= 3.0, "the post spans 3 px");
+    let lit = 0.8 / PI * 2.0 * theta.cos();
+    // Where the shadow starts: the distance from the foot of the first
+    // centre-line pixel below half the lit value.
+    let start = |contact: bool| -> f32 {
+        let settings = Settings {
+            shadow_resolution: 256,
+            shadow_bias: 4.0,
+            contact_shadows: contact,
+            contact_length: 0.3,
+            ..Settings::default()
+        };
+        let light = raster_light(&gpu, &s, &settings, w, h);
+        line.iter()
+            .find(|(_, i)| light[*i].x < 0.5 * lit)
+            .map(|(d, _)| *d)
+            .unwrap_or(f32::INFINITY)
+    };
+    let (with, without) = (start(true), start(false));
+    eprintln!(
+        "shadow starts {:.2} px from the foot with contact shadows, {:.2} px without",
+        with / pixel,
+        without / pixel
+    );
+    assert!(with <= pixel, "with contact shadows: {} px", with / pixel);
+    assert!(without >= 3.0 * pixel, "without: {} px", without / pixel);
+}

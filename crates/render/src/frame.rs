@@ -169,7 +169,15 @@ impl Renderer {
     /// shadow maps when a shadow setting does.
     pub fn set_settings(&mut self, gpu: &Gpu, settings: &Settings) {
         let rebuild = settings.samples != self.settings.samples;
-        let shadows = |s: &Settings| (s.shadows, s.shadow_resolution, s.shadow_bias);
+        let shadows = |s: &Settings| {
+            (
+                s.shadows,
+                s.shadow_resolution,
+                s.shadow_bias,
+                s.contact_shadows,
+                s.contact_length * s.radius,
+            )
+        };
         if shadows(settings) != shadows(&self.settings) {
             self.shadow_maps = ShadowMaps::new(
                 &gpu.device,

@@ -1,6 +1,7 @@
 // Pass 2, lighting: Blinn-Phong from every point and directional light,
 // each times the fraction of it the shadow maps say the pixel sees
-// (shadows/lookup.wgsl, prepended). Diffuse and specular go to separate
+// (shadows/lookup.wgsl, prepended) and, for a shadowed light, the contact
+// shadow's march (shadows/contact.wgsl). Diffuse and specular go to separate
 // targets: the bounce pass needs the diffuse part alone as its sender
 // radiance, so the senders' light is shadowed too.
 
@@ -42,7 +43,10 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
             }
             let sl = shadow_lights[i];
             let world_l = normalize(sl.geometry.xyz - world_pos);
-            let seen = shadow_visibility(sl, world_pos, world_n, world_l);
+            var seen = shadow_visibility(sl, world_pos, world_n, world_l);
+            if seen > 0.0 && sl.first_tile != NO_TILE {
+                seen *= contact_visibility(sc, pos, n, l, sqrt(d2));
+            }
             if seen <= 0.0 {
                 continue;
             }
@@ -58,7 +62,10 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
             if n_dot_l <= 0.0 {
                 continue;
             }
-            let seen = shadow_visibility(sl, world_pos, world_n, sl.geometry.xyz);
+            var seen = shadow_visibility(sl, world_pos, world_n, sl.geometry.xyz);
+            if seen > 0.0 && sl.first_tile != NO_TILE {
+                seen *= contact_visibility(sc, pos, n, l, 1e30);
+            }
             if seen <= 0.0 {
                 continue;
             }

@@ -29,7 +29,11 @@ impl LightingPass {
         let module = util::shader_from(
             device,
             "lighting",
-            &[shadows::LOOKUP_WGSL, include_str!("lighting.wgsl")],
+            &[
+                shadows::LOOKUP_WGSL,
+                shadows::CONTACT_WGSL,
+                include_str!("lighting.wgsl"),
+            ],
         );
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("lighting"),

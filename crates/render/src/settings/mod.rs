@@ -300,6 +300,22 @@ declare_settings! {
             range: closed(0.0, 50.0),
             slider: linear("shadow bias (texels)", 0.0, 10.0),
         },
+        /// Contact shadows: for a pixel a shadowed light reaches, a march of
+        /// 8 steps in screen space towards the light over `contact_length`;
+        /// a step behind the visible surface (by less than the march)
+        /// shadows it. Restores the contact shadows of small objects that
+        /// the shadow maps' bias and resolution remove.
+        pub contact_shadows: bool = true => {
+            meaning: "contact shadows: a short screen-space march towards each shadowed light that restores the shadows the shadow maps' bias removes where small objects touch a surface",
+            unit: "",
+        },
+        /// Length of the contact shadows' march, × radius.
+        pub contact_length: f32 = 0.1 => {
+            meaning: "length of the contact shadows' march towards the light",
+            unit: "× r",
+            range: closed(0.0, 10.0),
+            slider: log("contact length (× r)", 0.001, 10.0),
+        },
     }
 }
 

@@ -32,7 +32,8 @@ struct ShadowParams {
     directional_count: u32,
     // shadow_bias, texels
     bias: f32,
-    _pad: f32,
+    // contact shadows' march length, world units (0: off)
+    contact_length: f32,
     // atlas size in texels, and its inverse
     atlas_size: vec2<f32>,
     inv_atlas_size: vec2<f32>,

@@ -22,6 +22,9 @@ use crate::settings::Settings;
 /// shadows/lookup.wgsl: prepended to the lighting pass.
 pub const LOOKUP_WGSL: &str = include_str!("lookup.wgsl");
 
+/// shadows/contact.wgsl: prepended to the lighting pass after the lookups.
+pub const CONTACT_WGSL: &str = include_str!("contact.wgsl");
+
 /// The atlas's format: 32-bit float depth, compared in the lookups.
 pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
@@ -66,7 +69,8 @@ pub struct ShadowParamsGpu {
     pub point_count: u32,
     pub directional_count: u32,
     pub bias: f32,
-    pub _pad: f32,
+    /// Contact shadows' march, world units; 0 turns them off.
+    pub contact_length: f32,
     pub atlas_size: [f32; 2],
     pub inv_atlas_size: [f32; 2],
 }
@@ -506,7 +510,11 @@ impl ShadowMaps {
             point_count: scene.points.len() as u32,
             directional_count: scene.suns.len() as u32,
             bias: settings.shadow_bias,
-            _pad: 0.0,
+            contact_length: if settings.contact_shadows {
+                settings.contact_length * settings.radius
+            } else {
+                0.0
+            },
             atlas_size: [w as f32, h as f32],
             inv_atlas_size: [1.0 / w as f32, 1.0 / h as f32],
         };
@@ -629,7 +637,7 @@ mod tests {
         assert_same_layout(source, "ShadowLight", rust, size_of::<ShadowLightGpu>());
         let rust = fields!(ShadowTileGpu: clip_from_world, rect, depth);
         assert_same_layout(source, "ShadowTile", rust, size_of::<ShadowTileGpu>());
-        let rust = fields!(ShadowParamsGpu: point_count, directional_count, bias, _pad, atlas_size, inv_atlas_size);
+        let rust = fields!(ShadowParamsGpu: point_count, directional_count, bias, contact_length, atlas_size, inv_atlas_size);
         assert_same_layout(source, "ShadowParams", rust, size_of::<ShadowParamsGpu>());
     }
 
