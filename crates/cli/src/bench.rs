@@ -39,6 +39,11 @@ pub struct BenchArgs {
     /// GPU has them), wall or timestamps.
     #[arg(long, default_value = "auto")]
     pub timing: String,
+    /// Draw the shadow maps again before every frame, as when the lights
+    /// or the geometry move (the pass `shadow-maps`); by default they are
+    /// drawn once and every frame reads them.
+    #[arg(long)]
+    pub redraw_shadow_maps: bool,
     /// Write the results as JSON.
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -164,10 +169,15 @@ pub fn run(a: BenchArgs) -> Result<()> {
     };
     let lookup = base.lookup.resolve(gpu.is_cpu());
     eprintln!(
-        "bench on {} ({timing_name}), scene '{}', lookup {lookup}, bounce at {} resolution",
+        "bench on {} ({timing_name}), scene '{}', lookup {lookup}, bounce at {} resolution, shadow maps {}",
         gpu.adapter_description(),
         scene.name,
-        base.indirect_resolution
+        base.indirect_resolution,
+        if a.redraw_shadow_maps {
+            "drawn every frame"
+        } else {
+            "cached"
+        }
     );
 
     let mut rows = Vec::new();
@@ -193,6 +203,9 @@ pub fn run(a: BenchArgs) -> Result<()> {
                 }
                 let mut per_pass: Vec<(String, Vec<f64>)> = Vec::new();
                 for _ in 0..a.frames {
+                    if a.redraw_shadow_maps {
+                        frame.renderer.invalidate_shadow_maps();
+                    }
                     for t in frame.render(&gpu, &scene.camera, View::Final, timing) {
                         match per_pass.iter_mut().find(|(name, _)| name == t.name) {
                             Some((_, v)) => v.push(t.ms),
@@ -202,6 +215,9 @@ pub fn run(a: BenchArgs) -> Result<()> {
                 }
                 let mut totals = Vec::with_capacity(a.frames);
                 for _ in 0..a.frames {
+                    if a.redraw_shadow_maps {
+                        frame.renderer.invalidate_shadow_maps();
+                    }
                     let start = Instant::now();
                     frame.render(&gpu, &scene.camera, View::Final, Timing::Off);
                     totals.push(start.elapsed().as_secs_f64() * 1e3);

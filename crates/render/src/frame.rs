@@ -111,7 +111,12 @@ impl Renderer {
         let targets = FrameTargets::new(device, width, height);
         let shadow_pass = ShadowPass::new(device);
         let shadow_maps = ShadowMaps::new(device, &shadow_pass, &ShadowScene::of(scene), settings);
-        let lighting = LightingPass::new(device, &frame_layout, &shadow_pass.lookup_layout);
+        let lighting = LightingPass::new(
+            device,
+            &frame_layout,
+            &shadow_pass.lookup_layout,
+            shadow_maps.variant(settings),
+        );
         let ssdo = SsdoPasses::new(device, &frame_layout);
         let ssao_passes = SsaoPasses::new(device, &frame_layout);
         let blur = BlurPass::new(device, &frame_layout);
@@ -190,6 +195,8 @@ impl Renderer {
                 settings,
             );
         }
+        self.lighting
+            .select(&gpu.device, self.shadow_maps.variant(settings));
         self.settings = *settings;
         if rebuild {
             self.rebuild_frame_bindings(gpu);
@@ -219,6 +226,8 @@ impl Renderer {
             &ShadowScene::of(scene),
             &self.settings,
         );
+        self.lighting
+            .select(&gpu.device, self.shadow_maps.variant(&self.settings));
         self.set_environment(gpu, &scene.environment);
     }
 

@@ -179,6 +179,18 @@ pub fn fullscreen_pipeline_with(
     create_fullscreen(device, label, module, &variant, layout, targets)
 }
 
+/// [`fullscreen_variant`] with any pipeline layout.
+pub fn fullscreen_variant_with(
+    device: &wgpu::Device,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    variant: &Variant,
+    layout: &wgpu::PipelineLayout,
+    targets: &[wgpu::TextureFormat],
+) -> wgpu::RenderPipeline {
+    create_fullscreen(device, label, module, variant, Some(layout), targets)
+}
+
 fn create_fullscreen(
     device: &wgpu::Device,
     label: &str,

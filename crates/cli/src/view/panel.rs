@@ -383,6 +383,13 @@ fn contents(ui: &mut Ui, p: &mut PanelState, info: &PanelInfo<'_>, requests: &mu
             )),
             None => ui.label("the scene has no point light"),
         };
+        for key in &tuning::SHOWN_APART[5..] {
+            let shown = ssdo_render::settings::param(key)
+                .and_then(|param| control(ui, &mut p.settings, param));
+            if let Err(e) = shown {
+                p.error = Some(e);
+            }
+        }
         slider(ui, &mut p.settings.exposure, "exposure");
     });
 

@@ -94,13 +94,18 @@ pub fn slider_for(key: &str) -> Option<SliderRange> {
 
 /// Settings the panel shows in sections of their own: method and samples
 /// under "Method and view" and "Quality", the intensities and exposure with
-/// the environment and the lights.
-pub const SHOWN_APART: [&str; 5] = [
+/// the environment and the lights, the shadow settings with the lights.
+pub const SHOWN_APART: [&str; 10] = [
     "method",
     "samples",
     "environment_intensity",
     "light_intensity",
     "exposure",
+    "shadows",
+    "shadow_resolution",
+    "shadow_bias",
+    "contact_shadows",
+    "contact_length",
 ];
 
 /// Every other setting, in table order: the "Occlusion and bounce" section,

@@ -9,6 +9,10 @@
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
 @group(1) @binding(2) var albedo_tex: texture_2d<f32>;
 
+// Pipeline constant (mod.rs LightingVariant): the scene has directional
+// lights.
+override DIRECTIONAL_LIGHTS: bool = true;
+
 struct LightOut {
     @location(0) diffuse: vec4<f32>,
     @location(1) specular: vec4<f32>,
@@ -43,9 +47,12 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
             }
             let sl = shadow_lights[i];
             let world_l = normalize(sl.geometry.xyz - world_pos);
-            var seen = shadow_visibility(sl, world_pos, world_n, world_l);
-            if seen > 0.0 && sl.first_tile != NO_TILE {
-                seen *= contact_visibility(sc, pos, n, l, sqrt(d2));
+            var seen = 1.0;
+            if SHADOW_MAPS {
+                seen = shadow_visibility(sl, world_pos, world_n, world_l);
+                if CONTACT_SHADOWS && seen > 0.0 && sl.first_tile != NO_TILE {
+                    seen *= contact_visibility(sc, pos, n, l, sqrt(d2));
+                }
             }
             if seen <= 0.0 {
                 continue;
@@ -55,16 +62,19 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
             diffuse += albedo.rgb / PI * irradiance;
             specular += spec_norm * pow(max(dot(n, h), 0.0), shininess) * irradiance;
         }
-        for (var j = 0u; j < shadow_params.directional_count; j++) {
+        for (var j = 0u; DIRECTIONAL_LIGHTS && j < shadow_params.directional_count; j++) {
             let sl = shadow_lights[shadow_params.point_count + j];
             let l = normalize((frame.view_from_world * vec4<f32>(sl.geometry.xyz, 0.0)).xyz);
             let n_dot_l = dot(n, l);
             if n_dot_l <= 0.0 {
                 continue;
             }
-            var seen = shadow_visibility(sl, world_pos, world_n, sl.geometry.xyz);
-            if seen > 0.0 && sl.first_tile != NO_TILE {
-                seen *= contact_visibility(sc, pos, n, l, 1e30);
+            var seen = 1.0;
+            if SHADOW_MAPS {
+                seen = shadow_visibility(sl, world_pos, world_n, sl.geometry.xyz);
+                if CONTACT_SHADOWS && seen > 0.0 && sl.first_tile != NO_TILE {
+                    seen *= contact_visibility(sc, pos, n, l, 1e30);
+                }
             }
             if seen <= 0.0 {
                 continue;

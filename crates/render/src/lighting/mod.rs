@@ -7,9 +7,40 @@ use crate::shadows;
 use crate::targets::FrameTargets;
 use crate::util::{self, HDR_FORMAT};
 
+/// What the lighting shader must do for a scene's lights and settings: each
+/// flag a pipeline constant of lighting.wgsl, so that a CPU rasteriser
+/// (which runs both sides of a branch) runs only the code in use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LightingVariant {
+    /// Some light has shadow-map tiles.
+    pub shadow_maps: bool,
+    /// Some shadowed light has a size: the blocker search and the filter.
+    pub soft_shadows: bool,
+    /// Contact shadows are on (and some light is shadowed).
+    pub contact_shadows: bool,
+    /// The scene has directional lights.
+    pub directional_lights: bool,
+}
+
+impl LightingVariant {
+    fn constants(self) -> [(&'static str, f64); 4] {
+        let flag = |on: bool| if on { 1.0 } else { 0.0 };
+        [
+            ("SHADOW_MAPS", flag(self.shadow_maps)),
+            ("SOFT_SHADOWS", flag(self.soft_shadows)),
+            ("CONTACT_SHADOWS", flag(self.contact_shadows)),
+            ("DIRECTIONAL_LIGHTS", flag(self.directional_lights)),
+        ]
+    }
+}
+
 pub struct LightingPass {
     layout: wgpu::BindGroupLayout,
-    pipeline: wgpu::RenderPipeline,
+    pipeline_layout: wgpu::PipelineLayout,
+    module: wgpu::ShaderModule,
+    /// The variants compiled so far; the last one selected is in use.
+    pipelines: Vec<(LightingVariant, wgpu::RenderPipeline)>,
+    current: usize,
 }
 
 impl LightingPass {
@@ -17,6 +48,7 @@ impl LightingPass {
         device: &wgpu::Device,
         frame_layout: &wgpu::BindGroupLayout,
         shadow_layout: &wgpu::BindGroupLayout,
+        variant: LightingVariant,
     ) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("lighting"),
@@ -40,15 +72,37 @@ impl LightingPass {
             bind_group_layouts: &[Some(frame_layout), Some(&layout), Some(shadow_layout)],
             ..Default::default()
         });
-        let pipeline = util::fullscreen_pipeline_with(
+        let mut pass = LightingPass {
+            layout,
+            pipeline_layout,
+            module,
+            pipelines: Vec::new(),
+            current: 0,
+        };
+        pass.select(device, variant);
+        pass
+    }
+
+    /// Uses `variant` from now on, compiling it the first time.
+    pub fn select(&mut self, device: &wgpu::Device, variant: LightingVariant) {
+        if let Some(i) = self.pipelines.iter().position(|(v, _)| *v == variant) {
+            self.current = i;
+            return;
+        }
+        let constants = variant.constants();
+        let pipeline = util::fullscreen_variant_with(
             device,
             "lighting",
-            &module,
-            "main",
-            Some(&pipeline_layout),
+            &self.module,
+            &util::Variant {
+                entry_point: "main",
+                constants: &constants,
+            },
+            &self.pipeline_layout,
             &[HDR_FORMAT, HDR_FORMAT],
         );
-        LightingPass { layout, pipeline }
+        self.pipelines.push((variant, pipeline));
+        self.current = self.pipelines.len() - 1;
     }
 
     pub fn bind(&self, device: &wgpu::Device, t: &FrameTargets) -> wgpu::BindGroup {
@@ -89,7 +143,7 @@ impl LightingPass {
             ],
             None,
             |pass| {
-                pass.set_pipeline(&self.pipeline);
+                pass.set_pipeline(&self.pipelines[self.current].1);
                 pass.set_bind_group(0, frame, &[]);
                 pass.set_bind_group(1, bind, &[]);
                 pass.set_bind_group(2, shadow_lookups, &[]);

@@ -40,6 +40,11 @@ struct ShadowParams {
 };
 
 const NO_TILE: u32 = 0xffffffffu;
+
+// Pipeline constants (lighting/mod.rs LightingVariant): some light has
+// tiles; some shadowed light has a size (the blocker search and filter).
+override SHADOW_MAPS: bool = true;
+override SOFT_SHADOWS: bool = true;
 // Taps of the blocker search and of the filter.
 const SEARCH_TAPS: u32 = 8u;
 const FILTER_TAPS: u32 = 16u;
@@ -120,7 +125,7 @@ fn biased(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, texel: f32, kernel: f32) -> 
 // Fraction of `light` that world point p (unit normal n, unit direction
 // to the light l) sees: 1 lit, 0 in full shadow.
 fn shadow_visibility(light: ShadowLight, p: vec3<f32>, n: vec3<f32>, l: vec3<f32>) -> f32 {
-    if light.first_tile == NO_TILE {
+    if !SHADOW_MAPS || light.first_tile == NO_TILE {
         return 1.0;
     }
     let t = light_tile(light, p);
@@ -134,7 +139,7 @@ fn shadow_visibility(light: ShadowLight, p: vec3<f32>, n: vec3<f32>, l: vec3<f32
     // a sphere light, where a blocker a third of the way from the receiver
     // would cast its penumbra; for a cone, all the way to the near plane.
     var search = 0.0;
-    if size > 0.0 {
+    if SOFT_SHADOWS && size > 0.0 {
         if orthographic {
             search = (d_receiver - t.depth.x) * size / texel;
         } else {
@@ -169,7 +174,7 @@ fn shadow_visibility(light: ShadowLight, p: vec3<f32>, n: vec3<f32>, l: vec3<f32
         kernel = min(penumbra / texel, MAX_KERNEL);
     }
     let q = tile_project(t, biased(p, n, l, texel, kernel));
-    if kernel < 0.5 {
+    if !SOFT_SHADOWS || kernel < 0.5 {
         return textureSampleCompareLevel(shadow_atlas, shadow_sampler, clamp_to_tile(t, q.xy), q.z);
     }
     var lit = 0.0;

@@ -15,6 +15,7 @@ use glam::{Mat4, Vec3};
 use ssdo_scene::{Aabb, DirectionalLight, PointLight};
 use wgpu::util::DeviceExt;
 
+use crate::lighting::LightingVariant;
 use crate::recorder::Recorder;
 use crate::scene_gpu::{SceneGpu, Vertex};
 use crate::settings::Settings;
@@ -565,6 +566,23 @@ impl ShadowMaps {
             // A fresh atlas holds nothing; one without tiles is never read
             // but is cleared once so that it holds defined values.
             stale: Cell::new(true),
+        }
+    }
+
+    /// The lighting shader's variant for these lights and `settings`.
+    pub fn variant(&self, settings: &Settings) -> LightingVariant {
+        let shadowed = |l: &&ShadowLightGpu| l.first_tile != NO_TILE;
+        let shadow_maps = self.layout.lights.iter().any(|l| shadowed(&l));
+        LightingVariant {
+            shadow_maps,
+            soft_shadows: self
+                .layout
+                .lights
+                .iter()
+                .filter(shadowed)
+                .any(|l| l.geometry[3] > 0.0),
+            contact_shadows: shadow_maps && settings.contact_shadows,
+            directional_lights: self.layout.lights.iter().any(|l| l.kind == 1),
         }
     }
 
