@@ -321,6 +321,28 @@ fn cases() -> Vec<Case> {
             &VALID_SCENE.as_bytes()[..VALID_SCENE.len() - 8],
         ),
         scene("random.toml", noise(4096, 1)),
+        // Lights that cannot be: no direction, a negative angle, radius or
+        // intensity, an unknown type.
+        scene(
+            "zero_direction.toml",
+            "[[lights]]\ntype = \"directional\"\ndirection = [0.0, 0.0, 0.0]\n",
+        ),
+        scene(
+            "negative_angle.toml",
+            "[[lights]]\ntype = \"directional\"\ndirection = [0.0, -1.0, 0.0]\nangle_deg = -0.5\n",
+        ),
+        scene(
+            "negative_radius.toml",
+            "[[lights]]\ntype = \"point\"\nposition = [0.0, 2.0, 0.0]\nradius = -1.0\n",
+        ),
+        scene(
+            "negative_intensity.toml",
+            "[[lights]]\ntype = \"directional\"\ndirection = [0.0, -1.0, 0.0]\nintensity = -3.0\n",
+        ),
+        scene(
+            "spot.toml",
+            "[[lights]]\ntype = \"spot\"\nposition = [0.0, 2.0, 0.0]\n",
+        ),
         scene("binary.toml", [0u8, 159, 146, 150, 0xff, 0xfe].repeat(50)),
         scene(
             "types.toml",

@@ -362,7 +362,16 @@ fn moved(p: &ssdo_render::settings::table::Param) -> Value {
         Kind::Enum(names) => {
             Value::Name(names.iter().copied().find(|n| Value::Name(n) != d).unwrap())
         }
-        Kind::Whole => Value::Whole(if d == Value::Whole(3) { 5 } else { 3 }),
+        Kind::Whole => {
+            // A whole number inside the slider, away from the default.
+            let s = p.slider.unwrap();
+            let v = (s.min + (s.max - s.min) * 0.3712947).round() as u32;
+            Value::Whole(if Value::Whole(v) == d {
+                s.max as u32
+            } else {
+                v
+            })
+        }
         Kind::Float => {
             let s = p.slider.unwrap();
             // An awkward decimal inside the slider, so it must come back bit
@@ -384,7 +393,6 @@ fn every_setting_that_differs_from_its_default_is_saved_and_loads_back() {
             camera: Camera::default(),
             environment: &env,
             lights: &[],
-            directional_lights: &[],
             directional_lights: &[],
             settings,
             source: &source,

@@ -353,7 +353,14 @@ mod tests {
         use wgpu::naga;
         let passes: [(&str, &[&str]); 8] = [
             ("geometry", &[include_str!("gbuffer/gbuffer.wgsl")]),
-            ("lighting", &[include_str!("lighting/lighting.wgsl")]),
+            (
+                "lighting",
+                &[
+                    crate::shadows::LOOKUP_WGSL,
+                    crate::shadows::CONTACT_WGSL,
+                    include_str!("lighting/lighting.wgsl"),
+                ],
+            ),
             (
                 "ssdo direct",
                 &[OCCLUSION_WGSL, include_str!("ssdo/direct.wgsl")],

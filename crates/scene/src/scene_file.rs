@@ -260,7 +260,7 @@ fn build_light(l: &LightDesc) -> Result<Light, String> {
             };
             let direction = Vec3::from(direction);
             let length = direction.length();
-            if !(length.is_finite() && length > 0.0) || !direction.is_finite() {
+            if !(length.is_finite() && length > 0.0 && direction.is_finite()) {
                 return Err(
                     "direction must be a finite, non-zero vector (the way the light travels)"
                         .into(),

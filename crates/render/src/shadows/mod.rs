@@ -660,6 +660,20 @@ mod tests {
     }
 
     #[test]
+    fn the_shadow_map_shader_validates() {
+        use wgpu::naga;
+        let source = include_str!("render.wgsl");
+        let module = naga::front::wgsl::parse_str(source)
+            .unwrap_or_else(|e| panic!("{}", e.emit_to_string(source)));
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::default(),
+        )
+        .validate(&module)
+        .unwrap();
+    }
+
+    #[test]
     fn tiles_hold_the_scene_and_only_shadowed_lights_get_them() {
         let mut scene = ssdo_scene::builtin::by_name("default").unwrap();
         scene.lights.push(PointLight {
