@@ -476,7 +476,11 @@ pub fn reference_key(scene: &Scene, rs: &ssdo_reference::ReferenceSettings) -> u
             v.to_array().iter().for_each(|x| f(&mut h, *x));
         }
         f(&mut h, l.intensity);
-        f(&mut h, l.radius);
+        // Only when set, so that references of scenes from before radii
+        // existed stay valid (their images are the same).
+        if l.radius != 0.0 {
+            f(&mut h, l.radius);
+        }
     }
     // The reference shadows every light whatever its `shadows` key says.
     for l in &scene.directional_lights {
