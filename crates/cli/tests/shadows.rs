@@ -432,3 +432,54 @@ fn contact_shadows_bring_a_thin_posts_shadow_back_to_its_foot() {
     assert!(with <= pixel, "with contact shadows: {} px", with / pixel);
     assert!(without >= 3.0 * pixel, "without: {} px", without / pixel);
 }
+
+/// rel MAE of the raster `light` of `scene` under `settings` against the
+/// reference's, over the pixels that hold geometry.
+fn light_rel_mae(gpu: &Gpu, s: &Scene, settings: &Settings, w: u32, h: u32) -> f64 {
+    let raster = raster_light(gpu, s, settings, w, h);
+    let reference = ssdo_reference::render(
+        s,
+        &ReferenceSettings {
+            width: w,
+            height: h,
+            spp: 1,
+            visibility: Visibility::Full,
+            radius: settings.radius,
+            environment_intensity: settings.environment_intensity,
+            light_intensity: settings.light_intensity,
+            seed: 1,
+            ..ReferenceSettings::default()
+        },
+        &|_, _| {},
+    )
+    .unwrap();
+    let (mut diff, mut total) = (0.0f64, 0.0f64);
+    for (i, r) in raster.iter().enumerate() {
+        if reference.geometry[i] {
+            let b = Vec3::from(reference.light[i]);
+            diff += (*r - b).abs().element_sum() as f64;
+            total += b.abs().element_sum() as f64;
+        }
+    }
+    diff / total
+}
+
+#[test]
+fn the_built_in_scenes_light_matches_the_reference_once_shadowed() {
+    let gpu = Gpu::headless().expect("a GPU adapter (lavapipe: WGPU_BACKEND=vulkan)");
+    for name in ["default", "cornell"] {
+        let s = ssdo_scene::builtin::by_name(name).unwrap();
+        let on = Settings::for_scene(&s).unwrap();
+        let off = Settings {
+            shadows: ssdo_render::settings::Shadows::Off,
+            ..on
+        };
+        let (with, without) = (
+            light_rel_mae(&gpu, &s, &on, 128, 96),
+            light_rel_mae(&gpu, &s, &off, 128, 96),
+        );
+        eprintln!("{name}: light rel MAE {with:.4} with shadows, {without:.4} without");
+        assert!(with <= 0.05, "{name}: {with}");
+        assert!(with < without, "{name}: shadows do not help");
+    }
+}

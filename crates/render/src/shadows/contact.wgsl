@@ -16,15 +16,15 @@ override CONTACT_SHADOWS: bool = true;
 // march's ends are projected once and the steps interpolated on screen,
 // with the view depth perspective-correct (1/z linear on screen).
 fn contact_visibility(sc: Screen, pos: vec3<f32>, n: vec3<f32>, l: vec3<f32>, max_distance: f32) -> f32 {
-    let length = min(shadow_params.contact_length, max_distance);
-    if !CONTACT_SHADOWS || length <= 0.0 {
+    let march = min(shadow_params.contact_length, max_distance);
+    if !CONTACT_SHADOWS || march <= 0.0 {
         return 1.0;
     }
-    let step = length / f32(CONTACT_STEPS);
+    let step = march / f32(CONTACT_STEPS);
     // Off the receiver by a quarter step, so that it does not hide itself;
     // the tolerance covers a pixel's depth range on a tilted plane.
     let start = pos + n * (0.25 * step);
-    let end = start + l * length;
+    let end = start + l * march;
     if end.z >= -1e-3 {
         // The march leaves the view towards the camera.
         return 1.0;
@@ -36,6 +36,13 @@ fn contact_visibility(sc: Screen, pos: vec3<f32>, n: vec3<f32>, l: vec3<f32>, ma
     let px1 = ndc1 * screen + 0.5 * sc.size;
     let inv_z0 = 1.0 / start.z;
     let inv_z1 = 1.0 / end.z;
+    // A pixel's width at the receiver, and the depth the receiver's own
+    // plane spans across 1.5 of them (its slope seen from the camera): a
+    // step that lands on a neighbouring pixel of the same surface is not
+    // an occluder.
+    let pixel = -pos.z * 2.0 / (sc.proj_scale.y * sc.size.y);
+    let slope = min(length(n.xy) / max(abs(n.z), 1e-3), 8.0);
+    let surface = 1.5 * pixel * slope;
     var seen = 1.0;
     for (var i = 1u; i <= CONTACT_STEPS; i++) {
         let t = f32(i) / f32(CONTACT_STEPS);
@@ -44,8 +51,8 @@ fn contact_visibility(sc: Screen, pos: vec3<f32>, n: vec3<f32>, l: vec3<f32>, ma
         let d = textureLoad(depth_tex, clamp(q, vec2<i32>(0), sc.max_pixel), 0);
         let z = 1.0 / mix(inv_z0, inv_z1, t);
         let gap = view_z_from_depth(sc, d) - z;
-        let tolerance = 0.25 * step + 0.004 * -z;
-        if inside && has_geometry(sc, d) && gap > tolerance && gap < length {
+        let tolerance = 0.25 * step + 0.004 * -z + surface;
+        if inside && has_geometry(sc, d) && gap > tolerance && gap < march {
             seen = 0.0;
         }
     }

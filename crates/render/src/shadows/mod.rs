@@ -219,7 +219,10 @@ fn cube_faces(position: Vec3, bounds: &Aabb, tile_size: u32) -> Vec<(Mat4, [f32;
         .fold(0.0f32, f32::max)
         .max(1e-3)
         * 1.01;
-    let near = (far * 1e-4).max(1e-4);
+    // Float depth of a perspective loses distance resolution as d²/near:
+    // a near plane at 0.2 % of the far keeps it under 1e-5 of the far at
+    // the far end; nearer occluders than that to the light cast nothing.
+    let near = (far * 2e-3).max(1e-4);
     let size = tile_size as f32;
     let tan_half = size / (size - 2.0 * FACE_MARGIN).max(1.0);
     let fov = 2.0 * tan_half.atan();
