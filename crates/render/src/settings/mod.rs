@@ -293,8 +293,10 @@ declare_settings! {
         /// by θ from the light changes depth by (filter reach + 1) × texel ×
         /// tan θ across the filter, and the lookup moves this many times
         /// that, three quarters towards the light (slope-scaled depth bias)
-        /// and a quarter along the normal (normal offset).
-        pub shadow_bias: f32 = 1.5 => {
+        /// and a quarter along the normal (normal offset). 1.5 left a
+        /// pixel of acne near the default scene's sphere's terminator at
+        /// 64 × 48; 2 does not, and keeps a box's shadow within a pixel.
+        pub shadow_bias: f32 = 2.0 => {
             meaning: "shadow bias: the lookup moves this many times the depth a plane tilted by θ from the light spans across the filter ((reach + 1) texels × tan θ), ¾ towards the light (slope-scaled) and ¼ along the normal (normal offset)",
             unit: "texels",
             range: closed(0.0, 50.0),
