@@ -15,6 +15,7 @@ use crate::lighting::LightingPass;
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::scene_gpu::{self, SceneGpu};
 use crate::settings::{Lookup, Method, Resolution, Settings, View};
+use crate::shadows::{ShadowMaps, ShadowPass, ShadowScene};
 use crate::shared::{self, FrameBindings};
 use crate::sky::SkyPass;
 use crate::ssao::SsaoPasses;
@@ -72,6 +73,8 @@ pub struct Renderer {
     blur: BlurPass,
     sky: SkyPass,
     composite: CompositePass,
+    shadow_pass: ShadowPass,
+    shadow_maps: ShadowMaps,
     scene: SceneGpu,
     env: EnvironmentGpu,
     sample_map: SampleMap,
@@ -82,6 +85,7 @@ pub struct Renderer {
     history: TemporalHistory,
     settings: Settings,
     lights: Vec<ssdo_scene::PointLight>,
+    directional_lights: Vec<ssdo_scene::DirectionalLight>,
     bounds: ssdo_scene::Aabb,
     /// The adapter is a CPU rasteriser (resolves `Lookup::Auto`).
     cpu_adapter: bool,
@@ -112,7 +116,14 @@ impl Renderer {
             &scene.lights,
         );
         let targets = FrameTargets::new(device, width, height, settings.layers >= 2);
-        let lighting = LightingPass::new(device, &frame_layout);
+        let shadow_pass = ShadowPass::new(device);
+        let shadow_maps = ShadowMaps::new(device, &shadow_pass, &ShadowScene::of(scene), settings);
+        let lighting = LightingPass::new(
+            device,
+            &frame_layout,
+            &shadow_pass.lookup_layout,
+            shadow_maps.variant(settings),
+        );
         let ssdo = SsdoPasses::new(device, &frame_layout);
         let ssao_passes = SsaoPasses::new(device, &frame_layout);
         let blur = BlurPass::new(device, &frame_layout);
@@ -142,6 +153,8 @@ impl Renderer {
             blur,
             sky,
             composite,
+            shadow_pass,
+            shadow_maps,
             env,
             sample_map,
             frame,
@@ -151,6 +164,7 @@ impl Renderer {
             history,
             settings: *settings,
             lights: scene.lights.clone(),
+            directional_lights: scene.directional_lights.clone(),
             bounds: scene.bounds(),
             cpu_adapter: gpu.is_cpu(),
             frame_layout,
@@ -171,12 +185,35 @@ impl Renderer {
     }
 
     /// Changes parameters; the sample sets are rebuilt when N changes, the
-    /// layer targets when `layers` turns them on or off. The temporal
-    /// history resets when a setting other than `frame`, `exposure` or
-    /// `temporal_blend` changes.
+    /// layer targets when `layers` turns them on or off, the shadow maps
+    /// when a shadow setting does. The temporal history resets when a
+    /// setting other than `frame`, `exposure` or `temporal_blend` changes.
     pub fn set_settings(&mut self, gpu: &Gpu, settings: &Settings) {
         let rebuild = settings.samples != self.settings.samples;
         let relayer = (settings.layers >= 2) != (self.settings.layers >= 2);
+        let shadows = |s: &Settings| {
+            (
+                s.shadows,
+                s.shadow_resolution,
+                s.shadow_bias,
+                s.contact_shadows,
+                s.contact_length * s.radius,
+            )
+        };
+        if shadows(settings) != shadows(&self.settings) {
+            self.shadow_maps = ShadowMaps::new(
+                &gpu.device,
+                &self.shadow_pass,
+                &ShadowScene {
+                    points: &self.lights,
+                    suns: &self.directional_lights,
+                    bounds: self.bounds,
+                },
+                settings,
+            );
+        }
+        self.lighting
+            .select(&gpu.device, self.shadow_maps.variant(settings));
         self.settings = *settings;
         if rebuild {
             self.rebuild_frame_bindings(gpu);
@@ -233,7 +270,16 @@ impl Renderer {
     pub fn set_scene(&mut self, gpu: &Gpu, scene: &Scene) {
         self.scene = SceneGpu::new(&gpu.device, &gpu.queue, &self.material_layout, scene);
         self.lights = scene.lights.clone();
+        self.directional_lights = scene.directional_lights.clone();
         self.bounds = scene.bounds();
+        self.shadow_maps = ShadowMaps::new(
+            &gpu.device,
+            &self.shadow_pass,
+            &ShadowScene::of(scene),
+            &self.settings,
+        );
+        self.lighting
+            .select(&gpu.device, self.shadow_maps.variant(&self.settings));
         self.set_environment(gpu, &scene.environment);
     }
 
@@ -366,8 +412,12 @@ impl Renderer {
             self.layers
                 .record(rec, f, &b.layer1, &self.scene, &t.layers);
         }
-        // 2 lighting: G-buffer, lights → light
-        self.lighting.record(rec, f, &b.lighting, t);
+        // 2 lighting: G-buffer, lights, shadow maps (drawn first when the
+        // lights or the geometry changed) → light
+        self.shadow_maps
+            .record_if_stale(rec, &self.shadow_pass, &self.scene);
+        let shadow_lookups = &self.shadow_maps.lookup_group;
+        self.lighting.record(rec, f, &b.lighting, shadow_lookups, t);
         // 3-6 SSDO direct and indirect, each blurred (or their SSAO /
         // unoccluded replacement) → direct, indirect
         let bounce = self.estimator_rows().record(
@@ -391,6 +441,12 @@ impl Renderer {
         self.sky.record(rec, f, &b.sky, &t.sky.view);
         // 8 composite: everything → the chosen view, HDR and display
         self.composite.record(rec, f, &b.composite, display, hdr);
+    }
+
+    /// Has the shadow maps drawn again before the next frame, as when the
+    /// lights or the geometry change (for timing a re-render).
+    pub fn invalidate_shadow_maps(&self) {
+        self.shadow_maps.invalidate();
     }
 
     /// GPU memory of the frame's render targets and the temporal history,

@@ -23,6 +23,7 @@ mod layers;
 mod lighting;
 mod recorder;
 mod scene_gpu;
+mod shadows;
 mod shared;
 mod sky;
 mod ssao;

@@ -179,6 +179,18 @@ pub fn fullscreen_pipeline_with(
     create_fullscreen(device, label, module, &variant, layout, targets)
 }
 
+/// [`fullscreen_variant`] with any pipeline layout.
+pub fn fullscreen_variant_with(
+    device: &wgpu::Device,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    variant: &Variant,
+    layout: &wgpu::PipelineLayout,
+    targets: &[wgpu::TextureFormat],
+) -> wgpu::RenderPipeline {
+    create_fullscreen(device, label, module, variant, Some(layout), targets)
+}
+
 fn create_fullscreen(
     device: &wgpu::Device,
     label: &str,
@@ -348,7 +360,14 @@ mod tests {
                     include_str!("layers/layers.wgsl"),
                 ],
             ),
-            ("lighting", &[include_str!("lighting/lighting.wgsl")]),
+            (
+                "lighting",
+                &[
+                    crate::shadows::LOOKUP_WGSL,
+                    crate::shadows::CONTACT_WGSL,
+                    include_str!("lighting/lighting.wgsl"),
+                ],
+            ),
             (
                 "ssdo direct",
                 &[OCCLUSION_WGSL, include_str!("ssdo/direct.wgsl")],

@@ -144,6 +144,29 @@ impl View {
     }
 }
 
+named_enum! {
+    /// Which lights the shadow maps shadow.
+    pub enum Shadows ("shadows") {
+        /// Each light's own `shadows` key.
+        Scene = "scene",
+        /// Every light, whatever its key says.
+        On = "on",
+        /// No light.
+        Off = "off",
+    }
+}
+
+impl Shadows {
+    /// Whether a light whose own key says `light_shadows` is shadowed.
+    pub fn applies(self, light_shadows: bool) -> bool {
+        match self {
+            Shadows::Scene => light_shadows,
+            Shadows::On => true,
+            Shadows::Off => false,
+        }
+    }
+}
+
 /// Largest supported sample count.
 pub const MAX_SAMPLES: u32 = 256;
 
@@ -314,6 +337,49 @@ declare_settings! {
             unit: "× r",
             range: closed(0.0, 10.0),
             slider: log("layer separation (× r)", 0.0, 10.0),
+        },
+        /// Which lights cast shadows: each light's own `shadows`, or all of
+        /// them, or none (docs/design.md section 9.1).
+        pub shadows: Shadows = Shadows::Scene => {
+            meaning: "which lights the shadow maps shadow: each light's own `shadows` key (`scene`), every light (`on`) or none (`off`)",
+            unit: "",
+        },
+        /// Texels along each side of a shadow map (each cube face of a
+        /// point light, the orthographic map of a directional light).
+        pub shadow_resolution: u32 = 1024 => {
+            meaning: "texels along each side of a shadow map (a point light's cube face, a directional light's map)",
+            unit: "texels",
+            range: closed(16.0, 4096.0),
+            slider: log("shadow map resolution", 16.0, 4096.0),
+        },
+        /// Shadow bias, in shadow-map texels at the receiver: a plane tilted
+        /// by θ from the light changes depth by (filter reach + 1) × texel ×
+        /// tan θ across the filter, and the lookup moves this many times
+        /// that, three quarters towards the light (slope-scaled depth bias)
+        /// and a quarter along the normal (normal offset). 1.5 left a
+        /// pixel of acne near the default scene's sphere's terminator at
+        /// 64 × 48; 2 does not, and keeps a box's shadow within a pixel.
+        pub shadow_bias: f32 = 2.0 => {
+            meaning: "shadow bias: the lookup moves this many times the depth a plane tilted by θ from the light spans across the filter ((reach + 1) texels × tan θ), ¾ towards the light (slope-scaled) and ¼ along the normal (normal offset)",
+            unit: "texels",
+            range: closed(0.0, 50.0),
+            slider: linear("shadow bias (texels)", 0.0, 10.0),
+        },
+        /// Contact shadows: for a pixel a shadowed light reaches, a march of
+        /// 8 steps in screen space towards the light over `contact_length`;
+        /// a step behind the visible surface (by less than the march)
+        /// shadows it. Restores the contact shadows of small objects that
+        /// the shadow maps' bias and resolution remove.
+        pub contact_shadows: bool = true => {
+            meaning: "contact shadows: a short screen-space march towards each shadowed light that restores the shadows the shadow maps' bias removes where small objects touch a surface",
+            unit: "",
+        },
+        /// Length of the contact shadows' march, × radius.
+        pub contact_length: f32 = 0.1 => {
+            meaning: "length of the contact shadows' march towards the light",
+            unit: "× r",
+            range: closed(0.0, 10.0),
+            slider: log("contact length (× r)", 0.001, 10.0),
         },
     }
 }
