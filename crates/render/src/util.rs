@@ -351,7 +351,7 @@ mod tests {
     #[test]
     fn every_pass_shader_validates() {
         use wgpu::naga;
-        let passes: [(&str, &[&str]); 9] = [
+        let passes: [(&str, &[&str]); 10] = [
             ("geometry", &[include_str!("gbuffer/gbuffer.wgsl")]),
             (
                 "layers",
@@ -378,6 +378,7 @@ mod tests {
             ),
             ("ssao", &[OCCLUSION_WGSL, include_str!("ssao/ssao.wgsl")]),
             ("blur", &[include_str!("blur/blur.wgsl")]),
+            ("temporal", &[include_str!("temporal/temporal.wgsl")]),
             ("sky", &[include_str!("sky/sky.wgsl")]),
             ("composite", &[include_str!("composite/composite.wgsl")]),
         ];

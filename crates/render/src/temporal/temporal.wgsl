@@ -109,16 +109,6 @@ fn raw_range(tex: texture_2d<f32>, t: vec2<i32>, max_texel: vec2<i32>) -> array<
     return array<vec3<f32>, 2>(lo, hi);
 }
 
-// Inverse of oct_encode (common.wgsl).
-fn oct_decode(e: vec2<f32>) -> vec3<f32> {
-    let f = e * 2.0 - 1.0;
-    var n = vec3<f32>(f, 1.0 - abs(f.x) - abs(f.y));
-    let t = max(-n.z, 0.0);
-    n.x += select(t, -t, n.x >= 0.0);
-    n.y += select(t, -t, n.y >= 0.0);
-    return normalize(n);
-}
-
 // A hash of three integers to [0, 1)^3 (PCG-style mixing).
 fn hash3(v: vec3<u32>) -> vec3<f32> {
     var x = v * 1664525u + 1013904223u;
