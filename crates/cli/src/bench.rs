@@ -13,6 +13,7 @@ use plotters::prelude::*;
 use serde::Serialize;
 use ssdo_render::{Gpu, Headless, Method, Settings, Timing, View};
 
+use crate::accumulate;
 use crate::args::{self, ParamArgs, SceneArgs, TuningArgs};
 use crate::output;
 
@@ -35,6 +36,12 @@ pub struct BenchArgs {
     /// Untimed frames first.
     #[arg(long, default_value_t = 3)]
     pub warmup: usize,
+    /// Degrees the camera turns about its look-at point between the frames
+    /// timed for the `temporal-moving` row (the temporal pass reprojecting
+    /// its history); 0 leaves the row out. The other rows time a still
+    /// camera.
+    #[arg(long, default_value_t = 0.5)]
+    pub orbit: f32,
     /// Pass timing: auto (wall clock on CPU adapters, timestamps where the
     /// GPU has them), wall or timestamps.
     #[arg(long, default_value = "auto")]
@@ -130,6 +137,9 @@ pub fn run(a: BenchArgs) -> Result<()> {
     if a.frames == 0 {
         bail!("--frames must be at least 1");
     }
+    if !a.orbit.is_finite() {
+        bail!("--orbit {} is not a finite number of degrees", a.orbit);
+    }
     let scene = args::load_scene(&a.scene)?;
     scene.require_objects("bench").map_err(anyhow::Error::msg)?;
     let params = ParamArgs {
@@ -207,6 +217,13 @@ pub fn run(a: BenchArgs) -> Result<()> {
                     totals.push(start.elapsed().as_secs_f64() * 1e3);
                 }
                 per_pass.push(("total".to_string(), totals));
+                if settings.temporal && a.orbit != 0.0 {
+                    let moving =
+                        time_temporal_moving(frame, &gpu, &scene.camera, a.orbit, a.frames, timing);
+                    if !moving.is_empty() {
+                        per_pass.push(("temporal-moving".to_string(), moving));
+                    }
+                }
                 for (pass, mut times) in per_pass {
                     rows.push(BenchRow {
                         width: w,
@@ -255,6 +272,30 @@ pub fn run(a: BenchArgs) -> Result<()> {
         eprintln!("wrote {}", path.display());
     }
     Ok(())
+}
+
+/// The temporal pass over `frames` frames, each seen from `camera` turned
+/// `orbit` degrees further than the one before: every timed frame
+/// reprojects its history, as while the user moves the camera (the other
+/// rows time a still camera, whose history is each pixel's own texel).
+fn time_temporal_moving(
+    frame: &mut Headless,
+    gpu: &Gpu,
+    camera: &ssdo_scene::Camera,
+    orbit: f32,
+    frames: usize,
+    timing: Timing,
+) -> Vec<f64> {
+    (1..=frames)
+        .filter_map(|i| {
+            let pose = accumulate::orbit(camera, orbit * i as f32);
+            frame
+                .render(gpu, &pose, View::Final, timing)
+                .into_iter()
+                .find(|t| t.name == "temporal")
+                .map(|t| t.ms)
+        })
+        .collect()
 }
 
 /// The sampling passes, whose cost grows with N.
@@ -315,6 +356,16 @@ fn print_table(rows: &[BenchRow]) {
         .sum();
         if let (Some(d), Some(s)) = (direct, ssao) {
             println!("{w}x{h} N={n}: ssdo-direct / ssao = {:.3}", d / s);
+        }
+        if let Some(total) = ms(rows, w, h, n, "ssdo", "total") {
+            for (pass, what) in [("temporal", "still"), ("temporal-moving", "moving")] {
+                if let Some(t) = ms(rows, w, h, n, "ssdo", pass) {
+                    println!(
+                        "{w}x{h} N={n}: temporal ({what} camera) / ssdo frame = {:.1} %",
+                        100.0 * t / total
+                    );
+                }
+            }
         }
         if let (Some(f), Some(s), Some(b)) = (full, ssao, ssao_blur) {
             println!(

@@ -209,38 +209,47 @@ fn accumulate(@builtin(position) frag: vec4<f32>) -> Accumulated {
     }
     let ndc = clip.xy / clip.w;
     let at = vec2<f32>((ndc.x * 0.5 + 0.5) * sc.size.x, (0.5 - ndc.y * 0.5) * sc.size.y) - 0.5;
-    // On a texel centre (a still camera, or one moved by whole pixels) one
-    // texel is the whole footprint: the loop stops after it, for every pixel
-    // alike, which a CPU rasteriser's SIMD lanes need to skip the rest.
-    let nearest = round(at);
-    let on_texel = all(abs(at - nearest) < vec2<f32>(0.01));
-    let t0 = vec2<i32>(select(floor(at), nearest, on_texel));
-    let f = select(at - floor(at), vec2<f32>(0.0), on_texel);
-    let taps = select(4, 1, on_texel);
+    let t0 = vec2<i32>(floor(at));
+    let f = at - floor(at);
+    // The plane test of a texel t at previous view distance g.z: the point
+    // it saw, g.z · ray(t) in the previous view, lies within tolerance of
+    // this pixel's tangent plane. In the previous view that distance is
+    // g.z · dot(n', ray(t)) + dot(n, eye' - world), with n' this normal
+    // turned into the previous view, and ray(t) is linear in t: a slope
+    // per axis replaces a matrix product per texel.
+    let r = temporal.prev_world_from_view;
+    let n_prev = vec3<f32>(dot(n, r[0].xyz), dot(n, r[1].xyz), dot(n, r[2].xyz));
+    let ray0 = previous_view_position(sc, t0, 1.0);
+    let slope = vec2<f32>(
+        n_prev.x * 2.0 * sc.inv_size.x / temporal.prev_proj_scale.x,
+        -n_prev.y * 2.0 * sc.inv_size.y / temporal.prev_proj_scale.y,
+    );
+    let ray_dot0 = dot(n_prev, ray0);
+    let offset = dot(n, r[3].xyz - world);
     let plane_tolerance = frame.blur_depth * distance;
+    // All four texels are read and weighed (0 where a test fails) rather
+    // than skipped: a CPU rasteriser runs a skipped read under a mask at
+    // the same cost, and the loop without exits runs unrolled.
     var history_d = vec4<f32>(0.0);
     var history_i = vec4<f32>(0.0);
     var weight = 0.0;
-    for (var k = 0; k < taps; k++) {
+    for (var k = 0; k < 4; k++) {
         let step = vec2<i32>(k & 1, k >> 1);
         let t = t0 + step;
+        let inside = all(t >= vec2<i32>(0)) && all(t <= sc.max_pixel);
+        let tc = clamp(t, vec2<i32>(0), sc.max_pixel);
         let bilinear = select(1.0 - f.x, f.x, step.x == 1) * select(1.0 - f.y, f.y, step.y == 1);
-        if bilinear <= 1e-4 || any(t < vec2<i32>(0)) || any(t > sc.max_pixel) {
-            continue;
-        }
-        let g = textureLoad(history_geometry, t, 0);
-        if g.z <= 0.0 {
-            continue;
-        }
-        let q = (temporal.prev_world_from_view * vec4<f32>(previous_view_position(sc, t, g.z), 1.0)).xyz;
-        if abs(dot(n, q - world)) > plane_tolerance || dot(n, oct_decode(g.xy)) < frame.blur_normal {
-            continue;
-        }
-        history_d += bilinear * vec4<f32>(textureLoad(history_direct, t, 0).rgb, g.w);
+        let g = textureLoad(history_geometry, tc, 0);
+        let ray_dot = ray_dot0 + f32(step.x) * slope.x + f32(step.y) * slope.y;
+        let on_plane = abs(g.z * ray_dot + offset) <= plane_tolerance;
+        let faces = dot(n, oct_decode(g.xy)) >= frame.blur_normal;
+        let seen = inside && g.z > 0.0 && on_plane && faces && bilinear > 1e-4;
+        let b = select(0.0, bilinear, seen);
+        history_d += b * vec4<f32>(textureLoad(history_direct, tc, 0).rgb, g.w);
         if WITH_INDIRECT {
-            history_i += bilinear * textureLoad(history_indirect, t, 0);
+            history_i += b * textureLoad(history_indirect, tc, 0);
         }
-        weight += bilinear;
+        weight += b;
     }
     if weight < 0.01 {
         return out;
