@@ -1,6 +1,7 @@
 //! Temporal accumulation as a user runs it (`render --accumulate K
 //! --orbit DEG`): a still converges, an orbit leaves no ghosts, uncovered
-//! floor forgets the object that hid it, a settings change is not blended.
+//! floor forgets the object that hid it, a settings change is not blended;
+//! `bench` times the pass with the camera still and moving.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -350,4 +351,67 @@ fn bad_accumulate_and_orbit_values_are_one_line_and_no_file() {
         assert_eq!(err.trim().lines().count(), 1, "{err}");
         assert!(!dir.join("x.png").exists());
     }
+}
+
+/// The passes `ssdo bench --json` timed, for SSDO at 64 x 64.
+fn bench_passes(dir: &Path, extra: &[&str]) -> Vec<String> {
+    let json = dir.join("bench.json");
+    let _ = std::fs::remove_file(&json);
+    let out = Command::new(env!("CARGO_BIN_EXE_ssdo"))
+        .args([
+            "bench",
+            "--sizes",
+            "64x64",
+            "--samples",
+            "4",
+            "--methods",
+            "ssdo",
+            "--frames",
+            "2",
+            "--warmup",
+            "0",
+            "--json",
+        ])
+        .arg(&json)
+        .args(extra)
+        .current_dir(dir)
+        .output()
+        .expect("run ssdo");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    report["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            assert!(r["ms_median"].as_f64().unwrap() > 0.0, "{r}");
+            r["pass"].as_str().unwrap().to_string()
+        })
+        .collect()
+}
+
+#[test]
+fn bench_times_the_pass_of_a_moving_camera_beside_a_still_one() {
+    let dir = temp_dir("bench");
+    let passes = bench_passes(&dir, &[]);
+    assert!(passes.iter().any(|p| p == "temporal"), "{passes:?}");
+    assert!(passes.iter().any(|p| p == "temporal-moving"), "{passes:?}");
+    let still = bench_passes(&dir, &["--orbit", "0"]);
+    assert!(!still.iter().any(|p| p == "temporal-moving"), "{still:?}");
+    let off = bench_passes(&dir, &["--set", "temporal=false"]);
+    assert!(!off.iter().any(|p| p.starts_with("temporal")), "{off:?}");
+    let out = Command::new(env!("CARGO_BIN_EXE_ssdo"))
+        .args(["bench", "--orbit", "inf"])
+        .current_dir(&dir)
+        .output()
+        .expect("run ssdo");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains("--orbit inf is not a finite number"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
 }
