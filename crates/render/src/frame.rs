@@ -332,7 +332,7 @@ impl Renderer {
         }
         let mut rec = Recorder::new(&gpu.device, &gpu.queue, timing);
         let hdr_view = hdr.then_some(&self.targets.hdr.view);
-        self.record_frame(&mut rec, display, hdr_view);
+        self.record_frame(&mut rec, view, display, hdr_view);
         rec.finish()
     }
 
@@ -392,6 +392,7 @@ impl Renderer {
     fn record_frame(
         &self,
         rec: &mut Recorder,
+        view: View,
         display: &wgpu::TextureView,
         hdr: Option<&wgpu::TextureView>,
     ) {
@@ -440,7 +441,8 @@ impl Renderer {
         // 7 sky: environment where no geometry is → sky
         self.sky.record(rec, f, &b.sky, &t.sky.view);
         // 8 composite: everything → the chosen view, HDR and display
-        self.composite.record(rec, f, &b.composite, display, hdr);
+        self.composite
+            .record(rec, view, f, &b.composite, display, hdr);
     }
 
     /// Has the shadow maps drawn again before the next frame, as when the

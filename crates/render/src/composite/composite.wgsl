@@ -22,7 +22,9 @@ fn indirect_enabled() -> bool {
     return frame.indirect != 0u;
 }
 
-// The linear value of the chosen view at pixel p.
+// The linear value of the chosen view at pixel p, for every view but the
+// layer views (fs_layer_* below show those). Kept free of the layer
+// textures: lavapipe pays for the loads of untaken branches.
 fn view_value(p: vec2<i32>) -> vec3<f32> {
     let sc = load_screen();
     let depth = textureLoad(depth_tex, p, 0);
@@ -60,14 +62,25 @@ fn view_value(p: vec2<i32>) -> vec3<f32> {
             return vec3<f32>(0.0);
         }
         case VIEW_AMBIENT: { return direct + indirect; }
+        default: { return light + direct + indirect; }
+    }
+}
+
+// The linear value of a layer view (depth2, depth-back, normal2) at pixel
+// p: 0 where layer 1 is empty, as for the other data views.
+fn layer_view_value(p: vec2<i32>) -> vec3<f32> {
+    let sc = load_screen();
+    if !has_geometry(sc, textureLoad(depth_tex, p, 0)) {
+        return vec3<f32>(0.0);
+    }
+    switch frame.shown_view {
         case VIEW_DEPTH2: { return vec3<f32>(layer_distance(sc, textureLoad(layer_depths_tex, p, 0).b)); }
         case VIEW_DEPTH_BACK: { return vec3<f32>(layer_distance(sc, textureLoad(layer_depths_tex, p, 0).g)); }
-        case VIEW_NORMAL2: {
-            // targets.rs SENDER2_FORMAT: the normal's code in x
+        default: {
+            // VIEW_NORMAL2; targets.rs SENDER2_FORMAT: the normal's code in x
             let sender2 = textureLoad(sender2_tex, p, 0);
             return select(decode_normal(sender2.x), vec3<f32>(0.0), sender2.x == 0.0 && all(sender2.yzw == vec3<f32>(0.0)));
         }
-        default: { return light + direct + indirect; }
     }
 }
 
@@ -130,6 +143,23 @@ struct HdrOut {
 fn fs_display_hdr(@builtin(position) frag: vec4<f32>) -> HdrOut {
     let p = vec2<i32>(frag.xy);
     let v = view_value(p);
+    var out: HdrOut;
+    out.display = vec4<f32>(display_value(p, v), 1.0);
+    out.hdr = vec4<f32>(v, 1.0);
+    return out;
+}
+
+// The layer views, a pipeline of their own (mod.rs).
+@fragment
+fn fs_layer_display(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(frag.xy);
+    return vec4<f32>(display_value(p, layer_view_value(p)), 1.0);
+}
+
+@fragment
+fn fs_layer_display_hdr(@builtin(position) frag: vec4<f32>) -> HdrOut {
+    let p = vec2<i32>(frag.xy);
+    let v = layer_view_value(p);
     var out: HdrOut;
     out.display = vec4<f32>(display_value(p, v), 1.0);
     out.hdr = vec4<f32>(v, 1.0);

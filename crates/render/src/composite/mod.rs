@@ -1,7 +1,14 @@
 //! Pass 8, composite: the chosen view, linear (for EXR) and tonemapped for
 //! display.
+//!
+//! Two pipeline families share one bind group: the layer views (depth2,
+//! depth-back, normal2) are drawn by a shader of their own, so that the
+//! other views, the ones a frame shows with `layers = 1`, run a shader that
+//! neither reads the layer textures nor branches over them (lavapipe pays for
+//! untaken branches; docs/performance.md, the layers section).
 
 use crate::recorder::Recorder;
+use crate::settings::View;
 use crate::targets::{FrameTargets, HDR_OUTPUT_FORMAT};
 use crate::util;
 
@@ -9,6 +16,8 @@ pub struct CompositePass {
     layout: wgpu::BindGroupLayout,
     display: wgpu::RenderPipeline,
     display_hdr: wgpu::RenderPipeline,
+    layer_display: wgpu::RenderPipeline,
+    layer_display_hdr: wgpu::RenderPipeline,
     pub display_format: wgpu::TextureFormat,
 }
 
@@ -39,6 +48,11 @@ impl CompositePass {
         CompositePass {
             display: pipeline("fs_display", &[display_format]),
             display_hdr: pipeline("fs_display_hdr", &[display_format, HDR_OUTPUT_FORMAT]),
+            layer_display: pipeline("fs_layer_display", &[display_format]),
+            layer_display_hdr: pipeline(
+                "fs_layer_display_hdr",
+                &[display_format, HDR_OUTPUT_FORMAT],
+            ),
             layout,
             display_format,
         }
@@ -67,10 +81,12 @@ impl CompositePass {
         )
     }
 
-    /// Draws the view into `display` (and the linear value into `hdr`).
+    /// Draws `view` (the one the frame uniforms name) into `display` (and
+    /// the linear value into `hdr`).
     pub fn record(
         &self,
         rec: &mut Recorder,
+        view: View,
         frame: &wgpu::BindGroup,
         bind: &wgpu::BindGroup,
         display: &wgpu::TextureView,
@@ -91,17 +107,24 @@ impl CompositePass {
         if let Some(h) = hdr {
             targets.push(attach(h));
         }
+        let pipeline = match (is_layer_view(view), hdr.is_some()) {
+            (false, false) => &self.display,
+            (false, true) => &self.display_hdr,
+            (true, false) => &self.layer_display,
+            (true, true) => &self.layer_display_hdr,
+        };
         rec.render("composite", &targets, None, |pass| {
-            pass.set_pipeline(if hdr.is_some() {
-                &self.display_hdr
-            } else {
-                &self.display
-            });
+            pass.set_pipeline(pipeline);
             pass.set_bind_group(0, frame, &[]);
             pass.set_bind_group(1, bind, &[]);
             pass.draw(0..3, 0..1);
         });
     }
+}
+
+/// The views that read the layer textures, drawn by `fs_layer_*`.
+fn is_layer_view(view: View) -> bool {
+    matches!(view, View::Depth2 | View::DepthBack | View::Normal2)
 }
 
 /// The display transform of composite.wgsl on the CPU: exposure (stops),
