@@ -4,6 +4,7 @@
 
 mod sh;
 mod sky;
+pub mod sun;
 
 use std::sync::Arc;
 
@@ -11,6 +12,7 @@ use glam::{Vec2, Vec3};
 
 pub use sh::{CubeProjection, IrradianceSh, PanoramaProjection, ShSums, sh9_basis};
 pub use sky::SkyParams;
+pub use sun::SunSplit;
 
 /// A linear RGB float image, row 0 at the top.
 #[derive(Debug, Clone, PartialEq)]

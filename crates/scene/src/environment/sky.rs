@@ -51,6 +51,16 @@ impl SkyParams {
 
     /// Radiance towards unit direction `d`.
     pub fn radiance(&self, d: Vec3) -> Vec3 {
+        self.radiance_parts(d, true)
+    }
+
+    /// Radiance towards `d` without the sun's disc (its glow kept): the
+    /// residual once the disc is a directional light (environment/sun.rs).
+    pub fn radiance_without_disc(&self, d: Vec3) -> Vec3 {
+        self.radiance_parts(d, false)
+    }
+
+    fn radiance_parts(&self, d: Vec3, with_disc: bool) -> Vec3 {
         // Sky gradient above the horizon, a dim ground below, blended over a
         // couple of degrees so the horizon does not alias.
         let up = d.y;
@@ -60,7 +70,11 @@ impl SkyParams {
         let cos_gamma = d.dot(self.sun_direction()).clamp(-1.0, 1.0);
         let glow = 12.0 * cos_gamma.max(0.0).powf(SUN_GLOW_EXPONENT);
         let gamma_deg = cos_gamma.acos().to_degrees();
-        let disc = 40.0 * (1.0 - ((gamma_deg - SUN_DISC_DEG) / 0.5).clamp(0.0, 1.0));
+        let disc = if with_disc {
+            40.0 * (1.0 - ((gamma_deg - SUN_DISC_DEG) / 0.5).clamp(0.0, 1.0))
+        } else {
+            0.0
+        };
         // The sun sets behind the ground like everything else.
         base + SUN_COLOR * ((glow + disc) * self.sun_strength * blend)
     }
