@@ -9,6 +9,7 @@ use crate::composite::CompositePass;
 use crate::device::Gpu;
 use crate::env::EnvironmentGpu;
 use crate::env::sample_map::SampleMap;
+use crate::env::sun as env_sun;
 use crate::gbuffer::GeometryPass;
 use crate::layers::LayerPasses;
 use crate::lighting::LightingPass;
@@ -87,6 +88,10 @@ pub struct Renderer {
     lights: Vec<ssdo_scene::PointLight>,
     directional_lights: Vec<ssdo_scene::DirectionalLight>,
     bounds: ssdo_scene::Aabb,
+    /// The environment as given (`env` may hold its residual).
+    environment: Environment,
+    /// The sun taken out of `environment` (`sun = auto`, env/sun.rs).
+    env_sun: Option<ssdo_scene::DirectionalLight>,
     /// The adapter is a CPU rasteriser (resolves `Lookup::Auto`).
     cpu_adapter: bool,
 }
@@ -106,7 +111,9 @@ impl Renderer {
         check_size(device, width, height)?;
         let frame_layout = shared::frame_layout(device);
         let material_layout = scene_gpu::material_layout(device);
-        let env = EnvironmentGpu::new(device, &gpu.queue, &scene.environment);
+        let (uploaded, env_sun) = env_sun::split(&scene.environment, settings.sun);
+        let env = EnvironmentGpu::new(device, &gpu.queue, &uploaded);
+        drop(uploaded);
         let (sample_map, frame) = shared::frame_group(
             device,
             &gpu.queue,
@@ -117,7 +124,16 @@ impl Renderer {
         );
         let targets = FrameTargets::new(device, width, height, settings.layers >= 2);
         let shadow_pass = ShadowPass::new(device);
-        let shadow_maps = ShadowMaps::new(device, &shadow_pass, &ShadowScene::of(scene), settings);
+        let suns = with_env_sun(&scene.directional_lights, env_sun);
+        let shadow_maps = ShadowMaps::new(
+            device,
+            &shadow_pass,
+            &ShadowScene {
+                suns: &suns,
+                ..ShadowScene::of(scene)
+            },
+            settings,
+        );
         let lighting = LightingPass::new(
             device,
             &frame_layout,
@@ -166,6 +182,8 @@ impl Renderer {
             lights: scene.lights.clone(),
             directional_lights: scene.directional_lights.clone(),
             bounds: scene.bounds(),
+            environment: scene.environment.clone(),
+            env_sun,
             cpu_adapter: gpu.is_cpu(),
             frame_layout,
             material_layout,
@@ -200,21 +218,22 @@ impl Renderer {
                 s.contact_length * s.radius,
             )
         };
-        if shadows(settings) != shadows(&self.settings) {
-            self.shadow_maps = ShadowMaps::new(
-                &gpu.device,
-                &self.shadow_pass,
-                &ShadowScene {
-                    points: &self.lights,
-                    suns: &self.directional_lights,
-                    bounds: self.bounds,
-                },
-                settings,
-            );
+        let resplit = settings.sun != self.settings.sun;
+        if shadows(settings) != shadows(&self.settings) || resplit {
+            if resplit {
+                self.env_sun = env_sun::split(&self.environment, settings.sun).1;
+            }
+            self.rebuild_shadow_maps(gpu, settings);
         }
         self.lighting
             .select(&gpu.device, self.shadow_maps.variant(settings));
         self.settings = *settings;
+        if resplit {
+            let (uploaded, _) = env_sun::split(&self.environment, settings.sun);
+            self.env = EnvironmentGpu::new(&gpu.device, &gpu.queue, &uploaded);
+            self.rebuild_frame_bindings(gpu);
+            self.history.reset();
+        }
         if rebuild {
             self.rebuild_frame_bindings(gpu);
         }
@@ -224,6 +243,21 @@ impl Renderer {
             t.layers = LayerTargets::new(device, t.width, t.height, settings.layers >= 2);
             self.rebind(gpu);
         }
+    }
+
+    /// New shadow maps for the current lights (the environment's sun last).
+    fn rebuild_shadow_maps(&mut self, gpu: &Gpu, settings: &Settings) {
+        let suns = with_env_sun(&self.directional_lights, self.env_sun);
+        self.shadow_maps = ShadowMaps::new(
+            &gpu.device,
+            &self.shadow_pass,
+            &ShadowScene {
+                points: &self.lights,
+                suns: &suns,
+                bounds: self.bounds,
+            },
+            settings,
+        );
     }
 
     /// Rebuilds the per-size bind groups for the current targets.
@@ -241,14 +275,37 @@ impl Renderer {
         );
     }
 
-    /// Replaces the environment (cube map, mips, sample map and SH).
+    /// Replaces the environment (cube map, mips, sample map and SH), its
+    /// sun taken out as `sun` says.
     pub fn set_environment(&mut self, gpu: &Gpu, env: &Environment) {
-        self.set_environment_gpu(gpu, EnvironmentGpu::new(&gpu.device, &gpu.queue, env));
+        let (uploaded, sun) = env_sun::split(env, self.settings.sun);
+        let gpu_env = EnvironmentGpu::new(&gpu.device, &gpu.queue, &uploaded);
+        drop(uploaded);
+        self.environment = env.clone();
+        if sun != self.env_sun {
+            self.env_sun = sun;
+            let settings = self.settings;
+            self.rebuild_shadow_maps(gpu, &settings);
+            self.lighting
+                .select(&gpu.device, self.shadow_maps.variant(&settings));
+        }
+        self.replace_environment_gpu(gpu, gpu_env);
     }
 
     /// Replaces the environment with one already on the GPU (made on
-    /// another thread, say, so that a window stays responsive meanwhile).
+    /// another thread, say, so that a window stays responsive meanwhile),
+    /// as it is: no sun is taken out of it.
     pub fn set_environment_gpu(&mut self, gpu: &Gpu, env: EnvironmentGpu) {
+        if self.env_sun.take().is_some() {
+            let settings = self.settings;
+            self.rebuild_shadow_maps(gpu, &settings);
+            self.lighting
+                .select(&gpu.device, self.shadow_maps.variant(&settings));
+        }
+        self.replace_environment_gpu(gpu, env);
+    }
+
+    fn replace_environment_gpu(&mut self, gpu: &Gpu, env: EnvironmentGpu) {
         self.env = env;
         self.rebuild_frame_bindings(gpu);
         self.history.reset();
@@ -272,12 +329,9 @@ impl Renderer {
         self.lights = scene.lights.clone();
         self.directional_lights = scene.directional_lights.clone();
         self.bounds = scene.bounds();
-        self.shadow_maps = ShadowMaps::new(
-            &gpu.device,
-            &self.shadow_pass,
-            &ShadowScene::of(scene),
-            &self.settings,
-        );
+        self.env_sun = env_sun::split(&scene.environment, self.settings.sun).1;
+        let settings = self.settings;
+        self.rebuild_shadow_maps(gpu, &settings);
         self.lighting
             .select(&gpu.device, self.shadow_maps.variant(&self.settings));
         self.set_environment(gpu, &scene.environment);
@@ -371,7 +425,7 @@ impl Renderer {
             .into_iter()
             .fold(camera.near, f32::max);
         let aspect = self.targets.width as f32 / self.targets.height as f32;
-        FrameUniforms::new(&FrameInputs {
+        let mut u = FrameUniforms::new(&FrameInputs {
             view_from_world: view_matrix,
             clip_from_view: camera.projection(aspect),
             clear_depth: uniforms::CLEAR_DEPTH,
@@ -385,7 +439,14 @@ impl Renderer {
             light_count: self.lights.len() as u32,
             max_depth,
             manual_srgb: !self.composite.display_format.is_srgb(),
-        })
+        });
+        env_sun::write_uniforms(&mut u, self.env_sun.as_ref());
+        u
+    }
+
+    /// The sun taken out of the environment, if any (`sun = auto`).
+    pub fn environment_sun(&self) -> Option<&ssdo_scene::DirectionalLight> {
+        self.env_sun.as_ref()
     }
 
     /// The pass table of docs/design.md section 1, in order.
@@ -454,6 +515,14 @@ impl Renderer {
     pub fn target_bytes(&self) -> u64 {
         self.targets.bytes() + self.history.bytes()
     }
+}
+
+/// The scene's directional lights and, last, the environment's sun.
+fn with_env_sun(
+    lights: &[ssdo_scene::DirectionalLight],
+    sun: Option<ssdo_scene::DirectionalLight>,
+) -> Vec<ssdo_scene::DirectionalLight> {
+    lights.iter().copied().chain(sun).collect()
 }
 
 /// A reset temporal history over the frame's targets.

@@ -79,6 +79,14 @@ pub struct FrameUniforms {
     /// Least distance of layer 2 behind layer 1, world units.
     pub layer_separation: f32,
     pub _pad_layers: [u32; 3],
+    /// The sun taken out of the environment (env/sun.rs): the world
+    /// direction towards it, w the cosine of its angular radius.
+    pub env_sun_direction: [f32; 4],
+    /// Its disc's radiance (rgb, before `environment_intensity`); w is 1
+    /// when the sun is out of the environment (the lighting pass writes its
+    /// light, composite adds it to `direct`, the sky pass draws its disc),
+    /// else 0.
+    pub env_sun_radiance: [f32; 4],
 }
 
 #[repr(C)]
@@ -168,6 +176,8 @@ impl FrameUniforms {
             radiance: radiance_polynomial(f.irradiance, view.inverse()),
             layer_separation: s.layer_separation * r,
             _pad_layers: [0; 3],
+            env_sun_direction: [0.0; 4],
+            env_sun_radiance: [0.0; 4],
         }
     }
 }

@@ -42,6 +42,9 @@ struct EnvironmentDesc {
     file: Option<String>,
     sky: Option<SkyDesc>,
     intensity: Option<f32>,
+    /// `auto` (default) or `off`: whether the sun is taken out of the
+    /// environment as a shadowed directional light (environment/sun.rs).
+    sun: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -158,6 +161,17 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
         }
     }
 
+    // `[environment] sun` reaches the renderer as its `sun` parameter,
+    // which an `[ssdo] sun` or the command line overrides.
+    let environment_sun = match file.environment.as_ref().and_then(|e| e.sun.as_deref()) {
+        None => None,
+        Some(v @ ("auto" | "off")) => Some(v.to_string()),
+        Some(v) => {
+            return Err(bad(format!(
+                "[environment] sun = \"{v}\": expected \"auto\" or \"off\""
+            )));
+        }
+    };
     let environment = match &file.environment {
         None => Environment::sky(SkyParams::default()),
         Some(e) => build_environment(e, &dir, path)?,
@@ -201,6 +215,10 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
             };
             scene.parameters.push((key.clone(), text));
         }
+    }
+    if let Some(sun) = environment_sun {
+        // First, so that an `[ssdo] sun` applied after it wins.
+        scene.parameters.insert(0, ("sun".to_string(), sun));
     }
     Ok(scene)
 }
@@ -606,6 +624,18 @@ pub fn frame_camera(scene: &Scene) -> Camera {
 mod tests {
     use super::*;
 
+    #[test]
+    fn the_environment_sun_becomes_a_parameter_the_ssdo_table_overrides() {
+        let s = parse_str("[environment]\nsun = \"off\"\n").unwrap();
+        assert_eq!(s.parameters, vec![("sun".to_string(), "off".to_string())]);
+        let s = parse_str("[environment]\nsun = \"off\"\n[ssdo]\nsun = \"auto\"\n").unwrap();
+        assert_eq!(
+            s.parameters.last().unwrap(),
+            &("sun".to_string(), "auto".to_string())
+        );
+        assert!(parse_str("[environment]\n").unwrap().parameters.is_empty());
+    }
+
     fn parse_str(text: &str) -> Result<Scene, SceneError> {
         parse(text, Path::new("test.toml"))
     }
@@ -801,6 +831,10 @@ radius = 0.5
             (
                 "[ssdo]\nsamples = [1, 2]\n[[objects]]\nshape = \"box\"\n",
                 "samples",
+            ),
+            (
+                "[environment]\nsun = \"on\"\n[[objects]]\nshape = \"box\"\n",
+                "sun = \"on\": expected \"auto\" or \"off\"",
             ),
         ];
         for (text, needle) in cases {

@@ -15,6 +15,8 @@
 // rgb, layer 2's normal and radiance packed (targets.rs SENDER2_FORMAT).
 @group(1) @binding(10) var layer_depths_tex: texture_2d<f32>;
 @group(1) @binding(11) var sender2_tex: texture_2d<f32>;
+// The environment's sun's diffuse light (env/sun.rs): part of `direct`.
+@group(1) @binding(12) var env_sun_tex: texture_2d<f32>;
 
 // VIEW_* (the view indices) are generated from View::ALL (util.rs).
 
@@ -39,7 +41,11 @@ fn view_value(p: vec2<i32>) -> vec3<f32> {
     }
     let albedo = textureLoad(albedo_tex, p, 0).rgb;
     let light = textureLoad(light_diffuse_tex, p, 0).rgb + textureLoad(light_specular_tex, p, 0).rgb;
-    let direct = textureLoad(direct_tex, p, 0).rgb;
+    var direct = textureLoad(direct_tex, p, 0).rgb;
+    if frame.env_sun_radiance.w > 0.5 {
+        // Added after the blur, so its shadow edges stay sharp.
+        direct += textureLoad(env_sun_tex, p, 0).rgb;
+    }
     var indirect = vec3<f32>(0.0);
     if indirect_enabled() {
         indirect = textureLoad(indirect_tex, p, 0).rgb;

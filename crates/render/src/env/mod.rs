@@ -3,6 +3,7 @@
 //! its order-2 SH irradiance (SSAO and `none`).
 
 pub mod sample_map;
+pub mod sun;
 pub mod texels;
 
 pub use texels::f32_to_f16;

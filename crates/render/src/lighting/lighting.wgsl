@@ -16,6 +16,9 @@ override DIRECTIONAL_LIGHTS: bool = true;
 struct LightOut {
     @location(0) diffuse: vec4<f32>,
     @location(1) specular: vec4<f32>,
+    // The environment's sun (env/sun.rs), diffuse only: environment light,
+    // which composite adds to `direct`.
+    @location(2) env_sun: vec4<f32>,
 };
 
 @fragment
@@ -25,6 +28,7 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
     let depth = textureLoad(depth_tex, p, 0);
     var diffuse = vec3<f32>(0.0);
     var specular = vec3<f32>(0.0);
+    var env_sun = vec3<f32>(0.0);
     if has_geometry(sc, depth) {
         let pos = view_position(sc, p, depth);
         let ns = textureLoad(normal_tex, p, 0);
@@ -79,11 +83,16 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
             if seen <= 0.0 {
                 continue;
             }
+            if frame.env_sun_radiance.w > 0.5 && j + 1u == shadow_params.directional_count {
+                // The environment's sun, the last directional light.
+                env_sun = albedo.rgb / PI * sl.color.rgb * frame.environment_intensity * (seen * n_dot_l);
+                continue;
+            }
             let irradiance = sl.color.rgb * frame.light_intensity * (seen * n_dot_l);
             let h = normalize(l + v);
             diffuse += albedo.rgb / PI * irradiance;
             specular += spec_norm * pow(max(dot(n, h), 0.0), shininess) * irradiance;
         }
     }
-    return LightOut(vec4<f32>(diffuse, 1.0), vec4<f32>(specular, 1.0));
+    return LightOut(vec4<f32>(diffuse, 1.0), vec4<f32>(specular, 1.0), vec4<f32>(env_sun, 1.0));
 }

@@ -99,7 +99,7 @@ impl LightingPass {
                 constants: &constants,
             },
             &self.pipeline_layout,
-            &[HDR_FORMAT, HDR_FORMAT],
+            &[HDR_FORMAT, HDR_FORMAT, HDR_FORMAT],
         );
         self.pipelines.push((variant, pipeline));
         self.current = self.pipelines.len() - 1;
@@ -115,7 +115,7 @@ impl LightingPass {
         )
     }
 
-    /// G-buffer → `light` (diffuse, specular).
+    /// G-buffer → `light` (diffuse, specular) and the environment's sun.
     pub fn record(
         &self,
         rec: &mut Recorder,
@@ -140,6 +140,7 @@ impl LightingPass {
             &[
                 attachment(&t.light_diffuse.view),
                 attachment(&t.light_specular.view),
+                attachment(&t.env_sun.view),
             ],
             None,
             |pass| {

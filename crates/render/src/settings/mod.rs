@@ -167,6 +167,17 @@ impl Shadows {
     }
 }
 
+named_enum! {
+    /// Whether the environment's sun becomes a shadowed directional light.
+    pub enum SunMode ("sun") {
+        /// The procedural sky's disc, or a panorama's compact bright region
+        /// carrying a sizeable share of the light (docs/design.md 9.1).
+        Auto = "auto",
+        /// The environment as it is.
+        Off = "off",
+    }
+}
+
 /// Largest supported sample count.
 pub const MAX_SAMPLES: u32 = 256;
 
@@ -380,6 +391,14 @@ declare_settings! {
             unit: "× r",
             range: closed(0.0, 10.0),
             slider: log("contact length (× r)", 0.001, 10.0),
+        },
+        /// The sun out of the environment: `auto` takes the sky's disc or a
+        /// panorama's compact bright region out of the environment as a
+        /// shadowed directional light whose diffuse light joins `direct`
+        /// after the blur; overrides the scene's `[environment] sun`.
+        pub sun: SunMode = SunMode::Auto => {
+            meaning: "the environment's sun (the sky's disc, a panorama's compact bright region) as a shadowed directional light in `direct` (`auto`), or left in the environment (`off`); overrides `[environment] sun`",
+            unit: "",
         },
     }
 }

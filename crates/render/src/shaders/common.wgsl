@@ -66,6 +66,12 @@ struct Frame {
     radiance: array<vec4<f32>, 10>,
     // least distance of layer 2 behind layer 1 (layers.wgsl)
     layer_separation: f32,
+    // the sun taken out of the environment (env/sun.rs): world direction
+    // towards it, w the cosine of its angular radius
+    env_sun_direction: vec4<f32>,
+    // its disc's radiance (before environment_intensity); w = 1 when the sun
+    // is out of the environment, else 0
+    env_sun_radiance: vec4<f32>,
 };
 
 struct PointLight {
