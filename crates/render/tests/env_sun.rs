@@ -73,7 +73,7 @@ fn an_open_floor_gets_the_same_direct_light_with_the_sun_out_of_the_sky() {
             sum_off += off.view[i].x;
         }
     }
-    // The disc carries about 6 % of this floor's light: leaving it out
+    // The disc carries about 7 % of this floor's light: leaving it out
     // would fail this.
     let ratio = sum_on / sum_off;
     assert!(
