@@ -88,8 +88,9 @@ pub struct Renderer {
     lights: Vec<ssdo_scene::PointLight>,
     directional_lights: Vec<ssdo_scene::DirectionalLight>,
     bounds: ssdo_scene::Aabb,
-    /// The environment as given (`env` may hold its residual).
-    environment: Environment,
+    /// The environment as given (`env` may hold its residual); `None` after
+    /// [`Renderer::set_environment_gpu`], which uploads one as it is.
+    environment: Option<Environment>,
     /// The sun taken out of `environment` (`sun = auto`, env/sun.rs).
     env_sun: Option<ssdo_scene::DirectionalLight>,
     /// The adapter is a CPU rasteriser (resolves `Lookup::Auto`).
@@ -182,7 +183,7 @@ impl Renderer {
             lights: scene.lights.clone(),
             directional_lights: scene.directional_lights.clone(),
             bounds: scene.bounds(),
-            environment: scene.environment.clone(),
+            environment: Some(scene.environment.clone()),
             env_sun,
             cpu_adapter: gpu.is_cpu(),
             frame_layout,
@@ -218,19 +219,23 @@ impl Renderer {
                 s.contact_length * s.radius,
             )
         };
-        let resplit = settings.sun != self.settings.sun;
-        if shadows(settings) != shadows(&self.settings) || resplit {
-            if resplit {
-                self.env_sun = env_sun::split(&self.environment, settings.sun).1;
+        // A new `sun`: the environment split again (or not) and uploaded.
+        let resplit = match &self.environment {
+            Some(env) if settings.sun != self.settings.sun => {
+                let (uploaded, sun) = env_sun::split(env, settings.sun);
+                self.env_sun = sun;
+                Some(EnvironmentGpu::new(&gpu.device, &gpu.queue, &uploaded))
             }
+            _ => None,
+        };
+        if shadows(settings) != shadows(&self.settings) || resplit.is_some() {
             self.rebuild_shadow_maps(gpu, settings);
         }
         self.lighting
             .select(&gpu.device, self.shadow_maps.variant(settings));
         self.settings = *settings;
-        if resplit {
-            let (uploaded, _) = env_sun::split(&self.environment, settings.sun);
-            self.env = EnvironmentGpu::new(&gpu.device, &gpu.queue, &uploaded);
+        if let Some(env) = resplit {
+            self.env = env;
             self.rebuild_frame_bindings(gpu);
             self.history.reset();
         }
@@ -281,7 +286,7 @@ impl Renderer {
         let (uploaded, sun) = env_sun::split(env, self.settings.sun);
         let gpu_env = EnvironmentGpu::new(&gpu.device, &gpu.queue, &uploaded);
         drop(uploaded);
-        self.environment = env.clone();
+        self.environment = Some(env.clone());
         if sun != self.env_sun {
             self.env_sun = sun;
             let settings = self.settings;
@@ -296,6 +301,7 @@ impl Renderer {
     /// another thread, say, so that a window stays responsive meanwhile),
     /// as it is: no sun is taken out of it.
     pub fn set_environment_gpu(&mut self, gpu: &Gpu, env: EnvironmentGpu) {
+        self.environment = None;
         if self.env_sun.take().is_some() {
             let settings = self.settings;
             self.rebuild_shadow_maps(gpu, &settings);
