@@ -276,7 +276,7 @@ mod tests {
             thickness, distance_clamp, bounce_area, environment_lod, blur_depth,
             blur_normal, environment_intensity, light_intensity, exposure_scale,
             max_depth, samples, light_count, shown_view, bounce_stride, indirect,
-            encode_srgb, sh, radiance, layer_separation,
+            encode_srgb, sh, radiance, layer_separation, env_sun_direction, env_sun_radiance,
         );
         let source = crate::util::shader_source(&[]);
         assert_same_layout(&source, "Frame", rust, size_of::<FrameUniforms>());
