@@ -73,18 +73,21 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
             if n_dot_l <= 0.0 {
                 continue;
             }
+            // The environment's sun (env/sun.rs) is the last one: the sky's
+            // disc is 5.5° across, its contact shadow is mostly penumbra, so
+            // it skips the march.
+            let is_env_sun = frame.env_sun_radiance.w > 0.5 && j + 1u == shadow_params.directional_count;
             var seen = 1.0;
             if SHADOW_MAPS {
                 seen = shadow_visibility(sl, world_pos, world_n, sl.geometry.xyz);
-                if CONTACT_SHADOWS && seen > 0.0 && sl.first_tile != NO_TILE {
+                if CONTACT_SHADOWS && seen > 0.0 && sl.first_tile != NO_TILE && !is_env_sun {
                     seen *= contact_visibility(sc, pos, n, l, 1e30);
                 }
             }
             if seen <= 0.0 {
                 continue;
             }
-            if frame.env_sun_radiance.w > 0.5 && j + 1u == shadow_params.directional_count {
-                // The environment's sun, the last directional light.
+            if is_env_sun {
                 env_sun = albedo.rgb / PI * sl.color.rgb * frame.environment_intensity * (seen * n_dot_l);
                 continue;
             }
