@@ -16,6 +16,9 @@ override DIRECTIONAL_LIGHTS: bool = true;
 struct LightOut {
     @location(0) diffuse: vec4<f32>,
     @location(1) specular: vec4<f32>,
+    // The environment's sun (env/sun.rs), diffuse only: environment light,
+    // which composite adds to `direct`.
+    @location(2) env_sun: vec4<f32>,
 };
 
 @fragment
@@ -25,6 +28,7 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
     let depth = textureLoad(depth_tex, p, 0);
     var diffuse = vec3<f32>(0.0);
     var specular = vec3<f32>(0.0);
+    var env_sun = vec3<f32>(0.0);
     if has_geometry(sc, depth) {
         let pos = view_position(sc, p, depth);
         let ns = textureLoad(normal_tex, p, 0);
@@ -69,14 +73,22 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
             if n_dot_l <= 0.0 {
                 continue;
             }
+            // The environment's sun (env/sun.rs) is the last one: the sky's
+            // disc is 5.5° across, its contact shadow is mostly penumbra, so
+            // it skips the march.
+            let is_env_sun = frame.env_sun_radiance.w > 0.5 && j + 1u == shadow_params.directional_count;
             var seen = 1.0;
             if SHADOW_MAPS {
                 seen = shadow_visibility(sl, world_pos, world_n, sl.geometry.xyz);
-                if CONTACT_SHADOWS && seen > 0.0 && sl.first_tile != NO_TILE {
+                if CONTACT_SHADOWS && seen > 0.0 && sl.first_tile != NO_TILE && !is_env_sun {
                     seen *= contact_visibility(sc, pos, n, l, 1e30);
                 }
             }
             if seen <= 0.0 {
+                continue;
+            }
+            if is_env_sun {
+                env_sun = albedo.rgb / PI * sl.color.rgb * frame.environment_intensity * (seen * n_dot_l);
                 continue;
             }
             let irradiance = sl.color.rgb * frame.light_intensity * (seen * n_dot_l);
@@ -85,5 +97,5 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
             specular += spec_norm * pow(max(dot(n, h), 0.0), shininess) * irradiance;
         }
     }
-    return LightOut(vec4<f32>(diffuse, 1.0), vec4<f32>(specular, 1.0));
+    return LightOut(vec4<f32>(diffuse, 1.0), vec4<f32>(specular, 1.0), vec4<f32>(env_sun, 1.0));
 }
