@@ -396,7 +396,7 @@ declare_settings! {
         /// panorama's compact bright region out of the environment as a
         /// shadowed directional light whose diffuse light joins `direct`
         /// after the blur; overrides the scene's `[environment] sun`.
-        pub sun: SunMode = SunMode::Auto => {
+        pub sun: SunMode = SunMode::Off => {
             meaning: "the environment's sun (the sky's disc, a panorama's compact bright region) as a shadowed directional light in `direct` (`auto`), or left in the environment (`off`); overrides `[environment] sun`",
             unit: "",
         },
