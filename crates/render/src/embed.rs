@@ -30,7 +30,7 @@ use crate::ssdo::SsdoPasses;
 use crate::targets::Target;
 use crate::temporal::{FrameCamera, TemporalHistory, TemporalPass, TemporalViews};
 use crate::uniforms::{FrameInputs, FrameUniforms};
-use crate::util::HDR_FORMAT;
+use crate::util::{self, HDR_FORMAT};
 
 /// How the application's depth buffer orders distances, which fixes the
 /// value of pixels without geometry.
@@ -909,16 +909,7 @@ fn check_texture_shape(
 
 /// A pass that only clears `target` to zero.
 fn clear(rec: &mut Recorder, name: &'static str, target: &wgpu::TextureView) {
-    let attachment = Some(wgpu::RenderPassColorAttachment {
-        view: target,
-        depth_slice: None,
-        resolve_target: None,
-        ops: wgpu::Operations {
-            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-            store: wgpu::StoreOp::Store,
-        },
-    });
-    rec.render(name, &[attachment], None, |_| {});
+    rec.render(name, &[util::cleared_attachment(target)], None, |_| {});
 }
 
 #[cfg(test)]

@@ -240,6 +240,20 @@ pub fn draw_fullscreen(
     draw_fullscreen_in(rec, name, targets, pipeline, frame, bind, None);
 }
 
+/// A colour target cleared to transparent and stored: what every
+/// fullscreen pass writes.
+pub fn cleared_attachment(view: &wgpu::TextureView) -> Option<wgpu::RenderPassColorAttachment<'_>> {
+    Some(wgpu::RenderPassColorAttachment {
+        view,
+        depth_slice: None,
+        resolve_target: None,
+        ops: wgpu::Operations {
+            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+            store: wgpu::StoreOp::Store,
+        },
+    })
+}
+
 /// [`draw_fullscreen`] shading only the top-left `area` (width, height) of
 /// the targets, when given: how half-resolution images live in full-size
 /// targets.
@@ -254,17 +268,7 @@ pub fn draw_fullscreen_in(
 ) {
     let attachments: Vec<_> = targets
         .iter()
-        .map(|view| {
-            Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                    store: wgpu::StoreOp::Store,
-                },
-            })
-        })
+        .map(|view| cleared_attachment(view))
         .collect();
     rec.render(name, &attachments, None, |pass| {
         if let Some((w, h)) = area {

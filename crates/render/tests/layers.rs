@@ -443,25 +443,3 @@ fn one_layer_frames_do_not_change() {
     let (share, _) = relative_agreement(&f.direct_raw, &direct);
     assert!(share > 0.995, "{share}");
 }
-
-fn relative_agreement(gpu_values: &[Vec3], cpu_values: &[Vec3]) -> (f32, f32) {
-    let scale = mean(cpu_values.iter().map(|c| c.max_element())).max(1e-6);
-    let mut within = 0usize;
-    let mut total_err = 0.0f64;
-    for (g, c) in gpu_values.iter().zip(cpu_values) {
-        let err = (*g - *c).abs().max_element();
-        total_err += err as f64;
-        if err <= 1e-3 * c.max_element().max(0.05 * scale) {
-            within += 1;
-        }
-    }
-    let mean_rel = (total_err / gpu_values.len() as f64) as f32 / scale;
-    (within as f32 / gpu_values.len() as f32, mean_rel)
-}
-
-fn sampled_area(values: &[Vec3], width: u32, height: u32, stride: u32) -> Vec<Vec3> {
-    let (w, h) = (width.div_ceil(stride), height.div_ceil(stride));
-    (0..h)
-        .flat_map(|y| (0..w).map(move |x| values[(y * width + x) as usize]))
-        .collect()
-}

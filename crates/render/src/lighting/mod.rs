@@ -124,23 +124,12 @@ impl LightingPass {
         shadow_lookups: &wgpu::BindGroup,
         t: &FrameTargets,
     ) {
-        let attachment = |view| {
-            Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                    store: wgpu::StoreOp::Store,
-                },
-            })
-        };
         rec.render(
             "lighting",
             &[
-                attachment(&t.light_diffuse.view),
-                attachment(&t.light_specular.view),
-                attachment(&t.env_sun.view),
+                util::cleared_attachment(&t.light_diffuse.view),
+                util::cleared_attachment(&t.light_specular.view),
+                util::cleared_attachment(&t.env_sun.view),
             ],
             None,
             |pass| {

@@ -243,3 +243,30 @@ pub fn mean(values: impl IntoIterator<Item = f32>) -> f32 {
 pub fn luminance(c: Vec3) -> f32 {
     0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
 }
+
+/// The share of pixels where the GPU and the CPU port agree within 1e-3
+/// (relative, with a floor of 5 % of the mean), and the mean error relative
+/// to the mean.
+pub fn relative_agreement(gpu_values: &[Vec3], cpu_values: &[Vec3]) -> (f32, f32) {
+    let scale = mean(cpu_values.iter().map(|c| c.max_element())).max(1e-6);
+    let mut within = 0usize;
+    let mut total_err = 0.0f64;
+    for (g, c) in gpu_values.iter().zip(cpu_values) {
+        let err = (*g - *c).abs().max_element();
+        total_err += err as f64;
+        if err <= 1e-3 * c.max_element().max(0.05 * scale) {
+            within += 1;
+        }
+    }
+    let mean_rel = (total_err / gpu_values.len() as f64) as f32 / scale;
+    (within as f32 / gpu_values.len() as f32, mean_rel)
+}
+
+/// The texels of the top-left `stride`-th of a `width` x `height` image (the
+/// half-resolution bounce's part of indirect-raw).
+pub fn sampled_area(values: &[Vec3], width: u32, height: u32, stride: u32) -> Vec<Vec3> {
+    let (w, h) = (width.div_ceil(stride), height.div_ceil(stride));
+    (0..h)
+        .flat_map(|y| (0..w).map(move |x| values[(y * width + x) as usize]))
+        .collect()
+}
