@@ -31,6 +31,7 @@ use crate::targets::Target;
 use crate::temporal::{FrameCamera, TemporalHistory, TemporalPass, TemporalViews};
 use crate::uniforms::{FrameInputs, FrameUniforms};
 use crate::util::{self, HDR_FORMAT};
+use crate::views::DisplayRect;
 
 /// How the application's depth buffer orders distances, which fixes the
 /// value of pixels without geometry.
@@ -204,6 +205,15 @@ pub struct EffectInputs<'a> {
     /// (docs/design.md section 9.2). `None`: the search reads one layer
     /// whatever `layers` says.
     pub layers: Option<LayerInputs<'a>>,
+    /// The displayed part of these textures, where the G-buffer holds a
+    /// guard band around it (docs/design.md section 9.3): drawn through
+    /// `clip_from_view` widened beyond the displayed frame (the renderer's
+    /// `FrameExtent::widen`, views/mod.rs), so the search also finds
+    /// occluders just off screen. The passes shade this rectangle alone;
+    /// the outputs hold zero outside it. `None`: all of it is displayed.
+    /// (`Settings::guard_band` is the renderer's; the effect takes the
+    /// application's band from here.)
+    pub displayed: Option<DisplayRect>,
 }
 
 /// What lies behind the G-buffer at each pixel, for `layers = 2`: the same
@@ -243,6 +253,7 @@ impl<'a> EffectInputs<'a> {
             albedo,
             light_diffuse: None,
             layers: None,
+            displayed: None,
         }
     }
 }
@@ -418,6 +429,8 @@ pub struct SsdoEffect {
     cpu_adapter: bool,
     /// The bind groups of the last inputs; `None` after a resize.
     bound: Option<BoundInputs>,
+    /// The displayed part of the last inputs ([`EffectInputs::displayed`]).
+    displayed: DisplayRect,
     /// How many times input bind groups were built.
     input_bindings_built: u64,
 }
@@ -457,6 +470,7 @@ impl SsdoEffect {
             cpu_adapter: device.adapter_info().device_type == wgpu::DeviceType::Cpu,
             frame_layout,
             bound: None,
+            displayed: DisplayRect::whole(width, height),
             input_bindings_built: 0,
         })
     }
@@ -595,6 +609,23 @@ impl SsdoEffect {
         inputs: &EffectInputs,
     ) -> Result<(), EffectError> {
         camera.validate()?;
+        let (width, height) = self.size();
+        let displayed = inputs
+            .displayed
+            .unwrap_or(DisplayRect::whole(width, height));
+        if !displayed.fits(width, height) || displayed.x % 2 != 0 || displayed.y % 2 != 0 {
+            return Err(EffectError::Input {
+                input: "displayed",
+                problem: format!(
+                    "{displayed:?} must be a non-empty rectangle at an even pixel inside the {width}x{height} inputs"
+                ),
+            });
+        }
+        if displayed != self.displayed {
+            // Another part displayed: the history's pixels moved.
+            self.displayed = displayed;
+            self.reset_history();
+        }
         if !self.bound.as_ref().is_some_and(|b| b.holds(inputs)) {
             self.bound = None;
             self.bind_inputs(device, inputs)?;
@@ -765,6 +796,7 @@ impl SsdoEffect {
             clear_depth: camera.depth.clear_depth(),
             width: self.targets.width,
             height: self.targets.height,
+            display: self.displayed,
             settings: &self.settings,
             // The view, light count, depth range and sRGB flag are for the
             // lighting and composite passes, which the effect does not run.
@@ -799,12 +831,13 @@ impl SsdoEffect {
         let out = frame::EstimatorOutputs {
             direct_raw: &t.direct_raw.view,
             indirect_raw: &t.indirect_raw.view,
-            size: (t.width, t.height),
+            area: self.displayed,
         };
         let bounced = rows.record(rec, f, b, s, self.lookup(), layers, &out);
         // The temporal pass after rows 4 and 6, as in the renderer.
         if s.temporal {
-            self.temporal.record(rec, f, &bound.history, bounced);
+            self.temporal
+                .record(rec, f, &bound.history, bounced, self.displayed);
         }
         if !bounced {
             // No bounce this frame: `indirect` holds zero, not a stale one.

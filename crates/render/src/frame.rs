@@ -21,9 +21,10 @@ use crate::shared::{self, FrameBindings};
 use crate::sky::SkyPass;
 use crate::ssao::SsaoPasses;
 use crate::ssdo::{SsdoBindings, SsdoInputs, SsdoPasses};
-use crate::targets::{FrameTargets, LayerTargets, half_size};
+use crate::targets::{FrameTargets, LayerTargets};
 use crate::temporal::{FrameCamera, TemporalHistory, TemporalPass, TemporalViews};
 use crate::uniforms::{self, FrameInputs, FrameUniforms};
+use crate::views::{DisplayRect, FrameExtent};
 
 /// Why a frame cannot be set up.
 #[derive(Debug, Clone, PartialEq)]
@@ -51,6 +52,21 @@ pub fn check_size(device: &wgpu::Device, width: u32, height: u32) -> Result<(), 
         return Err(FrameError::Size { width, height, max });
     }
     Ok(())
+}
+
+/// The rendered frame of a `width` x `height` display (checked against
+/// the adapter's limits) under `settings`' guard band, the band narrowed
+/// where the adapter's textures cannot hold it (displays wider or taller
+/// than half the largest texture).
+pub fn frame_extent(
+    device: &wgpu::Device,
+    width: u32,
+    height: u32,
+    settings: &Settings,
+) -> Result<FrameExtent, FrameError> {
+    check_size(device, width, height)?;
+    let max = device.limits().max_texture_dimension_2d;
+    Ok(FrameExtent::new(width, height, settings.guard_band).within(max))
 }
 
 /// Per-size bind groups of the passes.
@@ -109,7 +125,7 @@ impl Renderer {
         display_format: wgpu::TextureFormat,
     ) -> Result<Renderer, FrameError> {
         let device = &gpu.device;
-        check_size(device, width, height)?;
+        let extent = frame_extent(device, width, height, settings)?;
         let frame_layout = shared::frame_layout(device);
         let material_layout = scene_gpu::material_layout(device);
         let (uploaded, env_sun) = env_sun::split(&scene.environment, settings.sun);
@@ -123,7 +139,7 @@ impl Renderer {
             settings.samples,
             &scene.lights,
         );
-        let targets = FrameTargets::new(device, width, height, settings.layers >= 2);
+        let targets = FrameTargets::new(device, &extent, settings.layers >= 2);
         let shadow_pass = ShadowPass::new(device);
         let suns = with_env_sun(&scene.directional_lights, env_sun);
         let shadow_maps = ShadowMaps::new(
@@ -204,10 +220,15 @@ impl Renderer {
     }
 
     /// Changes parameters; the sample sets are rebuilt when N changes, the
-    /// layer targets when `layers` turns them on or off, the shadow maps
-    /// when a shadow setting does. The temporal history resets when a
-    /// setting other than `frame`, `exposure` or `temporal_blend` changes.
+    /// layer targets when `layers` turns them on or off, every target when
+    /// `guard_band` changes the rendered frame, the shadow maps when a
+    /// shadow setting does. The temporal history resets when a setting
+    /// other than `frame`, `exposure` or `temporal_blend` changes.
     pub fn set_settings(&mut self, gpu: &Gpu, settings: &Settings) {
+        let display = self.targets.display;
+        let max = gpu.device.limits().max_texture_dimension_2d;
+        let extent =
+            FrameExtent::new(display.width, display.height, settings.guard_band).within(max);
         let rebuild = settings.samples != self.settings.samples;
         let relayer = (settings.layers >= 2) != (self.settings.layers >= 2);
         let shadows = |s: &Settings| {
@@ -242,7 +263,9 @@ impl Renderer {
         if rebuild {
             self.rebuild_frame_bindings(gpu);
         }
-        if relayer {
+        if extent != self.targets.extent() {
+            self.retarget(gpu, &extent);
+        } else if relayer {
             let device = &gpu.device;
             let t = &mut self.targets;
             t.layers = LayerTargets::new(device, t.width, t.height, settings.layers >= 2);
@@ -356,16 +379,34 @@ impl Renderer {
         );
     }
 
-    /// Resizes every target.
+    /// Resizes every target for a `width` x `height` display.
     pub fn resize(&mut self, gpu: &Gpu, width: u32, height: u32) -> Result<(), FrameError> {
-        check_size(&gpu.device, width, height)?;
-        if (width, height) == (self.targets.width, self.targets.height) {
-            return Ok(());
+        let extent = frame_extent(&gpu.device, width, height, &self.settings)?;
+        if extent != self.targets.extent() {
+            self.retarget(gpu, &extent);
         }
-        self.targets = FrameTargets::new(&gpu.device, width, height, self.settings.layers >= 2);
+        Ok(())
+    }
+
+    /// New targets for the rendered frame `extent`, and what binds them.
+    fn retarget(&mut self, gpu: &Gpu, extent: &FrameExtent) {
+        self.targets = FrameTargets::new(&gpu.device, extent, self.settings.layers >= 2);
         self.history = bind_history(&gpu.device, &self.targets, &self.temporal);
         self.rebind(gpu);
-        Ok(())
+    }
+
+    /// The displayed frame's size, pixels.
+    pub fn display_size(&self) -> (u32, u32) {
+        (self.targets.display.width, self.targets.display.height)
+    }
+
+    /// The projection the frame is rendered with for `camera`: its own for
+    /// the displayed frame, widened over the guard band.
+    pub fn projection(&self, camera: &Camera) -> glam::Mat4 {
+        let (w, h) = self.display_size();
+        self.targets
+            .extent()
+            .widen(camera.projection(w as f32 / h as f32))
     }
 
     /// Renders one frame seen by `camera` into `display` (a texture of the
@@ -384,8 +425,7 @@ impl Renderer {
         let s = &self.settings;
         self.frame.use_frame(&gpu.queue, s.samples, s.frame);
         if s.temporal {
-            let aspect = self.targets.width as f32 / self.targets.height as f32;
-            let seen = FrameCamera::new(camera.view_matrix(), camera.projection(aspect));
+            let seen = FrameCamera::new(camera.view_matrix(), self.projection(camera));
             self.history.begin_frame(&gpu.queue, &seen, s);
         } else {
             self.history.reset();
@@ -430,13 +470,13 @@ impl Renderer {
             .map(|c| -view_matrix.transform_point3(c).z)
             .into_iter()
             .fold(camera.near, f32::max);
-        let aspect = self.targets.width as f32 / self.targets.height as f32;
         let mut u = FrameUniforms::new(&FrameInputs {
             view_from_world: view_matrix,
-            clip_from_view: camera.projection(aspect),
+            clip_from_view: self.projection(camera),
             clear_depth: uniforms::CLEAR_DEPTH,
             width: self.targets.width,
             height: self.targets.height,
+            display: self.targets.display,
             settings: &self.settings,
             view,
             irradiance: &self.env.irradiance,
@@ -498,15 +538,16 @@ impl Renderer {
             &EstimatorOutputs {
                 direct_raw: &t.direct_raw.view,
                 indirect_raw: &t.indirect_raw.view,
-                size: (t.width, t.height),
+                area: t.display,
             },
         );
         // 6b temporal: direct, indirect and their history → direct, indirect
         if s.temporal {
-            self.temporal.record(rec, f, &self.history, bounce);
+            self.temporal
+                .record(rec, f, &self.history, bounce, t.display);
         }
         // 7 sky: environment where no geometry is → sky
-        self.sky.record(rec, f, &b.sky, &t.sky.view);
+        self.sky.record(rec, f, &b.sky, &t.sky.view, t.display);
         // 8 composite: everything → the chosen view, HDR and display
         self.composite
             .record(rec, view, f, &b.composite, display, hdr);
@@ -677,11 +718,12 @@ pub(crate) struct EstimatorRows<'a> {
 }
 
 /// Where rows 3 to 6 draw before their blurs (which write `direct` and
-/// `indirect` through their bindings), and the frame size.
+/// `indirect` through their bindings), and the displayed pixels they shade
+/// (the rest of the targets is the guard band, which they only read).
 pub(crate) struct EstimatorOutputs<'a> {
     pub direct_raw: &'a wgpu::TextureView,
     pub indirect_raw: &'a wgpu::TextureView,
-    pub size: (u32, u32),
+    pub area: DisplayRect,
 }
 
 impl EstimatorRows<'_> {
@@ -706,48 +748,51 @@ impl EstimatorRows<'_> {
                     self.sample_map.record(rec, "ssdo-direct");
                 }
                 self.ssdo
-                    .record_direct(rec, f, &b.ssdo, lookup, layers, out.direct_raw);
+                    .record_direct(rec, f, &b.ssdo, lookup, layers, out.direct_raw, out.area);
                 // 4 blur direct: direct-raw, G-buffer → direct
                 self.blur
-                    .record(rec, "blur-direct", f, &b.blur_direct, s.blur);
+                    .record(rec, "blur-direct", f, &b.blur_direct, s.blur, out.area);
                 if !s.indirect {
                     return false;
                 }
                 // 5 SSDO indirect: G-buffer, light + direct → indirect-raw,
-                // into its top-left quarter at half resolution
+                // at half resolution into the texels standing for the
+                // displayed pixels (texel t for pixel 2t)
                 let half = s.indirect_resolution == Resolution::Half;
-                let area = half.then(|| half_size(out.size.0, out.size.1));
+                let texels = if half { out.area.half() } else { out.area };
                 self.ssdo
-                    .record_indirect(rec, f, &b.ssdo, layers, out.indirect_raw, area);
+                    .record_indirect(rec, f, &b.ssdo, layers, out.indirect_raw, texels);
                 // 6 blur indirect: indirect-raw, G-buffer → indirect
-                match area {
-                    Some(area) => self.blur.record_half(
+                if half {
+                    self.blur.record_half(
                         rec,
                         "blur-indirect",
                         f,
                         &b.blur_indirect,
                         &b.blur_indirect_half,
-                        area,
+                        out.area,
                         s.blur,
-                    ),
-                    None => self
-                        .blur
-                        .record(rec, "blur-indirect", f, &b.blur_indirect, s.blur),
+                    )
+                } else {
+                    self.blur
+                        .record(rec, "blur-indirect", f, &b.blur_indirect, s.blur, out.area)
                 }
                 true
             }
             Method::Ssao => {
                 // 3-6 replaced: SSAO × irradiance → direct-raw, blurred → direct
                 self.ssao
-                    .record_ssao(rec, f, &b.ssao, layers, out.direct_raw);
+                    .record_ssao(rec, f, &b.ssao, layers, out.direct_raw, out.area);
                 self.blur
-                    .record(rec, "blur-ssao", f, &b.blur_direct, s.blur);
+                    .record(rec, "blur-ssao", f, &b.blur_direct, s.blur, out.area);
                 false
             }
             Method::None => {
                 // 3-6 replaced: unoccluded irradiance → direct-raw → direct
-                self.ssao.record_unoccluded(rec, f, &b.ssao, out.direct_raw);
-                self.blur.record(rec, "modulate", f, &b.blur_direct, false);
+                self.ssao
+                    .record_unoccluded(rec, f, &b.ssao, out.direct_raw, out.area);
+                self.blur
+                    .record(rec, "modulate", f, &b.blur_direct, false, out.area);
                 false
             }
         }

@@ -30,6 +30,7 @@ mod ssao;
 mod targets;
 mod temporal;
 mod util;
+pub mod views;
 
 pub mod readback;
 pub mod settings;
@@ -59,3 +60,4 @@ pub use recorder::{PassTime, Timing};
 pub use settings::{Lookup, Method, Resolution, Settings, View};
 pub use targets::{FrameTargets, GBuffer, LayerTargets, Target};
 pub use uniforms::CLEAR_DEPTH;
+pub use views::{DisplayRect, FrameExtent};

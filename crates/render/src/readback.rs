@@ -1,6 +1,7 @@
 //! Copying textures back to the CPU (for files and tests).
 
 use crate::device::Gpu;
+use crate::views::DisplayRect;
 
 /// Reads a whole single-layer texture's bytes, rows unpadded.
 pub fn read_texture_bytes(
@@ -8,7 +9,36 @@ pub fn read_texture_bytes(
     texture: &wgpu::Texture,
     aspect: wgpu::TextureAspect,
 ) -> Vec<u8> {
-    read_layer_bytes(gpu, texture, aspect, 0, 0)
+    read_layer_bytes(gpu, texture, aspect, 0, 0, None)
+}
+
+/// The bytes of the pixels of `rect` of a single-layer colour texture
+/// (such as the displayed part of a frame target,
+/// [`crate::FrameTargets::display`]), rows unpadded.
+pub fn read_region_bytes(
+    gpu: &Gpu,
+    texture: &wgpu::Texture,
+    aspect: wgpu::TextureAspect,
+    rect: DisplayRect,
+) -> Vec<u8> {
+    read_layer_bytes(gpu, texture, aspect, 0, 0, Some(rect))
+}
+
+/// The pixels of `rect` of any float colour texture of the frame (RGBA32F
+/// or RGBA16F) as f32 texels.
+pub fn read_float_region(gpu: &Gpu, texture: &wgpu::Texture, rect: DisplayRect) -> Vec<[f32; 4]> {
+    let bytes = read_region_bytes(gpu, texture, wgpu::TextureAspect::All, rect);
+    match texture.format() {
+        wgpu::TextureFormat::Rgba16Float => half_texels(&bytes),
+        wgpu::TextureFormat::Rgba32Float => bytemuck::cast_slice(&bytes).to_vec(),
+        f => panic!("read_float_region: {f:?} is not a float colour format"),
+    }
+}
+
+/// The depth values of the pixels of `rect` of a Depth32Float texture
+/// (read whole: wgpu copies depth textures whole).
+pub fn read_depth_region(gpu: &Gpu, texture: &wgpu::Texture, rect: DisplayRect) -> Vec<f32> {
+    rect.crop(&read_depth(gpu, texture), texture.width())
 }
 
 /// One layer of one mip level of an RGBA16F array or cube texture, as f32.
@@ -25,6 +55,7 @@ pub fn read_rgba16f_layer(
         wgpu::TextureAspect::All,
         level,
         layer,
+        None,
     ))
 }
 
@@ -34,11 +65,13 @@ fn read_layer_bytes(
     aspect: wgpu::TextureAspect,
     level: u32,
     layer: u32,
+    rect: Option<DisplayRect>,
 ) -> Vec<u8> {
-    let (w, h) = (
+    let rect = rect.unwrap_or(DisplayRect::whole(
         (texture.width() >> level).max(1),
         (texture.height() >> level).max(1),
-    );
+    ));
+    let (w, h) = (rect.width, rect.height);
     let bpp = texture
         .format()
         .block_copy_size(Some(aspect))
@@ -58,8 +91,8 @@ fn read_layer_bytes(
             texture,
             mip_level: level,
             origin: wgpu::Origin3d {
-                x: 0,
-                y: 0,
+                x: rect.x,
+                y: rect.y,
                 z: layer,
             },
             aspect,

@@ -2,6 +2,7 @@
 //! output, named as the views of docs/design.md section 4.3.
 
 use crate::util::HDR_FORMAT;
+use crate::views::{DisplayRect, FrameExtent};
 
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// View-space normal (xyz) and shininess (w).
@@ -126,10 +127,15 @@ pub fn half_target(device: &wgpu::Device, label: &str, width: u32, height: u32) 
     Target::new(device, label, w, h, HDR_FORMAT, usage)
 }
 
-/// All targets of a frame.
+/// All targets of a frame. Every one but `hdr` covers the rendered frame,
+/// the displayed frame and its guard band ([`FrameExtent`]); `hdr` and
+/// the display cover the displayed frame alone.
 pub struct FrameTargets {
+    /// Width and height of the rendered frame, pixels.
     pub width: u32,
     pub height: u32,
+    /// The displayed part of it.
+    pub display: DisplayRect,
     pub gbuffer: GBuffer,
     pub light_diffuse: Target,
     pub light_specular: Target,
@@ -149,9 +155,11 @@ pub struct FrameTargets {
 }
 
 impl FrameTargets {
-    /// All targets of a `width` x `height` frame, the layer targets at that
-    /// size only with `layers` (otherwise 1 x 1 stand-ins).
-    pub fn new(device: &wgpu::Device, width: u32, height: u32, layers: bool) -> FrameTargets {
+    /// All targets of a frame of `extent`, the layer targets at its size
+    /// only with `layers` (otherwise 1 x 1 stand-ins).
+    pub fn new(device: &wgpu::Device, extent: &FrameExtent, layers: bool) -> FrameTargets {
+        let (width, height) = (extent.width, extent.height);
+        let display = extent.display;
         use wgpu::TextureUsages as U;
         let attach = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
         // COPY_DST: the temporal pass copies its result into `direct` and
@@ -161,6 +169,7 @@ impl FrameTargets {
         FrameTargets {
             width,
             height,
+            display,
             gbuffer: GBuffer {
                 depth: t("depth", DEPTH_FORMAT, attach),
                 normal: t("normal", NORMAL_FORMAT, attach),
@@ -176,12 +185,24 @@ impl FrameTargets {
             blur_scratch: t("blur scratch", HDR_FORMAT, intermediate),
             indirect_half: half_target(device, "indirect half", width, height),
             sky: t("sky", HDR_FORMAT, intermediate),
-            hdr: t(
+            hdr: Target::new(
+                device,
                 "hdr output",
+                display.width,
+                display.height,
                 HDR_OUTPUT_FORMAT,
                 U::RENDER_ATTACHMENT | U::COPY_SRC,
             ),
             layers: LayerTargets::new(device, width, height, layers),
+        }
+    }
+
+    /// The rendered frame: its size and displayed part.
+    pub fn extent(&self) -> FrameExtent {
+        FrameExtent {
+            width: self.width,
+            height: self.height,
+            display: self.display,
         }
     }
 

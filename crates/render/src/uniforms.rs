@@ -5,6 +5,7 @@ use glam::{Mat3, Mat4, Vec3};
 use ssdo_scene::{IrradianceSh, PointLight};
 
 use crate::settings::{Method, Settings, View};
+use crate::views::DisplayRect;
 
 /// `Frame` of shaders/common.wgsl, field for field (a test holds the two
 /// layouts together). Uniform layout rules: a `vec2` starts on 8 bytes, an
@@ -87,6 +88,10 @@ pub struct FrameUniforms {
     /// light, composite adds it to `direct`, the sky pass draws its disc),
     /// else 0.
     pub env_sun_radiance: [f32; 4],
+    /// The displayed part of the rendered frame (views/mod.rs): its first
+    /// and last pixel, inclusive. The whole frame without a guard band.
+    pub display_min: [i32; 2],
+    pub display_max: [i32; 2],
 }
 
 #[repr(C)]
@@ -113,8 +118,11 @@ pub struct FrameInputs<'a> {
     /// The depth value of pixels without geometry: 0 for reversed Z (what
     /// the renderer uses, [`CLEAR_DEPTH`]), 1 for standard Z.
     pub clear_depth: f32,
+    /// Width and height of the rendered frame (the G-buffer), pixels.
     pub width: u32,
     pub height: u32,
+    /// Its displayed part; the rest is the guard band.
+    pub display: DisplayRect,
     pub settings: &'a Settings,
     pub view: View,
     pub irradiance: &'a IrradianceSh,
@@ -178,6 +186,8 @@ impl FrameUniforms {
             _pad_layers: [0; 3],
             env_sun_direction: [0.0; 4],
             env_sun_radiance: [0.0; 4],
+            display_min: f.display.min_max().0,
+            display_max: f.display.min_max().1,
         }
     }
 }
@@ -277,6 +287,7 @@ mod tests {
             blur_normal, environment_intensity, light_intensity, exposure_scale,
             max_depth, samples, light_count, shown_view, bounce_stride, indirect,
             encode_srgb, sh, radiance, layer_separation, env_sun_direction, env_sun_radiance,
+            display_min, display_max,
         );
         let source = crate::util::shader_source(&[]);
         assert_same_layout(&source, "Frame", rust, size_of::<FrameUniforms>());

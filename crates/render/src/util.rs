@@ -3,6 +3,7 @@
 
 use crate::recorder::Recorder;
 use crate::settings::{Lookup, View};
+use crate::views::DisplayRect;
 
 /// Format of the HDR intermediate targets: 16-bit floats carry 11 bits of
 /// mantissa (relative error below 5e-4) over the range of radiance a frame
@@ -227,19 +228,6 @@ fn create_fullscreen(
     })
 }
 
-/// Records a full-screen pass named `name` drawing `pipeline` into
-/// `targets` (cleared first) with the frame group and the pass's group.
-pub fn draw_fullscreen(
-    rec: &mut Recorder,
-    name: &'static str,
-    targets: &[&wgpu::TextureView],
-    pipeline: &wgpu::RenderPipeline,
-    frame: &wgpu::BindGroup,
-    bind: &wgpu::BindGroup,
-) {
-    draw_fullscreen_in(rec, name, targets, pipeline, frame, bind, None);
-}
-
 /// A colour target cleared to transparent and stored: what every
 /// fullscreen pass writes.
 pub fn cleared_attachment(view: &wgpu::TextureView) -> Option<wgpu::RenderPassColorAttachment<'_>> {
@@ -254,8 +242,11 @@ pub fn cleared_attachment(view: &wgpu::TextureView) -> Option<wgpu::RenderPassCo
     })
 }
 
-/// [`draw_fullscreen`] shading only the top-left `area` (width, height) of
-/// the targets, when given: how half-resolution images live in full-size
+/// Records a full-screen pass named `name` drawing `pipeline` into
+/// `targets` (cleared first) with the frame group and the pass's group,
+/// shading only the pixels of `area` when given: how the passes after
+/// lighting shade the displayed frame alone inside its guard band
+/// (views/mod.rs), and how half-resolution images live in full-size
 /// targets.
 pub fn draw_fullscreen_in(
     rec: &mut Recorder,
@@ -264,15 +255,16 @@ pub fn draw_fullscreen_in(
     pipeline: &wgpu::RenderPipeline,
     frame: &wgpu::BindGroup,
     bind: &wgpu::BindGroup,
-    area: Option<(u32, u32)>,
+    area: Option<DisplayRect>,
 ) {
     let attachments: Vec<_> = targets
         .iter()
         .map(|view| cleared_attachment(view))
         .collect();
     rec.render(name, &attachments, None, |pass| {
-        if let Some((w, h)) = area {
-            pass.set_viewport(0.0, 0.0, w as f32, h as f32, 0.0, 1.0);
+        if let Some(r) = area {
+            let (x, y, w, h) = (r.x as f32, r.y as f32, r.width as f32, r.height as f32);
+            pass.set_viewport(x, y, w, h, 0.0, 1.0);
         }
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, frame, &[]);

@@ -13,8 +13,9 @@ use glam::camera::rh::{proj::directx, view::look_at_mat4};
 use glam::{Mat4, Vec3};
 use host::HostGBuffer;
 use ssdo_render::{
-    CameraMatrices, DepthConvention, EffectError, EffectInputs, FrameTargets, Gpu, Headless,
-    LayerInputs, Lookup, Method, Resolution, Settings, SsdoEffect, Timing, View, readback,
+    CameraMatrices, DepthConvention, DisplayRect, EffectError, EffectInputs, FrameExtent,
+    FrameTargets, Gpu, Headless, LayerInputs, Lookup, Method, Resolution, Settings, SsdoEffect,
+    Timing, View, readback,
 };
 
 const W: u32 = 96;
@@ -39,6 +40,7 @@ fn inputs(t: &FrameTargets) -> EffectInputs<'_> {
             depths: &t.layers.depths.texture,
             sender: &t.layers.sender2.texture,
         }),
+        displayed: Some(t.display),
     }
 }
 
@@ -67,6 +69,22 @@ fn run(
 /// The renderer's camera matrices for `camera` at the test size.
 fn matrices(camera: &ssdo_scene::Camera) -> CameraMatrices {
     CameraMatrices::from_camera(camera, W, H).unwrap()
+}
+
+/// The matrices `h` renders `camera` with (its projection widened over
+/// the guard band).
+fn renderer_matrices(h: &Headless, camera: &ssdo_scene::Camera) -> CameraMatrices {
+    CameraMatrices::new(
+        camera.view_matrix(),
+        h.renderer.projection(camera),
+        DepthConvention::Reversed,
+    )
+}
+
+/// An effect of the size of `h`'s rendered frame (its guard band included).
+fn effect_for(gpu: &Gpu, h: &Headless, env: &ssdo_scene::Environment, s: &Settings) -> SsdoEffect {
+    let t = h.renderer.targets();
+    SsdoEffect::new(&gpu.device, &gpu.queue, env, s, t.width, t.height).unwrap()
 }
 
 /// The largest difference beyond float tolerance (relative 1e-3 of the
@@ -117,8 +135,7 @@ fn effect_on_the_renderers_gbuffer_gives_the_renderers_direct_and_indirect() {
     let scene = ssdo_scene::builtin::default_scene();
     let base = Settings::for_scene(&scene).unwrap();
     let mut h = Headless::new(&gpu, &scene, &base, W, H).unwrap();
-    let mut effect =
-        SsdoEffect::new(&gpu.device, &gpu.queue, &scene.environment, &base, W, H).unwrap();
+    let mut effect = effect_for(&gpu, &h, &scene.environment, &base);
 
     let variants = [
         base,
@@ -157,8 +174,10 @@ fn effect_on_the_renderers_gbuffer_gives_the_renderers_direct_and_indirect() {
         effect
             .set_settings(&gpu.device, &gpu.queue, &settings)
             .unwrap();
-        let (e_direct, e_indirect) = run(&gpu, &mut effect, &matrices(&scene.camera), &inputs(t))
-            .unwrap_or_else(|e| panic!("{e}"));
+        effect.resize(&gpu.device, t.width, t.height).unwrap();
+        let camera = renderer_matrices(&h, &scene.camera);
+        let (e_direct, e_indirect) =
+            run(&gpu, &mut effect, &camera, &inputs(t)).unwrap_or_else(|e| panic!("{e}"));
 
         // Real signal, so two black images cannot agree by accident.
         assert!(mean_luminance(&direct) > 0.05, "{settings:?}");
@@ -195,9 +214,9 @@ fn the_comparison_sees_a_changed_parameter() {
         radius: settings.radius * 1.1,
         ..settings
     };
-    let mut effect =
-        SsdoEffect::new(&gpu.device, &gpu.queue, &scene.environment, &other, W, H).unwrap();
-    let (e_direct, _) = run(&gpu, &mut effect, &matrices(&scene.camera), &inputs(t)).unwrap();
+    let mut effect = effect_for(&gpu, &h, &scene.environment, &other);
+    let camera = renderer_matrices(&h, &scene.camera);
+    let (e_direct, _) = run(&gpu, &mut effect, &camera, &inputs(t)).unwrap();
     let (excess, _) = worst_difference(&direct, &e_direct);
     assert!(excess > 1e-3, "a 10 % larger radius went unseen: {excess}");
 }
@@ -213,13 +232,13 @@ fn without_point_lights_the_bounce_sends_direct_light_only() {
     let mut h = Headless::new(&gpu, &scene, &settings, W, H).unwrap();
     h.render(&gpu, &scene.camera, View::Final, Timing::Off);
     let t = h.renderer.targets();
-    let mut effect =
-        SsdoEffect::new(&gpu.device, &gpu.queue, &scene.environment, &settings, W, H).unwrap();
+    let mut effect = effect_for(&gpu, &h, &scene.environment, &settings);
     let no_light = EffectInputs {
         light_diffuse: None,
         ..inputs(t)
     };
-    let (_, e_indirect) = run(&gpu, &mut effect, &matrices(&scene.camera), &no_light).unwrap();
+    let camera = renderer_matrices(&h, &scene.camera);
+    let (_, e_indirect) = run(&gpu, &mut effect, &camera, &no_light).unwrap();
     let indirect = rgb(&gpu, &t.indirect.texture);
     assert!(mean_luminance(&indirect) > 1e-4);
     assert_agree("indirect", &settings, &indirect, &e_indirect);
@@ -551,8 +570,8 @@ fn bad_sizes_inputs_and_matrices_are_one_line_errors() {
     one_line(effect.resize(d, 0, 0).unwrap_err(), "0x0");
     assert_eq!(effect.size(), (W, H));
 
-    let small = FrameTargets::new(d, 32, 32, true);
-    let right = FrameTargets::new(d, W, H, true);
+    let small = FrameTargets::new(d, &FrameExtent::whole(32, 32), true);
+    let right = FrameTargets::new(d, &FrameExtent::whole(W, H), true);
     let cam = matrices(&ssdo_scene::Camera::default());
     let fails = |effect: &mut SsdoEffect, camera: &CameraMatrices, inputs: &EffectInputs| {
         run(&gpu, effect, camera, inputs).err().unwrap()
@@ -588,6 +607,32 @@ fn bad_sizes_inputs_and_matrices_are_one_line_errors() {
         fails(&mut effect, &cam, &depth_as_layers),
         "'layers.depths': format Depth32Float",
     );
+    for displayed in [
+        DisplayRect {
+            x: 8,
+            y: 0,
+            width: W,
+            height: H,
+        },
+        DisplayRect {
+            x: 1,
+            y: 2,
+            width: 8,
+            height: 8,
+        },
+        DisplayRect {
+            x: 0,
+            y: 0,
+            width: 0,
+            height: 8,
+        },
+    ] {
+        let off = EffectInputs {
+            displayed: Some(displayed),
+            ..inputs(&right)
+        };
+        one_line(fails(&mut effect, &cam, &off), "'displayed'");
+    }
     let camera = ssdo_scene::Camera::default();
     let blind = ssdo_scene::Camera {
         look_at: camera.position,

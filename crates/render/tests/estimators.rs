@@ -573,7 +573,6 @@ fn sh_lookups_agree_with_the_cpu_port_per_sample() {
     assert!(share > 0.995 && mean_rel < 1e-3, "{share} {mean_rel}");
     // Occlusion takes light away: somewhere the result is well below E(n)/π.
     let open: Vec<Vec3> = f
-        .cpu_gbuffer()
         .normal
         .iter()
         .map(|n| cpu::irradiance(&u, *n) / std::f32::consts::PI)

@@ -24,7 +24,8 @@ pub fn read_rgb(frame: &Headless, gpu: &Gpu) -> Vec<[f32; 3]> {
 /// Which pixels of `camera`'s frame hold geometry (no settings change it).
 pub fn gpu_geometry(frame: &mut Headless, gpu: &Gpu, camera: &Camera) -> Vec<bool> {
     frame.render(gpu, camera, View::Depth, Timing::Off);
-    ssdo_render::readback::read_depth(gpu, &frame.renderer.targets().gbuffer.depth.texture)
+    let t = frame.renderer.targets();
+    ssdo_render::readback::read_depth_region(gpu, &t.gbuffer.depth.texture, t.display)
         .iter()
         .map(|d| *d != ssdo_render::CLEAR_DEPTH)
         .collect()

@@ -28,7 +28,11 @@ fn blur_along(t: vec2<i32>, axis: vec2<i32>, stride: i32) -> vec4<f32> {
     let n = textureLoad(normal_tex, p, 0).xyz;
     let plane_tolerance = frame.blur_depth * -pos.z;
     let normal_threshold = frame.blur_normal;
-    let max_texel = sc.max_pixel / stride;
+    // Only the texels of displayed pixels hold the signal (not the guard
+    // band's).
+    let shown = load_display();
+    let min_texel = shown.min / stride;
+    let max_texel = shown.max / stride;
     var sum = textureLoad(input_tex, t, 0);
     var weight = 1.0;
     for (var k = -2; k <= 2; k++) {
@@ -36,7 +40,7 @@ fn blur_along(t: vec2<i32>, axis: vec2<i32>, stride: i32) -> vec4<f32> {
             continue;
         }
         let u = t + axis * k;
-        if any(u < vec2<i32>(0)) || any(u > max_texel) {
+        if any(u < min_texel) || any(u > max_texel) {
             continue;
         }
         let w = select(1.0, 0.5, abs(k) == 2) * geometry_weight(sc, pos, n, plane_tolerance, normal_threshold, u * stride).x;
@@ -113,7 +117,7 @@ fn upsample_modulate(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f3
     let n = textureLoad(normal_tex, p, 0).xyz;
     let plane_tolerance = frame.blur_depth * -pos.z;
     let normal_threshold = frame.blur_normal;
-    let max_texel = sc.max_pixel / 2;
+    let max_texel = load_display().max / 2;
     let t0 = p / 2;
     let odd = p - t0 * 2;
     var sum = vec4<f32>(0.0);

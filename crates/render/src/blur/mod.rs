@@ -3,6 +3,7 @@
 
 use crate::recorder::Recorder;
 use crate::util::{self, HDR_FORMAT};
+use crate::views::DisplayRect;
 
 pub struct BlurPass {
     layout: wgpu::BindGroupLayout,
@@ -135,9 +136,10 @@ impl BlurPass {
         }
     }
 
-    /// For a signal drawn at half resolution into the top-left `area` of
-    /// its input: blurs it there (with `blur` on) and upsamples it to the
-    /// output, times the albedo, all as the pass named `name`.
+    /// For a signal drawn at half resolution into the texels `area.half()`
+    /// of its input (those that stand for the displayed pixels `area`):
+    /// blurs it there (with `blur` on) and upsamples it to the displayed
+    /// pixels of the output, times the albedo, all as the pass named `name`.
     #[allow(clippy::too_many_arguments)]
     pub fn record_half(
         &self,
@@ -146,9 +148,10 @@ impl BlurPass {
         frame: &wgpu::BindGroup,
         b: &BlurBindings,
         h: &HalfBindings,
-        area: (u32, u32),
+        area: DisplayRect,
         blur: bool,
     ) {
+        let half = Some(area.half());
         let upsample_from = if blur {
             util::draw_fullscreen_in(
                 rec,
@@ -157,31 +160,35 @@ impl BlurPass {
                 &self.horizontal_half,
                 frame,
                 &b.horizontal,
-                Some(area),
+                half,
             );
-            util::draw_fullscreen(
+            util::draw_fullscreen_in(
                 rec,
                 name,
                 &[&h.half],
                 &self.vertical_half,
                 frame,
                 &b.vertical,
+                half,
             );
             &h.upsample
         } else {
             &b.horizontal
         };
-        util::draw_fullscreen(
+        util::draw_fullscreen_in(
             rec,
             name,
             &[&b.output],
             &self.upsample_modulate,
             frame,
             upsample_from,
+            Some(area),
         );
     }
 
-    /// Blurs (or, with `blur` off, only modulates) as the pass named `name`.
+    /// Blurs (or, with `blur` off, only modulates) the displayed pixels
+    /// `area` as the pass named `name`.
+    #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
         rec: &mut Recorder,
@@ -189,32 +196,37 @@ impl BlurPass {
         frame: &wgpu::BindGroup,
         b: &BlurBindings,
         blur: bool,
+        area: DisplayRect,
     ) {
+        let area = Some(area);
         if blur {
-            util::draw_fullscreen(
+            util::draw_fullscreen_in(
                 rec,
                 name,
                 &[&b.scratch],
                 &self.horizontal,
                 frame,
                 &b.horizontal,
+                area,
             );
-            util::draw_fullscreen(
+            util::draw_fullscreen_in(
                 rec,
                 name,
                 &[&b.output],
                 &self.vertical_modulate,
                 frame,
                 &b.vertical,
+                area,
             );
         } else {
-            util::draw_fullscreen(
+            util::draw_fullscreen_in(
                 rec,
                 name,
                 &[&b.output],
                 &self.modulate,
                 frame,
                 &b.horizontal,
+                area,
             );
         }
     }

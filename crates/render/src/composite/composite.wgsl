@@ -134,9 +134,15 @@ fn display_value(p: vec2<i32>, v: vec3<f32>) -> vec3<f32> {
     return shown;
 }
 
+// The rendered pixel behind display pixel `frag`: the display is the
+// displayed part of the rendered frame, inside its guard band.
+fn rendered_pixel(frag: vec4<f32>) -> vec2<i32> {
+    return vec2<i32>(frag.xy) + frame.display_min;
+}
+
 @fragment
 fn fs_display(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    let p = vec2<i32>(frag.xy);
+    let p = rendered_pixel(frag);
     return vec4<f32>(display_value(p, view_value(p)), 1.0);
 }
 
@@ -147,7 +153,7 @@ struct HdrOut {
 
 @fragment
 fn fs_display_hdr(@builtin(position) frag: vec4<f32>) -> HdrOut {
-    let p = vec2<i32>(frag.xy);
+    let p = rendered_pixel(frag);
     let v = view_value(p);
     var out: HdrOut;
     out.display = vec4<f32>(display_value(p, v), 1.0);
@@ -158,13 +164,13 @@ fn fs_display_hdr(@builtin(position) frag: vec4<f32>) -> HdrOut {
 // The layer views, a pipeline of their own (mod.rs).
 @fragment
 fn fs_layer_display(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    let p = vec2<i32>(frag.xy);
+    let p = rendered_pixel(frag);
     return vec4<f32>(display_value(p, layer_view_value(p)), 1.0);
 }
 
 @fragment
 fn fs_layer_display_hdr(@builtin(position) frag: vec4<f32>) -> HdrOut {
-    let p = vec2<i32>(frag.xy);
+    let p = rendered_pixel(frag);
     let v = layer_view_value(p);
     var out: HdrOut;
     out.display = vec4<f32>(display_value(p, v), 1.0);

@@ -96,6 +96,13 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
             diffuse += albedo.rgb / PI * irradiance;
             specular += spec_norm * pow(max(dot(n, h), 0.0), shininess) * irradiance;
         }
+        // In the guard band (views/mod.rs) no later pass computes `direct`,
+        // which the bounce adds to a sender's light: the unoccluded
+        // environment light stands in for it there, as for layer 2's
+        // senders (only the bounce reads the band's light).
+        if !is_displayed(load_display(), p) {
+            diffuse += albedo.rgb * irradiance(n) * (frame.environment_intensity / PI);
+        }
     }
     return LightOut(vec4<f32>(diffuse, 1.0), vec4<f32>(specular, 1.0), vec4<f32>(env_sun, 1.0));
 }

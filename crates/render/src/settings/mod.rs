@@ -400,6 +400,18 @@ declare_settings! {
             meaning: "the environment's sun (the sky's disc, a panorama's compact bright region) as a shadowed directional light in `direct` (`auto`), or left in the environment (`off`); overrides `[environment] sun`",
             unit: "",
         },
+        /// The guard band (docs/design.md section 9.3): the geometry and
+        /// lighting passes render this fraction of the frame's width and
+        /// height beyond each edge (rounded up to 8 pixels) through the
+        /// camera's projection widened, so occluders just off screen still
+        /// occlude and send light; the displayed image keeps its size and
+        /// framing, and the passes after lighting shade it alone.
+        pub guard_band: f32 = 0.0 => {
+            meaning: "guard band: the fraction of the frame's width and height rendered beyond each edge (geometry and lighting only), so occluders just off screen still occlude",
+            unit: "× frame",
+            range: closed(0.0, 0.5),
+            slider: linear("guard band (× frame)", 0.0, 0.5),
+        },
     }
 }
 

@@ -72,6 +72,11 @@ struct Frame {
     // its disc's radiance (before environment_intensity); w = 1 when the sun
     // is out of the environment, else 0
     env_sun_radiance: vec4<f32>,
+    // the displayed part of the rendered frame (views/mod.rs): its first
+    // and last pixel; the rest is the guard band, which only the geometry
+    // and lighting passes shade and the search reads
+    display_min: vec2<i32>,
+    display_max: vec2<i32>,
 };
 
 struct PointLight {
@@ -132,6 +137,22 @@ fn load_screen() -> Screen {
         frame.clear_depth,
         vec2<i32>(frame.size) - 1,
     );
+}
+
+// The displayed pixels, first and last (inclusive): the passes after
+// lighting shade these alone, so their neighbourhood reads stay inside.
+struct DisplayRect {
+    min: vec2<i32>,
+    max: vec2<i32>,
+};
+
+fn load_display() -> DisplayRect {
+    return DisplayRect(frame.display_min, frame.display_max);
+}
+
+// Whether pixel `p` is displayed (outside: the guard band).
+fn is_displayed(d: DisplayRect, p: vec2<i32>) -> bool {
+    return all(p >= d.min) && all(p <= d.max);
 }
 
 fn has_geometry(sc: Screen, depth: f32) -> bool {

@@ -2,6 +2,7 @@
 
 use crate::recorder::Recorder;
 use crate::util::{self, HDR_FORMAT};
+use crate::views::DisplayRect;
 
 pub struct SkyPass {
     layout: wgpu::BindGroupLayout,
@@ -31,14 +32,16 @@ impl SkyPass {
         util::texture_bind_group(device, "sky", &self.layout, &[depth])
     }
 
-    /// Depth, environment → `sky`.
+    /// Depth, environment → `sky`, over the displayed pixels `area`.
     pub fn record(
         &self,
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
         bind: &wgpu::BindGroup,
         sky: &wgpu::TextureView,
+        area: DisplayRect,
     ) {
-        util::draw_fullscreen(rec, "sky", &[sky], &self.pipeline, frame, bind);
+        let pipeline = &self.pipeline;
+        util::draw_fullscreen_in(rec, "sky", &[sky], pipeline, frame, bind, Some(area));
     }
 }

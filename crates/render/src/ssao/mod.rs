@@ -4,6 +4,7 @@
 
 use crate::recorder::Recorder;
 use crate::util::{self, HDR_FORMAT};
+use crate::views::DisplayRect;
 
 /// The passes that replace SSDO's rows 3 to 6: the SSAO baseline and the
 /// unoccluded environment light of `--method none`.
@@ -61,7 +62,8 @@ impl SsaoPasses {
         util::texture_bind_group(device, "ssao", &self.layout, &[depth, normal, layer_depths])
     }
 
-    /// SSAO × irradiance → `output` (the raw ambient term).
+    /// SSAO × irradiance → `output` (the raw ambient term), over the
+    /// displayed pixels `area`.
     pub fn record_ssao(
         &self,
         rec: &mut Recorder,
@@ -69,19 +71,30 @@ impl SsaoPasses {
         bind: &wgpu::BindGroup,
         layers: u32,
         output: &wgpu::TextureView,
+        area: DisplayRect,
     ) {
         let pipeline = &self.ssao[crate::ssdo::layer_variant(layers)];
-        util::draw_fullscreen(rec, "ssao", &[output], pipeline, frame, bind);
+        util::draw_fullscreen_in(rec, "ssao", &[output], pipeline, frame, bind, Some(area));
     }
 
-    /// Unoccluded irradiance → `output`.
+    /// Unoccluded irradiance → `output`, over the displayed pixels `area`.
     pub fn record_unoccluded(
         &self,
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
         bind: &wgpu::BindGroup,
         output: &wgpu::TextureView,
+        area: DisplayRect,
     ) {
-        util::draw_fullscreen(rec, "unoccluded", &[output], &self.unoccluded, frame, bind);
+        let pipeline = &self.unoccluded;
+        util::draw_fullscreen_in(
+            rec,
+            "unoccluded",
+            &[output],
+            pipeline,
+            frame,
+            bind,
+            Some(area),
+        );
     }
 }

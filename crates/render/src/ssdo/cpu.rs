@@ -8,11 +8,18 @@
 use glam::{IVec2, Mat3, Vec2, Vec3, Vec4};
 
 use crate::uniforms::FrameUniforms;
+use crate::views::DisplayRect;
 
-/// A read-back G-buffer plus the bounce inputs, row-major, row 0 at the top.
+/// A read-back G-buffer plus the bounce inputs, row-major, row 0 at the top,
+/// over the rendered frame: the displayed frame and its guard band.
+#[derive(Clone)]
 pub struct CpuGBuffer {
+    /// The rendered frame's size (of every image here).
     pub width: u32,
     pub height: u32,
+    /// Its displayed part, the pixels the estimators shade (the whole
+    /// frame without a guard band).
+    pub display: DisplayRect,
     pub depth: Vec<f32>,
     pub normal: Vec<Vec3>,
     /// Diffuse point-light radiance (for the bounce).
@@ -25,6 +32,7 @@ pub struct CpuGBuffer {
 }
 
 /// The read-back layer targets ([`crate::targets::LayerTargets`]).
+#[derive(Clone)]
 pub struct CpuLayers {
     /// Depth-buffer value of the back face closing layer 1's object.
     pub back_depth: Vec<f32>,
@@ -293,7 +301,8 @@ pub fn sh_radiance(u: &FrameUniforms, d: Vec3) -> Vec3 {
 
 /// `direct-raw` (before albedo): max(E(n)/π − max((1/N) Σ L_in(ω_i) (1 − V_i), 0), 0)
 /// · intensity, where `environment` gives the unscaled radiance towards a
-/// view-space direction.
+/// view-space direction; over the displayed pixels, row-major (the search
+/// reads the guard band too).
 pub fn direct_raw(
     g: &CpuGBuffer,
     u: &FrameUniforms,
@@ -301,7 +310,7 @@ pub fn direct_raw(
     environment: impl Fn(Vec3) -> Vec3,
 ) -> Vec<Vec3> {
     let f = Frame { u, g, samples };
-    pixels(g)
+    pixels(g.display)
         .map(|p| {
             let Some(r) = f.receiver(p, p) else {
                 return Vec3::ZERO;
@@ -321,18 +330,23 @@ pub fn direct_raw(
 }
 
 /// `indirect-raw` (before albedo): the sender-patch sum of indirect.wgsl,
-/// laid out as the target holds it. At half resolution (stride 2 in the
-/// uniforms) texel t of the top-left quarter is pixel 2t's bounce, with t's
-/// sample set, and the rest is 0.
+/// over the displayed pixels, row-major, laid out as the displayed part of
+/// the target holds it. At half resolution (stride 2 in the uniforms) texel
+/// t of the top-left quarter stands for displayed pixel 2t: it is the
+/// rendered frame's texel T = t + (the display's corner) / 2, pixel 2T's
+/// bounce with T's sample set; the rest is 0.
 pub fn indirect_raw(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<Vec3> {
     let f = Frame { u, g, samples };
     let stride = u.bounce_stride as i32;
-    let area = (IVec2::new(g.width as i32, g.height as i32) + stride - 1) / stride;
-    pixels(g)
+    let d = g.display;
+    let area = (IVec2::new(d.width as i32, d.height as i32) + stride - 1) / stride;
+    let corner = IVec2::new(d.x as i32, d.y as i32) / stride;
+    pixels(DisplayRect::whole(d.width, d.height))
         .map(|t| {
             if t.cmpge(area).any() {
                 return Vec3::ZERO;
             }
+            let t = t + corner;
             let Some(r) = f.receiver(t * stride, t) else {
                 return Vec3::ZERO;
             };
@@ -360,8 +374,11 @@ pub fn indirect_raw(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
         .collect()
 }
 
-fn pixels(g: &CpuGBuffer) -> impl Iterator<Item = IVec2> + '_ {
-    (0..g.height as i32).flat_map(move |y| (0..g.width as i32).map(move |x| IVec2::new(x, y)))
+/// The pixels of `r`, row by row.
+fn pixels(r: DisplayRect) -> impl Iterator<Item = IVec2> {
+    let (x0, y0) = (r.x as i32, r.y as i32);
+    (y0..y0 + r.height as i32)
+        .flat_map(move |y| (x0..x0 + r.width as i32).map(move |x| IVec2::new(x, y)))
 }
 
 fn index(g: &CpuGBuffer, p: IVec2) -> usize {

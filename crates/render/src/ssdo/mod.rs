@@ -12,6 +12,7 @@ pub mod cpu;
 use crate::recorder::Recorder;
 use crate::settings::Lookup;
 use crate::util::{self, HDR_FORMAT};
+use crate::views::DisplayRect;
 
 /// What the SSDO passes read. Depth: a perspective depth buffer
 /// (`Depth32Float`; the projection's constants go in the frame uniforms);
@@ -150,7 +151,9 @@ impl SsdoPasses {
         }
     }
 
-    /// Pass 3: G-buffer, environment → `direct_raw`.
+    /// Pass 3: G-buffer, environment → `direct_raw`, over the displayed
+    /// pixels `area`.
+    #[allow(clippy::too_many_arguments)]
     pub fn record_direct(
         &self,
         rec: &mut Recorder,
@@ -159,19 +162,22 @@ impl SsdoPasses {
         lookup: Lookup,
         layers: u32,
         direct_raw: &wgpu::TextureView,
+        area: DisplayRect,
     ) {
-        util::draw_fullscreen(
+        util::draw_fullscreen_in(
             rec,
             "ssdo-direct",
             &[direct_raw],
             &self.direct[layer_variant(layers)][lookup.shader_index() as usize],
             frame,
             &b.direct,
+            Some(area),
         );
     }
 
-    /// Pass 5: G-buffer, light + direct → `indirect_raw` (into its top-left
-    /// `area` at half resolution).
+    /// Pass 5: G-buffer, light + direct → `indirect_raw`, over the texels
+    /// `area` (the displayed pixels, or at half resolution the texels that
+    /// stand for them, [`DisplayRect::half`]).
     pub fn record_indirect(
         &self,
         rec: &mut Recorder,
@@ -179,7 +185,7 @@ impl SsdoPasses {
         b: &SsdoBindings,
         layers: u32,
         indirect_raw: &wgpu::TextureView,
-        area: Option<(u32, u32)>,
+        area: DisplayRect,
     ) {
         util::draw_fullscreen_in(
             rec,
@@ -188,7 +194,7 @@ impl SsdoPasses {
             &self.indirect[layer_variant(layers)],
             frame,
             &b.indirect,
-            area,
+            Some(area),
         );
     }
 }

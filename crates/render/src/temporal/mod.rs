@@ -18,6 +18,7 @@ use crate::recorder::Recorder;
 use crate::settings::Settings;
 use crate::targets::Target;
 use crate::util::{self, HDR_FORMAT};
+use crate::views::DisplayRect;
 
 /// The accumulated terms (alpha: frames accumulated) and the geometry they
 /// were seen on: world-space normal and view distance, 0 without geometry.
@@ -240,23 +241,26 @@ impl TemporalPass {
     /// recorded after the draw, outside any render pass: a wall-clock
     /// timing counts them in the next pass (a few memory copies against a
     /// full-screen pass).
+    /// It shades the displayed pixels `area` alone.
     pub fn record(
         &self,
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
         history: &TemporalHistory,
         with_indirect: bool,
+        area: DisplayRect,
     ) {
         let i = history.current;
         let t = &history.targets[i];
         let accumulate = &self.accumulate[history.mode as usize][with_indirect as usize];
-        util::draw_fullscreen(
+        util::draw_fullscreen_in(
             rec,
             "temporal",
             &[&t.direct.view, &t.indirect.view, &t.geometry.view],
             accumulate,
             frame,
             &history.accumulate[i],
+            Some(area),
         );
         let encoder = rec.encoder();
         let copy = |encoder: &mut wgpu::CommandEncoder, from: &Target, to: &wgpu::Texture| {

@@ -96,12 +96,12 @@ fn previous_view_position(sc: Screen, t: vec2<i32>, d: f32) -> vec3<f32> {
 // t and its four edge neighbours (texel t stands for pixel t · stride): a
 // plus rather than the 3 x 3 square, for five texture reads instead of nine
 // (the four interleaved sets it holds spread about as wide).
-fn raw_range(tex: texture_2d<f32>, t: vec2<i32>, max_texel: vec2<i32>) -> array<vec3<f32>, 2> {
+fn raw_range(tex: texture_2d<f32>, t: vec2<i32>, min_texel: vec2<i32>, max_texel: vec2<i32>) -> array<vec3<f32>, 2> {
     var lo = textureLoad(tex, t, 0).rgb;
     var hi = lo;
     let offsets = array<vec2<i32>, 4>(vec2<i32>(-1, 0), vec2<i32>(1, 0), vec2<i32>(0, -1), vec2<i32>(0, 1));
     for (var k = 0; k < 4; k++) {
-        let u = clamp(t + offsets[k], vec2<i32>(0), max_texel);
+        let u = clamp(t + offsets[k], min_texel, max_texel);
         let v = textureLoad(tex, u, 0).rgb;
         lo = min(lo, v);
         hi = max(hi, v);
@@ -217,6 +217,8 @@ fn accumulate(@builtin(position) frag: vec4<f32>) -> Accumulated {
     let ray_dot0 = dot(n_prev, ray0);
     let offset = dot(n, r[3].xyz - world);
     let plane_tolerance = frame.blur_depth * distance;
+    // The history holds the displayed pixels alone (not the guard band).
+    let shown = load_display();
     // All four texels are read and weighed (0 where a test fails) rather
     // than skipped: a CPU rasteriser runs a skipped read under a mask at
     // the same cost, and the loop without exits runs unrolled.
@@ -226,8 +228,8 @@ fn accumulate(@builtin(position) frag: vec4<f32>) -> Accumulated {
     for (var k = 0; k < 4; k++) {
         let step = vec2<i32>(k & 1, k >> 1);
         let t = t0 + step;
-        let inside = all(t >= vec2<i32>(0)) && all(t <= sc.max_pixel);
-        let tc = clamp(t, vec2<i32>(0), sc.max_pixel);
+        let inside = is_displayed(shown, t);
+        let tc = clamp(t, shown.min, shown.max);
         let bilinear = select(1.0 - f.x, f.x, step.x == 1) * select(1.0 - f.y, f.y, step.y == 1);
         let g = textureLoad(history_geometry, tc, 0);
         let ray_dot = ray_dot0 + f32(step.x) * slope.x + f32(step.y) * slope.y;
@@ -254,12 +256,12 @@ fn accumulate(@builtin(position) frag: vec4<f32>) -> Accumulated {
     // Seen from another pose, the screen-space estimate may differ: the
     // clamp bounds it.
     let albedo = textureLoad(albedo_tex, p, 0).rgb;
-    let range_d = raw_range(direct_raw_tex, p, sc.max_pixel);
+    let range_d = raw_range(direct_raw_tex, p, shown.min, shown.max);
     let d = blend(current_direct, history_d.rgb, range_d, albedo, w);
     var i = vec3<f32>(0.0);
     if WITH_INDIRECT {
         let stride = i32(frame.bounce_stride);
-        let range_i = raw_range(indirect_raw_tex, p / stride, sc.max_pixel / stride);
+        let range_i = raw_range(indirect_raw_tex, p / stride, shown.min / stride, shown.max / stride);
         i = blend(current_indirect, history_i.rgb, range_i, albedo, w);
     }
     let seed = vec3<u32>(vec2<u32>(p), temporal.frame_index);

@@ -66,7 +66,8 @@ pub fn camera(position: Vec3, look_at: Vec3) -> Camera {
     }
 }
 
-/// Everything one frame produced, read back.
+/// Everything one frame produced, read back: the displayed frame's pixels,
+/// `width` x `height` (without the guard band, which only `gbuffer` holds).
 pub struct Frame {
     pub width: u32,
     pub height: u32,
@@ -89,6 +90,9 @@ pub struct Frame {
     pub sample_map: Vec<[f32; 4]>,
     /// The layer targets, read back where `layers = 2`.
     pub layers: Option<LayerFrame>,
+    /// What the CPU ports read: the rendered frame's G-buffer, bounce
+    /// inputs and layers, guard band included.
+    pub gbuffer: CpuGBuffer,
 }
 
 /// The layer targets of a `layers = 2` frame, read back.
@@ -116,14 +120,20 @@ pub fn render(
     let mut h = Headless::new(gpu, scene, settings, width, height).unwrap();
     h.render(gpu, &scene.camera, view, Timing::Off);
     let t = h.renderer.targets();
-    let rgb = |tex: &wgpu::Texture| -> Vec<Vec3> {
+    let (rw, shown) = (t.width, t.display);
+    let full_rgb = |tex: &wgpu::Texture| -> Vec<Vec3> {
         readback::read_float_texture(gpu, tex)
             .iter()
             .map(|p| Vec3::new(p[0], p[1], p[2]))
             .collect()
     };
-    let normal_rgba = readback::read_float_texture(gpu, &t.gbuffer.normal.texture);
-    let layers = (settings.layers == 2).then(|| {
+    let rgb = |tex: &wgpu::Texture| shown.crop(&full_rgb(tex), rw);
+    let full_depth = readback::read_depth(gpu, &t.gbuffer.depth.texture);
+    let full_normal: Vec<Vec3> = readback::read_float_texture(gpu, &t.gbuffer.normal.texture)
+        .iter()
+        .map(|p| Vec3::new(p[0], p[1], p[2]))
+        .collect();
+    let full_layers = (settings.layers == 2).then(|| {
         let l = &t.layers;
         // r layer 1 (the depth again), g the back face, b layer 2.
         let depths = readback::read_float_texture(gpu, &l.depths.texture);
@@ -149,21 +159,46 @@ pub fn render(
             .chunks_exact(4)
             .map(|c| Vec4::new(c[0] as f32, c[1] as f32, c[2] as f32, c[3] as f32) / 255.0)
             .collect();
+    let full_light_diffuse = full_rgb(&t.light_diffuse.texture);
+    let full_direct = full_rgb(&t.direct.texture);
+    // At half resolution the bounce's texels for the displayed pixels start
+    // at half the display's corner; moved to the top-left as without a band.
+    let stride = settings.indirect_resolution.stride();
+    let raw_texels = ssdo_render::DisplayRect {
+        x: shown.x / stride,
+        y: shown.y / stride,
+        ..shown
+    };
+    let gbuffer = CpuGBuffer {
+        width: rw,
+        height: t.height,
+        display: shown,
+        depth: full_depth.clone(),
+        normal: full_normal.clone(),
+        light_diffuse: full_light_diffuse.clone(),
+        direct: full_direct.clone(),
+        layers: full_layers.as_ref().map(|l| CpuLayers {
+            back_depth: l.back_depth.clone(),
+            depth2: l.depth2.clone(),
+            normal_code: l.normal_code.clone(),
+            normal2: l.normal2.clone(),
+            radiance2: l.radiance2.clone(),
+        }),
+    };
+    let crop_f32 = |v: &[f32]| shown.crop(v, rw);
+    let crop_v3 = |v: &[Vec3]| shown.crop(v, rw);
     Frame {
         width,
         height,
         uniforms: h.renderer.frame_uniforms(&scene.camera, view),
-        depth: readback::read_depth(gpu, &t.gbuffer.depth.texture),
-        normal: normal_rgba
-            .iter()
-            .map(|p| Vec3::new(p[0], p[1], p[2]))
-            .collect(),
-        albedo,
-        light_diffuse: rgb(&t.light_diffuse.texture),
+        depth: crop_f32(&full_depth),
+        normal: crop_v3(&full_normal),
+        albedo: shown.crop(&albedo, rw),
+        light_diffuse: crop_v3(&full_light_diffuse),
         light_specular: rgb(&t.light_specular.texture),
         direct_raw: rgb(&t.direct_raw.texture),
-        direct: rgb(&t.direct.texture),
-        indirect_raw: rgb(&t.indirect_raw.texture),
+        direct: crop_v3(&full_direct),
+        indirect_raw: raw_texels.crop(&full_rgb(&t.indirect_raw.texture), rw),
         indirect: rgb(&t.indirect.texture),
         sky: rgb(&t.sky.texture),
         view: h
@@ -174,7 +209,15 @@ pub fn render(
         display: h.read_display(gpu),
         camera: scene.camera,
         sample_map: readback::read_float_texture(gpu, &h.renderer.sample_map().texture),
-        layers,
+        layers: full_layers.map(|l| LayerFrame {
+            depth1: crop_f32(&l.depth1),
+            back_depth: crop_f32(&l.back_depth),
+            depth2: crop_f32(&l.depth2),
+            normal_code: crop_f32(&l.normal_code),
+            normal2: crop_v3(&l.normal2),
+            radiance2: crop_v3(&l.radiance2),
+        }),
+        gbuffer,
     }
 }
 
@@ -204,22 +247,9 @@ impl Frame {
             .transform_vector3(self.normal[i])
     }
 
+    /// What the CPU ports read (the rendered frame, guard band included).
     pub fn cpu_gbuffer(&self) -> CpuGBuffer {
-        CpuGBuffer {
-            width: self.width,
-            height: self.height,
-            depth: self.depth.clone(),
-            normal: self.normal.clone(),
-            light_diffuse: self.light_diffuse.clone(),
-            direct: self.direct.clone(),
-            layers: self.layers.as_ref().map(|l| CpuLayers {
-                back_depth: l.back_depth.clone(),
-                depth2: l.depth2.clone(),
-                normal_code: l.normal_code.clone(),
-                normal2: l.normal2.clone(),
-                radiance2: l.radiance2.clone(),
-            }),
-        }
+        self.gbuffer.clone()
     }
 
     /// Indices of pixels whose world position satisfies `keep`.
