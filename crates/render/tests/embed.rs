@@ -228,7 +228,12 @@ fn without_point_lights_the_bounce_sends_direct_light_only() {
     let gpu = gpu();
     let mut scene = ssdo_scene::builtin::default_scene();
     scene.lights.clear();
-    let settings = Settings::for_scene(&scene).unwrap();
+    // Without a guard band, whose senders' light holds their environment
+    // light (docs/design.md section 9.3).
+    let settings = Settings {
+        guard_band: 0.0,
+        ..Settings::for_scene(&scene).unwrap()
+    };
     let mut h = Headless::new(&gpu, &scene, &settings, W, H).unwrap();
     h.render(&gpu, &scene.camera, View::Final, Timing::Off);
     let t = h.renderer.targets();

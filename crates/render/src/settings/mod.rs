@@ -405,8 +405,11 @@ declare_settings! {
         /// height beyond each edge (rounded up to 8 pixels) through the
         /// camera's projection widened, so occluders just off screen still
         /// occlude and send light; the displayed image keeps its size and
-        /// framing, and the passes after lighting shade it alone.
-        pub guard_band: f32 = 0.0 => {
+        /// framing, and the passes after lighting shade it alone. 0.1
+        /// lowered the full-visibility error of `default`, `cornell` and
+        /// `frame-edge` (docs/quality.md, Guard band) for about a tenth
+        /// of the SSDO frame (docs/performance.md).
+        pub guard_band: f32 = 0.1 => {
             meaning: "guard band: the fraction of the frame's width and height rendered beyond each edge (geometry and lighting only), so occluders just off screen still occlude",
             unit: "× frame",
             range: closed(0.0, 0.5),
