@@ -613,7 +613,10 @@ impl SsdoEffect {
         let displayed = inputs
             .displayed
             .unwrap_or(DisplayRect::whole(width, height));
-        if !displayed.fits(width, height) || displayed.x % 2 != 0 || displayed.y % 2 != 0 {
+        if !displayed.fits(width, height)
+            || !displayed.x.is_multiple_of(2)
+            || !displayed.y.is_multiple_of(2)
+        {
             return Err(EffectError::Input {
                 input: "displayed",
                 problem: format!(
