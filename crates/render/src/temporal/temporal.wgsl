@@ -126,10 +126,25 @@ fn hash3(v: vec3<u32>) -> vec3<f32> {
 // up with the probabilities that keep its expectation, `u` uniform in
 // [0, 1). The result is exactly representable, so the target's own
 // conversion (which rounds to nearest on some adapters and truncates on
-// others, lavapipe among them) leaves it as it is.
+// others, lavapipe among them) leaves it as it is. The half float's unit in
+// the last place is 2^-10 of v's power of two, read off v's exponent bits
+// (2^-14, half's smallest normal, at least: below it the spacing is that of
+// the subnormals), and its inverse from the negated exponent: bit
+// operations and exact multiplies, not a logarithm and a power.
 fn dither_to_half(v: vec3<f32>, u: vec3<f32>) -> vec3<f32> {
-    let ulp = exp2(floor(log2(max(v, vec3<f32>(6.1e-5)))) - 10.0);
-    return floor(v / ulp + u) * ulp;
+    let exponent = bitcast<vec3<u32>>(max(v, vec3<f32>(6.1035156e-5))) & vec3<u32>(0x7f800000u);
+    let ulp = bitcast<vec3<f32>>(exponent) * (1.0 / 1024.0);
+    // bits(2^e) = (127 + e) << 23, so bits(2^-e) = (254 << 23) - bits(2^e)
+    let inv_ulp = bitcast<vec3<f32>>(vec3<u32>(0x7f000000u) - exponent) * 1024.0;
+    return floor(v * inv_ulp + u) * ulp;
+}
+
+// A second uniform variate from `u`, for the other term's rounding: the
+// shift by one half modulo 1 keeps each component uniform, and one hash a
+// pixel is enough (the two terms' roundings need not be independent for
+// each to keep its expectation).
+fn other_half(u: vec3<f32>) -> vec3<f32> {
+    return fract(u + 0.5);
 }
 
 fn blend(current: vec3<f32>, history: vec3<f32>, range: array<vec3<f32>, 2>, albedo: vec3<f32>, w: f32) -> vec3<f32> {
@@ -150,11 +165,12 @@ fn accumulate_still(p: vec2<i32>) -> Accumulated {
     out.geometry = vec4<f32>(g.xyz, count * a);
     let seed = vec3<u32>(vec2<u32>(p), temporal.frame_index);
     let d = mix(textureLoad(history_direct, p, 0).rgb, textureLoad(direct_tex, p, 0).rgb, w);
-    out.direct = vec4<f32>(dither_to_half(d, hash3(seed)), a);
+    let u = hash3(seed);
+    out.direct = vec4<f32>(dither_to_half(d, u), a);
     out.indirect = vec4<f32>(0.0);
     if WITH_INDIRECT {
         let i = mix(textureLoad(history_indirect, p, 0).rgb, textureLoad(indirect_tex, p, 0).rgb, w);
-        out.indirect = vec4<f32>(dither_to_half(i, hash3(seed ^ vec3<u32>(0x9e3779b9u))), a);
+        out.indirect = vec4<f32>(dither_to_half(i, other_half(u)), a);
     }
     return out;
 }
@@ -258,14 +274,17 @@ fn accumulate(@builtin(position) frag: vec4<f32>) -> Accumulated {
     let d = blend(current_direct, history_d.rgb, range_d, albedo, w);
     var i = vec3<f32>(0.0);
     if WITH_INDIRECT {
-        let stride = i32(frame.bounce_stride);
-        let range_i = raw_range(indirect_raw_tex, p / stride, sc.max_pixel / stride);
+        // bounce_stride is 1 or 2: a shift rather than an integer
+        // division, which CPU rasterisers run one lane at a time
+        let shift = vec2<u32>(frame.bounce_stride >> 1u);
+        let range_i = raw_range(indirect_raw_tex, p >> shift, sc.max_pixel >> shift);
         i = blend(current_indirect, history_i.rgb, range_i, albedo, w);
     }
     let seed = vec3<u32>(vec2<u32>(p), temporal.frame_index);
-    out.direct = vec4<f32>(dither_to_half(d, hash3(seed)), 1.0);
+    let u = hash3(seed);
+    out.direct = vec4<f32>(dither_to_half(d, u), 1.0);
     if WITH_INDIRECT {
-        out.indirect = vec4<f32>(dither_to_half(i, hash3(seed ^ vec3<u32>(0x9e3779b9u))), 1.0);
+        out.indirect = vec4<f32>(dither_to_half(i, other_half(u)), 1.0);
     }
     return out;
 }
