@@ -31,7 +31,7 @@ pub struct SizeArgs {
 
 #[derive(Args, Debug, Clone, Default)]
 pub struct ParamArgs {
-    /// Ambient method: ssdo, ssao or none.
+    /// Ambient method: ssdo, ssao, vb or none.
     #[arg(long)]
     pub method: Option<String>,
     /// Samples per pixel N (1 to 256).

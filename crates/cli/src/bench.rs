@@ -28,7 +28,7 @@ pub struct BenchArgs {
     #[arg(long = "samples", default_value = "8,16")]
     pub sample_counts: String,
     /// Methods, comma-separated.
-    #[arg(long, default_value = "ssdo,ssao,none")]
+    #[arg(long, default_value = "ssdo,ssao,vb,none")]
     pub methods: String,
     /// Timed frames per configuration (medians and minima over them).
     #[arg(long, default_value_t = 15)]
@@ -316,7 +316,10 @@ fn time_temporal_moving(
 
 /// The sampling passes, whose cost grows with N.
 fn samples_pass(pass: &str) -> bool {
-    matches!(pass, "ssdo-direct" | "ssdo-indirect" | "ssao")
+    matches!(
+        pass,
+        "ssdo-direct" | "ssdo-indirect" | "ssao" | "vb" | "vb-indirect"
+    )
 }
 
 fn ms(rows: &[BenchRow], w: u32, h: u32, n: u32, method: &str, pass: &str) -> Option<f64> {
@@ -372,6 +375,19 @@ fn print_table(rows: &[BenchRow]) {
         .sum();
         if let (Some(d), Some(s)) = (direct, ssao) {
             println!("{w}x{h} N={n}: ssdo-direct / ssao = {:.3}", d / s);
+        }
+        if let (Some(v), Some(s)) = (ms(rows, w, h, n, "vb", "vb"), ssao) {
+            println!("{w}x{h} N={n}: vb (direct) / ssao = {:.3}", v / s);
+        }
+        let vb_full: Option<f64> = ["vb", "blur-vb", "vb-indirect", "blur-vb-indirect"]
+            .iter()
+            .map(|p| ms(rows, w, h, n, "vb", p))
+            .sum();
+        if let (Some(v), Some(f)) = (vb_full, full) {
+            println!(
+                "{w}x{h} N={n}: vb direct+indirect+blurs / ssdo's = {:.3} ({v:.2} ms vs {f:.2} ms)",
+                v / f
+            );
         }
         if let Some(total) = ms(rows, w, h, n, "ssdo", "total") {
             for (pass, what) in [("temporal", "still"), ("temporal-moving", "moving")] {

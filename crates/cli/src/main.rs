@@ -34,7 +34,7 @@ enum Command {
     View(view::ViewArgs),
     /// Compute the CPU ground truth of one term.
     Reference(reference::ReferenceArgs),
-    /// Measure ssdo, ssao and none against the reference.
+    /// Measure ssdo, ssao, vb and none against the reference.
     Compare(compare::CompareArgs),
     /// Time every pass over sizes, sample counts and methods.
     Bench(bench::BenchArgs),

@@ -87,6 +87,19 @@ pub struct TuneArgs {
     /// radius=0.5 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub start: Vec<String>,
+    /// The method whose error the search lowers: `ssdo` or `vb` (the
+    /// methods with a bounce; both read the tuned settings).
+    #[arg(long, default_value = "ssdo")]
+    pub method: String,
+}
+
+/// The `--method` of tune: one with a bounce.
+fn tuned_method(name: &str) -> Result<Method> {
+    let m: Method = name.parse().map_err(anyhow::Error::msg)?;
+    if !m.has_bounce() {
+        bail!("tune --method {m}: only ssdo and vb have every tuned parameter");
+    }
+    Ok(m)
 }
 
 /// The parameters stages 1 and 3 move, with their candidates.
@@ -142,12 +155,14 @@ impl Params {
         Ok(self)
     }
 
-    /// `s` with these values and the SSDO method.
+    /// `s` with these values and its method if that is `vb`, else SSDO.
     fn apply(&self, s: &Settings) -> Result<Settings> {
-        let mut out = Settings {
-            method: Method::Ssdo,
-            ..*s
+        let method = if s.method == Method::Vb {
+            Method::Vb
+        } else {
+            Method::Ssdo
         };
+        let mut out = Settings { method, ..*s };
         for (key, v) in TUNED.iter().zip(self.0) {
             out.set_value(key, Value::Float(v))
                 .map_err(anyhow::Error::msg)?;
@@ -443,6 +458,7 @@ fn markdown(sweeps: &[Sweep], noise: &[(String, f32)]) -> Result<String> {
 pub fn run(a: TuneArgs) -> Result<()> {
     let start = Instant::now();
     check_candidates()?;
+    let method = tuned_method(&a.method)?;
     let gpu = Gpu::headless()?;
     ssdo_render::check_size(&gpu.device, a.width, a.height)?;
     let cache_dir = a
@@ -460,7 +476,10 @@ pub fn run(a: TuneArgs) -> Result<()> {
             format!("scene '{name}' (the dragon scene needs scripts/fetch-assets.sh first)")
         })?;
         scene.require_objects("tune").map_err(anyhow::Error::msg)?;
-        let base = Settings::for_scene(&scene).map_err(anyhow::Error::msg)?;
+        let base = Settings {
+            method,
+            ..Settings::for_scene(&scene).map_err(anyhow::Error::msg)?
+        };
         if Params::of(&base)? != Params::of(&defaults)? {
             bail!("scene '{name}' sets tuned parameters itself; tune on scenes that do not");
         }
@@ -585,6 +604,9 @@ mod tests {
             .unwrap();
         assert_eq!((s.thickness, s.radius, s.bias), (2.0, 0.25, d.bias));
         assert_eq!((s.method, s.samples), (Method::Ssdo, 8));
+        let vb = p.apply(&Settings { method: Method::Vb, ..d }).unwrap();
+        assert_eq!(vb.method, Method::Vb);
+        assert!(tuned_method("ssao").is_err() && tuned_method("vb").is_ok());
         assert_eq!(Params::of(&s).unwrap(), q);
         assert_eq!(
             serde_json::to_value(q).unwrap(),

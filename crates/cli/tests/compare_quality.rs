@@ -83,8 +83,8 @@ fn compare_json_has_every_field() {
     assert_eq!(r["reference"]["visibility"], "near");
     let results = r["results"].as_array().unwrap();
     // Every method and every term, once each.
-    assert_eq!(results.len(), 9, "{results:?}");
-    for method in ["ssdo", "ssao", "none"] {
+    assert_eq!(results.len(), 12, "{results:?}");
+    for method in ["ssdo", "ssao", "vb", "none"] {
         for term in ["direct", "indirect", "final"] {
             let n = results
                 .iter()

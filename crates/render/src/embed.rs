@@ -26,6 +26,7 @@ use crate::recorder::{PassTime, Recorder, Timing};
 use crate::settings::{Lookup, MAX_SAMPLES, Settings, View};
 use crate::shared::{self, FrameBindings};
 use crate::ssao::SsaoPasses;
+use crate::vb::VbPasses;
 use crate::ssdo::SsdoPasses;
 use crate::targets::Target;
 use crate::temporal::{FrameCamera, TemporalHistory, TemporalPass, TemporalViews};
@@ -260,12 +261,14 @@ impl<'a> EffectInputs<'a> {
 /// (the history survives that change), or the frames repeat one estimate.
 pub struct EffectOutputs<'a> {
     /// Blurred environment light with directional occlusion, albedo
-    /// included: pass 4's output (or, with `method = ssao | none`, the
-    /// blurred ambient term that replaces it), accumulated. Zero where no
-    /// geometry is.
+    /// included: pass 4's output (with `method = vb` the visibility
+    /// bitmask's, which reads the same inputs; with `method = ssao | none`,
+    /// the blurred ambient term that replaces it), accumulated. Zero where
+    /// no geometry is.
     pub direct: &'a wgpu::TextureView,
     /// Blurred one-bounce indirect light, albedo included: pass 6's output,
-    /// accumulated; all zero unless `method = ssdo` and `indirect` is on.
+    /// accumulated (with `method = vb` its bitmask bounce); all zero unless
+    /// `method = ssdo | vb` and `indirect` is on.
     pub indirect: &'a wgpu::TextureView,
 }
 
@@ -407,6 +410,7 @@ pub struct SsdoEffect {
     frame_layout: wgpu::BindGroupLayout,
     ssdo: SsdoPasses,
     ssao: SsaoPasses,
+    vb: VbPasses,
     blur: BlurPass,
     temporal: TemporalPass,
     env: EnvironmentGpu,
@@ -447,6 +451,7 @@ impl SsdoEffect {
         Ok(SsdoEffect {
             ssdo: SsdoPasses::new(device, &frame_layout),
             ssao: SsaoPasses::new(device, &frame_layout),
+            vb: VbPasses::new(device, &frame_layout),
             blur: BlurPass::new(device, &frame_layout),
             temporal: TemporalPass::new(device, &frame_layout),
             env,
@@ -694,6 +699,7 @@ impl SsdoEffect {
             device,
             &self.ssdo,
             &self.ssao,
+            &self.vb,
             &self.blur,
             &EstimatorViews {
                 depth: &depth,
@@ -794,6 +800,7 @@ impl SsdoEffect {
             sample_map: &self.sample_map,
             ssdo: &self.ssdo,
             ssao: &self.ssao,
+            vb: &self.vb,
             blur: &self.blur,
         };
         let out = frame::EstimatorOutputs {

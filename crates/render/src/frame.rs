@@ -24,6 +24,7 @@ use crate::ssdo::{SsdoBindings, SsdoInputs, SsdoPasses};
 use crate::targets::{FrameTargets, LayerTargets, half_size};
 use crate::temporal::{FrameCamera, TemporalHistory, TemporalPass, TemporalViews};
 use crate::uniforms::{self, FrameInputs, FrameUniforms};
+use crate::vb::VbPasses;
 
 /// Why a frame cannot be set up.
 #[derive(Debug, Clone, PartialEq)]
@@ -71,6 +72,7 @@ pub struct Renderer {
     lighting: LightingPass,
     ssdo: SsdoPasses,
     ssao_passes: SsaoPasses,
+    vb: VbPasses,
     blur: BlurPass,
     sky: SkyPass,
     composite: CompositePass,
@@ -143,6 +145,7 @@ impl Renderer {
         );
         let ssdo = SsdoPasses::new(device, &frame_layout);
         let ssao_passes = SsaoPasses::new(device, &frame_layout);
+        let vb = VbPasses::new(device, &frame_layout);
         let blur = BlurPass::new(device, &frame_layout);
         let sky = SkyPass::new(device, &frame_layout);
         let composite = CompositePass::new(device, &frame_layout, display_format);
@@ -156,6 +159,7 @@ impl Renderer {
             &lighting,
             &ssdo,
             &ssao_passes,
+            &vb,
             &blur,
             &sky,
             &composite,
@@ -167,6 +171,7 @@ impl Renderer {
             lighting,
             ssdo,
             ssao_passes,
+            vb,
             blur,
             sky,
             composite,
@@ -274,6 +279,7 @@ impl Renderer {
             &self.lighting,
             &self.ssdo,
             &self.ssao_passes,
+            &self.vb,
             &self.blur,
             &self.sky,
             &self.composite,
@@ -414,6 +420,7 @@ impl Renderer {
             sample_map: &self.sample_map,
             ssdo: &self.ssdo,
             ssao: &self.ssao_passes,
+            vb: &self.vb,
             blur: &self.blur,
         }
     }
@@ -564,6 +571,7 @@ fn bind_passes(
     lighting: &LightingPass,
     ssdo: &SsdoPasses,
     ssao: &SsaoPasses,
+    vb: &VbPasses,
     blur: &BlurPass,
     sky: &SkyPass,
     composite: &CompositePass,
@@ -573,6 +581,7 @@ fn bind_passes(
         device,
         ssdo,
         ssao,
+        vb,
         blur,
         &EstimatorViews {
             depth: &g.depth.view,
@@ -620,10 +629,11 @@ pub(crate) struct EstimatorViews<'a> {
 }
 
 /// The bind groups of passes 3 to 6: SSDO direct and indirect, their SSAO /
-/// unoccluded replacement, and both blurs.
+/// unoccluded / visibility-bitmask replacement, and both blurs.
 pub(crate) struct EstimatorBindings {
     pub ssdo: SsdoBindings,
     pub ssao: wgpu::BindGroup,
+    pub vb: wgpu::BindGroup,
     pub blur_direct: BlurBindings,
     pub blur_indirect: BlurBindings,
     pub blur_indirect_half: HalfBindings,
@@ -633,6 +643,7 @@ pub(crate) fn bind_estimators(
     device: &wgpu::Device,
     ssdo: &SsdoPasses,
     ssao: &SsaoPasses,
+    vb: &VbPasses,
     blur: &BlurPass,
     v: &EstimatorViews,
 ) -> EstimatorBindings {
@@ -641,19 +652,18 @@ pub(crate) fn bind_estimators(
         normal: v.normal,
         albedo: v.albedo,
     };
+    let inputs = SsdoInputs {
+        depth: v.depth,
+        normal: v.normal,
+        light_diffuse: v.light_diffuse,
+        direct: v.direct,
+        layer_depths: v.layer_depths,
+        sender2: v.sender2,
+    };
     EstimatorBindings {
-        ssdo: ssdo.bind(
-            device,
-            &SsdoInputs {
-                depth: v.depth,
-                normal: v.normal,
-                light_diffuse: v.light_diffuse,
-                direct: v.direct,
-                layer_depths: v.layer_depths,
-                sender2: v.sender2,
-            },
-        ),
+        ssdo: ssdo.bind(device, &inputs),
         ssao: ssao.bind(device, v.depth, v.normal, v.layer_depths),
+        vb: vb.bind(device, &inputs),
         blur_direct: blur.bind(device, &geometry, v.direct_raw, v.blur_scratch, v.direct),
         blur_indirect: blur.bind(
             device,
@@ -673,6 +683,7 @@ pub(crate) struct EstimatorRows<'a> {
     pub sample_map: &'a SampleMap,
     pub ssdo: &'a SsdoPasses,
     pub ssao: &'a SsaoPasses,
+    pub vb: &'a VbPasses,
     pub blur: &'a BlurPass,
 }
 
@@ -715,25 +726,31 @@ impl EstimatorRows<'_> {
                 }
                 // 5 SSDO indirect: G-buffer, light + direct → indirect-raw,
                 // into its top-left quarter at half resolution
-                let half = s.indirect_resolution == Resolution::Half;
-                let area = half.then(|| half_size(out.size.0, out.size.1));
+                let area = self.bounce_area(s, out);
                 self.ssdo
                     .record_indirect(rec, f, &b.ssdo, layers, out.indirect_raw, area);
                 // 6 blur indirect: indirect-raw, G-buffer → indirect
-                match area {
-                    Some(area) => self.blur.record_half(
-                        rec,
-                        "blur-indirect",
-                        f,
-                        &b.blur_indirect,
-                        &b.blur_indirect_half,
-                        area,
-                        s.blur,
-                    ),
-                    None => self
-                        .blur
-                        .record(rec, "blur-indirect", f, &b.blur_indirect, s.blur),
+                self.blur_bounce(rec, "blur-indirect", f, b, s, area);
+                true
+            }
+            Method::Vb => {
+                // 3 vb direct: G-buffer, environment → direct-raw
+                if lookup == Lookup::Map {
+                    self.sample_map.record(rec, "vb");
                 }
+                self.vb
+                    .record_direct(rec, f, &b.vb, lookup, layers, out.direct_raw);
+                // 4 blur direct: direct-raw, G-buffer → direct
+                self.blur.record(rec, "blur-vb", f, &b.blur_direct, s.blur);
+                if !s.indirect {
+                    return false;
+                }
+                // 5 vb bounce: G-buffer, light + direct → indirect-raw
+                let area = self.bounce_area(s, out);
+                self.vb
+                    .record_bounce(rec, f, &b.vb, layers, out.indirect_raw, area);
+                // 6 blur indirect: indirect-raw, G-buffer → indirect
+                self.blur_bounce(rec, "blur-vb-indirect", f, b, s, area);
                 true
             }
             Method::Ssao => {
@@ -750,6 +767,38 @@ impl EstimatorRows<'_> {
                 self.blur.record(rec, "modulate", f, &b.blur_direct, false);
                 false
             }
+        }
+    }
+}
+
+impl EstimatorRows<'_> {
+    /// The top-left area the bounce is drawn into at half resolution.
+    fn bounce_area(&self, s: &Settings, out: &EstimatorOutputs) -> Option<(u32, u32)> {
+        let half = s.indirect_resolution == Resolution::Half;
+        half.then(|| half_size(out.size.0, out.size.1))
+    }
+
+    /// Row 6: the bounce's blur, at the resolution it was sampled at.
+    fn blur_bounce(
+        &self,
+        rec: &mut Recorder,
+        name: &'static str,
+        f: &wgpu::BindGroup,
+        b: &EstimatorBindings,
+        s: &Settings,
+        area: Option<(u32, u32)>,
+    ) {
+        match area {
+            Some(area) => self.blur.record_half(
+                rec,
+                name,
+                f,
+                &b.blur_indirect,
+                &b.blur_indirect_half,
+                area,
+                s.blur,
+            ),
+            None => self.blur.record(rec, name, f, &b.blur_indirect, s.blur),
         }
     }
 }

@@ -46,6 +46,8 @@ pub mod samples;
 pub mod ssdo;
 #[doc(hidden)]
 pub mod uniforms;
+#[doc(hidden)]
+pub mod vb;
 
 pub use composite::display_srgb8;
 pub use device::{Gpu, GpuError};

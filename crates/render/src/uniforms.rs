@@ -4,7 +4,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Vec3};
 use ssdo_scene::{IrradianceSh, PointLight};
 
-use crate::settings::{Method, Settings, View};
+use crate::settings::{Settings, View};
 
 /// `Frame` of shaders/common.wgsl, field for field (a test holds the two
 /// layouts together). Uniform layout rules: a `vec2` starts on 8 bytes, an
@@ -169,7 +169,7 @@ impl FrameUniforms {
             light_count: f.light_count,
             shown_view: f.view.index(),
             bounce_stride: s.indirect_resolution.stride(),
-            indirect: (s.method == Method::Ssdo && s.indirect) as u32,
+            indirect: (s.method.has_bounce() && s.indirect) as u32,
             encode_srgb: f.manual_srgb as u32,
             _pad: [0; 3],
             sh,

@@ -381,6 +381,7 @@ mod tests {
                 &[OCCLUSION_WGSL, include_str!("ssdo/indirect.wgsl")],
             ),
             ("ssao", &[OCCLUSION_WGSL, include_str!("ssao/ssao.wgsl")]),
+            ("vb", &[OCCLUSION_WGSL, include_str!("vb/vb.wgsl")]),
             ("blur", &[include_str!("blur/blur.wgsl")]),
             ("temporal", &[include_str!("temporal/temporal.wgsl")]),
             ("sky", &[include_str!("sky/sky.wgsl")]),

@@ -35,7 +35,7 @@ pub enum Action {
     ToggleHelp,
     TogglePanel,
     Screenshot,
-    /// Cycle the ambient method ssdo → ssao → none.
+    /// Cycle the ambient method ssdo → ssao → vb → none.
     NextMethod,
     /// Next (or, with shift, previous) view of `View::ALL`.
     NextView,
@@ -154,7 +154,7 @@ pub const HELP: &[(&str, &str)] = &[
         "PageUp / PageDown",
         "move the first light up / down (shift: 5x)",
     ),
-    ("M", "next method: ssdo, ssao, none"),
+    ("M", "next method: ssdo, ssao, vb, none"),
     ("V / shift + V", "next / previous view"),
     (
         "1 ... 9, 0",

@@ -23,6 +23,9 @@ named_enum! {
         Ssdo = "ssdo",
         /// Hemisphere-kernel ambient occlusion times SH irradiance.
         Ssao = "ssao",
+        /// Visibility bitmask (slices of 32 sectors, constant thickness):
+        /// directional occlusion with one bounce, at the same N depth reads.
+        Vb = "vb",
         /// Unoccluded environment light (SH irradiance).
         None = "none",
     }
@@ -47,6 +50,13 @@ named_enum! {
         /// per pixel: no texture read per sample. Smoother than the cube level
         /// (lobes of about 90 degrees instead of the 2π/N cone).
         Sh = "sh",
+    }
+}
+
+impl Method {
+    /// Whether the method has a one-bounce pass (`indirect` then runs).
+    pub fn has_bounce(self) -> bool {
+        matches!(self, Method::Ssdo | Method::Vb)
     }
 }
 
@@ -757,7 +767,7 @@ mod tests {
         assert_eq!(View::NAMES[6], "direct-raw");
         assert_eq!(
             "hbao".parse::<Method>().unwrap_err(),
-            "unknown method 'hbao' (known: ssdo, ssao, none)"
+            "unknown method 'hbao' (known: ssdo, ssao, vb, none)"
         );
     }
 }
