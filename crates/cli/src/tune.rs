@@ -604,7 +604,12 @@ mod tests {
             .unwrap();
         assert_eq!((s.thickness, s.radius, s.bias), (2.0, 0.25, d.bias));
         assert_eq!((s.method, s.samples), (Method::Ssdo, 8));
-        let vb = p.apply(&Settings { method: Method::Vb, ..d }).unwrap();
+        let vb = p
+            .apply(&Settings {
+                method: Method::Vb,
+                ..d
+            })
+            .unwrap();
         assert_eq!(vb.method, Method::Vb);
         assert!(tuned_method("ssao").is_err() && tuned_method("vb").is_ok());
         assert_eq!(Params::of(&s).unwrap(), q);

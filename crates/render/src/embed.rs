@@ -26,12 +26,12 @@ use crate::recorder::{PassTime, Recorder, Timing};
 use crate::settings::{Lookup, MAX_SAMPLES, Settings, View};
 use crate::shared::{self, FrameBindings};
 use crate::ssao::SsaoPasses;
-use crate::vb::VbPasses;
 use crate::ssdo::SsdoPasses;
 use crate::targets::Target;
 use crate::temporal::{FrameCamera, TemporalHistory, TemporalPass, TemporalViews};
 use crate::uniforms::{FrameInputs, FrameUniforms};
 use crate::util::{self, HDR_FORMAT};
+use crate::vb::VbPasses;
 
 /// How the application's depth buffer orders distances, which fixes the
 /// value of pixels without geometry.

@@ -233,12 +233,16 @@ fn direct_agrees_with_the_cpu_port() {
             };
             let f = render(&gpu, s, &st, 128, 80, View::Final);
             let u = f.uniforms;
-            let want = cpu::direct_raw(&f.cpu_gbuffer(), &u, &samples::sample_sets(16), |d| {
-                match lookup {
-                    Lookup::Sh => ssdo_cpu::sh_radiance(&u, d),
-                    _ => Vec3::splat(L),
-                }
-            });
+            let want =
+                cpu::direct_raw(
+                    &f.cpu_gbuffer(),
+                    &u,
+                    &samples::sample_sets(16),
+                    |d| match lookup {
+                        Lookup::Sh => ssdo_cpu::sh_radiance(&u, d),
+                        _ => Vec3::splat(L),
+                    },
+                );
             let (share, mean_rel) = relative_agreement(&f.direct_raw, &want);
             eprintln!(
                 "vb gpu vs cpu direct, {lookup} lookups, {layers} layer(s): {share} within 1e-3, mean relative error {mean_rel:.2e}"
@@ -306,7 +310,9 @@ fn bounce_agrees_with_the_cpu_port_and_stays_within_its_energy_bound() {
                     tightest = tightest.max(t.radiance.max_element() / bound);
                 }
             }
-            eprintln!("vb bounce {name}: {lit} lit texels, highest share of the bound {tightest:.3}");
+            eprintln!(
+                "vb bounce {name}: {lit} lit texels, highest share of the bound {tightest:.3}"
+            );
             assert!(lit > 100 && tightest > 0.3, "{lit} {tightest}");
         }
     }

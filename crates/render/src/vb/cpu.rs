@@ -194,11 +194,7 @@ impl Frame<'_> {
         let thickness = self.u.thickness;
         let q = self.view_position(pixel, depth);
         let mut back = q + q.normalize() * thickness;
-        let mut st = Step {
-            pixel,
-            q,
-            ..none
-        };
+        let mut st = Step { pixel, q, ..none };
         if let Some(l) = &self.g.layers {
             if self.has_geometry(l.back_depth[i]) {
                 back = self.view_position(pixel, l.back_depth[i]);
@@ -367,7 +363,10 @@ mod tests {
             };
             let sum = s.bits_weight(u32::MAX);
             let exact = s.hemisphere_weight();
-            assert!((sum / exact - 1.0).abs() < 2e-3, "γ {gamma}: {sum} vs {exact}");
+            assert!(
+                (sum / exact - 1.0).abs() < 2e-3,
+                "γ {gamma}: {sum} vs {exact}"
+            );
             // Each sector's direction lies in the slice, at θ_k from V.
             let (_, dir) = s.sector(16);
             assert!((dir.length() - 1.0).abs() < 1e-5 && dir.y.abs() < 1e-6);
@@ -379,8 +378,9 @@ mod tests {
             gamma: 0.0,
             np_len: 1.0,
         };
+        // γ = 0: the lower 16 sectors are half the hemisphere.
         let low = s.bits_weight(0x0000_ffff);
-        assert!((low / s.hemisphere_weight() - 0.5).abs() < 1e-4);
+        assert!((low / s.bits_weight(u32::MAX) - 0.5).abs() < 1e-6);
         // A direction at θ from V lands at (θ − γ)/π + 1/2 of the hemisphere.
         let x = s.sector_coord(Vec3::new(1.0, 0.0, 1.0));
         assert!((x - 0.75).abs() < 1e-6, "{x}");
