@@ -24,6 +24,7 @@ use crate::ssdo::{SsdoBindings, SsdoInputs, SsdoPasses};
 use crate::targets::{FrameTargets, LayerTargets};
 use crate::temporal::{FrameCamera, TemporalHistory, TemporalPass, TemporalViews};
 use crate::uniforms::{self, FrameInputs, FrameUniforms};
+use crate::vb::VbPasses;
 use crate::views::{DisplayRect, FrameExtent};
 
 /// Why a frame cannot be set up.
@@ -87,6 +88,7 @@ pub struct Renderer {
     lighting: LightingPass,
     ssdo: SsdoPasses,
     ssao_passes: SsaoPasses,
+    vb: VbPasses,
     blur: BlurPass,
     sky: SkyPass,
     composite: CompositePass,
@@ -159,6 +161,7 @@ impl Renderer {
         );
         let ssdo = SsdoPasses::new(device, &frame_layout);
         let ssao_passes = SsaoPasses::new(device, &frame_layout);
+        let vb = VbPasses::new(device, &frame_layout);
         let blur = BlurPass::new(device, &frame_layout);
         let sky = SkyPass::new(device, &frame_layout);
         let composite = CompositePass::new(device, &frame_layout, display_format);
@@ -172,6 +175,7 @@ impl Renderer {
             &lighting,
             &ssdo,
             &ssao_passes,
+            &vb,
             &blur,
             &sky,
             &composite,
@@ -183,6 +187,7 @@ impl Renderer {
             lighting,
             ssdo,
             ssao_passes,
+            vb,
             blur,
             sky,
             composite,
@@ -297,6 +302,7 @@ impl Renderer {
             &self.lighting,
             &self.ssdo,
             &self.ssao_passes,
+            &self.vb,
             &self.blur,
             &self.sky,
             &self.composite,
@@ -454,6 +460,7 @@ impl Renderer {
             sample_map: &self.sample_map,
             ssdo: &self.ssdo,
             ssao: &self.ssao_passes,
+            vb: &self.vb,
             blur: &self.blur,
         }
     }
@@ -605,6 +612,7 @@ fn bind_passes(
     lighting: &LightingPass,
     ssdo: &SsdoPasses,
     ssao: &SsaoPasses,
+    vb: &VbPasses,
     blur: &BlurPass,
     sky: &SkyPass,
     composite: &CompositePass,
@@ -614,6 +622,7 @@ fn bind_passes(
         device,
         ssdo,
         ssao,
+        vb,
         blur,
         &EstimatorViews {
             depth: &g.depth.view,
@@ -661,10 +670,11 @@ pub(crate) struct EstimatorViews<'a> {
 }
 
 /// The bind groups of passes 3 to 6: SSDO direct and indirect, their SSAO /
-/// unoccluded replacement, and both blurs.
+/// unoccluded / visibility-bitmask replacement, and both blurs.
 pub(crate) struct EstimatorBindings {
     pub ssdo: SsdoBindings,
     pub ssao: wgpu::BindGroup,
+    pub vb: wgpu::BindGroup,
     pub blur_direct: BlurBindings,
     pub blur_indirect: BlurBindings,
     pub blur_indirect_half: HalfBindings,
@@ -674,6 +684,7 @@ pub(crate) fn bind_estimators(
     device: &wgpu::Device,
     ssdo: &SsdoPasses,
     ssao: &SsaoPasses,
+    vb: &VbPasses,
     blur: &BlurPass,
     v: &EstimatorViews,
 ) -> EstimatorBindings {
@@ -682,19 +693,18 @@ pub(crate) fn bind_estimators(
         normal: v.normal,
         albedo: v.albedo,
     };
+    let inputs = SsdoInputs {
+        depth: v.depth,
+        normal: v.normal,
+        light_diffuse: v.light_diffuse,
+        direct: v.direct,
+        layer_depths: v.layer_depths,
+        sender2: v.sender2,
+    };
     EstimatorBindings {
-        ssdo: ssdo.bind(
-            device,
-            &SsdoInputs {
-                depth: v.depth,
-                normal: v.normal,
-                light_diffuse: v.light_diffuse,
-                direct: v.direct,
-                layer_depths: v.layer_depths,
-                sender2: v.sender2,
-            },
-        ),
+        ssdo: ssdo.bind(device, &inputs),
         ssao: ssao.bind(device, v.depth, v.normal, v.layer_depths),
+        vb: vb.bind(device, &inputs),
         blur_direct: blur.bind(device, &geometry, v.direct_raw, v.blur_scratch, v.direct),
         blur_indirect: blur.bind(
             device,
@@ -714,6 +724,7 @@ pub(crate) struct EstimatorRows<'a> {
     pub sample_map: &'a SampleMap,
     pub ssdo: &'a SsdoPasses,
     pub ssao: &'a SsaoPasses,
+    pub vb: &'a VbPasses,
     pub blur: &'a BlurPass,
 }
 
@@ -758,25 +769,32 @@ impl EstimatorRows<'_> {
                 // 5 SSDO indirect: G-buffer, light + direct → indirect-raw,
                 // at half resolution into the texels standing for the
                 // displayed pixels (texel t for pixel 2t)
-                let half = s.indirect_resolution == Resolution::Half;
-                let texels = if half { out.area.half() } else { out.area };
+                let texels = self.bounce_texels(s, out);
                 self.ssdo
                     .record_indirect(rec, f, &b.ssdo, layers, out.indirect_raw, texels);
                 // 6 blur indirect: indirect-raw, G-buffer → indirect
-                if half {
-                    self.blur.record_half(
-                        rec,
-                        "blur-indirect",
-                        f,
-                        &b.blur_indirect,
-                        &b.blur_indirect_half,
-                        out.area,
-                        s.blur,
-                    )
-                } else {
-                    self.blur
-                        .record(rec, "blur-indirect", f, &b.blur_indirect, s.blur, out.area)
+                self.blur_bounce(rec, "blur-indirect", f, b, s, out.area);
+                true
+            }
+            Method::Vb => {
+                // 3 vb direct: G-buffer, environment → direct-raw
+                if lookup == Lookup::Map {
+                    self.sample_map.record(rec, "vb");
                 }
+                self.vb
+                    .record_direct(rec, f, &b.vb, lookup, layers, out.direct_raw, out.area);
+                // 4 blur direct: direct-raw, G-buffer → direct
+                self.blur
+                    .record(rec, "blur-vb", f, &b.blur_direct, s.blur, out.area);
+                if !s.indirect {
+                    return false;
+                }
+                // 5 vb bounce: G-buffer, light + direct → indirect-raw
+                let texels = self.bounce_texels(s, out);
+                self.vb
+                    .record_bounce(rec, f, &b.vb, layers, out.indirect_raw, texels);
+                // 6 blur indirect: indirect-raw, G-buffer → indirect
+                self.blur_bounce(rec, "blur-vb-indirect", f, b, s, out.area);
                 true
             }
             Method::Ssao => {
@@ -795,6 +813,45 @@ impl EstimatorRows<'_> {
                     .record(rec, "modulate", f, &b.blur_direct, false, out.area);
                 false
             }
+        }
+    }
+}
+
+impl EstimatorRows<'_> {
+    /// The texels the bounce shades: the displayed pixels, or at half
+    /// resolution the texels that stand for them.
+    fn bounce_texels(&self, s: &Settings, out: &EstimatorOutputs) -> DisplayRect {
+        if s.indirect_resolution == Resolution::Half {
+            out.area.half()
+        } else {
+            out.area
+        }
+    }
+
+    /// Row 6: the bounce's blur over the displayed pixels `area`, at the
+    /// resolution it was sampled at.
+    fn blur_bounce(
+        &self,
+        rec: &mut Recorder,
+        name: &'static str,
+        f: &wgpu::BindGroup,
+        b: &EstimatorBindings,
+        s: &Settings,
+        area: DisplayRect,
+    ) {
+        if s.indirect_resolution == Resolution::Half {
+            self.blur.record_half(
+                rec,
+                name,
+                f,
+                &b.blur_indirect,
+                &b.blur_indirect_half,
+                area,
+                s.blur,
+            )
+        } else {
+            self.blur
+                .record(rec, name, f, &b.blur_indirect, s.blur, area)
         }
     }
 }

@@ -347,7 +347,7 @@ mod tests {
     #[test]
     fn every_pass_shader_validates() {
         use wgpu::naga;
-        let passes: [(&str, &[&str]); 10] = [
+        let passes: [(&str, &[&str]); 11] = [
             ("geometry", &[include_str!("gbuffer/gbuffer.wgsl")]),
             (
                 "layers",
@@ -373,6 +373,7 @@ mod tests {
                 &[OCCLUSION_WGSL, include_str!("ssdo/indirect.wgsl")],
             ),
             ("ssao", &[OCCLUSION_WGSL, include_str!("ssao/ssao.wgsl")]),
+            ("vb", &[OCCLUSION_WGSL, include_str!("vb/vb.wgsl")]),
             ("blur", &[include_str!("blur/blur.wgsl")]),
             ("temporal", &[include_str!("temporal/temporal.wgsl")]),
             ("sky", &[include_str!("sky/sky.wgsl")]),
