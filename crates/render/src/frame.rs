@@ -16,6 +16,7 @@ use crate::lighting::LightingPass;
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::scene_gpu::{self, SceneGpu};
 use crate::settings::{Lookup, Method, Resolution, Settings, View};
+use crate::shadows::far_field::{FarFieldDirection, FarFieldPass};
 use crate::shadows::{ShadowMaps, ShadowPass, ShadowScene};
 use crate::shared::{self, FrameBindings};
 use crate::sky::SkyPass;
@@ -58,6 +59,7 @@ struct PassBindings {
     /// Layer 1's depth and object ids, for the layer passes.
     layer1: wgpu::BindGroup,
     lighting: wgpu::BindGroup,
+    far_field: wgpu::BindGroup,
     estimators: EstimatorBindings,
     sky: wgpu::BindGroup,
     composite: wgpu::BindGroup,
@@ -76,6 +78,10 @@ pub struct Renderer {
     composite: CompositePass,
     shadow_pass: ShadowPass,
     shadow_maps: ShadowMaps,
+    far_field_pass: FarFieldPass,
+    /// The far-field shadows' directions (`env_shadows` of them at most,
+    /// drawn from the uploaded environment).
+    far_field: Vec<FarFieldDirection>,
     scene: SceneGpu,
     env: EnvironmentGpu,
     sample_map: SampleMap,
@@ -93,6 +99,8 @@ pub struct Renderer {
     environment: Option<Environment>,
     /// The sun taken out of `environment` (`sun = auto`, env/sun.rs).
     env_sun: Option<ssdo_scene::DirectionalLight>,
+    /// The sun the shadow maps were last made with.
+    maps_env_sun: Option<ssdo_scene::DirectionalLight>,
     /// The adapter is a CPU rasteriser (resolves `Lookup::Auto`).
     cpu_adapter: bool,
 }
@@ -126,15 +134,18 @@ impl Renderer {
         let targets = FrameTargets::new(device, width, height, settings.layers >= 2);
         let shadow_pass = ShadowPass::new(device);
         let suns = with_env_sun(&scene.directional_lights, env_sun);
+        let far_field = env.far_field.directions(settings.env_shadows);
         let shadow_maps = ShadowMaps::new(
             device,
             &shadow_pass,
             &ShadowScene {
                 suns: &suns,
+                env: &far_field,
                 ..ShadowScene::of(scene)
             },
             settings,
         );
+        let far_field_pass = FarFieldPass::new(device, &frame_layout, &shadow_pass.lookup_layout);
         let lighting = LightingPass::new(
             device,
             &frame_layout,
@@ -154,6 +165,7 @@ impl Renderer {
             &targets,
             &layers,
             &lighting,
+            &far_field_pass,
             &ssdo,
             &ssao_passes,
             &blur,
@@ -172,6 +184,8 @@ impl Renderer {
             composite,
             shadow_pass,
             shadow_maps,
+            far_field_pass,
+            far_field,
             env,
             sample_map,
             frame,
@@ -185,6 +199,7 @@ impl Renderer {
             bounds: scene.bounds(),
             environment: Some(scene.environment.clone()),
             env_sun,
+            maps_env_sun: env_sun,
             cpu_adapter: gpu.is_cpu(),
             frame_layout,
             material_layout,
@@ -217,6 +232,8 @@ impl Renderer {
                 s.shadow_bias,
                 s.contact_shadows,
                 s.contact_length * s.radius,
+                s.env_shadows,
+                s.env_shadow_resolution,
             )
         };
         // A new `sun`: the environment split again (or not) and uploaded.
@@ -228,6 +245,11 @@ impl Renderer {
             }
             _ => None,
         };
+        if let Some(env) = &resplit {
+            self.far_field = env.far_field.directions(settings.env_shadows);
+        } else if settings.env_shadows != self.settings.env_shadows {
+            self.far_field = self.env.far_field.directions(settings.env_shadows);
+        }
         if shadows(settings) != shadows(&self.settings) || resplit.is_some() {
             self.rebuild_shadow_maps(gpu, settings);
         }
@@ -252,6 +274,7 @@ impl Renderer {
 
     /// New shadow maps for the current lights (the environment's sun last).
     fn rebuild_shadow_maps(&mut self, gpu: &Gpu, settings: &Settings) {
+        self.maps_env_sun = self.env_sun;
         let suns = with_env_sun(&self.directional_lights, self.env_sun);
         self.shadow_maps = ShadowMaps::new(
             &gpu.device,
@@ -259,6 +282,7 @@ impl Renderer {
             &ShadowScene {
                 points: &self.lights,
                 suns: &suns,
+                env: &self.far_field,
                 bounds: self.bounds,
             },
             settings,
@@ -272,6 +296,7 @@ impl Renderer {
             &self.targets,
             &self.layers,
             &self.lighting,
+            &self.far_field_pass,
             &self.ssdo,
             &self.ssao_passes,
             &self.blur,
@@ -287,13 +312,7 @@ impl Renderer {
         let gpu_env = EnvironmentGpu::new(&gpu.device, &gpu.queue, &uploaded);
         drop(uploaded);
         self.environment = Some(env.clone());
-        if sun != self.env_sun {
-            self.env_sun = sun;
-            let settings = self.settings;
-            self.rebuild_shadow_maps(gpu, &settings);
-            self.lighting
-                .select(&gpu.device, self.shadow_maps.variant(&settings));
-        }
+        self.env_sun = sun;
         self.replace_environment_gpu(gpu, gpu_env);
     }
 
@@ -302,16 +321,21 @@ impl Renderer {
     /// as it is: no sun is taken out of it.
     pub fn set_environment_gpu(&mut self, gpu: &Gpu, env: EnvironmentGpu) {
         self.environment = None;
-        if self.env_sun.take().is_some() {
+        self.env_sun = None;
+        self.replace_environment_gpu(gpu, env);
+    }
+
+    /// Uploads `env` and redraws the shadow maps when the sun or the
+    /// far-field directions it brings differ from the current ones.
+    fn replace_environment_gpu(&mut self, gpu: &Gpu, env: EnvironmentGpu) {
+        let far_field = env.far_field.directions(self.settings.env_shadows);
+        if far_field != self.far_field || self.env_sun != self.maps_env_sun {
+            self.far_field = far_field;
             let settings = self.settings;
             self.rebuild_shadow_maps(gpu, &settings);
             self.lighting
                 .select(&gpu.device, self.shadow_maps.variant(&settings));
         }
-        self.replace_environment_gpu(gpu, env);
-    }
-
-    fn replace_environment_gpu(&mut self, gpu: &Gpu, env: EnvironmentGpu) {
         self.env = env;
         self.rebuild_frame_bindings(gpu);
         self.history.reset();
@@ -447,7 +471,19 @@ impl Renderer {
             manual_srgb: !self.composite.display_format.is_srgb(),
         });
         env_sun::write_uniforms(&mut u, self.env_sun.as_ref());
+        u.far_field[0] = self.far_field_on() as u32;
         u
+    }
+
+    /// Whether the frame runs the `env-shadows` pass: `env_shadows` > 0 and
+    /// the environment has light to draw directions from.
+    fn far_field_on(&self) -> bool {
+        self.shadow_maps.env_count() > 0
+    }
+
+    /// The far-field shadows' directions in use (`env_shadows`).
+    pub fn far_field_directions(&self) -> &[FarFieldDirection] {
+        &self.far_field
     }
 
     /// The sun taken out of the environment, if any (`sun = auto`).
@@ -486,6 +522,12 @@ impl Renderer {
             .record_if_stale(rec, &self.shadow_pass, &self.scene);
         let shadow_lookups = &self.shadow_maps.lookup_group;
         self.lighting.record(rec, f, &b.lighting, shadow_lookups, t);
+        // 2b env-shadows: G-buffer, the far-field directions' maps → the
+        // far-field factor composite multiplies `direct` by
+        if self.far_field_on() {
+            self.far_field_pass
+                .record(rec, f, &b.far_field, shadow_lookups, &t.far_field.view);
+        }
         // 3-6 SSDO direct and indirect, each blurred (or their SSAO /
         // unoccluded replacement) → direct, indirect
         let bounce = self.estimator_rows().record(
@@ -562,6 +604,7 @@ fn bind_passes(
     t: &FrameTargets,
     layers: &LayerPasses,
     lighting: &LightingPass,
+    far_field: &FarFieldPass,
     ssdo: &SsdoPasses,
     ssao: &SsaoPasses,
     blur: &BlurPass,
@@ -592,6 +635,7 @@ fn bind_passes(
     PassBindings {
         layer1: layers.bind(device, g, &t.layers),
         lighting: lighting.bind(device, t),
+        far_field: far_field.bind(device, &g.depth.view, &g.normal.view),
         estimators,
         sky: sky.bind(device, &g.depth.view),
         composite: composite.bind(device, t),

@@ -23,7 +23,6 @@ mod layers;
 mod lighting;
 mod recorder;
 mod scene_gpu;
-mod shadows;
 mod shared;
 mod sky;
 mod ssao;
@@ -42,6 +41,8 @@ pub mod composite;
 pub mod env;
 #[doc(hidden)]
 pub mod samples;
+#[doc(hidden)]
+pub mod shadows;
 #[doc(hidden)]
 pub mod ssdo;
 #[doc(hidden)]

@@ -135,6 +135,8 @@ pub struct FrameTargets {
     pub light_specular: Target,
     /// The diffuse light of the sun taken out of the environment (env/sun.rs).
     pub env_sun: Target,
+    /// The far-field visibility factor of `direct` (shadows/far_field.rs).
+    pub far_field: Target,
     pub direct_raw: Target,
     pub direct: Target,
     pub indirect_raw: Target,
@@ -169,6 +171,7 @@ impl FrameTargets {
             light_diffuse: t("light diffuse", HDR_FORMAT, intermediate),
             light_specular: t("light specular", HDR_FORMAT, intermediate),
             env_sun: t("environment sun", HDR_FORMAT, intermediate),
+            far_field: t("far-field visibility", HDR_FORMAT, attach),
             direct_raw: t("direct-raw", HDR_FORMAT, intermediate),
             direct: t("direct", HDR_FORMAT, intermediate),
             indirect_raw: t("indirect-raw", HDR_FORMAT, intermediate),
@@ -194,6 +197,7 @@ impl FrameTargets {
             &self.light_diffuse,
             &self.light_specular,
             &self.env_sun,
+            &self.far_field,
             &self.direct_raw,
             &self.direct,
             &self.indirect_raw,

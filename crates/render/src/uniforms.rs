@@ -87,6 +87,9 @@ pub struct FrameUniforms {
     /// light, composite adds it to `direct`, the sky pass draws its disc),
     /// else 0.
     pub env_sun_radiance: [f32; 4],
+    /// x: 1 when the `env-shadows` pass ran and composite multiplies
+    /// `direct` by its far-field factor (shadows/far_field.rs), else 0.
+    pub far_field: [u32; 4],
 }
 
 #[repr(C)]
@@ -178,6 +181,7 @@ impl FrameUniforms {
             _pad_layers: [0; 3],
             env_sun_direction: [0.0; 4],
             env_sun_radiance: [0.0; 4],
+            far_field: [0; 4],
         }
     }
 }
@@ -277,6 +281,7 @@ mod tests {
             blur_normal, environment_intensity, light_intensity, exposure_scale,
             max_depth, samples, light_count, shown_view, bounce_stride, indirect,
             encode_srgb, sh, radiance, layer_separation, env_sun_direction, env_sun_radiance,
+            far_field,
         );
         let source = crate::util::shader_source(&[]);
         assert_same_layout(&source, "Frame", rust, size_of::<FrameUniforms>());

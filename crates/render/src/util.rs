@@ -355,7 +355,7 @@ mod tests {
     #[test]
     fn every_pass_shader_validates() {
         use wgpu::naga;
-        let passes: [(&str, &[&str]); 10] = [
+        let passes: [(&str, &[&str]); 11] = [
             ("geometry", &[include_str!("gbuffer/gbuffer.wgsl")]),
             (
                 "layers",
@@ -384,6 +384,13 @@ mod tests {
             ("blur", &[include_str!("blur/blur.wgsl")]),
             ("temporal", &[include_str!("temporal/temporal.wgsl")]),
             ("sky", &[include_str!("sky/sky.wgsl")]),
+            (
+                "env-shadows",
+                &[
+                    crate::shadows::LOOKUP_WGSL,
+                    crate::shadows::far_field::FAR_FIELD_WGSL,
+                ],
+            ),
             ("composite", &[include_str!("composite/composite.wgsl")]),
         ];
         for (name, parts) in passes {

@@ -13,6 +13,8 @@ use std::time::{Duration, Instant};
 use bytemuck::{Pod, Zeroable};
 use ssdo_scene::{Environment, EnvironmentSource, IrradianceSh};
 use texels::Prepared;
+
+use crate::shadows::far_field::FarFieldGrid;
 use wgpu::util::DeviceExt;
 
 pub const CUBE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
@@ -41,6 +43,9 @@ pub struct EnvironmentGpu {
     pub face_size: u32,
     pub mip_levels: u32,
     pub irradiance: IrradianceSh,
+    /// Its power on a latitude-longitude grid, from which the far-field
+    /// shadows draw their directions (shadows/far_field.rs).
+    pub far_field: FarFieldGrid,
     /// Where [`EnvironmentGpu::new`] spent its time.
     pub timings: EnvironmentTimings,
 }
@@ -49,7 +54,8 @@ pub struct EnvironmentGpu {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct EnvironmentTimings {
     /// Box-filtering the source to the size uploaded, converting it to half
-    /// floats and projecting it onto the SH: one pass over the texels.
+    /// floats and projecting it onto the SH: one pass over the texels; and
+    /// binning its power for the far-field shadows: another.
     pub prepare: Duration,
     /// Handing the half floats to the GPU and waiting for the copy.
     pub upload: Duration,
@@ -103,6 +109,7 @@ impl EnvironmentGpu {
             }
         };
         let Prepared { texels, irradiance } = prepared;
+        let far_field = FarFieldGrid::new(env);
         timings.prepare = start.elapsed();
 
         let start = Instant::now();
@@ -297,6 +304,7 @@ impl EnvironmentGpu {
             face_size,
             mip_levels,
             irradiance,
+            far_field,
             timings,
         }
     }

@@ -400,6 +400,24 @@ declare_settings! {
             meaning: "the environment's sun (the sky's disc, a panorama's compact bright region) as a shadowed directional light in `direct` (`auto`), or left in the environment (`off`); overrides `[environment] sun`",
             unit: "",
         },
+        /// Far-field environment shadows: K directions drawn from the
+        /// residual environment by power, each with an orthographic shadow
+        /// map looked up from P + r·ω, give `direct` the visibility beyond
+        /// r that screen space cannot see (docs/design.md section 9.1).
+        /// 0 turns them off.
+        pub env_shadows: u32 = 0 => {
+            meaning: "far-field environment shadows: K directions drawn from the residual environment by power, each with a small shadow map looked up from P + r·ω, scale `direct` by the visibility beyond r (0: off)",
+            unit: "directions",
+            range: closed(0.0, 64.0),
+            slider: linear("environment shadow directions", 0.0, 32.0),
+        },
+        /// Texels along each side of a far-field direction's shadow map.
+        pub env_shadow_resolution: u32 = 256 => {
+            meaning: "texels along each side of a far-field environment direction's shadow map",
+            unit: "texels",
+            range: closed(16.0, 4096.0),
+            slider: log("environment shadow map resolution", 16.0, 4096.0),
+        },
     }
 }
 

@@ -72,6 +72,9 @@ struct Frame {
     // its disc's radiance (before environment_intensity); w = 1 when the sun
     // is out of the environment, else 0
     env_sun_radiance: vec4<f32>,
+    // x = 1 when composite multiplies `direct` by the far-field factor of
+    // the `env-shadows` pass (shadows/far_field.rs)
+    far_field: vec4<u32>,
 };
 
 struct PointLight {

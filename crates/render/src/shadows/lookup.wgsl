@@ -14,7 +14,8 @@ struct ShadowLight {
     // first tile of the light (a point light has 6: +X, -X, +Y, -Y, +Z,
     // -Z), NO_TILE when it casts no shadow
     first_tile: u32,
-    // 0 point, 1 directional
+    // 0 point, 1 directional, 2 a far-field environment direction
+    // (far_field.wgsl; color: its power)
     kind: u32,
     _pad: vec2<u32>,
 };
@@ -37,6 +38,10 @@ struct ShadowParams {
     // atlas size in texels, and its inverse
     atlas_size: vec2<f32>,
     inv_atlas_size: vec2<f32>,
+    // far-field environment directions, after the directional lights
+    env_count: u32,
+    _pad0: u32,
+    _pad1: vec2<u32>,
 };
 
 const NO_TILE: u32 = 0xffffffffu;

@@ -6,7 +6,10 @@
 //! drawn in one pass, `shadow-maps`, and only when the lights, the geometry
 //! or the shadow settings change: a camera moving through a static scene
 //! pays for the lookups alone (`shadows/lookup.wgsl`, read by the lighting
-//! pass).
+//! pass). The far-field environment shadows ([`far_field`]) add one small
+//! orthographic tile per environment direction to the same atlas.
+
+pub mod far_field;
 
 use std::cell::Cell;
 
@@ -19,6 +22,7 @@ use crate::lighting::LightingVariant;
 use crate::recorder::Recorder;
 use crate::scene_gpu::{SceneGpu, Vertex};
 use crate::settings::Settings;
+use far_field::FarFieldDirection;
 
 /// shadows/lookup.wgsl: prepended to the lighting pass.
 pub const LOOKUP_WGSL: &str = include_str!("lookup.wgsl");
@@ -46,7 +50,8 @@ pub struct ShadowLightGpu {
     /// Directional: irradiance times the cone's mean-cosine factor.
     pub color: [f32; 4],
     pub first_tile: u32,
-    /// 0 point, 1 directional.
+    /// 0 point, 1 directional, 2 a far-field environment direction
+    /// (`color` its power, `first_tile` its map).
     pub kind: u32,
     pub _pad: [u32; 2],
 }
@@ -74,6 +79,10 @@ pub struct ShadowParamsGpu {
     pub contact_length: f32,
     pub atlas_size: [f32; 2],
     pub inv_atlas_size: [f32; 2],
+    /// Far-field environment directions, after the directional lights.
+    pub env_count: u32,
+    pub _pad0: u32,
+    pub _pad1: [u32; 2],
 }
 
 /// What the shadow maps are made from: a scene's lights and the bounds of
@@ -82,6 +91,8 @@ pub struct ShadowParamsGpu {
 pub struct ShadowScene<'a> {
     pub points: &'a [PointLight],
     pub suns: &'a [DirectionalLight],
+    /// The far-field environment directions (`env_shadows`).
+    pub env: &'a [FarFieldDirection],
     pub bounds: Aabb,
 }
 
@@ -90,6 +101,7 @@ impl<'a> ShadowScene<'a> {
         ShadowScene {
             points: &scene.lights,
             suns: &scene.directional_lights,
+            env: &[],
             bounds: scene.bounds(),
         }
     }
@@ -100,11 +112,17 @@ impl<'a> ShadowScene<'a> {
 pub struct ShadowLayout {
     pub lights: Vec<ShadowLightGpu>,
     pub tiles: Vec<ShadowTileGpu>,
-    /// Texels along a tile's side.
+    /// Texels along a light's tile's side.
     pub tile_size: u32,
-    /// Tiles per atlas row and rows.
+    /// Light tiles per atlas row and rows.
     pub columns: u32,
     pub rows: u32,
+    /// Each tile's corner and side in atlas texels: the lights' grid, then
+    /// the far-field tiles in rows below it.
+    pub pixel_rects: Vec<[u32; 3]>,
+    /// The atlas's size in texels.
+    pub width: u32,
+    pub height: u32,
 }
 
 impl ShadowLayout {
@@ -125,19 +143,55 @@ impl ShadowLayout {
             + shadowed_suns.iter().filter(|s| **s).count();
         let columns = (count as f32).sqrt().ceil().max(1.0) as u32;
         let rows = (count as u32).div_ceil(columns).max(1);
-        let tile_size = settings
+        let mut tile_size = settings
             .shadow_resolution
             .min(max_dimension / columns.max(rows))
             .max(1);
-        let (w, h) = ((columns * tile_size) as f32, (rows * tile_size) as f32);
-        let rect = |k: usize| {
-            let (c, r) = (k as u32 % columns, k as u32 / columns);
+        let env_count = if scene.bounds.is_empty() {
+            0
+        } else {
+            scene.env.len() as u32
+        };
+        let mut env_size = settings.env_shadow_resolution.min(max_dimension).max(1);
+        // The far-field tiles fill rows below the lights' grid; both shrink
+        // by halves until the atlas fits the adapter.
+        let pack = |tile_size: u32, env_size: u32| {
+            let grid = if count > 0 {
+                (columns * tile_size, rows * tile_size)
+            } else {
+                (0, 0)
+            };
+            let env_columns = (env_count as f32).sqrt().ceil().max(1.0) as u32;
+            let width = grid.0.max(env_size * env_columns.min(env_count.max(1)));
+            let per_row = (width / env_size).max(1);
+            let env_rows = env_count.div_ceil(per_row);
+            (width, grid.1 + env_rows * env_size, per_row, grid.1)
+        };
+        let (width, height, per_row, env_top) = loop {
+            let (w, h, per_row, top) = pack(tile_size, env_size);
+            if (w <= max_dimension && h <= max_dimension) || (tile_size == 1 && env_size == 1) {
+                break (w.max(1), h.max(1), per_row, top);
+            }
+            if env_count > 0 && (env_size >= tile_size || count == 0) {
+                env_size = (env_size / 2).max(1);
+            } else {
+                tile_size = (tile_size / 2).max(1);
+            }
+        };
+        let mut pixel_rects: Vec<[u32; 3]> = (0..count as u32)
+            .map(|k| [k % columns * tile_size, k / columns * tile_size, tile_size])
+            .collect();
+        pixel_rects.extend((0..env_count).map(|k| {
             [
-                (c * tile_size) as f32 / w,
-                (r * tile_size) as f32 / h,
-                tile_size as f32 / w,
-                tile_size as f32 / h,
+                k % per_row * env_size,
+                env_top + k / per_row * env_size,
+                env_size,
             ]
+        }));
+        let (w, h) = (width as f32, height as f32);
+        let rect = |k: usize| {
+            let [x, y, size] = pixel_rects[k];
+            [x as f32 / w, y as f32 / h, size as f32 / w, size as f32 / h]
         };
 
         let bounds = scene.bounds;
@@ -191,20 +245,45 @@ impl ShadowLayout {
                 _pad: [0; 2],
             });
         }
+        // The far-field directions: an orthographic tile each, fitted as a
+        // directional light's, read with one hard tap from P + r·ω.
+        for d in scene.env.iter().take(env_count as usize) {
+            let (clip_from_world, depth) = fitted_box(-d.to_light, &bounds, env_size);
+            tiles.push(ShadowTileGpu {
+                clip_from_world: clip_from_world.to_cols_array_2d(),
+                rect: rect(tiles.len()),
+                depth,
+            });
+            lights.push(ShadowLightGpu {
+                geometry: d.to_light.extend(0.0).to_array(),
+                color: d.power.extend(0.0).to_array(),
+                first_tile: tiles.len() as u32 - 1,
+                kind: 2,
+                _pad: [0; 2],
+            });
+        }
         ShadowLayout {
             lights,
             tiles,
             tile_size,
             columns,
             rows,
+            pixel_rects,
+            width,
+            height,
         }
+    }
+
+    /// How many far-field directions have tiles.
+    pub fn env_count(&self) -> u32 {
+        self.lights.iter().filter(|l| l.kind == 2).count() as u32
     }
 
     fn atlas_size(&self) -> (u32, u32) {
         if self.tiles.is_empty() {
             (1, 1)
         } else {
-            (self.columns * self.tile_size, self.rows * self.tile_size)
+            (self.width, self.height)
         }
     }
 }
@@ -521,6 +600,9 @@ impl ShadowMaps {
             },
             atlas_size: [w as f32, h as f32],
             inv_atlas_size: [1.0 / w as f32, 1.0 / h as f32],
+            env_count: layout.env_count(),
+            _pad0: 0,
+            _pad1: [0; 2],
         };
         let params_buffer = buffer(
             "shadow params",
@@ -574,7 +656,9 @@ impl ShadowMaps {
 
     /// The lighting shader's variant for these lights and `settings`.
     pub fn variant(&self, settings: &Settings) -> LightingVariant {
-        let shadowed = |l: &&ShadowLightGpu| l.first_tile != NO_TILE;
+        // The far-field directions are the `env-shadows` pass's, not the
+        // lighting pass's.
+        let shadowed = |l: &&ShadowLightGpu| l.first_tile != NO_TILE && l.kind != 2;
         let shadow_maps = self.layout.lights.iter().any(|l| shadowed(&l));
         LightingVariant {
             shadow_maps,
@@ -589,6 +673,11 @@ impl ShadowMaps {
         }
     }
 
+    /// How many far-field environment directions have tiles.
+    pub fn env_count(&self) -> u32 {
+        self.layout.env_count()
+    }
+
     /// Marks the atlas to be drawn again before the next frame (what the
     /// renderer does when lights or geometry change; bench uses it to time
     /// a re-render).
@@ -601,8 +690,6 @@ impl ShadowMaps {
         if !self.stale.replace(false) {
             return;
         }
-        let tile_size = self.layout.tile_size as f32;
-        let columns = self.layout.columns;
         rec.render(
             "shadow-maps",
             &[],
@@ -622,16 +709,9 @@ impl ShadowMaps {
                 rp.set_bind_group(0, &self.render_group, &[]);
                 rp.set_vertex_buffer(0, scene.vertices.slice(..));
                 rp.set_index_buffer(scene.indices.slice(..), wgpu::IndexFormat::Uint32);
-                for k in 0..self.layout.tiles.len() as u32 {
-                    let (c, r) = (k % columns, k / columns);
-                    rp.set_viewport(
-                        c as f32 * tile_size,
-                        r as f32 * tile_size,
-                        tile_size,
-                        tile_size,
-                        0.0,
-                        1.0,
-                    );
+                for (k, [x, y, size]) in self.layout.pixel_rects.iter().enumerate() {
+                    let k = k as u32;
+                    rp.set_viewport(*x as f32, *y as f32, *size as f32, *size as f32, 0.0, 1.0);
                     for o in &scene.objects {
                         rp.draw_indexed(
                             o.first_index..o.first_index + o.index_count,
@@ -658,7 +738,7 @@ mod tests {
         assert_same_layout(source, "ShadowLight", rust, size_of::<ShadowLightGpu>());
         let rust = fields!(ShadowTileGpu: clip_from_world, rect, depth);
         assert_same_layout(source, "ShadowTile", rust, size_of::<ShadowTileGpu>());
-        let rust = fields!(ShadowParamsGpu: point_count, directional_count, bias, contact_length, atlas_size, inv_atlas_size);
+        let rust = fields!(ShadowParamsGpu: point_count, directional_count, bias, contact_length, atlas_size, inv_atlas_size, env_count, _pad0, _pad1);
         assert_same_layout(source, "ShadowParams", rust, size_of::<ShadowParamsGpu>());
     }
 

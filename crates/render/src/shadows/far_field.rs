@@ -1,0 +1,391 @@
+//! Far-field environment shadows (docs/design.md section 9.1,
+//! `env_shadows = K`): SSDO sees occluders within r only, so the residual
+//! environment's light is split into K regions, each stood for by one
+//! direction with a small orthographic shadow map in the shadow atlas, and
+//! the `env-shadows` pass turns those maps into a per-pixel far-field
+//! visibility factor that composite multiplies `direct` by.
+//!
+//! - Directions: the environment's power binned on a 64 x 32 latitude-
+//!   longitude grid ([`FarFieldGrid`], made once per environment), K
+//!   directions drawn from it stratified by power (importance sampling:
+//!   more of them where the light is), then refined by a few rounds of
+//!   power-weighted k-means on the sphere, so that each direction is the
+//!   power-weighted mean direction of the bins nearest to it and carries
+//!   their power ([`FarFieldDirection`]).
+//! - Visibility: each direction's map is looked up from P + r·ω, so an
+//!   occluder within r of P along ω (SSDO's) is never counted again.
+//! - Combination: `direct` × F, F = Σ_k V_k E_k(n) / Σ_k E_k(n) per colour
+//!   channel, E_k(n) = P_k max(0, n·ω_k) the irradiance around n from
+//!   region k (see the design document for when that is exact).
+
+use std::f32::consts::PI;
+
+use glam::{Vec2, Vec3};
+use ssdo_scene::{Environment, EnvironmentSource, environment::equirect_to_dir};
+
+use crate::recorder::Recorder;
+use crate::util;
+
+/// Bins of the power grid along the longitude and the latitude.
+pub const GRID_WIDTH: u32 = 64;
+pub const GRID_HEIGHT: u32 = 32;
+/// Rounds of k-means refining the drawn directions.
+const REFINE_ROUNDS: usize = 8;
+
+/// shadows/far_field.wgsl: the `env-shadows` pass, after lookup.wgsl.
+pub const FAR_FIELD_WGSL: &str = include_str!("far_field.wgsl");
+
+/// One region of the environment: the power-weighted mean direction
+/// towards it and its power ∫ L dω (rgb, before `environment_intensity`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FarFieldDirection {
+    pub to_light: Vec3,
+    pub power: Vec3,
+}
+
+/// The environment's power on a latitude-longitude grid: per bin, ∫ L dω
+/// over it and the unit power-weighted mean direction in it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FarFieldGrid {
+    pub power: Vec<Vec3>,
+    pub direction: Vec<Vec3>,
+}
+
+fn luminance(c: Vec3) -> f32 {
+    c.dot(Vec3::new(0.2126, 0.7152, 0.0722))
+}
+
+/// Solid angle of a bin of grid row `y`.
+fn bin_solid_angle(y: u32) -> f32 {
+    let t0 = y as f32 / GRID_HEIGHT as f32 * PI;
+    let t1 = (y + 1) as f32 / GRID_HEIGHT as f32 * PI;
+    2.0 * PI / GRID_WIDTH as f32 * (t0.cos() - t1.cos())
+}
+
+fn bin_centre(x: u32, y: u32) -> Vec3 {
+    equirect_to_dir(Vec2::new(
+        (x as f32 + 0.5) / GRID_WIDTH as f32,
+        (y as f32 + 0.5) / GRID_HEIGHT as f32,
+    ))
+}
+
+impl FarFieldGrid {
+    /// The grid of `env` (its radiance before `intensity`): a panorama's
+    /// texels summed into their bins (each times its solid angle), other
+    /// sources sampled 4 x 4 times per bin.
+    pub fn new(env: &Environment) -> FarFieldGrid {
+        let bins = (GRID_WIDTH * GRID_HEIGHT) as usize;
+        let mut power = vec![Vec3::ZERO; bins];
+        let mut weighted = vec![Vec3::ZERO; bins];
+        match &env.source {
+            EnvironmentSource::Equirect(img) if img.width >= GRID_WIDTH => {
+                let (w, h) = (img.width, img.height);
+                for y in 0..h {
+                    let dw = ssdo_scene::environment::sun::texel_solid_angle(w, h, y);
+                    let by = (y * GRID_HEIGHT / h).min(GRID_HEIGHT - 1);
+                    for x in 0..w {
+                        let bx = (x * GRID_WIDTH / w).min(GRID_WIDTH - 1);
+                        let b = (by * GRID_WIDTH + bx) as usize;
+                        let p = img.texel(x, y).max(Vec3::ZERO) * dw;
+                        power[b] += p;
+                        weighted[b] += ssdo_scene::environment::sun::texel_direction(w, h, x, y)
+                            * luminance(p);
+                    }
+                }
+            }
+            _ => {
+                const SUB: u32 = 4;
+                for by in 0..GRID_HEIGHT {
+                    for bx in 0..GRID_WIDTH {
+                        let b = (by * GRID_WIDTH + bx) as usize;
+                        for s in 0..SUB * SUB {
+                            let uv = Vec2::new(
+                                (bx as f32 + ((s % SUB) as f32 + 0.5) / SUB as f32)
+                                    / GRID_WIDTH as f32,
+                                (by as f32 + ((s / SUB) as f32 + 0.5) / SUB as f32)
+                                    / GRID_HEIGHT as f32,
+                            );
+                            let d = equirect_to_dir(uv);
+                            // Sub-bins of a row share its solid angle up to
+                            // their sin θ: weighted by it.
+                            let sin_t = (uv.y * PI).sin();
+                            let p = env.radiance(d).max(Vec3::ZERO) * sin_t;
+                            power[b] += p;
+                            weighted[b] += d * luminance(p);
+                        }
+                        let sum_sin: f32 = (0..SUB * SUB)
+                            .map(|s| {
+                                ((by as f32 + ((s / SUB) as f32 + 0.5) / SUB as f32)
+                                    / GRID_HEIGHT as f32
+                                    * PI)
+                                    .sin()
+                            })
+                            .sum();
+                        power[b] *= bin_solid_angle(by) / sum_sin.max(1e-12);
+                    }
+                }
+            }
+        }
+        let direction = weighted
+            .iter()
+            .enumerate()
+            .map(|(b, d)| {
+                d.try_normalize()
+                    .unwrap_or_else(|| bin_centre(b as u32 % GRID_WIDTH, b as u32 / GRID_WIDTH))
+            })
+            .collect();
+        FarFieldGrid { power, direction }
+    }
+
+    /// Total power, rgb.
+    pub fn total(&self) -> Vec3 {
+        self.power.iter().sum()
+    }
+
+    /// At most `k` directions standing for the whole grid (see the module
+    /// comment); their powers sum to the grid's. Empty for `k` = 0 or a
+    /// black environment.
+    pub fn directions(&self, k: u32) -> Vec<FarFieldDirection> {
+        let lum: Vec<f32> = self.power.iter().map(|p| luminance(*p)).collect();
+        let total: f32 = lum.iter().sum();
+        if k == 0 || !(total > 0.0 && total.is_finite()) {
+            return Vec::new();
+        }
+        // Stratified draws from the power's distribution over the bins.
+        let mut centres = Vec::with_capacity(k as usize);
+        let mut cumulative = 0.0;
+        let mut next = 0u32;
+        for (b, l) in lum.iter().enumerate() {
+            cumulative += l;
+            while next < k && cumulative >= (next as f32 + 0.5) / k as f32 * total {
+                centres.push(self.direction[b]);
+                next += 1;
+            }
+        }
+        while centres.len() < k as usize {
+            centres.push(*self.direction.last().unwrap());
+        }
+        centres.dedup_by(|a, b| a.dot(*b) > 1.0 - 1e-6);
+        // Power-weighted k-means on the sphere.
+        let mut assignment = vec![0usize; lum.len()];
+        for _ in 0..REFINE_ROUNDS {
+            for (b, a) in assignment.iter_mut().enumerate() {
+                *a = nearest(&centres, self.direction[b]);
+            }
+            let mut sums = vec![Vec3::ZERO; centres.len()];
+            for (b, a) in assignment.iter().enumerate() {
+                sums[*a] += self.direction[b] * lum[b];
+            }
+            for (c, s) in centres.iter_mut().zip(&sums) {
+                if let Some(d) = s.try_normalize() {
+                    *c = d;
+                }
+            }
+        }
+        for (b, a) in assignment.iter_mut().enumerate() {
+            *a = nearest(&centres, self.direction[b]);
+        }
+        let mut powers = vec![Vec3::ZERO; centres.len()];
+        let mut lums = vec![0.0f32; centres.len()];
+        for (b, a) in assignment.iter().enumerate() {
+            powers[*a] += self.power[b];
+            lums[*a] += lum[b];
+        }
+        centres
+            .into_iter()
+            .zip(powers)
+            .zip(lums)
+            .filter(|(_, l)| *l > 0.0)
+            .map(|((to_light, power), _)| FarFieldDirection { to_light, power })
+            .collect()
+    }
+}
+
+fn nearest(centres: &[Vec3], d: Vec3) -> usize {
+    let mut best = (0, f32::MIN);
+    for (i, c) in centres.iter().enumerate() {
+        let dot = c.dot(d);
+        if dot > best.1 {
+            best = (i, dot);
+        }
+    }
+    best.0
+}
+
+/// The far-field factor of docs/design.md section 9.1 on the CPU, for the
+/// tests: Σ_k V_k P_k max(0, n·ω_k) / Σ_k P_k max(0, n·ω_k) per channel,
+/// 1 where no direction is above the tangent plane.
+pub fn far_field_factor(directions: &[FarFieldDirection], n: Vec3, seen: &[f32]) -> Vec3 {
+    let (mut num, mut den) = (Vec3::ZERO, Vec3::ZERO);
+    for (d, v) in directions.iter().zip(seen) {
+        let e = d.power * n.dot(d.to_light).max(0.0);
+        num += e * *v;
+        den += e;
+    }
+    Vec3::select(den.cmpgt(Vec3::ZERO), num / den, Vec3::ONE)
+}
+
+/// The `env-shadows` pass: depth and normal → the far-field visibility
+/// factor per pixel (rgb), which composite multiplies `direct` by.
+pub struct FarFieldPass {
+    layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::RenderPipeline,
+}
+
+impl FarFieldPass {
+    pub fn new(
+        device: &wgpu::Device,
+        frame_layout: &wgpu::BindGroupLayout,
+        shadow_layout: &wgpu::BindGroupLayout,
+    ) -> FarFieldPass {
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("env-shadows"),
+            entries: &[util::depth_texture(0), util::float_texture(1)],
+        });
+        let module =
+            util::shader_from(device, "env-shadows", &[super::LOOKUP_WGSL, FAR_FIELD_WGSL]);
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("env-shadows"),
+            bind_group_layouts: &[Some(frame_layout), Some(&layout), Some(shadow_layout)],
+            ..Default::default()
+        });
+        // The lookups' soft-shadow code is not used here (each direction's
+        // map is read with one bilinear compared tap).
+        let constants = [("SHADOW_MAPS", 1.0), ("SOFT_SHADOWS", 0.0)];
+        let pipeline = util::fullscreen_variant_with(
+            device,
+            "env-shadows",
+            &module,
+            &util::Variant {
+                entry_point: "main",
+                constants: &constants,
+            },
+            &pipeline_layout,
+            &[util::HDR_FORMAT],
+        );
+        FarFieldPass { layout, pipeline }
+    }
+
+    pub fn bind(
+        &self,
+        device: &wgpu::Device,
+        depth: &wgpu::TextureView,
+        normal: &wgpu::TextureView,
+    ) -> wgpu::BindGroup {
+        util::texture_bind_group(device, "env-shadows", &self.layout, &[depth, normal])
+    }
+
+    /// depth, normal, the shadow atlas → `target` (the factor F).
+    pub fn record(
+        &self,
+        rec: &mut Recorder,
+        frame: &wgpu::BindGroup,
+        bind: &wgpu::BindGroup,
+        shadow_lookups: &wgpu::BindGroup,
+        target: &wgpu::TextureView,
+    ) {
+        rec.render(
+            "env-shadows",
+            &[util::cleared_attachment(target)],
+            None,
+            |pass| {
+                pass.set_pipeline(&self.pipeline);
+                pass.set_bind_group(0, frame, &[]);
+                pass.set_bind_group(1, bind, &[]);
+                pass.set_bind_group(2, shadow_lookups, &[]);
+                pass.draw(0..3, 0..1);
+            },
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ssdo_scene::HdrImage;
+
+    /// A panorama black but for a uniform band of directions.
+    fn band(keep: impl Fn(Vec3) -> bool, w: u32, h: u32) -> Environment {
+        let pixels = (0..w * h)
+            .map(|i| {
+                let d = ssdo_scene::environment::sun::texel_direction(w, h, i % w, i / w);
+                if keep(d) { [2.0, 1.0, 0.5] } else { [0.0; 3] }
+            })
+            .collect();
+        Environment {
+            source: EnvironmentSource::Equirect(std::sync::Arc::new(HdrImage::new(w, h, pixels))),
+            sky: None,
+            intensity: 1.0,
+            description: "band".into(),
+        }
+    }
+
+    #[test]
+    fn a_uniform_environment_has_4_pi_of_power_and_directions_all_round() {
+        let grid = FarFieldGrid::new(&Environment::uniform(Vec3::ONE));
+        let total = grid.total();
+        assert!((total.x - 4.0 * PI).abs() < 1e-3 * 4.0 * PI, "{total}");
+        let dirs = grid.directions(8);
+        assert_eq!(dirs.len(), 8);
+        let sum: Vec3 = dirs.iter().map(|d| d.power).sum();
+        assert!((sum - total).abs().max_element() < 1e-3);
+        // Spread over the sphere: their power-weighted mean is near zero
+        // and each carries about an eighth.
+        let mean: Vec3 = dirs.iter().map(|d| d.to_light * d.power.x).sum::<Vec3>() / total.x;
+        assert!(mean.length() < 0.1, "{mean}");
+        for d in &dirs {
+            assert!((d.power.x / total.x - 0.125).abs() < 0.05, "{d:?}");
+        }
+    }
+
+    #[test]
+    fn directions_go_where_the_light_is() {
+        // Light only within 30° of +X: every direction is there, and the
+        // power is the band's, ∫ dω = 2π (1 - cos 30°) times its colour.
+        let cos30 = 30f32.to_radians().cos();
+        let env = band(|d| d.x > cos30, 1024, 512);
+        let grid = FarFieldGrid::new(&env);
+        let dirs = grid.directions(4);
+        assert!(!dirs.is_empty());
+        for d in &dirs {
+            assert!(d.to_light.x > cos30 - 0.05, "{d:?}");
+        }
+        let expected = 2.0 * PI * (1.0 - cos30) * 2.0;
+        let sum: f32 = dirs.iter().map(|d| d.power.x).sum();
+        assert!((sum / expected - 1.0).abs() < 0.02, "{sum} vs {expected}");
+        assert!(grid.directions(0).is_empty());
+        assert!(
+            FarFieldGrid::new(&Environment::uniform(Vec3::ZERO))
+                .directions(4)
+                .is_empty()
+        );
+    }
+
+    #[test]
+    fn the_factor_weights_each_direction_by_its_irradiance_around_n() {
+        let dirs = [
+            FarFieldDirection {
+                to_light: Vec3::Y,
+                power: Vec3::ONE,
+            },
+            FarFieldDirection {
+                to_light: Vec3::X,
+                power: Vec3::splat(3.0),
+            },
+        ];
+        // n = +Y sees only the first: its visibility alone.
+        assert_eq!(
+            far_field_factor(&dirs, Vec3::Y, &[0.25, 0.0]),
+            Vec3::splat(0.25)
+        );
+        // n between them: cosines equal, weights 1 : 3.
+        let n = Vec3::new(1.0, 1.0, 0.0).normalize();
+        let f = far_field_factor(&dirs, n, &[1.0, 0.0]);
+        assert!((f.x - 0.25).abs() < 1e-6, "{f}");
+        // Facing away from both: unchanged.
+        assert_eq!(
+            far_field_factor(&dirs, -Vec3::Y - Vec3::X, &[0.0, 0.0]),
+            Vec3::ONE
+        );
+    }
+}

@@ -1,0 +1,250 @@
+//! Far-field environment shadows (`env_shadows`, docs/design.md section
+//! 9.1): occluders within r are SSDO's alone (the maps are read from
+//! P + r·ω), occluders beyond r darken `direct` towards the full-visibility
+//! reference, and the GPU's factor matches a CPU port traced with rays.
+
+mod common;
+
+use std::f32::consts::PI;
+use std::sync::Arc;
+
+use common::{camera, cuboid, floor, gpu, mean, render, scene};
+use glam::Vec3;
+use ssdo_reference::{ReferenceSettings, Tracer, Visibility};
+use ssdo_render::shadows::far_field::far_field_factor;
+use ssdo_render::shadows::{ShadowLayout, ShadowScene};
+use ssdo_render::{Headless, Settings, Timing, View, readback};
+use ssdo_scene::environment::sun::texel_direction;
+use ssdo_scene::{Environment, EnvironmentSource, HdrImage, Scene};
+
+const SIZE: (u32, u32) = (96, 64);
+const RADIUS: f32 = 0.5;
+
+fn settings(env_shadows: u32) -> Settings {
+    Settings {
+        samples: 16,
+        radius: RADIUS,
+        indirect: false,
+        temporal: false,
+        env_shadows,
+        ..Settings::default()
+    }
+}
+
+/// A panorama of radiance `bright` towards +X below 40° of elevation and
+/// `dim` elsewhere: a sky bright on one side.
+fn bright_side(bright: f32, dim: f32) -> Environment {
+    let (w, h) = (256, 128);
+    let sin40 = 40f32.to_radians().sin();
+    let pixels = (0..w * h)
+        .map(|i| {
+            let d = texel_direction(w, h, i % w, i / w);
+            let v = if d.x > 0.3 && d.y < sin40 {
+                bright
+            } else {
+                dim
+            };
+            [v; 3]
+        })
+        .collect();
+    Environment {
+        source: EnvironmentSource::Equirect(Arc::new(HdrImage::new(w, h, pixels))),
+        sky: None,
+        intensity: 1.0,
+        description: "bright on +X".into(),
+    }
+}
+
+fn floor_scene(objects: Vec<ssdo_scene::Object>, env: Environment) -> Scene {
+    let mut all = vec![floor(Vec3::splat(0.7))];
+    all.extend(objects);
+    scene(
+        all,
+        env,
+        camera(Vec3::new(-2.5, 2.5, 0.0), Vec3::new(0.3, 0.0, 0.0)),
+        vec![],
+    )
+}
+
+/// Mean of `direct` (the composite's view, where the far-field factor is
+/// applied) over floor pixels satisfying `keep`.
+fn floor_direct(scene: &Scene, s: &Settings, keep: impl Fn(Vec3) -> bool) -> f32 {
+    let f = render(&gpu(), scene, s, SIZE.0, SIZE.1, View::Direct);
+    let pixels = f.pixels_where(|_, p| p.y.abs() < 1e-3 && keep(p));
+    assert!(pixels.len() > 10, "{} pixels", pixels.len());
+    mean(pixels.iter().map(|i| f.view[*i].x))
+}
+
+#[test]
+fn an_occluder_within_r_darkens_the_same_with_and_without() {
+    // A 0.2 cube whose every point is within 0.45 of the receivers (r =
+    // 0.5): read from P + r·ω, no direction's map sees it.
+    let env = bright_side(4.0, 0.5);
+    let near = |p: Vec3| {
+        let d = Vec3::new(p.x, 0.0, p.z - 0.0).length();
+        (0.13..0.25).contains(&d)
+    };
+    let cube = cuboid(Vec3::splat(0.2), Vec3::new(0.0, 0.1, 0.0), Vec3::splat(0.7));
+    let with = floor_scene(vec![cube], env.clone());
+    let open = floor_scene(vec![], env);
+    let off = floor_direct(&with, &settings(0), near);
+    let on = floor_direct(&with, &settings(16), near);
+    let unoccluded = floor_direct(&open, &settings(0), near);
+    eprintln!("within r: off {off}, on {on}, no occluder {unoccluded}");
+    // The cube does darken these pixels (SSDO's part, 5 %) ...
+    assert!(off < 0.97 * unoccluded, "{off} vs {unoccluded}");
+    // ... and the far-field factor adds nothing to it.
+    assert!((on / off - 1.0).abs() < 0.02, "on {on} vs off {off}");
+    // An open floor keeps its light with the factor on.
+    let open_on = floor_direct(&open, &settings(16), near);
+    assert!(
+        (open_on / unoccluded - 1.0).abs() < 0.01,
+        "{open_on} vs {unoccluded}"
+    );
+}
+
+/// The full-visibility reference's mean `direct` over floor pixels
+/// satisfying `keep`.
+fn reference_direct(scene: &Scene, keep: impl Fn(Vec3) -> bool) -> f32 {
+    let (w, h) = SIZE;
+    let reference = ssdo_reference::render(
+        scene,
+        &ReferenceSettings {
+            width: w,
+            height: h,
+            spp: 64,
+            visibility: Visibility::Full,
+            radius: RADIUS,
+            environment_intensity: 1.0,
+            light_intensity: 1.0,
+            seed: 3,
+            ..ReferenceSettings::default()
+        },
+        &|_, _| {},
+    )
+    .unwrap();
+    let tracer = Tracer::new(scene);
+    let mut values = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            let (o, d, t_min) = ssdo_reference::primary_ray(&scene.camera, x, y, w, h);
+            let Some(hit) = tracer.intersect(o, d, t_min, f32::INFINITY) else {
+                continue;
+            };
+            let p = tracer.surface(&hit, d).position;
+            if p.y.abs() < 1e-3 && keep(p) {
+                values.push(reference.at(ssdo_reference::Term::Direct, x, y).x);
+            }
+        }
+    }
+    mean(values)
+}
+
+#[test]
+fn a_wall_beyond_r_darkens_direct_towards_the_full_reference() {
+    // A wall 3r away on the bright side: screen space (within r) cannot
+    // see it; it hides most of the floor's light.
+    let env = bright_side(4.0, 0.25);
+    let wall = cuboid(
+        Vec3::new(0.2, 3.0, 8.0),
+        Vec3::new(3.0 * RADIUS + 0.1, 1.5, 0.0),
+        Vec3::splat(0.7),
+    );
+    let s = floor_scene(vec![wall], env);
+    let patch = |p: Vec3| p.x.abs() < 0.3 && p.z.abs() < 0.5;
+    let off = floor_direct(&s, &settings(0), patch);
+    let on = floor_direct(&s, &settings(16), patch);
+    let truth = reference_direct(&s, patch);
+    eprintln!("beyond r: off {off}, on {on}, full reference {truth}");
+    // Without the factor the wall is invisible: far above the truth.
+    assert!(off > 1.3 * truth, "off {off} vs reference {truth}");
+    // With it, darker and within a fifth of the truth.
+    assert!(on < 0.85 * off, "on {on} vs off {off}");
+    assert!(
+        (on / truth - 1.0).abs() < 0.2,
+        "on {on} vs reference {truth}"
+    );
+}
+
+#[test]
+fn the_factor_matches_a_cpu_port_traced_with_rays() {
+    let env = bright_side(4.0, 0.5);
+    let objects = vec![
+        cuboid(
+            Vec3::new(0.2, 2.0, 3.0),
+            Vec3::new(1.6, 1.0, 0.0),
+            Vec3::splat(0.7),
+        ),
+        cuboid(
+            Vec3::splat(0.6),
+            Vec3::new(0.0, 0.3, -1.2),
+            Vec3::splat(0.7),
+        ),
+    ];
+    let s = floor_scene(objects, env);
+    let settings = Settings {
+        env_shadow_resolution: 1024,
+        ..settings(16)
+    };
+    let gpu = gpu();
+    let mut h = Headless::new(&gpu, &s, &settings, SIZE.0, SIZE.1).unwrap();
+    h.render(&gpu, &s.camera, View::Direct, Timing::Off);
+    let directions = h.renderer.far_field_directions().to_vec();
+    assert!(directions.len() >= 8, "{} directions", directions.len());
+    // Each map's texel, for the lookup's lift along the normal.
+    let layout = ShadowLayout::new(
+        &ShadowScene {
+            env: &directions,
+            ..ShadowScene::of(&s)
+        },
+        &settings,
+        8192,
+    );
+    let texels: Vec<f32> = layout.tiles.iter().map(|t| t.depth[3]).collect();
+    assert_eq!(texels.len(), directions.len());
+    let factor: Vec<Vec3> =
+        readback::read_float_texture(&gpu, &h.renderer.targets().far_field.texture)
+            .iter()
+            .map(|p| Vec3::new(p[0], p[1], p[2]))
+            .collect();
+    let tracer = Tracer::new(&s);
+    let (mut diff, mut count, mut shadowed) = (0.0f64, 0usize, 0usize);
+    for y in 0..SIZE.1 {
+        for x in 0..SIZE.0 {
+            let (o, d, t_min) = ssdo_reference::primary_ray(&s.camera, x, y, SIZE.0, SIZE.1);
+            let Some(hit) = tracer.intersect(o, d, t_min, f32::INFINITY) else {
+                continue;
+            };
+            let surface = tracer.surface(&hit, d);
+            let (p, n) = (surface.position, surface.geometric_normal);
+            let seen: Vec<f32> = directions
+                .iter()
+                .zip(&texels)
+                .map(|(dir, texel)| {
+                    // far_field.wgsl far_field_seen: P + r·ω, 1.5 texels up n.
+                    let from = p + dir.to_light * RADIUS + n * (1.5 * texel);
+                    if tracer.occluded(from, dir.to_light, f32::INFINITY) {
+                        0.0
+                    } else {
+                        1.0
+                    }
+                })
+                .collect();
+            let cpu = far_field_factor(&directions, n, &seen);
+            let g = factor[(y * SIZE.0 + x) as usize];
+            diff += (g - cpu).abs().x as f64;
+            count += 1;
+            if cpu.x < 0.9 {
+                shadowed += 1;
+            }
+        }
+    }
+    let mae = diff / count as f64;
+    eprintln!("factor: mean |GPU - CPU| {mae:.4} over {count} pixels, {shadowed} shadowed");
+    assert!(shadowed > count / 10, "{shadowed} of {count}");
+    // Hard one-tap lookups differ from the rays only along shadow edges.
+    assert!(mae < 0.02, "{mae}");
+    // The powers sum to the environment's: 4π × the mean radiance.
+    let total: f32 = directions.iter().map(|d| d.power.x).sum();
+    assert!(total > 0.5 * 4.0 * PI && total < 4.0 * 4.0 * PI, "{total}");
+}
