@@ -145,7 +145,7 @@ impl Renderer {
             },
             settings,
         );
-        let far_field_pass = FarFieldPass::new(device, &frame_layout, &shadow_pass.lookup_layout);
+        let far_field_pass = FarFieldPass::new(device, &frame_layout, &shadow_pass.far_field_layout);
         let lighting = LightingPass::new(
             device,
             &frame_layout,
@@ -525,8 +525,13 @@ impl Renderer {
         // 2b env-shadows: G-buffer, the far-field directions' maps → the
         // far-field factor composite multiplies `direct` by
         if self.far_field_on() {
-            self.far_field_pass
-                .record(rec, f, &b.far_field, shadow_lookups, &t.far_field.view);
+            self.far_field_pass.record(
+                rec,
+                f,
+                &b.far_field,
+                &self.shadow_maps.far_field_group,
+                &t.far_field.view,
+            );
         }
         // 3-6 SSDO direct and indirect, each blurred (or their SSAO /
         // unoccluded replacement) → direct, indirect

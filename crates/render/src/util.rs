@@ -386,10 +386,7 @@ mod tests {
             ("sky", &[include_str!("sky/sky.wgsl")]),
             (
                 "env-shadows",
-                &[
-                    crate::shadows::LOOKUP_WGSL,
-                    crate::shadows::far_field::FAR_FIELD_WGSL,
-                ],
+                &[crate::shadows::far_field::FAR_FIELD_WGSL],
             ),
             ("composite", &[include_str!("composite/composite.wgsl")]),
         ];

@@ -20,7 +20,8 @@
 
 use std::f32::consts::PI;
 
-use glam::{Vec2, Vec3};
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Vec2, Vec3};
 use ssdo_scene::{Environment, EnvironmentSource, environment::equirect_to_dir};
 
 use crate::recorder::Recorder;
@@ -32,8 +33,69 @@ pub const GRID_HEIGHT: u32 = 32;
 /// Rounds of k-means refining the drawn directions.
 const REFINE_ROUNDS: usize = 8;
 
-/// shadows/far_field.wgsl: the `env-shadows` pass, after lookup.wgsl.
+/// shadows/far_field.wgsl: the `env-shadows` pass.
 pub const FAR_FIELD_WGSL: &str = include_str!("far_field.wgsl");
+
+/// Most directions (`env_shadows`' upper bound): the size of the pass's
+/// uniform array.
+pub const MAX_DIRECTIONS: usize = 64;
+
+/// `FarFieldMap` of far_field.wgsl: one direction and its tile, reduced to
+/// what the pass reads (an orthographic tile is affine: three rows give the
+/// atlas texel and the depth of a world point).
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, Debug, PartialEq)]
+pub struct FarFieldMapGpu {
+    /// Atlas texel x, texel y and depth of world point p: row · (p, 1).
+    pub texel_from_world: [[f32; 4]; 3],
+    /// The tile's first and last texel centre (x0, y0, x1, y1).
+    pub texel_range: [f32; 4],
+    /// Unit world direction towards the region, w the lift along the
+    /// normal (1.5 texels, world units).
+    pub to_light: [f32; 4],
+    /// The region's power (rgb), the weight of its irradiance.
+    pub power: [f32; 4],
+}
+
+/// `FarField` of far_field.wgsl: the uniform block of the pass.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub struct FarFieldGpu {
+    pub count: u32,
+    pub _pad: [u32; 3],
+    pub maps: [FarFieldMapGpu; MAX_DIRECTIONS],
+}
+
+impl FarFieldMapGpu {
+    /// The map of a direction whose orthographic tile has `clip_from_world`
+    /// and `rect` (atlas uv) in an atlas of `atlas` texels.
+    pub fn new(
+        direction: &FarFieldDirection,
+        clip_from_world: Mat4,
+        rect: [f32; 4],
+        texel_world: f32,
+        atlas: (u32, u32),
+    ) -> FarFieldMapGpu {
+        let (w, h) = (atlas.0 as f32, atlas.1 as f32);
+        let row = |i: usize| clip_from_world.row(i);
+        // uv = rect.xy + (ndc.x / 2 + 1/2, 1/2 - ndc.y / 2) · rect.zw, in texels.
+        let x = row(0) * (0.5 * rect[2] * w)
+            + glam::Vec4::W * ((rect[0] + 0.5 * rect[2]) * w);
+        let y = row(1) * (-0.5 * rect[3] * h)
+            + glam::Vec4::W * ((rect[1] + 0.5 * rect[3]) * h);
+        FarFieldMapGpu {
+            texel_from_world: [x.to_array(), y.to_array(), row(2).to_array()],
+            texel_range: [
+                rect[0] * w + 0.5,
+                rect[1] * h + 0.5,
+                (rect[0] + rect[2]) * w - 0.5,
+                (rect[1] + rect[3]) * h - 0.5,
+            ],
+            to_light: direction.to_light.extend(1.5 * texel_world).to_array(),
+            power: direction.power.extend(0.0).to_array(),
+        }
+    }
+}
 
 /// One region of the environment: the power-weighted mean direction
 /// towards it and its power ∫ L dω (rgb, before `environment_intensity`).
@@ -233,34 +295,28 @@ pub struct FarFieldPass {
 }
 
 impl FarFieldPass {
+    /// `maps_layout`: [`super::ShadowPass::far_field_layout`].
     pub fn new(
         device: &wgpu::Device,
         frame_layout: &wgpu::BindGroupLayout,
-        shadow_layout: &wgpu::BindGroupLayout,
+        maps_layout: &wgpu::BindGroupLayout,
     ) -> FarFieldPass {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("env-shadows"),
             entries: &[util::depth_texture(0), util::float_texture(1)],
         });
-        let module =
-            util::shader_from(device, "env-shadows", &[super::LOOKUP_WGSL, FAR_FIELD_WGSL]);
+        let module = util::shader_from(device, "env-shadows", &[FAR_FIELD_WGSL]);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("env-shadows"),
-            bind_group_layouts: &[Some(frame_layout), Some(&layout), Some(shadow_layout)],
+            bind_group_layouts: &[Some(frame_layout), Some(&layout), Some(maps_layout)],
             ..Default::default()
         });
-        // The lookups' soft-shadow code is not used here (each direction's
-        // map is read with one bilinear compared tap).
-        let constants = [("SHADOW_MAPS", 1.0), ("SOFT_SHADOWS", 0.0)];
-        let pipeline = util::fullscreen_variant_with(
+        let pipeline = util::fullscreen_pipeline_with(
             device,
             "env-shadows",
             &module,
-            &util::Variant {
-                entry_point: "main",
-                constants: &constants,
-            },
-            &pipeline_layout,
+            "main",
+            Some(&pipeline_layout),
             &[util::HDR_FORMAT],
         );
         FarFieldPass { layout, pipeline }
@@ -275,13 +331,14 @@ impl FarFieldPass {
         util::texture_bind_group(device, "env-shadows", &self.layout, &[depth, normal])
     }
 
-    /// depth, normal, the shadow atlas → `target` (the factor F).
+    /// depth, normal, the shadow atlas and the directions (`maps`, the
+    /// shadow maps' far-field group) → `target` (the factor F).
     pub fn record(
         &self,
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
         bind: &wgpu::BindGroup,
-        shadow_lookups: &wgpu::BindGroup,
+        maps: &wgpu::BindGroup,
         target: &wgpu::TextureView,
     ) {
         rec.render(
@@ -292,7 +349,7 @@ impl FarFieldPass {
                 pass.set_pipeline(&self.pipeline);
                 pass.set_bind_group(0, frame, &[]);
                 pass.set_bind_group(1, bind, &[]);
-                pass.set_bind_group(2, shadow_lookups, &[]);
+                pass.set_bind_group(2, maps, &[]);
                 pass.draw(0..3, 0..1);
             },
         );
@@ -302,7 +359,39 @@ impl FarFieldPass {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::util::layout_test::{assert_same_layout, fields};
     use ssdo_scene::HdrImage;
+
+    #[test]
+    fn the_gpu_structs_match_the_wgsl() {
+        let source = crate::util::shader_source(&[FAR_FIELD_WGSL]);
+        let rust = fields!(FarFieldMapGpu: texel_from_world, texel_range, to_light, power);
+        assert_same_layout(&source, "FarFieldMap", rust, size_of::<FarFieldMapGpu>());
+        let rust = fields!(FarFieldGpu: count, maps);
+        assert_same_layout(&source, "FarField", rust, size_of::<FarFieldGpu>());
+    }
+
+    #[test]
+    fn a_maps_rows_give_the_texel_and_depth_the_tile_projection_gives() {
+        let d = FarFieldDirection {
+            to_light: Vec3::new(0.3, 0.8, -0.2).normalize(),
+            power: Vec3::ONE,
+        };
+        let m = super::super::orthographic(-2.0, 3.0, -1.0, 4.0, 0.5, 9.0)
+            * super::super::look_to(Vec3::ZERO, -d.to_light, Vec3::Y);
+        let rect = [0.25, 0.5, 0.25, 0.125];
+        let gpu = FarFieldMapGpu::new(&d, m, rect, 0.01, (1024, 2048));
+        let p = Vec3::new(0.4, -0.3, 1.1);
+        let ndc = m.project_point3(p);
+        let uv = Vec2::new(
+            rect[0] + (0.5 * ndc.x + 0.5) * rect[2],
+            rect[1] + (0.5 - 0.5 * ndc.y) * rect[3],
+        );
+        let row = |i: usize| glam::Vec4::from(gpu.texel_from_world[i]).dot(p.extend(1.0));
+        assert!((row(0) - uv.x * 1024.0).abs() < 1e-3, "{} {}", row(0), uv.x * 1024.0);
+        assert!((row(1) - uv.y * 2048.0).abs() < 1e-3, "{} {}", row(1), uv.y * 2048.0);
+        assert!((row(2) - ndc.z).abs() < 1e-5);
+    }
 
     /// A panorama black but for a uniform band of directions.
     fn band(keep: impl Fn(Vec3) -> bool, w: u32, h: u32) -> Environment {

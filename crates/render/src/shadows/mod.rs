@@ -22,7 +22,7 @@ use crate::lighting::LightingVariant;
 use crate::recorder::Recorder;
 use crate::scene_gpu::{SceneGpu, Vertex};
 use crate::settings::Settings;
-use far_field::FarFieldDirection;
+use far_field::{FarFieldDirection, FarFieldGpu, FarFieldMapGpu, MAX_DIRECTIONS};
 
 /// shadows/lookup.wgsl: prepended to the lighting pass.
 pub const LOOKUP_WGSL: &str = include_str!("lookup.wgsl");
@@ -247,7 +247,7 @@ impl ShadowLayout {
         }
         // The far-field directions: an orthographic tile each, fitted as a
         // directional light's, read with one hard tap from P + r·ω.
-        for d in scene.env.iter().take(env_count as usize) {
+        for d in scene.env.iter().take(env_count.min(MAX_DIRECTIONS as u32) as usize) {
             let (clip_from_world, depth) = fitted_box(-d.to_light, &bounds, env_size);
             tiles.push(ShadowTileGpu {
                 clip_from_world: clip_from_world.to_cols_array_2d(),
@@ -277,6 +277,30 @@ impl ShadowLayout {
     /// How many far-field directions have tiles.
     pub fn env_count(&self) -> u32 {
         self.lights.iter().filter(|l| l.kind == 2).count() as u32
+    }
+
+    /// The far-field directions and their tiles as the `env-shadows` pass
+    /// reads them.
+    pub fn far_field(&self) -> FarFieldGpu {
+        let mut out = FarFieldGpu::zeroed();
+        let atlas = self.atlas_size();
+        let env = self.lights.iter().filter(|l| l.kind == 2);
+        for (slot, l) in out.maps.iter_mut().zip(env) {
+            let t = &self.tiles[l.first_tile as usize];
+            let direction = FarFieldDirection {
+                to_light: Vec3::from_slice(&l.geometry[..3]),
+                power: Vec3::from_slice(&l.color[..3]),
+            };
+            *slot = FarFieldMapGpu::new(
+                &direction,
+                Mat4::from_cols_array_2d(&t.clip_from_world),
+                t.rect,
+                t.depth[3],
+                atlas,
+            );
+            out.count += 1;
+        }
+        out
     }
 
     fn atlas_size(&self) -> (u32, u32) {
@@ -402,6 +426,9 @@ pub struct ShadowPass {
     render_layout: wgpu::BindGroupLayout,
     /// Group 2 of the lighting pass.
     pub lookup_layout: wgpu::BindGroupLayout,
+    /// Group 2 of the `env-shadows` pass: the atlas and the far-field
+    /// directions ([`far_field::FarFieldGpu`]).
+    pub far_field_layout: wgpu::BindGroupLayout,
     pipeline: wgpu::RenderPipeline,
     sampler: wgpu::Sampler,
 }
@@ -469,6 +496,24 @@ impl ShadowPass {
                 },
             ],
         });
+        let far_field_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("far-field maps"),
+            entries: &[
+                crate::util::depth_texture(0),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: fragment,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: wgpu::BufferSize::new(
+                            std::mem::size_of::<FarFieldGpu>() as u64,
+                        ),
+                    },
+                    count: None,
+                },
+            ],
+        });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("shadow maps"),
             source: wgpu::ShaderSource::Wgsl(include_str!("render.wgsl").into()),
@@ -521,6 +566,7 @@ impl ShadowPass {
         ShadowPass {
             render_layout,
             lookup_layout,
+            far_field_layout,
             pipeline,
             sampler,
         }
@@ -534,6 +580,8 @@ pub struct ShadowMaps {
     atlas_view: wgpu::TextureView,
     render_group: wgpu::BindGroup,
     pub lookup_group: wgpu::BindGroup,
+    /// Group 2 of the `env-shadows` pass.
+    pub far_field_group: wgpu::BindGroup,
     stale: Cell<bool>,
 }
 
@@ -643,11 +691,31 @@ impl ShadowMaps {
                 },
             ],
         });
+        let far_field_buffer = buffer(
+            "far-field maps",
+            bytemuck::bytes_of(&layout.far_field()),
+            wgpu::BufferUsages::UNIFORM,
+        );
+        let far_field_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("far-field maps"),
+            layout: &pass.far_field_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&atlas_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: far_field_buffer.as_entire_binding(),
+                },
+            ],
+        });
         ShadowMaps {
             layout,
             atlas_view,
             render_group,
             lookup_group,
+            far_field_group,
             // A fresh atlas holds nothing; one without tiles is never read
             // but is cleared once so that it holds defined values.
             stale: Cell::new(true),
