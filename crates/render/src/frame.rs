@@ -145,7 +145,8 @@ impl Renderer {
             },
             settings,
         );
-        let far_field_pass = FarFieldPass::new(device, &frame_layout, &shadow_pass.far_field_layout);
+        let far_field_pass =
+            FarFieldPass::new(device, &frame_layout, &shadow_pass.far_field_layout);
         let lighting = LightingPass::new(
             device,
             &frame_layout,

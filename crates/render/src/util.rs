@@ -384,10 +384,7 @@ mod tests {
             ("blur", &[include_str!("blur/blur.wgsl")]),
             ("temporal", &[include_str!("temporal/temporal.wgsl")]),
             ("sky", &[include_str!("sky/sky.wgsl")]),
-            (
-                "env-shadows",
-                &[crate::shadows::far_field::FAR_FIELD_WGSL],
-            ),
+            ("env-shadows", &[crate::shadows::far_field::FAR_FIELD_WGSL]),
             ("composite", &[include_str!("composite/composite.wgsl")]),
         ];
         for (name, parts) in passes {

@@ -79,10 +79,8 @@ impl FarFieldMapGpu {
         let (w, h) = (atlas.0 as f32, atlas.1 as f32);
         let row = |i: usize| clip_from_world.row(i);
         // uv = rect.xy + (ndc.x / 2 + 1/2, 1/2 - ndc.y / 2) · rect.zw, in texels.
-        let x = row(0) * (0.5 * rect[2] * w)
-            + glam::Vec4::W * ((rect[0] + 0.5 * rect[2]) * w);
-        let y = row(1) * (-0.5 * rect[3] * h)
-            + glam::Vec4::W * ((rect[1] + 0.5 * rect[3]) * h);
+        let x = row(0) * (0.5 * rect[2] * w) + glam::Vec4::W * ((rect[0] + 0.5 * rect[2]) * w);
+        let y = row(1) * (-0.5 * rect[3] * h) + glam::Vec4::W * ((rect[1] + 0.5 * rect[3]) * h);
         FarFieldMapGpu {
             texel_from_world: [x.to_array(), y.to_array(), row(2).to_array()],
             texel_range: [
@@ -388,8 +386,18 @@ mod tests {
             rect[1] + (0.5 - 0.5 * ndc.y) * rect[3],
         );
         let row = |i: usize| glam::Vec4::from(gpu.texel_from_world[i]).dot(p.extend(1.0));
-        assert!((row(0) - uv.x * 1024.0).abs() < 1e-3, "{} {}", row(0), uv.x * 1024.0);
-        assert!((row(1) - uv.y * 2048.0).abs() < 1e-3, "{} {}", row(1), uv.y * 2048.0);
+        assert!(
+            (row(0) - uv.x * 1024.0).abs() < 1e-3,
+            "{} {}",
+            row(0),
+            uv.x * 1024.0
+        );
+        assert!(
+            (row(1) - uv.y * 2048.0).abs() < 1e-3,
+            "{} {}",
+            row(1),
+            uv.y * 2048.0
+        );
         assert!((row(2) - ndc.z).abs() < 1e-5);
     }
 

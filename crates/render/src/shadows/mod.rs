@@ -247,7 +247,11 @@ impl ShadowLayout {
         }
         // The far-field directions: an orthographic tile each, fitted as a
         // directional light's, read with one hard tap from P + r·ω.
-        for d in scene.env.iter().take(env_count.min(MAX_DIRECTIONS as u32) as usize) {
+        for d in scene
+            .env
+            .iter()
+            .take(env_count.min(MAX_DIRECTIONS as u32) as usize)
+        {
             let (clip_from_world, depth) = fitted_box(-d.to_light, &bounds, env_size);
             tiles.push(ShadowTileGpu {
                 clip_from_world: clip_from_world.to_cols_array_2d(),
@@ -507,7 +511,7 @@ impl ShadowPass {
                         ty: wgpu::BufferBindingType::Uniform,
                         has_dynamic_offset: false,
                         min_binding_size: wgpu::BufferSize::new(
-                            std::mem::size_of::<FarFieldGpu>() as u64,
+                            std::mem::size_of::<FarFieldGpu>() as u64
                         ),
                     },
                     count: None,
