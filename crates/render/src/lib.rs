@@ -56,6 +56,6 @@ pub use embed::{
 pub use frame::{FrameError, Renderer, check_size};
 pub use headless::Headless;
 pub use recorder::{PassTime, Timing};
-pub use settings::{Lookup, Method, Resolution, Settings, View};
+pub use settings::{BounceEstimator, Lookup, Method, Resolution, Settings, View};
 pub use targets::{FrameTargets, GBuffer, LayerTargets, Target};
 pub use uniforms::CLEAR_DEPTH;

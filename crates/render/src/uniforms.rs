@@ -4,7 +4,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Vec3};
 use ssdo_scene::{IrradianceSh, PointLight};
 
-use crate::settings::{Method, Settings, View};
+use crate::settings::{BounceEstimator, Method, Settings, View};
 
 /// `Frame` of shaders/common.wgsl, field for field (a test holds the two
 /// layouts together). Uniform layout rules: a `vec2` starts on 8 bytes, an
@@ -41,7 +41,8 @@ pub struct FrameUniforms {
     pub thickness: f32,
     /// Lower clamp of the bounce distance, world units.
     pub distance_clamp: f32,
-    /// The bounce's patch-area term r² · bounce / N (A_s / π).
+    /// The scale of the bounce's sum: with `patch` the patch-area term
+    /// r² · bounce / N (A_s / π), with `gather` bounce / N.
     pub bounce_area: f32,
     /// Cube level whose texel solid angle is one sample's 2π/N.
     pub environment_lod: f32,
@@ -87,6 +88,12 @@ pub struct FrameUniforms {
     /// light, composite adds it to `direct`, the sky pass draws its disc),
     /// else 0.
     pub env_sun_radiance: [f32; 4],
+    /// Points tested along each sample direction (1 to 8).
+    pub steps: u32,
+    /// The bounce's estimator: 0 patch, 1 gather
+    /// ([`BounceEstimator`]).
+    pub bounce_estimator: u32,
+    pub _pad_estimators: [u32; 2],
 }
 
 #[repr(C)]
@@ -157,7 +164,10 @@ impl FrameUniforms {
             bias: s.bias * r,
             thickness: s.thickness * r,
             distance_clamp: s.distance_clamp * r,
-            bounce_area: r * r * s.bounce / n,
+            bounce_area: match s.bounce_estimator {
+                BounceEstimator::Patch => r * r * s.bounce / n,
+                BounceEstimator::Gather => s.bounce / n,
+            },
             environment_lod: environment_lod(f.env_face_size, f.env_mip_levels, s.samples),
             blur_depth: s.blur_depth,
             blur_normal: s.blur_normal,
@@ -178,6 +188,12 @@ impl FrameUniforms {
             _pad_layers: [0; 3],
             env_sun_direction: [0.0; 4],
             env_sun_radiance: [0.0; 4],
+            steps: s.steps,
+            bounce_estimator: match s.bounce_estimator {
+                BounceEstimator::Patch => 0,
+                BounceEstimator::Gather => 1,
+            },
+            _pad_estimators: [0; 2],
         }
     }
 }
@@ -277,6 +293,7 @@ mod tests {
             blur_normal, environment_intensity, light_intensity, exposure_scale,
             max_depth, samples, light_count, shown_view, bounce_stride, indirect,
             encode_srgb, sh, radiance, layer_separation, env_sun_direction, env_sun_radiance,
+            steps, bounce_estimator,
         );
         let source = crate::util::shader_source(&[]);
         assert_same_layout(&source, "Frame", rust, size_of::<FrameUniforms>());

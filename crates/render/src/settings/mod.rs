@@ -178,6 +178,18 @@ named_enum! {
     }
 }
 
+named_enum! {
+    /// How the one bounce turns its senders into light.
+    pub enum BounceEstimator ("bounce estimator") {
+        /// The paper's form-factor sum: each occluder is a sender patch of
+        /// area πr²/N · bounce, weighted by cos θ_s cos θ_r / d².
+        Patch = "patch",
+        /// The directions' own Monte-Carlo weight: ρ/N Σ (1 − V_i) L_s over
+        /// the cosine-distributed directions, as `direct` weighs the sky.
+        Gather = "gather",
+    }
+}
+
 /// Largest supported sample count.
 pub const MAX_SAMPLES: u32 = 256;
 
@@ -398,6 +410,26 @@ declare_settings! {
         /// after the blur; overrides the scene's `[environment] sun`.
         pub sun: SunMode = SunMode::Off => {
             meaning: "the environment's sun (the sky's disc, a panorama's compact bright region) as a shadowed directional light in `direct` (`auto`), or left in the environment (`off`); overrides `[environment] sun`",
+            unit: "",
+        },
+        /// Points tested along each sample direction (docs/design.md
+        /// section 9.5): the nearest occluded one decides, and is the
+        /// bounce's sender. With 1 the single point at the sample's own
+        /// distance λ_i (the paper's test); with k > 1 one point in each of
+        /// the first k − 1 k-ths of (0, r], at the fraction of it that λ_i
+        /// is of r, and the last at r, so the whole segment within r is
+        /// searched. Depth reads are at most N × steps (the search stops at
+        /// the first occluding point). 4 by measurement (docs/quality.md).
+        pub steps: u32 = 4 => {
+            meaning: "points tested along each sample direction: 1, the sample point at its own distance λ_i; k > 1, one point in each of the first k − 1 k-ths of (0, r] and the last at r (the nearest occluded one decides and sends the bounce); depth reads are at most N × steps",
+            unit: "",
+            range: closed(1.0, 8.0),
+            slider: linear("steps per direction", 1.0, 8.0),
+        },
+        /// How the bounce weighs its senders (docs/design.md section 9.5);
+        /// `gather` by measurement (docs/quality.md).
+        pub bounce_estimator: BounceEstimator = BounceEstimator::Gather => {
+            meaning: "the bounce's estimator: `patch`, the paper's sender patches of area πr²/N with their form factor; `gather`, each occluded direction's sender radiance with the cosine-distributed directions' own weight ρ/N",
             unit: "",
         },
     }

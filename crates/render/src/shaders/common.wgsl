@@ -32,7 +32,8 @@ struct Frame {
     thickness: f32,
     // lower clamp of the bounce's sender distance
     distance_clamp: f32,
-    // the bounce's patch-area term r² · bounce / N
+    // the scale of the bounce's sum: r² · bounce / N (patch, A_s / π) or
+    // bounce / N (gather)
     bounce_area: f32,
     // cube level whose texel solid angle is one sample's 2π/N
     environment_lod: f32,
@@ -72,6 +73,10 @@ struct Frame {
     // its disc's radiance (before environment_intensity); w = 1 when the sun
     // is out of the environment, else 0
     env_sun_radiance: vec4<f32>,
+    // points tested along each sample direction (occlusion.wgsl search)
+    steps: u32,
+    // the bounce's estimator: BOUNCE_PATCH or BOUNCE_GATHER (indirect.wgsl)
+    bounce_estimator: u32,
 };
 
 struct PointLight {

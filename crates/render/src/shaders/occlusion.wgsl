@@ -160,6 +160,9 @@ struct Receiver {
     // index of the set's first sample in `sample_sets`
     first: u32,
     radius: f32,
+    // points tested along each direction (the `steps` setting) and 1/steps
+    steps: u32,
+    inv_steps: f32,
     view: OccluderView,
     rule: Occlusion,
 };
@@ -177,6 +180,8 @@ fn load_receiver(p: vec2<i32>, set_pixel: vec2<i32>) -> Receiver {
         tangent_frame(n),
         sample_set(set_pixel) * frame.samples,
         frame.radius,
+        frame.steps,
+        1.0 / f32(frame.steps),
         camera_view(sc),
         load_occlusion(),
     );
@@ -195,7 +200,24 @@ fn receiver_sample(r: Receiver, i: u32) -> SampleRay {
     return SampleRay(r.basis * smp.xyz, smp.w * r.radius);
 }
 
-// What the search finds along sample ray `ray` of receiver `r`.
+// What the search finds along sample ray `ray` of receiver `r`: the
+// nearest of `steps` points along the direction that occludes decides, and
+// is the bounce's sender. With steps = 1 the point is the sample point
+// itself, at λ_i (the paper's test). With k = steps > 1, point j < k − 1
+// lies at (λ_i + j r) / k, one point in each of the first k − 1 k-ths of
+// (0, r] at the fraction of it that λ_i is of r, and the last at r: the
+// whole segment within r is searched, so occluders nearer than λ_i and
+// thin ones a single point overshoots are found, and the end point finds
+// every occluder within r that is at least one k-th of r deep (as the
+// constant thickness takes every surface to be), whose hit a jittered last
+// point could fall short of (docs/design.md, estimators). The search stops
+// at the first occluding point, so only open directions pay every step.
 fn search(r: Receiver, ray: SampleRay) -> Occluder {
-    return find_occluder(r.view, r.rule, r.pos, r.n, ray.dir, ray.reach);
+    var found = find_occluder(r.view, r.rule, r.pos, r.n, ray.dir, ray.reach * r.inv_steps);
+    for (var j = 1u; j < r.steps && !(found.weight > 0.0); j++) {
+        let stratum = (ray.reach + f32(j) * r.radius) * r.inv_steps;
+        let reach = select(stratum, r.radius, j + 1u == r.steps);
+        found = find_occluder(r.view, r.rule, r.pos, r.n, ray.dir, reach);
+    }
+    return found;
 }

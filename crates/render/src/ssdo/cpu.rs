@@ -1,6 +1,7 @@
 //! A CPU port of the SSDO direct and indirect estimators, line for line the
-//! maths of direct.wgsl, indirect.wgsl and the occluder search they share
-//! (occlusion.wgsl), run on a read-back G-buffer with
+//! maths of direct.wgsl, indirect.wgsl (both bounce estimators) and the
+//! occluder search they share (occlusion.wgsl, its steps along each
+//! direction included), run on a read-back G-buffer with
 //! the same frame uniforms and sample sets, with one depth layer or (given
 //! [`CpuLayers`]) the two of `layers = 2`. The tests hold the shaders to it;
 //! it is also the readable reference for embedding the method elsewhere.
@@ -200,6 +201,25 @@ impl Frame<'_> {
             .iter()
             .map(|smp| (r.basis * smp.truncate(), smp.w * self.u.radius))
     }
+    /// `search` of occlusion.wgsl: the nearest occluding one of `steps`
+    /// points along the direction: λ_i alone with one step; with k > 1,
+    /// point j < k − 1 at (λ_i + j r) / k and the last at r.
+    fn search(&self, r: &Receiver, dir: Vec3, reach: f32) -> Occluder {
+        let steps = self.u.steps;
+        let inv_steps = 1.0 / steps as f32;
+        let mut found = self.find_occluder(r.pos, r.n, dir, reach * inv_steps);
+        let mut j = 1;
+        while j < steps && found.weight <= 0.0 {
+            let at = if j + 1 == steps {
+                self.u.radius
+            } else {
+                (reach + j as f32 * self.u.radius) * inv_steps
+            };
+            found = self.find_occluder(r.pos, r.n, dir, at);
+            j += 1;
+        }
+        found
+    }
 }
 
 /// A receiver of the sample loop (`Receiver` in occlusion.wgsl).
@@ -308,7 +328,7 @@ pub fn direct_raw(
             };
             let mut taken = Vec3::ZERO;
             for (dir, reach) in f.sample_rays(&r) {
-                let occluder = f.find_occluder(r.pos, r.n, dir, reach);
+                let occluder = f.search(&r, dir, reach);
                 if occluder.weight > 0.0 {
                     taken += environment(dir) * occluder.weight;
                 }
@@ -320,25 +340,49 @@ pub fn direct_raw(
         .collect()
 }
 
-/// `indirect-raw` (before albedo): the sender-patch sum of indirect.wgsl,
-/// laid out as the target holds it. At half resolution (stride 2 in the
-/// uniforms) texel t of the top-left quarter is pixel 2t's bounce, with t's
-/// sample set, and the rest is 0.
+/// `indirect-raw` (before albedo): the bounce of indirect.wgsl with the
+/// estimator the uniforms name, laid out as the target holds it. At half
+/// resolution (stride 2 in the uniforms) texel t of the top-left quarter is
+/// pixel 2t's bounce, with t's sample set, and the rest is 0.
 pub fn indirect_raw(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<Vec3> {
+    bounce_reads(g, u, samples)
+        .into_iter()
+        .map(|b| b.bounce)
+        .collect()
+}
+
+/// One texel of the bounce and what it was made of.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct BounceReads {
+    /// The `indirect-raw` value (before albedo).
+    pub bounce: Vec3,
+    /// The largest sender radiance L_s read (per channel; 0 where no
+    /// direction was occluded).
+    pub brightest: Vec3,
+    /// The occluded fraction Σ_i (1 − V_i) / N of the directions.
+    pub occluded: f32,
+}
+
+/// [`indirect_raw`] with, per texel, the largest sender radiance it read
+/// and its occluded fraction: the inputs of the bounce's energy bound.
+pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<BounceReads> {
     let f = Frame { u, g, samples };
     let stride = u.bounce_stride as i32;
     let area = (IVec2::new(g.width as i32, g.height as i32) + stride - 1) / stride;
+    let gather = u.bounce_estimator == BOUNCE_GATHER;
     pixels(g)
         .map(|t| {
             if t.cmpge(area).any() {
-                return Vec3::ZERO;
+                return BounceReads::default();
             }
             let Some(r) = f.receiver(t * stride, t) else {
-                return Vec3::ZERO;
+                return BounceReads::default();
             };
             let mut sum = Vec3::ZERO;
+            let mut occluded = 0.0;
+            let mut brightest = Vec3::ZERO;
             for (dir, reach) in f.sample_rays(&r) {
-                let occluder = f.find_occluder(r.pos, r.n, dir, reach);
+                let occluder = f.search(&r, dir, reach);
                 if occluder.weight <= 0.0 {
                     continue;
                 }
@@ -353,12 +397,33 @@ pub fn indirect_raw(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
                 let cos_s = n_s.dot(w).max(0.0);
                 let cos_r = r.n.dot(-w).max(0.0);
                 let d = dist.max(u.distance_clamp);
-                sum += l_s * (occluder.weight * cos_s * cos_r / (d * d));
+                let weight = if gather {
+                    if cos_s > 0.0 { 1.0 } else { 0.0 }
+                } else {
+                    cos_s * cos_r / (d * d)
+                };
+                sum += l_s * (occluder.weight * weight);
+                occluded += occluder.weight;
+                brightest = brightest.max(l_s);
             }
-            sum * u.bounce_area
+            let cap_scale = if gather {
+                1.0
+            } else {
+                1.0 / (u.radius * u.radius)
+            };
+            let sum = sum.min(brightest * (occluded * cap_scale));
+            BounceReads {
+                bounce: sum * u.bounce_area,
+                brightest,
+                occluded: occluded / f.n() as f32,
+            }
         })
         .collect()
 }
+
+/// `BOUNCE_GATHER` of indirect.wgsl: the uniforms' `bounce_estimator` of
+/// the gather estimator.
+const BOUNCE_GATHER: u32 = 1;
 
 fn pixels(g: &CpuGBuffer) -> impl Iterator<Item = IVec2> + '_ {
     (0..g.height as i32).flat_map(move |y| (0..g.width as i32).map(move |x| IVec2::new(x, y)))

@@ -1,12 +1,29 @@
 // Pass 5, SSDO indirect: one diffuse bounce from the occluders of pass 3.
+// Each occluded sample's visible surface point Q_i is a sender with normal
+// n_s and outgoing diffuse radiance L_s = light (diffuse) + direct there.
+// Two estimators (`bounce_estimator`, docs/design.md section 9.5):
+//
+// patch, the paper's form-factor sum over sender patches:
 //
 //   L_ind(P) = Σ_i ρ/π · L_s · (1 − V_i) · A_s · cos θ_s · cos θ_r / d_i²,
 //   A_s = π r² / N · bounce
 //
-// Each occluded sample's visible surface point Q_i is a sender patch with
-// normal n_s and outgoing diffuse radiance L_s = light (diffuse) + direct
-// there. d_i = |P − Q_i| clamped from below; both cosines clamped at 0, so
-// back-facing senders and senders below P's tangent plane add nothing.
+// d_i = |P − Q_i| clamped from below; both cosines clamped at 0, so
+// back-facing senders and senders below P's tangent plane add nothing. The
+// sum is capped at what the occluded directions could bring at most,
+// bounce · (Σ_i (1 − V_i) / N) · max_i L_s (per channel): senders filling
+// a share of P's cosine-weighted hemisphere cannot send more than that
+// share of their brightest radiance, which patches close to P, weighted by
+// 1/d², would otherwise exceed.
+//
+// gather, the Monte-Carlo sum of the cosine-distributed directions:
+//
+//   L_ind(P) = ρ/N · bounce · Σ_i (1 − V_i) · L_s · [cos θ_s > 0]
+//
+// the radiance each occluded direction brings, as `direct` weighs the
+// sky; a sender facing away from P is not the surface the direction hits,
+// so it adds nothing here either.
+//
 // Written without the receiver's albedo ρ (the blur multiplies it in).
 //
 // At half resolution (`indirect_resolution = half`) the pass is drawn into
@@ -16,6 +33,9 @@
 // Senders are still read at full resolution. With `layers = 2` an occluder
 // the search found on layer 2 sends layer 2's own normal and radiance (a
 // wall hidden behind a pillar still lights the floor beside the pillar).
+
+const BOUNCE_PATCH: u32 = 0u;
+const BOUNCE_GATHER: u32 = 1u;
 
 // Group 1: bindings 0 to 2, the depth, normals and layer depths, are
 // occlusion.wgsl's; then the senders' point light and their blurred direct
@@ -34,6 +54,9 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     }
     let n_samples = frame.samples;
     let min_distance = frame.distance_clamp;
+    let gather = frame.bounce_estimator == BOUNCE_GATHER;
+    var occluded = 0.0;
+    var brightest = vec3<f32>(0.0);
 
     var sum = vec3<f32>(0.0);
     for (var i = 0u; i < n_samples; i++) {
@@ -55,9 +78,17 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         let cos_s = max(dot(n_s, w), 0.0);
         let cos_r = max(dot(r.n, -w), 0.0);
         let d = max(dist, min_distance);
-        sum += l_s * (occluder.weight * cos_s * cos_r / (d * d));
+        let weight = select(cos_s * cos_r / (d * d), select(0.0, 1.0, cos_s > 0.0), gather);
+        sum += l_s * (occluder.weight * weight);
+        occluded += occluder.weight;
+        brightest = max(brightest, l_s);
     }
-    // ρ/π · A_s with A_s = π r² bounce / N: the π cancels; ρ comes in the blur.
+    // The cap, in the units of the sum (patch: A_s / π = r² bounce / N is
+    // applied below, so the cap is divided by r²; gather never reaches it).
+    let cap = brightest * (occluded * select(1.0 / (r.radius * r.radius), 1.0, gather));
+    sum = min(sum, cap);
+    // patch: ρ/π · A_s with A_s = π r² bounce / N, the π cancels; gather:
+    // bounce / N. ρ comes in the blur.
     let l_ind = sum * frame.bounce_area;
     return vec4<f32>(l_ind, 1.0);
 }

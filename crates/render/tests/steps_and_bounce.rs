@@ -1,0 +1,466 @@
+//! The estimators of docs/design.md section 9.5: points along each sample
+//! direction (`steps`) and the bounce's two estimators (`bounce_estimator`),
+//! against the near-visibility reference, against the energy bound of a
+//! bounce, and against the CPU port.
+
+mod common;
+
+use std::sync::Arc;
+
+use common::*;
+use glam::{Vec2, Vec3};
+use ssdo_reference::{PixelEstimate, ReferenceSettings, Tracer, Visibility};
+use ssdo_render::ssdo::cpu;
+use ssdo_render::{BounceEstimator, Lookup, Method, Resolution, Settings, View, samples};
+use ssdo_scene::environment::equirect_to_dir;
+use ssdo_scene::{Environment, EnvironmentSource, HdrImage, Scene};
+
+/// The sampling radius of these scenes: every length below is in r.
+const R: f32 = 1.0;
+
+/// The near-visibility reference at up to `count` of `pixels`, spread
+/// over the list, averaged.
+fn near_reference(s: &Scene, f: &Frame, pixels: &[usize], spp: u32, count: usize) -> PixelEstimate {
+    let tracer = Tracer::new(s);
+    let rs = ReferenceSettings {
+        width: f.width,
+        height: f.height,
+        spp,
+        visibility: Visibility::Near,
+        radius: R,
+        environment_intensity: s.environment.intensity,
+        ..ReferenceSettings::default()
+    };
+    let step = pixels.len().div_ceil(count).max(1);
+    let estimates: Vec<PixelEstimate> = pixels
+        .iter()
+        .step_by(step)
+        .map(|&i| {
+            let (x, y) = (i as u32 % f.width, i as u32 / f.width);
+            let e = ssdo_reference::shade_pixel(&tracer, s, &rs, x, y).unwrap();
+            assert!(e.geometry);
+            e
+        })
+        .collect();
+    let n = estimates.len() as f32;
+    let mut m = estimates[0];
+    m.direct = estimates.iter().map(|e| e.direct).sum::<Vec3>() / n;
+    m.indirect = estimates.iter().map(|e| e.indirect).sum::<Vec3>() / n;
+    m
+}
+
+/// Radiance `bright` towards +X, `dark` towards -X.
+fn half_bright(bright: f32, dark: f32) -> Environment {
+    let (w, h) = (256, 128);
+    let pixels = (0..w * h)
+        .map(|i| {
+            let uv = Vec2::new(
+                ((i % w) as f32 + 0.5) / w as f32,
+                ((i / w) as f32 + 0.5) / h as f32,
+            );
+            [if equirect_to_dir(uv).x > 0.0 {
+                bright
+            } else {
+                dark
+            }; 3]
+        })
+        .collect();
+    Environment {
+        source: EnvironmentSource::Equirect(Arc::new(HdrImage::new(w, h, pixels))),
+        sky: None,
+        intensity: 1.0,
+        description: "bright towards +X".into(),
+    }
+}
+
+#[test]
+fn more_steps_halve_the_error_beside_a_thin_wall() {
+    // A wall 0.2 r thick and 2 r high along Z under a sky bright towards
+    // +X. The floor 0.2 r from its +X face sees the bright half open and the
+    // dark half hidden, the floor 0.2 r from its -X face the reverse; each
+    // side is seen by a camera on its own side (mirror images). With one
+    // point per direction, a direction whose point falls short of the wall
+    // counts as open.
+    let gpu = gpu();
+    let rho = 0.6;
+    let thickness = 0.2 * R;
+    let wall_scene = |sign: f32| {
+        scene(
+            vec![
+                floor(Vec3::splat(rho)),
+                cuboid(
+                    Vec3::new(thickness, 2.0 * R, 40.0),
+                    Vec3::new(0.0, R, 0.0),
+                    Vec3::splat(rho),
+                ),
+            ],
+            half_bright(2.0, 0.1),
+            camera(
+                Vec3::new(sign * 2.5 * R, 2.0 * R, 1.5 * R),
+                Vec3::new(sign * 0.3 * R, 0.0, 0.0),
+            ),
+            vec![],
+        )
+    };
+    let strip = |f: &Frame, sign: f32| {
+        f.pixels_where(|_, p| {
+            p.y.abs() < 1e-3
+                && p.z.abs() < 0.3 * R
+                && (sign * p.x - 0.5 * thickness - 0.2 * R).abs() < 0.02 * R
+        })
+    };
+    let sides = [1.0f32, -1.0];
+    let scenes = sides.map(wall_scene);
+    let reference: Vec<f32> = sides
+        .iter()
+        .zip(&scenes)
+        .map(|(&sign, s)| {
+            let f = render(&gpu, s, &Settings::default(), 192, 144, View::Direct);
+            let px = strip(&f, sign);
+            near_reference(s, &f, &px, 4096, 8).direct.x
+        })
+        .collect();
+    let estimate = |steps: u32, method: Method| -> Vec<f32> {
+        let st = Settings {
+            method,
+            samples: 256,
+            radius: R,
+            steps,
+            indirect: false,
+            // The cube level's radiance per direction: the SH lookup's
+            // 90-degree lobes would blur the sky's edge into the error.
+            lookup: Lookup::Cube,
+            ..Settings::default()
+        };
+        sides
+            .iter()
+            .zip(&scenes)
+            .map(|(&sign, s)| {
+                let f = render(&gpu, s, &st, 192, 144, View::Direct);
+                let px = strip(&f, sign);
+                assert!(px.len() > 10, "{} floor pixels", px.len());
+                mean(px.iter().map(|&i| f.direct[i].x))
+            })
+            .collect()
+    };
+    let error = |v: &[f32]| {
+        v.iter()
+            .zip(&reference)
+            .map(|(e, r)| (e / r - 1.0).abs())
+            .sum::<f32>()
+            / v.len() as f32
+    };
+    let one = estimate(1, Method::Ssdo);
+    let e1 = error(&one);
+    eprintln!(
+        "thin wall, floor 0.2 r out: near reference bright {:.3} dark {:.3}; steps = 1: {:.3} \
+         {:.3}, mean relative error {e1:.3}",
+        reference[0], reference[1], one[0], one[1]
+    );
+    for steps in [4, 8] {
+        let v = estimate(steps, Method::Ssdo);
+        let e = error(&v);
+        eprintln!(
+            "steps = {steps}: {:.3} {:.3}, mean relative error {e:.3}",
+            v[0], v[1]
+        );
+        assert!(
+            e <= 0.5 * e1,
+            "steps = {steps}: error {e} against {e1} with one step"
+        );
+    }
+    // The SSAO baseline takes the same steps: it finds more occlusion too.
+    let (ssao1, ssao4) = (estimate(1, Method::Ssao), estimate(4, Method::Ssao));
+    eprintln!("ssao: steps = 1 {ssao1:?}, steps = 4 {ssao4:?}");
+    assert!(ssao4[0] < ssao1[0] - 0.01 && ssao4[1] < ssao1[1] - 0.01);
+}
+
+/// A floor (albedo 0.8) beside a long wall (albedo ρ_w, 2 r high and r
+/// thick, its face at z = 0 towards +Z) under a uniform sky, seen from the
+/// side, in front of the wall.
+fn bounce_wall_scene(wall_albedo: Vec3) -> Scene {
+    scene(
+        vec![
+            floor(Vec3::splat(0.8)),
+            cuboid(
+                Vec3::new(40.0, 2.0 * R, R),
+                Vec3::new(0.0, R, -0.5 * R),
+                wall_albedo,
+            ),
+        ],
+        Environment::uniform(Vec3::ONE),
+        camera(
+            Vec3::new(0.0, 1.6 * R, 3.2 * R),
+            Vec3::new(0.0, 0.0, 0.8 * R),
+        ),
+        vec![],
+    )
+}
+
+#[test]
+fn the_default_bounce_beside_a_wall_is_within_ten_percent_of_the_near_reference() {
+    let gpu = gpu();
+    let s = bounce_wall_scene(Vec3::new(0.9, 0.5, 0.2));
+    let st = Settings {
+        samples: 64,
+        radius: R,
+        ..Settings::default()
+    };
+    let f = render(&gpu, &s, &st, 256, 256, View::Indirect);
+    for d in [0.1, 0.3, 0.6] {
+        let px = f.pixels_where(|_, p| {
+            p.y.abs() < 1e-3 && p.x.abs() < 0.5 && (p.z - d * R).abs() < 0.02 * R
+        });
+        assert!(px.len() > 10, "{} floor pixels at {d} r", px.len());
+        let got = mean(px.iter().map(|&i| f.indirect[i].x));
+        let reference = near_reference(&s, &f, &px, 4096, 8).indirect.x;
+        eprintln!(
+            "bounce {d} r from the wall's foot: {got:.4}, near reference {reference:.4} \
+             ({:.3} of it)",
+            got / reference
+        );
+        assert!(
+            (got / reference - 1.0).abs() < 0.10,
+            "{d} r from the foot: {got} vs the near reference {reference}"
+        );
+    }
+}
+
+/// The estimators under test: every bounce estimator with one and several
+/// steps.
+fn variants() -> Vec<(BounceEstimator, u32)> {
+    BounceEstimator::ALL
+        .iter()
+        .flat_map(|&e| [(e, 1), (e, 3)])
+        .collect()
+}
+
+#[test]
+fn no_bounce_exceeds_its_brightest_sender_times_its_occluded_fraction() {
+    // Per texel: the bounce (before albedo) is at most the largest sender
+    // radiance it read times the share of its directions that found a
+    // sender: a bounce of strength 1 cannot send more than its senders
+    // have, over the part of the hemisphere they fill. Close senders push
+    // the form factor's 1/d² far above that.
+    let gpu = gpu();
+    let scenes = [
+        ssdo_scene::builtin::default_scene(),
+        bounce_wall_scene(Vec3::new(0.9, 0.5, 0.2)),
+    ];
+    for s in &scenes {
+        for (estimator, steps) in variants() {
+            let st = Settings {
+                samples: 16,
+                radius: 0.5,
+                steps,
+                bounce_estimator: estimator,
+                indirect_resolution: Resolution::Full,
+                lookup: Lookup::Map,
+                ..Settings::default()
+            };
+            let f = render(&gpu, s, &st, 128, 96, View::Final);
+            let reads = cpu::bounce_reads(&f.cpu_gbuffer(), &f.uniforms, &samples::sample_sets(16));
+            let (mut bounced, mut worst) = (0, 0.0f32);
+            for (i, b) in reads.iter().enumerate() {
+                let bound = b.brightest * b.occluded;
+                for (value, what) in [(f.indirect_raw[i], "gpu"), (b.bounce, "cpu")] {
+                    assert!(
+                        value.cmple(bound * 1.001 + 1e-5).all(),
+                        "{} {estimator} steps = {steps}, {what}: bounce {value} above {bound} \
+                         (brightest sender {}, occluded {})",
+                        s.name,
+                        b.brightest,
+                        b.occluded
+                    );
+                }
+                if b.bounce.max_element() > 1e-3 {
+                    bounced += 1;
+                    worst = worst.max((b.bounce / bound.max(Vec3::splat(1e-9))).max_element());
+                }
+            }
+            eprintln!(
+                "{} {estimator} steps = {steps}: {bounced} texels bounce, the largest at {worst:.3} \
+                 of its bound",
+                s.name
+            );
+            assert!(bounced > 100, "the scene has a bounce");
+        }
+    }
+}
+
+#[test]
+fn steps_and_both_estimators_agree_with_the_cpu_port() {
+    let gpu = gpu();
+    let s = ssdo_scene::builtin::default_scene();
+    for (estimator, steps) in variants() {
+        for resolution in [Resolution::Full, Resolution::Half] {
+            let st = Settings {
+                samples: 16,
+                radius: 0.5,
+                steps,
+                bounce_estimator: estimator,
+                indirect_resolution: resolution,
+                lookup: Lookup::Map,
+                ..Settings::default()
+            };
+            let (w, h) = (128, 80);
+            let f = render(&gpu, &s, &st, w, h, View::Final);
+            let sets = samples::sample_sets(16);
+            let g = f.cpu_gbuffer();
+            let size = ssdo_render::env::sample_map::MAP_SIZE;
+            let map = &f.sample_map;
+            let direct = cpu::direct_raw(&g, &f.uniforms, &sets, |d| {
+                cpu::sample_map_radiance(map, size, d)
+            });
+            let (share, rel) = relative_agreement(&f.direct_raw, &direct);
+            eprintln!(
+                "{estimator} steps = {steps} {resolution}: direct {share} within 1e-3, {rel:.2e}"
+            );
+            assert!(share > 0.995 && rel < 1e-3, "direct: {share} {rel}");
+            let stride = resolution.stride();
+            let cpu_indirect =
+                sampled_area(&cpu::indirect_raw(&g, &f.uniforms, &sets), w, h, stride);
+            let gpu_indirect = sampled_area(&f.indirect_raw, w, h, stride);
+            let (share, rel) = relative_agreement(&gpu_indirect, &cpu_indirect);
+            eprintln!(
+                "{estimator} steps = {steps} {resolution}: indirect {share} within 1e-3, {rel:.2e}"
+            );
+            assert!(share > 0.995 && rel < 1e-3, "indirect: {share} {rel}");
+            assert!(cpu_indirect.iter().any(|c| c.max_element() > 1e-3));
+        }
+    }
+}
+
+#[test]
+#[ignore = "a measurement, not a check: prints which factor of the bounce loses energy \
+            (docs/quality.md); run with --ignored --nocapture"]
+fn measure_the_bounce_beside_a_wall_factor_by_factor() {
+    // The raster bounce over the near reference's at three distances from
+    // the wall's foot, N = 64, one factor changed at a time from the
+    // former defaults (patch, one step, half resolution, blurred).
+    let gpu = gpu();
+    let s = bounce_wall_scene(Vec3::new(0.9, 0.5, 0.2));
+    let base = Settings {
+        samples: 64,
+        radius: R,
+        steps: 1,
+        bounce_estimator: BounceEstimator::Patch,
+        ..Settings::default()
+    };
+    let distances = [0.1f32, 0.3, 0.6];
+    let strip = |f: &Frame, d: f32| {
+        f.pixels_where(|_, p| p.y.abs() < 1e-3 && p.x.abs() < 0.5 && (p.z - d * R).abs() < 0.02 * R)
+    };
+    let probe = render(&gpu, &s, &base, 256, 256, View::Indirect);
+    let reference: Vec<PixelEstimate> = distances
+        .iter()
+        .map(|&d| near_reference(&s, &probe, &strip(&probe, d), 4096, 8))
+        .collect();
+    // The senders' radiance: the wall's direct light, raster against the
+    // near reference, 0.1 r to 0.6 r up the wall.
+    let wall =
+        probe.pixels_where(|_, p| p.z.abs() < 1e-3 && p.x.abs() < 0.5 && p.y > 0.1 && p.y < 0.6);
+    let wall_reference = near_reference(&s, &probe, &wall, 4096, 8).direct.x;
+    let wall_raster = mean(wall.iter().map(|&i| probe.direct[i].x));
+    eprintln!(
+        "sender radiance (the wall's direct, 0.1-0.6 r up): raster {wall_raster:.4}, near \
+         reference {wall_reference:.4}, ratio {:.3}",
+        wall_raster / wall_reference
+    );
+    let variants: Vec<(&str, Settings)> = vec![
+        ("former defaults", base),
+        (
+            "no blur",
+            Settings {
+                blur: false,
+                ..base
+            },
+        ),
+        (
+            "full resolution",
+            Settings {
+                indirect_resolution: Resolution::Full,
+                ..base
+            },
+        ),
+        (
+            "distance clamp 0.01 r",
+            Settings {
+                distance_clamp: 0.01,
+                ..base
+            },
+        ),
+        (
+            "thickness 4 r",
+            Settings {
+                thickness: 4.0,
+                ..base
+            },
+        ),
+        ("steps 4", Settings { steps: 4, ..base }),
+        ("steps 8", Settings { steps: 8, ..base }),
+        (
+            "gather",
+            Settings {
+                bounce_estimator: BounceEstimator::Gather,
+                ..base
+            },
+        ),
+        (
+            "gather, steps 2",
+            Settings {
+                bounce_estimator: BounceEstimator::Gather,
+                steps: 2,
+                ..base
+            },
+        ),
+        (
+            "gather, steps 3",
+            Settings {
+                bounce_estimator: BounceEstimator::Gather,
+                steps: 3,
+                ..base
+            },
+        ),
+        (
+            "gather, steps 4",
+            Settings {
+                bounce_estimator: BounceEstimator::Gather,
+                steps: 4,
+                ..base
+            },
+        ),
+        (
+            "gather, steps 8",
+            Settings {
+                bounce_estimator: BounceEstimator::Gather,
+                steps: 8,
+                ..base
+            },
+        ),
+        (
+            "gather, steps 8, full resolution",
+            Settings {
+                bounce_estimator: BounceEstimator::Gather,
+                steps: 8,
+                indirect_resolution: Resolution::Full,
+                ..base
+            },
+        ),
+    ];
+    for (name, st) in variants {
+        let f = render(&gpu, &s, &st, 256, 256, View::Indirect);
+        let ratios: Vec<String> = distances
+            .iter()
+            .zip(&reference)
+            .map(|(&d, r)| {
+                let px = strip(&f, d);
+                format!(
+                    "{:.3}",
+                    mean(px.iter().map(|&i| f.indirect[i].x)) / r.indirect.x
+                )
+            })
+            .collect();
+        eprintln!("| {name} | {} |", ratios.join(" | "));
+    }
+}
