@@ -429,7 +429,10 @@ impl SsdoEffect {
     /// `settings.environment_intensity`, not by `environment.intensity`
     /// (`Settings::for_scene` copies one into the other).
     /// `settings.light_intensity` and `exposure` do not apply: the effect
-    /// neither lights nor displays.
+    /// neither lights nor displays. `steps` and `bounce_estimator` apply as
+    /// in the renderer (docs/design.md section 9.5) and need no input of
+    /// their own: the bounce's senders are `EffectInputs`' light and the
+    /// effect's own blurred `direct`.
     pub fn new(
         device: &wgpu::Device,
         queue: &wgpu::Queue,

@@ -270,8 +270,11 @@ fn a_thin_plank_casts_no_halo_behind_it() {
 
 #[test]
 #[ignore = "not met: a sample between the floor and the plank lies in free air, so the point \
-            test counts it open once the plank's real thickness is known; testing the segment \
-            to the sample (docs/design.md section 9.5) lifts it"]
+            test counts it open once the plank's real thickness is known; `steps` (docs/design.md \
+            section 9.5) finds the plank only where a point lands inside its 0.05 r (measured \
+            with layers = 2: 0.573 at steps = 1, 0.534 at 4, 0.443 at 8, against 0.419 to 0.182 \
+            with one layer and 0.239 near reference); a test of the crossing between \
+            consecutive points would lift it"]
 fn the_floor_under_a_thin_plank_keeps_its_occlusion() {
     let gpu = gpu();
     let s = plank_scene();
