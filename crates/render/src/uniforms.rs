@@ -4,7 +4,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Vec3};
 use ssdo_scene::{IrradianceSh, PointLight};
 
-use crate::settings::{BounceEstimator, Method, Settings, View};
+use crate::settings::{BounceEstimator, Settings, View};
 
 /// `Frame` of shaders/common.wgsl, field for field (a test holds the two
 /// layouts together). Uniform layout rules: a `vec2` starts on 8 bytes, an
@@ -93,7 +93,10 @@ pub struct FrameUniforms {
     /// The bounce's estimator: 0 patch, 1 gather
     /// ([`BounceEstimator`]).
     pub bounce_estimator: u32,
-    pub _pad_estimators: [u32; 2],
+    /// The bounce strength (`bounce`) itself, for estimators that scale
+    /// their sum otherwise (`vb`).
+    pub bounce_strength: f32,
+    pub _pad_estimators: u32,
 }
 
 #[repr(C)]
@@ -179,7 +182,7 @@ impl FrameUniforms {
             light_count: f.light_count,
             shown_view: f.view.index(),
             bounce_stride: s.indirect_resolution.stride(),
-            indirect: (s.method == Method::Ssdo && s.indirect) as u32,
+            indirect: (s.method.has_bounce() && s.indirect) as u32,
             encode_srgb: f.manual_srgb as u32,
             _pad: [0; 3],
             sh,
@@ -193,7 +196,8 @@ impl FrameUniforms {
                 BounceEstimator::Patch => 0,
                 BounceEstimator::Gather => 1,
             },
-            _pad_estimators: [0; 2],
+            bounce_strength: s.bounce,
+            _pad_estimators: 0,
         }
     }
 }
@@ -293,7 +297,7 @@ mod tests {
             blur_normal, environment_intensity, light_intensity, exposure_scale,
             max_depth, samples, light_count, shown_view, bounce_stride, indirect,
             encode_srgb, sh, radiance, layer_separation, env_sun_direction, env_sun_radiance,
-            steps, bounce_estimator,
+            steps, bounce_estimator, bounce_strength,
         );
         let source = crate::util::shader_source(&[]);
         assert_same_layout(&source, "Frame", rust, size_of::<FrameUniforms>());

@@ -77,6 +77,8 @@ struct Frame {
     steps: u32,
     // the bounce's estimator: BOUNCE_PATCH or BOUNCE_GATHER (indirect.wgsl)
     bounce_estimator: u32,
+    // the bounce strength (`bounce`) itself (vb.wgsl)
+    bounce_strength: f32,
 };
 
 struct PointLight {
