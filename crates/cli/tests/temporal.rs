@@ -148,7 +148,12 @@ fn a_still_converges_towards_many_samples() {
 #[test]
 fn an_orbit_ends_without_ghosts() {
     let dir = temp_dir("orbit");
-    let pose = ["default", "--orbit", "30"];
+    // One point per direction: this holds the reprojection to what the end
+    // pose alone gives, and the search's points out to r make the estimate
+    // itself depend more on the view (the 99th percentile below measured
+    // 1.11× the two frames' at steps = 1, 1.26× at 2, 1.48× at 4 with the
+    // FLIP within bounds: docs/quality.md, "Estimators").
+    let pose = ["default", "--orbit", "30", "--set", "steps=1"];
     let truth = render(
         &dir,
         "truth",
@@ -166,7 +171,15 @@ fn an_orbit_ends_without_ghosts() {
         &dir,
         "orbit",
         "direct",
-        &["default", "--orbit", "30", "--accumulate", "24"],
+        &[
+            "default",
+            "--orbit",
+            "30",
+            "--accumulate",
+            "24",
+            "--set",
+            "steps=1",
+        ],
     );
     let noise_flip = flip(&f0, &f1);
     let orbit_flip = flip(&orbit, &truth);
