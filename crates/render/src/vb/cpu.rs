@@ -276,7 +276,7 @@ pub fn bounce_raw(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<Bo
     let d = g.display;
     let area = (IVec2::new(d.width as i32, d.height as i32) + stride - 1) / stride;
     let corner = IVec2::new(d.x as i32, d.y as i32) / stride;
-    let strength = u.bounce_area * u.samples as f32 / (u.radius * u.radius);
+    let strength = u.bounce_strength;
     pixels(DisplayRect::whole(d.width, d.height))
         .map(|t| {
             if t.cmpge(area).any() {
