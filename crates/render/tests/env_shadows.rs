@@ -202,11 +202,12 @@ fn the_factor_matches_a_cpu_port_traced_with_rays() {
     );
     let texels: Vec<f32> = layout.tiles.iter().map(|t| t.depth[3]).collect();
     assert_eq!(texels.len(), directions.len());
-    let factor: Vec<Vec3> =
-        readback::read_float_texture(&gpu, &h.renderer.targets().far_field.texture)
-            .iter()
-            .map(|p| Vec3::new(p[0], p[1], p[2]))
-            .collect();
+    // The displayed pixels (the targets hold the guard band around them).
+    let t = h.renderer.targets();
+    let factor: Vec<Vec3> = readback::read_float_region(&gpu, &t.far_field.texture, t.display)
+        .iter()
+        .map(|p| Vec3::new(p[0], p[1], p[2]))
+        .collect();
     let tracer = Tracer::new(&s);
     let (mut diff, mut count, mut shadowed) = (0.0f64, 0usize, 0usize);
     for y in 0..SIZE.1 {
