@@ -208,7 +208,8 @@ pub struct EffectInputs<'a> {
 
 /// What lies behind the G-buffer at each pixel, for `layers = 2`: the same
 /// size and rules as [`EffectInputs`]. The renderer draws these with two
-/// more rasterisations of the scene (its layers.wgsl shows how).
+/// more rasterisations of the scene and a full-screen pass (its layers.wgsl
+/// and layer2_light.wgsl show how).
 #[derive(Clone, Copy)]
 pub struct LayerInputs<'a> {
     /// Depth-buffer values, through the same matrices and convention as
@@ -226,7 +227,7 @@ pub struct LayerInputs<'a> {
     /// Layer 2 as a sender, `Rgba32Float`: x its unit view-space normal
     /// facing the camera, coded as the a of `depths` is; yzw its outgoing
     /// diffuse radiance, albedo included (what it sends in the bounce; the
-    /// renderer's: point lights and unoccluded environment light).
+    /// renderer's: its lights, shadowed, and unoccluded environment light).
     pub sender: &'a wgpu::Texture,
 }
 

@@ -11,7 +11,7 @@ use crate::env::EnvironmentGpu;
 use crate::env::sample_map::SampleMap;
 use crate::env::sun as env_sun;
 use crate::gbuffer::GeometryPass;
-use crate::layers::LayerPasses;
+use crate::layers::{LayerBinds, LayerPasses};
 use crate::lighting::LightingPass;
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::scene_gpu::{self, SceneGpu};
@@ -55,8 +55,8 @@ pub fn check_size(device: &wgpu::Device, width: u32, height: u32) -> Result<(), 
 
 /// Per-size bind groups of the passes.
 struct PassBindings {
-    /// Layer 1's depth and object ids, for the layer passes.
-    layer1: wgpu::BindGroup,
+    /// What the layer passes read.
+    layers: LayerBinds,
     lighting: wgpu::BindGroup,
     estimators: EstimatorBindings,
     sky: wgpu::BindGroup,
@@ -148,7 +148,12 @@ impl Renderer {
         let composite = CompositePass::new(device, &frame_layout, display_format);
         let temporal = TemporalPass::new(device, &frame_layout);
         let history = bind_history(device, &targets, &temporal);
-        let layers = LayerPasses::new(device, &frame_layout, &material_layout);
+        let layers = LayerPasses::new(
+            device,
+            &frame_layout,
+            &material_layout,
+            &shadow_pass.lookup_layout,
+        );
         let binds = bind_passes(
             device,
             &targets,
@@ -475,16 +480,17 @@ impl Renderer {
         let layers = two_layers.then_some(&t.layers);
         self.geometry
             .record(rec, f, &self.scene, &t.gbuffer, layers);
-        // 1b with two layers: the back faces and layer 2 behind layer 1
-        if two_layers {
-            self.layers
-                .record(rec, f, &b.layer1, &self.scene, &t.layers);
-        }
-        // 2 lighting: G-buffer, lights, shadow maps (drawn first when the
-        // lights or the geometry changed) → light
+        // The shadow maps, drawn again only when the lights or the geometry
+        // changed: layer 2's light and pass 2 read them.
         self.shadow_maps
             .record_if_stale(rec, &self.shadow_pass, &self.scene);
         let shadow_lookups = &self.shadow_maps.lookup_group;
+        // 1b with two layers: the back faces and layer 2 behind layer 1
+        if two_layers {
+            self.layers
+                .record(rec, f, &b.layers, shadow_lookups, &self.scene, &t.layers);
+        }
+        // 2 lighting: G-buffer, lights, shadow maps → light
         self.lighting.record(rec, f, &b.lighting, shadow_lookups, t);
         // 3-6 SSDO direct and indirect, each blurred (or their SSAO /
         // unoccluded replacement) → direct, indirect
@@ -590,7 +596,7 @@ fn bind_passes(
         },
     );
     PassBindings {
-        layer1: layers.bind(device, g, &t.layers),
+        layers: layers.bind(device, g, &t.layers),
         lighting: lighting.bind(device, t),
         estimators,
         sky: sky.bind(device, &g.depth.view),

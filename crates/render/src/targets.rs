@@ -16,8 +16,8 @@ pub const ALBEDO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 pub const LAYER_DEPTHS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 /// Layer 2 as the bounce reads a sender, in one texel: x its unit
 /// view-space normal (facing the camera) as common.wgsl `normal_code`, yzw
-/// its outgoing diffuse radiance (its albedo times the point lights' and
-/// the unoccluded environment's irradiance over π).
+/// its outgoing diffuse radiance (its albedo times, over π, the irradiance
+/// of the lights, shadowed, and of the unoccluded environment).
 pub const SENDER2_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 /// Linear HDR copy of the displayed view, for EXR output.
 pub const HDR_OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
@@ -76,9 +76,10 @@ pub struct GBuffer {
 /// radiance it sends, and the depth buffer each peel tests against.
 pub struct LayerTargets {
     pub depths: Target,
-    /// `depths` as the geometry pass left it: what the layer passes read
-    /// while they write `depths`.
-    pub layer1: Target,
+    /// `depths` as the geometry pass left it, what the back-face pass
+    /// reads while it writes `depths`; then layer 2's surface (x its normal
+    /// as common.wgsl `normal_code`, yzw its albedo) for `layer2-light`.
+    pub scratch: Target,
     /// Layer 2 as a sender ([`SENDER2_FORMAT`]).
     pub sender2: Target,
     /// The depth test of the back-face and the layer-2 pass (not read).
@@ -95,10 +96,10 @@ impl LayerTargets {
         let t = |label, format, usage| Target::new(device, label, width, height, format, usage);
         LayerTargets {
             depths: t("layer depths", LAYER_DEPTHS_FORMAT, attach),
-            layer1: t(
-                "layer 1 depth and object",
+            scratch: t(
+                "layer 1 depth and object, then layer 2 surface",
                 LAYER_DEPTHS_FORMAT,
-                U::COPY_DST | U::TEXTURE_BINDING,
+                U::COPY_DST | U::TEXTURE_BINDING | U::RENDER_ATTACHMENT,
             ),
             sender2: t("sender2", SENDER2_FORMAT, attach),
             peel_depth: t("peel depth", DEPTH_FORMAT, U::RENDER_ATTACHMENT),
@@ -106,7 +107,7 @@ impl LayerTargets {
     }
 
     fn all(&self) -> [&Target; 4] {
-        [&self.depths, &self.layer1, &self.sender2, &self.peel_depth]
+        [&self.depths, &self.scratch, &self.sender2, &self.peel_depth]
     }
 }
 

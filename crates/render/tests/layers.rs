@@ -12,7 +12,7 @@ use ssdo_reference::{ReferenceSettings, Tracer, Visibility};
 use ssdo_render::ssdo::cpu;
 use ssdo_render::{Lookup, Method, Resolution, Settings, View, samples};
 use ssdo_scene::environment::equirect_to_dir;
-use ssdo_scene::{Camera, Environment, EnvironmentSource, HdrImage, Scene};
+use ssdo_scene::{Camera, Environment, EnvironmentSource, HdrImage, PointLight, Scene};
 
 const RHO: f32 = 0.6;
 /// The sampling radius of these scenes: every length below is in r.
@@ -350,6 +350,83 @@ fn a_sender_hidden_behind_an_occluder_still_lights_the_floor() {
         "one layer already sees the red panel: {one}"
     );
     assert!(two > 1e-3, "two layers: red excess {two}");
+}
+
+#[test]
+fn layer_two_sends_the_light_its_point_sees() {
+    // A slab held 1 r above the floor hides the floor under it from a camera
+    // straight above, so layer 2 there is the floor (albedo RHO, normal up,
+    // under a uniform sky of radiance 1: ρ · 1 of unoccluded environment
+    // light). A point light above the slab leaves that floor in the slab's
+    // shadow: the environment alone. A light between slab and floor lights
+    // it: ρ (1 + I cos θ / (π d²)) at each point.
+    let gpu = gpu();
+    let slab = cuboid(
+        Vec3::new(2.0 * R, 0.1 * R, 2.0 * R),
+        Vec3::new(0.0, 1.05 * R, 0.0),
+        Vec3::splat(0.5),
+    );
+    let height = 4.0 * R;
+    let camera = looking_down(Vec3::ZERO, height);
+    let with_light = |light: PointLight| {
+        let s = scene(
+            vec![floor(Vec3::splat(RHO)), slab.clone()],
+            Environment::uniform(Vec3::ONE),
+            camera,
+            vec![light],
+        );
+        let f = render(&gpu, &s, &settings(2), 160, 160, View::Direct);
+        // The floor point behind each pixel of the slab's top, well inside
+        // the shadow of a light above it.
+        let eye = camera.position;
+        let under: Vec<(usize, Vec3)> = f
+            .pixels_where(|_, p| (p.y - 1.1 * R).abs() < 1e-3)
+            .into_iter()
+            .map(|i| {
+                let p = f.world_position(i);
+                (i, eye + (p - eye) * (height / (height - p.y)))
+            })
+            .filter(|(_, q)| q.x.abs() < 0.5 * R && q.z.abs() < 0.5 * R)
+            .collect();
+        assert!(
+            under.len() > 50,
+            "{} pixels over the hidden floor",
+            under.len()
+        );
+        let l = f.layers.unwrap();
+        under
+            .into_iter()
+            .map(|(i, q)| (l.radiance2[i].x, q))
+            .collect::<Vec<_>>()
+    };
+    let above = with_light(PointLight::new(
+        Vec3::new(0.0, 3.0 * R, 0.0),
+        Vec3::ONE,
+        20.0,
+    ));
+    let shadowed = mean(above.iter().map(|(l, _)| *l));
+    // Unshadowed, the light above would add ρ I / (π 3²) = 0.42 at the centre.
+    assert!(
+        (shadowed / RHO - 1.0).abs() < 0.03,
+        "layer 2 in the slab's shadow sends {shadowed}, the environment alone {RHO}"
+    );
+    let light = Vec3::new(0.0, 0.5 * R, 0.0);
+    let below = with_light(PointLight::new(light, Vec3::ONE, 1.0));
+    let expected = |q: Vec3| {
+        let d = light - q;
+        RHO * (1.0 + d.y / d.length() / (std::f32::consts::PI * d.length_squared()))
+    };
+    let lit = mean(below.iter().map(|(l, _)| *l));
+    let want = mean(below.iter().map(|(_, q)| expected(*q)));
+    let worst = below
+        .iter()
+        .map(|(l, q)| (l / expected(*q) - 1.0).abs())
+        .fold(0.0, f32::max);
+    eprintln!(
+        "layer 2's radiance under the slab: light above {shadowed:.4} (environment alone {RHO}), \
+         light below {lit:.4} (closed form {want:.4}, worst pixel {worst:.3})"
+    );
+    assert!(worst < 0.05, "lit layer 2: worst relative error {worst}");
 }
 
 #[test]

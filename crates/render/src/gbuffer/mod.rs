@@ -19,9 +19,11 @@ pub struct GeometryPass {
     pipeline_ids: wgpu::RenderPipeline,
 }
 
-/// A pipeline rasterising the scene's meshes two-sided with groups 0
-/// (frame) and 1 (material) and the nearest-wins reversed-Z depth test:
-/// entry points `vertex` and `fragment` of `module` into `targets`.
+/// A pipeline rasterising the scene's meshes with groups 0 (frame) and 1
+/// (material) and the nearest-wins reversed-Z depth test: entry points
+/// `vertex` and `fragment` of `module` into `targets`. `cull` is `None`
+/// (two-sided: open meshes and planes are seen from both sides) but for a
+/// pass that keeps only one side.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn mesh_pipeline(
     device: &wgpu::Device,
@@ -31,6 +33,7 @@ pub(crate) fn mesh_pipeline(
     vertex: &str,
     fragment: &str,
     targets: &[Option<wgpu::ColorTargetState>],
+    cull: Option<wgpu::Face>,
 ) -> wgpu::RenderPipeline {
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some(label),
@@ -53,8 +56,7 @@ pub(crate) fn mesh_pipeline(
         primitive: wgpu::PrimitiveState {
             topology: wgpu::PrimitiveTopology::TriangleList,
             front_face: wgpu::FrontFace::Ccw,
-            // Two-sided: open meshes and planes are seen from both sides.
-            cull_mode: None,
+            cull_mode: cull,
             ..Default::default()
         },
         depth_stencil: Some(wgpu::DepthStencilState {
@@ -139,7 +141,7 @@ impl GeometryPass {
         ];
         GeometryPass {
             pipeline: mesh_pipeline(
-                device, "geometry", &module, &layouts, "vs_main", "fs_main", &gbuffer,
+                device, "geometry", &module, &layouts, "vs_main", "fs_main", &gbuffer, None,
             ),
             pipeline_ids: mesh_pipeline(
                 device,
@@ -149,6 +151,7 @@ impl GeometryPass {
                 "vs_main",
                 "fs_main_ids",
                 &with_ids,
+                None,
             ),
         }
     }

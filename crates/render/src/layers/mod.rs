@@ -1,22 +1,35 @@
 //! The layer passes behind layer 1 (`layers = 2`, docs/design.md section
 //! 9.2): after pass 1, the scene is rasterised twice more against layer 1's
 //! depth and object ids (which pass 1 wrote into the layer-depth target),
-//! once for the back face closing each visible object (its
-//! measured thickness) and once for layer 2, the nearest camera-facing
-//! surface at least `layer_separation` behind layer 1, with its normal and
-//! the radiance it sends in the bounce. layers.wgsl says how; the occluder
+//! its back faces alone for the back face closing each visible object (its
+//! measured thickness) and its front faces alone for layer 2, the nearest
+//! camera-facing surface at least `layer_separation` behind layer 1; then a
+//! full-screen pass lights layer 2 for the bounce, its lights shadowed by
+//! the shadow maps. layers.wgsl and layer2_light.wgsl say how; the occluder
 //! search (shaders/occlusion.wgsl) reads the result.
 
 use crate::gbuffer::{self, GBUFFER_WGSL};
 use crate::recorder::Recorder;
 use crate::scene_gpu::SceneGpu;
+use crate::shadows;
 use crate::targets::{GBuffer, LAYER_DEPTHS_FORMAT, LayerTargets, SENDER2_FORMAT};
 use crate::util;
 
 pub struct LayerPasses {
-    layout: wgpu::BindGroupLayout,
+    back_layout: wgpu::BindGroupLayout,
+    layer2_layout: wgpu::BindGroupLayout,
+    light_layout: wgpu::BindGroupLayout,
     back: wgpu::RenderPipeline,
     layer2: wgpu::RenderPipeline,
+    light: wgpu::RenderPipeline,
+}
+
+/// What each layer pass reads (group 2 of the raster passes, 1 of
+/// `layer2-light`).
+pub struct LayerBinds {
+    back: wgpu::BindGroup,
+    layer2: wgpu::BindGroup,
+    light: wgpu::BindGroup,
 }
 
 impl LayerPasses {
@@ -24,9 +37,18 @@ impl LayerPasses {
         device: &wgpu::Device,
         frame_layout: &wgpu::BindGroupLayout,
         material_layout: &wgpu::BindGroupLayout,
+        shadow_layout: &wgpu::BindGroupLayout,
     ) -> Self {
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("layer 1"),
+        let back_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("geometry-back"),
+            entries: &[util::float_texture(0), util::float_texture(1)],
+        });
+        let layer2_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("geometry-layer2"),
+            entries: &[util::depth_texture(2)],
+        });
+        let light_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("layer2-light"),
             entries: &[util::float_texture(0), util::float_texture(1)],
         });
         let module = util::shader_from(
@@ -34,7 +56,6 @@ impl LayerPasses {
             "layers",
             &[GBUFFER_WGSL, include_str!("layers.wgsl")],
         );
-        let layouts = [Some(frame_layout), Some(material_layout), Some(&layout)];
         let channel = |write_mask| {
             Some(wgpu::ColorTargetState {
                 format: LAYER_DEPTHS_FORMAT,
@@ -46,60 +67,117 @@ impl LayerPasses {
             device,
             "geometry-back",
             &module,
-            &layouts,
+            &[
+                Some(frame_layout),
+                Some(material_layout),
+                Some(&back_layout),
+            ],
             "vs_main",
             "fs_back",
             &[channel(wgpu::ColorWrites::GREEN | wgpu::ColorWrites::ALPHA)],
+            // Back faces only: the rasteriser drops the front faces before
+            // any fragment is shaded.
+            Some(wgpu::Face::Front),
         );
         let layer2 = gbuffer::mesh_pipeline(
             device,
             "geometry-layer2",
             &module,
-            &layouts,
-            "vs_layer2",
+            &[
+                Some(frame_layout),
+                Some(material_layout),
+                Some(&layer2_layout),
+            ],
+            "vs_main",
             "fs_layer2",
             &[
                 channel(wgpu::ColorWrites::BLUE),
-                Some(SENDER2_FORMAT.into()),
+                Some(LAYER_DEPTHS_FORMAT.into()),
             ],
+            // Camera-facing surfaces only.
+            Some(wgpu::Face::Back),
+        );
+        let light_module = util::shader_from(
+            device,
+            "layer2-light",
+            &[shadows::LOOKUP_WGSL, include_str!("layer2_light.wgsl")],
+        );
+        let light_pipeline_layout =
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("layer2-light"),
+                bind_group_layouts: &[Some(frame_layout), Some(&light_layout), Some(shadow_layout)],
+                ..Default::default()
+            });
+        let light = util::fullscreen_variant_with(
+            device,
+            "layer2-light",
+            &light_module,
+            &util::Variant {
+                entry_point: "main",
+                // One filtered shadow-map tap per light.
+                constants: &[("SOFT_SHADOWS", 0.0)],
+            },
+            &light_pipeline_layout,
+            &[SENDER2_FORMAT],
         );
         LayerPasses {
-            layout,
+            back_layout,
+            layer2_layout,
+            light_layout,
             back,
             layer2,
+            light,
         }
     }
 
-    /// Reads layer 1's depth and objects (the copy of the layer-depth
-    /// target the passes make first) and its normals.
+    /// The back-face pass reads layer 1's depth and objects (the copy of
+    /// the layer-depth target the passes make first) and its normals; the
+    /// layer-2 pass layer 1's depth; `layer2-light` the layer depths and
+    /// layer 2's surface (left in that copy's place).
     pub fn bind(
         &self,
         device: &wgpu::Device,
         gbuffer: &GBuffer,
         layers: &LayerTargets,
-    ) -> wgpu::BindGroup {
-        util::texture_bind_group(
-            device,
-            "layer 1",
-            &self.layout,
-            &[&layers.layer1.view, &gbuffer.normal.view],
-        )
+    ) -> LayerBinds {
+        LayerBinds {
+            back: util::texture_bind_group(
+                device,
+                "geometry-back",
+                &self.back_layout,
+                &[&layers.scratch.view, &gbuffer.normal.view],
+            ),
+            layer2: device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("geometry-layer2"),
+                layout: &self.layer2_layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(&gbuffer.depth.view),
+                }],
+            }),
+            light: util::texture_bind_group(
+                device,
+                "layer2-light",
+                &self.light_layout,
+                &[&layers.depths.view, &layers.scratch.view],
+            ),
+        }
     }
 
-    /// The back-face pass, then layer 2 → `layers`. Timed with the first,
-    /// a copy of layer 1's depth and objects for both to read.
+    /// The back-face pass (timed with the copy of layer 1's depth and
+    /// objects it reads), layer 2, and its light → `layers`.
     pub fn record(
         &self,
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
-        layer1: &wgpu::BindGroup,
+        binds: &LayerBinds,
+        shadow_lookups: &wgpu::BindGroup,
         scene: &SceneGpu,
         layers: &LayerTargets,
     ) {
-        let none = wgpu::Color::TRANSPARENT;
         // The geometry pass wrote layer 1's depth into the layer-depth
-        // target and cleared the rest to the empty depth: each pass here
-        // fills its own channel.
+        // target and cleared the rest to the empty depth: each raster pass
+        // here fills its own channel.
         let keep = || {
             Some(wgpu::RenderPassColorAttachment {
                 view: &layers.depths.view,
@@ -114,7 +192,7 @@ impl LayerPasses {
         let texture = &layers.depths.texture;
         rec.encoder().copy_texture_to_texture(
             texture.as_image_copy(),
-            layers.layer1.texture.as_image_copy(),
+            layers.scratch.texture.as_image_copy(),
             texture.size(),
         );
         rec.render(
@@ -124,19 +202,42 @@ impl LayerPasses {
             |pass| {
                 pass.set_pipeline(&self.back);
                 pass.set_bind_group(0, frame, &[]);
-                pass.set_bind_group(2, layer1, &[]);
+                pass.set_bind_group(2, &binds.back, &[]);
                 gbuffer::draw_objects(pass, scene);
             },
         );
+        // Layer 2's surface overwrites the copy, which only the back faces
+        // read. Not cleared: `layer2-light` reads it only where layer 2 is.
+        let surface = Some(wgpu::RenderPassColorAttachment {
+            view: &layers.scratch.view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Load,
+                store: wgpu::StoreOp::Store,
+            },
+        });
         rec.render(
             "geometry-layer2",
-            &[keep(), gbuffer::cleared(&layers.sender2.view, none)],
+            &[keep(), surface],
             gbuffer::cleared_depth(&layers.peel_depth.view),
             |pass| {
                 pass.set_pipeline(&self.layer2);
                 pass.set_bind_group(0, frame, &[]);
-                pass.set_bind_group(2, layer1, &[]);
+                pass.set_bind_group(2, &binds.layer2, &[]);
                 gbuffer::draw_objects(pass, scene);
+            },
+        );
+        rec.render(
+            "layer2-light",
+            &[util::cleared_attachment(&layers.sender2.view)],
+            None,
+            |pass| {
+                pass.set_pipeline(&self.light);
+                pass.set_bind_group(0, frame, &[]);
+                pass.set_bind_group(1, &binds.light, &[]);
+                pass.set_bind_group(2, shadow_lookups, &[]);
+                pass.draw(0..3, 0..1);
             },
         );
     }

@@ -42,12 +42,18 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
             continue;
         }
         let qi = occluder.pixel;
-        var n_s = textureLoad(normal_tex, qi, 0).xyz;
-        var l_s = textureLoad(light_diffuse_tex, qi, 0).rgb + textureLoad(direct_tex, qi, 0).rgb;
-        if LAYERS == 2u {
+        var n_s: vec3<f32>;
+        var l_s: vec3<f32>;
+        // Layer 2 is the rare sender: each lane reads only its own sender's
+        // texels, and a group of pixels with no layer-2 sender skips that
+        // read.
+        if LAYERS == 2u && occluder.layer2 {
             let sender2 = textureLoad(sender2_tex, qi, 0);
-            n_s = select(n_s, decode_normal(sender2.x), occluder.layer2);
-            l_s = select(l_s, sender2.yzw, occluder.layer2);
+            n_s = decode_normal(sender2.x);
+            l_s = sender2.yzw;
+        } else {
+            n_s = textureLoad(normal_tex, qi, 0).xyz;
+            l_s = textureLoad(light_diffuse_tex, qi, 0).rgb + textureLoad(direct_tex, qi, 0).rgb;
         }
         let to_receiver = r.pos - occluder.point;
         let dist = length(to_receiver);
