@@ -23,7 +23,6 @@ mod layers;
 mod lighting;
 mod recorder;
 mod scene_gpu;
-mod shadows;
 mod shared;
 mod sky;
 mod ssao;
@@ -43,6 +42,8 @@ pub mod env;
 #[doc(hidden)]
 pub mod samples;
 #[doc(hidden)]
+pub mod shadows;
+#[doc(hidden)]
 pub mod ssdo;
 #[doc(hidden)]
 pub mod uniforms;
@@ -58,6 +59,6 @@ pub use embed::{
 pub use frame::{FrameError, Renderer, check_size};
 pub use headless::Headless;
 pub use recorder::{PassTime, Timing};
-pub use settings::{Lookup, Method, Resolution, Settings, View};
+pub use settings::{BounceEstimator, Lookup, Method, Resolution, Settings, View};
 pub use targets::{FrameTargets, GBuffer, LayerTargets, Target};
 pub use uniforms::CLEAR_DEPTH;

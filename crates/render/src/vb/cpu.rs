@@ -271,7 +271,7 @@ pub fn bounce_raw(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<Bo
     let f = Frame { u, g, samples };
     let stride = u.bounce_stride as i32;
     let area = (IVec2::new(g.width as i32, g.height as i32) + stride - 1) / stride;
-    let strength = u.bounce_area * u.samples as f32 / (u.radius * u.radius);
+    let strength = u.bounce_strength;
     pixels(g)
         .map(|t| {
             if t.cmpge(area).any() {

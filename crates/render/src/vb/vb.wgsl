@@ -300,7 +300,6 @@ fn bounce(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         }
         total += vb_hemisphere_weight(s);
     }
-    // the bounce strength: bounce_area is r² · bounce / N
-    let strength = frame.bounce_area * f32(frame.samples) / (frame.radius * frame.radius);
+    let strength = frame.bounce_strength;
     return vec4<f32>(sum * (strength / max(total, 1e-20)), 1.0);
 }
