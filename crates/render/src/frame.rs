@@ -11,7 +11,7 @@ use crate::env::EnvironmentGpu;
 use crate::env::sample_map::SampleMap;
 use crate::env::sun as env_sun;
 use crate::gbuffer::GeometryPass;
-use crate::layers::LayerPasses;
+use crate::layers::{LayerBinds, LayerPasses};
 use crate::lighting::LightingPass;
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::scene_gpu::{self, SceneGpu};
@@ -73,8 +73,8 @@ pub fn frame_extent(
 
 /// Per-size bind groups of the passes.
 struct PassBindings {
-    /// Layer 1's depth and object ids, for the layer passes.
-    layer1: wgpu::BindGroup,
+    /// What the layer passes read.
+    layers: LayerBinds,
     lighting: wgpu::BindGroup,
     far_field: wgpu::BindGroup,
     estimators: EstimatorBindings,
@@ -179,7 +179,12 @@ impl Renderer {
         let composite = CompositePass::new(device, &frame_layout, display_format);
         let temporal = TemporalPass::new(device, &frame_layout);
         let history = bind_history(device, &targets, &temporal);
-        let layers = LayerPasses::new(device, &frame_layout, &material_layout);
+        let layers = LayerPasses::new(
+            device,
+            &frame_layout,
+            &material_layout,
+            &shadow_pass.lookup_layout,
+        );
         let binds = bind_passes(
             device,
             &targets,
@@ -559,16 +564,17 @@ impl Renderer {
         let layers = two_layers.then_some(&t.layers);
         self.geometry
             .record(rec, f, &self.scene, &t.gbuffer, layers);
-        // 1b with two layers: the back faces and layer 2 behind layer 1
-        if two_layers {
-            self.layers
-                .record(rec, f, &b.layer1, &self.scene, &t.layers);
-        }
-        // 2 lighting: G-buffer, lights, shadow maps (drawn first when the
-        // lights or the geometry changed) → light
+        // The shadow maps, drawn again only when the lights or the geometry
+        // changed: layer 2's light and pass 2 read them.
         self.shadow_maps
             .record_if_stale(rec, &self.shadow_pass, &self.scene);
         let shadow_lookups = &self.shadow_maps.lookup_group;
+        // 1b with two layers: the back faces and layer 2 behind layer 1
+        if two_layers {
+            self.layers
+                .record(rec, f, &b.layers, shadow_lookups, &self.scene, &t.layers);
+        }
+        // 2 lighting: G-buffer, lights, shadow maps → light
         self.lighting.record(rec, f, &b.lighting, shadow_lookups, t);
         // 2b env-shadows: G-buffer, the far-field directions' maps → the
         // far-field factor composite multiplies `direct` by
@@ -689,7 +695,7 @@ fn bind_passes(
         },
     );
     PassBindings {
-        layer1: layers.bind(device, g, &t.layers),
+        layers: layers.bind(device, g, &t.layers),
         lighting: lighting.bind(device, t),
         far_field: far_field.bind(device, &g.depth.view, &g.normal.view),
         estimators,
