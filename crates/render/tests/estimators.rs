@@ -263,27 +263,6 @@ fn senders_facing_away_from_the_receiver_give_nothing() {
     assert!(max < 1e-6, "bounce {max} from a back-facing sender");
 }
 
-/// An environment bright only towards +X: 0.05 + 2 max(0, x)².
-fn bright_towards_x() -> Environment {
-    let (w, h) = (256, 128);
-    let pixels = (0..w * h)
-        .map(|i| {
-            let uv = Vec2::new(
-                ((i % w) as f32 + 0.5) / w as f32,
-                ((i / w) as f32 + 0.5) / h as f32,
-            );
-            let d = equirect_to_dir(uv);
-            [0.05 + 2.0 * d.x.max(0.0).powi(2); 3]
-        })
-        .collect();
-    Environment {
-        source: EnvironmentSource::Equirect(Arc::new(HdrImage::new(w, h, pixels))),
-        sky: None,
-        intensity: 1.0,
-        description: "bright towards +X".into(),
-    }
-}
-
 #[test]
 fn directional_occlusion_sees_which_side_the_light_comes_from_and_ssao_does_not() {
     // A box on the floor. Beside its -X face the box hides the bright +X

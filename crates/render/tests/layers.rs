@@ -4,15 +4,12 @@
 
 mod common;
 
-use std::sync::Arc;
-
 use common::*;
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 use ssdo_reference::{ReferenceSettings, Tracer, Visibility};
 use ssdo_render::ssdo::cpu;
 use ssdo_render::{Lookup, Method, Resolution, Settings, View, samples};
-use ssdo_scene::environment::equirect_to_dir;
-use ssdo_scene::{Camera, Environment, EnvironmentSource, HdrImage, PointLight, Scene};
+use ssdo_scene::{Camera, Environment, PointLight, Scene};
 
 const RHO: f32 = 0.6;
 /// The sampling radius of these scenes: every length below is in r.
@@ -136,30 +133,6 @@ fn a_wall_occludes_its_foot_alike_from_above_and_from_the_side() {
         (top / front - 1.0).abs() < 0.10,
         "ssao from above {top} vs from the side {front}"
     );
-}
-
-/// Radiance `bright` towards +X, `dark` towards -X.
-fn half_bright(bright: f32, dark: f32) -> Environment {
-    let (w, h) = (256, 128);
-    let pixels = (0..w * h)
-        .map(|i| {
-            let uv = Vec2::new(
-                ((i % w) as f32 + 0.5) / w as f32,
-                ((i / w) as f32 + 0.5) / h as f32,
-            );
-            [if equirect_to_dir(uv).x > 0.0 {
-                bright
-            } else {
-                dark
-            }; 3]
-        })
-        .collect();
-    Environment {
-        source: EnvironmentSource::Equirect(Arc::new(HdrImage::new(w, h, pixels))),
-        sky: None,
-        intensity: 1.0,
-        description: "bright towards +X".into(),
-    }
 }
 
 #[test]

@@ -5,15 +5,12 @@
 
 mod common;
 
-use std::sync::Arc;
-
 use common::*;
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 use ssdo_reference::{PixelEstimate, ReferenceSettings, Tracer, Visibility};
 use ssdo_render::ssdo::cpu;
 use ssdo_render::{BounceEstimator, Lookup, Method, Resolution, Settings, View, samples};
-use ssdo_scene::environment::equirect_to_dir;
-use ssdo_scene::{Environment, EnvironmentSource, HdrImage, Scene};
+use ssdo_scene::{Environment, Scene};
 
 /// The sampling radius of these scenes: every length below is in r.
 const R: f32 = 1.0;
@@ -47,30 +44,6 @@ fn near_reference(s: &Scene, f: &Frame, pixels: &[usize], spp: u32, count: usize
     m.direct = estimates.iter().map(|e| e.direct).sum::<Vec3>() / n;
     m.indirect = estimates.iter().map(|e| e.indirect).sum::<Vec3>() / n;
     m
-}
-
-/// Radiance `bright` towards +X, `dark` towards -X.
-fn half_bright(bright: f32, dark: f32) -> Environment {
-    let (w, h) = (256, 128);
-    let pixels = (0..w * h)
-        .map(|i| {
-            let uv = Vec2::new(
-                ((i % w) as f32 + 0.5) / w as f32,
-                ((i / w) as f32 + 0.5) / h as f32,
-            );
-            [if equirect_to_dir(uv).x > 0.0 {
-                bright
-            } else {
-                dark
-            }; 3]
-        })
-        .collect();
-    Environment {
-        source: EnvironmentSource::Equirect(Arc::new(HdrImage::new(w, h, pixels))),
-        sky: None,
-        intensity: 1.0,
-        description: "bright towards +X".into(),
-    }
 }
 
 #[test]

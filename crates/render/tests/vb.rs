@@ -4,15 +4,12 @@
 
 mod common;
 
-use std::sync::Arc;
-
 use common::*;
 use glam::{Mat4, Vec2, Vec3};
 use ssdo_render::ssdo::cpu as ssdo_cpu;
 use ssdo_render::vb::cpu;
 use ssdo_render::{Lookup, Method, Resolution, Settings, View, samples};
-use ssdo_scene::environment::equirect_to_dir;
-use ssdo_scene::{Environment, EnvironmentSource, HdrImage, PointLight, primitives};
+use ssdo_scene::{Environment, PointLight, primitives};
 
 const RHO: f32 = 0.6; // exactly 153/255 in the albedo target
 const L: f32 = 1.0;
@@ -163,27 +160,6 @@ fn black_senders_give_no_bounce_and_a_red_wall_bleeds_red() {
     let c = near.iter().fold(Vec3::ZERO, |a, &i| a + red.indirect[i]) / near.len() as f32;
     eprintln!("vb: floor beside a red wall: indirect {c}");
     assert!(c.x > 0.01 && c.x > 4.0 * c.y && c.x > 4.0 * c.z, "{c}");
-}
-
-/// An environment bright only towards +X: 0.05 + 2 max(0, x)².
-fn bright_towards_x() -> Environment {
-    let (w, h) = (256, 128);
-    let pixels = (0..w * h)
-        .map(|i| {
-            let uv = Vec2::new(
-                ((i % w) as f32 + 0.5) / w as f32,
-                ((i / w) as f32 + 0.5) / h as f32,
-            );
-            let d = equirect_to_dir(uv);
-            [0.05 + 2.0 * d.x.max(0.0).powi(2); 3]
-        })
-        .collect();
-    Environment {
-        source: EnvironmentSource::Equirect(Arc::new(HdrImage::new(w, h, pixels))),
-        sky: None,
-        intensity: 1.0,
-        description: "bright towards +X".into(),
-    }
 }
 
 #[test]

@@ -300,3 +300,40 @@ pub fn sampled_area(values: &[Vec3], width: u32, height: u32, stride: u32) -> Ve
         .flat_map(|y| (0..w).map(move |x| values[(y * width + x) as usize]))
         .collect()
 }
+
+/// A 256 x 128 panorama whose radiance in direction d is `radiance(d)`
+/// (grey), each texel taken at its centre: environments given in closed
+/// form, independent of the cube-map code under test.
+pub fn panorama(description: &str, radiance: impl Fn(Vec3) -> f32) -> Environment {
+    let (w, h) = (256, 128);
+    let pixels = (0..w * h)
+        .map(|i| {
+            let uv = glam::Vec2::new(
+                ((i % w) as f32 + 0.5) / w as f32,
+                ((i / w) as f32 + 0.5) / h as f32,
+            );
+            [radiance(ssdo_scene::environment::equirect_to_dir(uv)); 3]
+        })
+        .collect();
+    Environment {
+        source: ssdo_scene::EnvironmentSource::Equirect(std::sync::Arc::new(
+            ssdo_scene::HdrImage::new(w, h, pixels),
+        )),
+        sky: None,
+        intensity: 1.0,
+        description: description.into(),
+    }
+}
+
+/// Radiance `bright` towards +X, `dark` towards -X.
+pub fn half_bright(bright: f32, dark: f32) -> Environment {
+    panorama(
+        "bright towards +X",
+        |d| if d.x > 0.0 { bright } else { dark },
+    )
+}
+
+/// An environment bright only towards +X: 0.05 + 2 max(0, x)².
+pub fn bright_towards_x() -> Environment {
+    panorama("bright towards +X", |d| 0.05 + 2.0 * d.x.max(0.0).powi(2))
+}
