@@ -1,6 +1,7 @@
 //! `ssdo tune` (hidden): the search that chose the defaults of `bias`,
-//! `thickness`, `bounce`, `distance_clamp` and `radius`, repeatable
-//! (docs/quality.md records its run).
+//! `thickness`, `bounce`, `distance_clamp` and `radius`, and checks those
+//! of the estimator's form, `steps` and `bounce_estimator`; repeatable
+//! (docs/quality.md records its runs).
 //!
 //! The objective is the mean over the scenes of the FLIP error of SSDO's
 //! ambient light (`direct` + `indirect`) against the reference's, on the
@@ -15,9 +16,9 @@
 //! the lowest objective wins; with none, the held value stays.
 //! 1. `near`: against the reference with near visibility at the starting
 //!    radius (only hits within r: what screen space can see; the defaults
-//!    unless `--set radius=...`), bias, thickness, bounce and
-//!    distance clamp, for `--rounds` rounds or until a round changes
-//!    nothing. This isolates the screen-space approximation.
+//!    unless `--set radius=...`), steps, bounce estimator, bias,
+//!    thickness, bounce and distance clamp, for `--rounds` rounds or until
+//!    a round changes nothing. This isolates the screen-space approximation.
 //! 2. `full`: against the reference with full visibility (any hit, what a
 //!    path tracer shows), the radius. A near reference cannot choose r,
 //!    since it changes with r. The stage-1 lengths are fractions of r, so
@@ -102,22 +103,65 @@ fn tuned_method(name: &str) -> Result<Method> {
     Ok(m)
 }
 
-/// The parameters stages 1 and 3 move, with their candidates.
-const CANDIDATES: [(&str, &[f32]); 4] = [
-    ("bias", &[0.0, 0.0025, 0.005, 0.01, 0.02, 0.04]),
-    ("thickness", &[0.25, 0.5, 1.0, 2.0, 4.0, 8.0]),
-    ("bounce", &[0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0]),
-    ("distance_clamp", &[0.05, 0.1, 0.2, 0.3, 0.5, 1.0]),
+/// The parameters stages 1 and 3 move, with their candidates: the
+/// estimator's form first (`steps`, `bounce_estimator`), then the lengths
+/// and the strength it is used with.
+const CANDIDATES: [(&str, &[Value]); 6] = [
+    (
+        "steps",
+        &[
+            Value::Whole(1),
+            Value::Whole(2),
+            Value::Whole(4),
+            Value::Whole(8),
+        ],
+    ),
+    (
+        "bounce_estimator",
+        &[Value::Name("patch"), Value::Name("gather")],
+    ),
+    ("bias", &floats::<6>([0.0, 0.0025, 0.005, 0.01, 0.02, 0.04])),
+    ("thickness", &floats::<6>([0.25, 0.5, 1.0, 2.0, 4.0, 8.0])),
+    (
+        "bounce",
+        &floats::<8>([0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0]),
+    ),
+    (
+        "distance_clamp",
+        &floats::<6>([0.05, 0.1, 0.2, 0.3, 0.5, 1.0]),
+    ),
 ];
-const RADII: (&str, &[f32]) = ("radius", &[0.25, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0]);
+const RADII: (&str, &[Value]) = (
+    "radius",
+    &floats::<7>([0.25, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0]),
+);
 
-/// The float settings the search moves, by their keys in the parameter
-/// table (`ssdo_render::settings`).
-const TUNED: [&str; 5] = ["bias", "thickness", "bounce", "distance_clamp", "radius"];
+/// Float candidates as table values.
+const fn floats<const N: usize>(v: [f32; N]) -> [Value; N] {
+    let mut out = [Value::Float(0.0); N];
+    let mut i = 0;
+    while i < N {
+        out[i] = Value::Float(v[i]);
+        i += 1;
+    }
+    out
+}
+
+/// The settings the search moves, by their keys in the parameter table
+/// (`ssdo_render::settings`).
+const TUNED: [&str; 7] = [
+    "bias",
+    "thickness",
+    "bounce",
+    "distance_clamp",
+    "radius",
+    "steps",
+    "bounce_estimator",
+];
 
 /// Values of the [`TUNED`] settings, in that order.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Params([f32; TUNED.len()]);
+struct Params([Value; TUNED.len()]);
 
 /// Where `key` sits in [`Params`], or an error naming the tuned keys.
 fn slot(key: &str) -> Result<usize> {
@@ -132,24 +176,32 @@ fn slot(key: &str) -> Result<usize> {
 impl Params {
     /// The tuned settings of `s`, read through the parameter table.
     fn of(s: &Settings) -> Result<Params> {
-        let mut values = [0.0; TUNED.len()];
+        let mut values = [Value::Float(0.0); TUNED.len()];
         for (v, key) in values.iter_mut().zip(TUNED) {
-            *v = match s.value(key) {
-                Some(Value::Float(x)) => x,
-                other => bail!("tuned parameter {key}: not a float setting ({other:?})"),
-            };
+            *v = s
+                .value(key)
+                .ok_or_else(|| anyhow::anyhow!("tuned parameter {key}: not in the table"))?;
         }
         Ok(Params(values))
     }
 
-    fn get(&self, key: &str) -> Result<f32> {
+    fn get(&self, key: &str) -> Result<Value> {
         Ok(self.0[slot(key)?])
     }
 
-    /// These values with `key` at `v`, checked against the table's range.
-    fn with(mut self, key: &str, v: f32) -> Result<Params> {
-        param(key)
-            .and_then(|p| p.check(Value::Float(v)))
+    /// A float setting's value (the radius), or an error for another kind.
+    fn float(&self, key: &str) -> Result<f32> {
+        match self.get(key)? {
+            Value::Float(x) => Ok(x),
+            other => bail!("tuned parameter {key}: not a float ({other:?})"),
+        }
+    }
+
+    /// These values with `key` at `v`, checked against the table's kind
+    /// and range.
+    fn with(mut self, key: &str, v: Value) -> Result<Params> {
+        let v = param(key)
+            .and_then(|p| p.check(v))
             .map_err(anyhow::Error::msg)?;
         self.0[slot(key)?] = v;
         Ok(self)
@@ -164,15 +216,14 @@ impl Params {
         };
         let mut out = Settings { method, ..*s };
         for (key, v) in TUNED.iter().zip(self.0) {
-            out.set_value(key, Value::Float(v))
-                .map_err(anyhow::Error::msg)?;
+            out.set_value(key, v).map_err(anyhow::Error::msg)?;
         }
         Ok(out)
     }
 }
 
-/// Every key the search moves is a tuned float setting and every candidate
-/// a valid value of it: checked before any reference is rendered.
+/// Every key the search moves is a tuned setting and every candidate a
+/// valid value of it: checked before any reference is rendered.
 fn check_candidates() -> Result<()> {
     let defaults = Params::of(&Settings::default())?;
     for (key, values) in CANDIDATES.iter().chain([&RADII]) {
@@ -194,13 +245,32 @@ impl std::fmt::Display for Params {
     }
 }
 
+/// A table value in JSON: numbers as numbers, names as strings.
+fn value_json<S: serde::Serializer>(v: &Value, serializer: S) -> Result<S::Ok, S::Error> {
+    match *v {
+        Value::Float(x) => serializer.serialize_f32(x),
+        Value::Whole(n) => serializer.serialize_u32(n),
+        Value::Bool(b) => serializer.serialize_bool(b),
+        Value::Name(n) => serializer.serialize_str(n),
+    }
+}
+
+/// A table value as an object's entry, through [`value_json`].
+struct JsonValue(Value);
+
+impl Serialize for JsonValue {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        value_json(&self.0, serializer)
+    }
+}
+
 /// An object of key: value, as tune.json has always held them.
 impl Serialize for Params {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeMap;
         let mut map = serializer.serialize_map(Some(TUNED.len()))?;
         for (key, v) in TUNED.iter().zip(self.0) {
-            map.serialize_entry(key, &v)?;
+            map.serialize_entry(key, &JsonValue(v))?;
         }
         map.end()
     }
@@ -231,8 +301,10 @@ struct Evaluation {
 struct Sweep {
     stage: String,
     key: String,
-    held: f32,
-    taken: f32,
+    #[serde(serialize_with = "value_json")]
+    held: Value,
+    #[serde(serialize_with = "value_json")]
+    taken: Value,
     tried: Vec<Evaluation>,
 }
 
@@ -333,7 +405,7 @@ impl Search<'_> {
     }
 
     /// Sweeps one parameter from `held`; returns the parameters after it.
-    fn sweep(&mut self, stage: &str, held: Params, key: &str, values: &[f32]) -> Result<Params> {
+    fn sweep(&mut self, stage: &str, held: Params, key: &str, values: &[Value]) -> Result<Params> {
         let mut tried = Vec::new();
         for &v in values {
             tried.push(self.evaluate(stage, held.with(key, v)?)?);
@@ -500,7 +572,7 @@ pub fn run(a: TuneArgs) -> Result<()> {
             .context("--set")?;
     }
     let start_params = Params::of(&start_settings)?;
-    let r0 = start_params.get("radius")?;
+    let r0 = start_params.float("radius")?;
 
     // Reference noise: the starting values against a second seed.
     let mut noise = Vec::new();
@@ -521,8 +593,8 @@ pub fn run(a: TuneArgs) -> Result<()> {
     let full = search.sweep("full", near, RADII.0, RADII.1)?;
 
     // Stage 3.
-    let radius = full.get("radius")?;
-    let winner = if radius != near.get("radius")? {
+    let radius = full.float("radius")?;
+    let winner = if radius != near.float("radius")? {
         search.set_references(&cache_dir, &a, Visibility::Near, radius, 1)?;
         search.rounds("near-r", full, 1)?
     } else {
@@ -571,15 +643,17 @@ pub fn run(a: TuneArgs) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ssdo_render::settings::table::Kind;
 
     #[test]
-    fn the_tuned_keys_are_float_settings_of_the_table_and_the_candidates_valid() {
+    fn the_tuned_keys_are_settings_of_the_table_and_the_candidates_valid() {
         for key in TUNED {
             let p = param(key).unwrap_or_else(|e| panic!("{e}"));
-            assert_eq!(p.kind, ssdo_render::settings::table::Kind::Float, "{key}");
+            assert_ne!(p.kind, Kind::Bool, "{key}");
         }
-        for (key, _) in CANDIDATES.iter().chain([&RADII]) {
+        for (key, values) in CANDIDATES.iter().chain([&RADII]) {
             slot(key).unwrap();
+            assert!(values.len() >= 2, "{key}: one candidate is no search");
         }
         check_candidates().unwrap();
     }
@@ -588,12 +662,17 @@ mod tests {
     fn params_read_and_write_the_settings_by_key() {
         let d = Settings::default();
         let p = Params::of(&d).unwrap();
-        assert_eq!(p.get("bias").unwrap(), d.bias);
-        assert_eq!(p.get("radius").unwrap(), d.radius);
+        assert_eq!(p.get("bias").unwrap(), Value::Float(d.bias));
+        assert_eq!(p.float("radius").unwrap(), d.radius);
+        assert_eq!(p.get("steps").unwrap(), Value::Whole(d.steps));
         let q = p
-            .with("thickness", 2.0)
+            .with("thickness", Value::Float(2.0))
             .unwrap()
-            .with("radius", 0.25)
+            .with("radius", Value::Float(0.25))
+            .unwrap()
+            .with("steps", Value::Whole(2))
+            .unwrap()
+            .with("bounce_estimator", Value::Name("patch"))
             .unwrap();
         let s = q
             .apply(&Settings {
@@ -603,6 +682,8 @@ mod tests {
             })
             .unwrap();
         assert_eq!((s.thickness, s.radius, s.bias), (2.0, 0.25, d.bias));
+        assert_eq!(s.steps, 2);
+        assert_eq!(s.get("bounce_estimator").as_deref(), Some("patch"));
         assert_eq!((s.method, s.samples), (Method::Ssdo, 8));
         let vb = p
             .apply(&Settings {
@@ -618,6 +699,7 @@ mod tests {
             serde_json::json!({
                 "bias": d.bias, "thickness": 2.0, "bounce": d.bounce,
                 "distance_clamp": d.distance_clamp, "radius": 0.25,
+                "steps": 2, "bounce_estimator": "patch",
             })
         );
     }
@@ -628,11 +710,18 @@ mod tests {
         for key in ["radiuss", "samples", "blur_depth", ""] {
             let e = p.get(key).unwrap_err().to_string();
             assert!(e.contains("not a tuned parameter"), "{e}");
-            assert!(p.with(key, 0.5).is_err(), "{key}");
+            assert!(p.with(key, Value::Float(0.5)).is_err(), "{key}");
         }
-        let e = p.with("thickness", 0.0).unwrap_err().to_string();
+        let e = p
+            .with("thickness", Value::Float(0.0))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("thickness") && e.contains("(0, 100]"), "{e}");
-        assert!(p.with("bias", f32::NAN).is_err());
-        assert!(p.with("radius", -1.0).is_err());
+        assert!(p.with("bias", Value::Float(f32::NAN)).is_err());
+        assert!(p.with("radius", Value::Float(-1.0)).is_err());
+        assert!(p.with("steps", Value::Whole(9)).is_err());
+        assert!(p.with("steps", Value::Float(2.0)).is_err());
+        assert!(p.with("bounce_estimator", Value::Name("both")).is_err());
+        assert!(p.float("steps").is_err());
     }
 }
