@@ -41,7 +41,9 @@ pub struct ReferenceArgs {
     pub params: ParamArgs,
 }
 
-/// Reference settings that match a renderer configuration.
+/// Reference settings that match a renderer configuration. With full
+/// visibility the radius changes nothing in the image, so it is left at the
+/// reference's default: one cached reference serves every radius.
 pub fn reference_settings(
     settings: &Settings,
     width: u32,
@@ -55,7 +57,10 @@ pub fn reference_settings(
         height,
         spp,
         visibility,
-        radius: settings.radius,
+        radius: match visibility {
+            Visibility::Near => settings.radius,
+            Visibility::Full => ReferenceSettings::default().radius,
+        },
         environment_intensity: settings.environment_intensity,
         light_intensity: settings.light_intensity,
         seed,
@@ -148,4 +153,28 @@ pub fn parse_visibility(s: &str) -> Result<Visibility> {
     s.parse()
         .map_err(anyhow::Error::msg)
         .context("--visibility")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_near_visibility_keys_the_reference_by_the_radius() {
+        let at = |radius, visibility| {
+            let s = Settings {
+                radius,
+                ..Settings::default()
+            };
+            format!("{:?}", reference_settings(&s, 64, 48, 16, visibility, 1))
+        };
+        assert_eq!(at(0.7, Visibility::Full), at(2.0, Visibility::Full));
+        assert_ne!(at(0.7, Visibility::Near), at(2.0, Visibility::Near));
+        let near = Settings {
+            radius: 2.0,
+            ..Settings::default()
+        };
+        let rs = reference_settings(&near, 64, 48, 16, Visibility::Near, 1);
+        assert_eq!(rs.radius, 2.0);
+    }
 }

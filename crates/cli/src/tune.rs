@@ -464,11 +464,8 @@ impl Search<'_> {
         radius: f32,
         seed: u64,
     ) -> Result<()> {
-        // Full visibility does not depend on the radius: one cache entry.
-        let radius = match visibility {
-            Visibility::Full => ssdo_reference::ReferenceSettings::default().radius,
-            Visibility::Near => radius,
-        };
+        // With full visibility `reference_settings` leaves the radius out:
+        // one cache entry for every radius.
         for c in self.cases.iter_mut() {
             let s = Settings { radius, ..c.base };
             let rs = reference::reference_settings(&s, a.width, a.height, a.spp, visibility, seed);
