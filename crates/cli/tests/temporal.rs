@@ -148,12 +148,13 @@ fn a_still_converges_towards_many_samples() {
 #[test]
 fn an_orbit_ends_without_ghosts() {
     let dir = temp_dir("orbit");
-    // One point per direction: this holds the reprojection to what the end
-    // pose alone gives, and the search's points out to r make the estimate
-    // itself depend more on the view (the 99th percentile below measured
-    // 1.11× the two frames' at steps = 1, 1.26× at 2, 1.48× at 4 with the
-    // FLIP within bounds: docs/quality.md, "Estimators").
-    let pose = ["default", "--orbit", "30", "--set", "steps=1"];
+    // At the default settings. The screen-space estimate depends on the
+    // view, so a history kept over the whole 30° holds what earlier poses
+    // saw (a halo of the sphere's occlusion on the floor beside it); the
+    // pass keeps `temporal_arc` of view directions. With the arc unbounded
+    // (`--set temporal_arc=180`, as the pass was before it) this test fails:
+    // p99 1.45x, FLIP 1.13x the two frames' (docs/design.md section 9.4).
+    let pose = ["default", "--orbit", "30"];
     let truth = render(
         &dir,
         "truth",
@@ -171,15 +172,7 @@ fn an_orbit_ends_without_ghosts() {
         &dir,
         "orbit",
         "direct",
-        &[
-            "default",
-            "--orbit",
-            "30",
-            "--accumulate",
-            "24",
-            "--set",
-            "steps=1",
-        ],
+        &[&pose[..], &["--accumulate", "24"]].concat(),
     );
     let noise_flip = flip(&f0, &f1);
     let orbit_flip = flip(&orbit, &truth);

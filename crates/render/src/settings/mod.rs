@@ -475,6 +475,19 @@ declare_settings! {
             range: closed(0.0, 0.5),
             slider: linear("guard band (× frame)", 0.0, 0.5),
         },
+        /// The temporal history's span of view directions: where the camera
+        /// moved, a pixel keeps at most this angle divided by the angle its
+        /// surface point's view direction turned since the previous frame
+        /// (in frames): the screen-space estimate depends on the view, and a
+        /// history gathered over a wider arc keeps what other poses saw
+        /// (docs/design.md section 9.4; the default by measurement,
+        /// docs/quality.md, Temporal accumulation).
+        pub temporal_arc: f32 = 0.5 => {
+            meaning: "while the camera moves, the history a pixel keeps spans at most this angle of its view direction (in frames: this angle over the angle turned since the previous frame); a still is unaffected",
+            unit: "degrees",
+            range: open_closed(0.0, 180.0),
+            slider: log("temporal arc (degrees)", 0.5, 180.0),
+        },
     }
 }
 

@@ -35,7 +35,7 @@ struct TemporalUniforms {
     min_weight: f32,
     has_history: u32,
     frame_index: u32,
-    _pad: u32,
+    max_arc: f32,
 }
 
 /// The camera of one frame, as the passes saw it.
@@ -109,13 +109,14 @@ pub struct TemporalHistory {
 }
 
 /// The settings a history depends on: all but the frame index (which only
-/// picks new samples of the same estimate), the exposure and the blend
-/// weight.
+/// picks new samples of the same estimate), the exposure and the blend's
+/// weight and arc.
 fn history_key(s: &Settings) -> Settings {
     Settings {
         frame: 0,
         exposure: 0.0,
         temporal_blend: 1.0,
+        temporal_arc: 1.0,
         ..*s
     }
 }
@@ -317,7 +318,7 @@ impl TemporalHistory {
             min_weight: settings.temporal_blend,
             has_history: has_history as u32,
             frame_index: settings.frame,
-            _pad: 0,
+            max_arc: settings.temporal_arc.to_radians(),
         };
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
         self.mode = match &self.previous {
@@ -337,6 +338,14 @@ fn blend_weight(k: u32, temporal_blend: f32) -> f32 {
     (1.0 / k.max(1) as f32).max(temporal_blend)
 }
 
+/// The frames a moving pixel's history keeps (before this frame is added)
+/// when its view direction turned `turned` (the sine of the angle) since
+/// the previous frame, as temporal.wgsl computes it.
+#[cfg(test)]
+fn kept_frames(history: f32, max_arc: f32, turned: f32) -> f32 {
+    history.min(max_arc / turned.max(1e-6))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -347,7 +356,7 @@ mod tests {
     fn uniforms_match_the_wgsl_struct() {
         let rust = fields!(TemporalUniforms:
             prev_clip_from_world, prev_world_from_view, prev_proj_scale,
-            prev_proj_offset, min_weight, has_history, frame_index,
+            prev_proj_offset, min_weight, has_history, frame_index, max_arc,
         );
         let source = crate::util::shader_source(&[include_str!("temporal.wgsl")]);
         assert_same_layout(&source, "Temporal", rust, size_of::<TemporalUniforms>());
@@ -365,10 +374,27 @@ mod tests {
         assert!(!moved(&|t| t.frame = 7));
         assert!(!moved(&|t| t.exposure = 2.0));
         assert!(!moved(&|t| t.temporal_blend = 0.5));
+        assert!(!moved(&|t| t.temporal_arc = 20.0));
         assert!(moved(&|t| t.radius = 0.3));
         assert!(moved(&|t| t.samples = 8));
         assert!(moved(&|t| t.method = Method::Ssao));
         assert!(moved(&|t| t.environment_intensity = 2.0));
+    }
+
+    #[test]
+    fn a_steady_turn_keeps_the_arc_over_the_turn_per_frame() {
+        // A turn of θ per frame: the kept count settles where k = arc/θ, so
+        // the current frame's weight is 1/(arc/θ + 1) = θ/(arc + θ).
+        let (arc, theta) = (0.5f32.to_radians(), 1.3f32.to_radians());
+        let mut count = 1.0;
+        for _ in 0..50 {
+            count = kept_frames(count, arc, theta.sin()) + 1.0;
+        }
+        let w = 1.0 / count;
+        let expected = theta.sin() / (arc + theta.sin());
+        assert!((w - expected).abs() < 1e-6, "{w} {expected}");
+        // A camera turning slowly keeps the still's count.
+        assert_eq!(kept_frames(10.0, arc, 1e-4), 10.0);
     }
 
     #[test]

@@ -36,6 +36,9 @@ struct Temporal {
     has_history: u32,
     // the frame index, seeding the stochastic rounding
     frame_index: u32,
+    // temporal_arc, radians: the span of view directions a moving history
+    // keeps
+    max_arc: f32,
 };
 
 @group(1) @binding(0) var<uniform> temporal: Temporal;
@@ -265,8 +268,16 @@ fn accumulate(@builtin(position) frag: vec4<f32>) -> Accumulated {
     history_d /= weight;
     history_i /= weight;
 
-    // 3-4: clamp to this frame's neighbourhood and blend
-    let count = min(history_d.a + 1.0, MAX_COUNT);
+    // 3-4: clamp to this frame's neighbourhood and blend. The history
+    // keeps at most max_arc / (the angle this point's view direction turned
+    // since the previous frame) frames: the estimate depends on the view,
+    // and a history averaged over a wider arc holds what other poses saw
+    // (a halo of an object's occlusion where another pose put it), which
+    // the clamp to the noisy raw range does not catch. The sine of the
+    // angle stands for it (the turns between frames are small).
+    let turned = length(cross(normalize(world - m[3].xyz), normalize(world - r[3].xyz)));
+    let kept = min(history_d.a, temporal.max_arc / max(turned, 1e-6));
+    let count = min(kept + 1.0, MAX_COUNT);
     let w = max(1.0 / count, temporal.min_weight);
     out.geometry.w = count;
     // Seen from another pose, the screen-space estimate may differ: the
