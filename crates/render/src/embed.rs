@@ -33,6 +33,7 @@ use crate::uniforms::{FrameInputs, FrameUniforms};
 use crate::util::{self, HDR_FORMAT};
 use crate::vb::VbPasses;
 use crate::views::DisplayRect;
+use crate::views::extra::ExtraViews;
 
 /// How the application's depth buffer orders distances, which fixes the
 /// value of pixels without geometry.
@@ -438,6 +439,9 @@ pub struct SsdoEffect {
     displayed: DisplayRect,
     /// How many times input bind groups were built.
     input_bindings_built: u64,
+    /// The search's extra views: none (`extra_views` must be 0, see
+    /// [`SsdoEffect::new`]), bound so the search's group 2 is valid.
+    no_extra_views: ExtraViews,
 }
 
 impl SsdoEffect {
@@ -450,7 +454,10 @@ impl SsdoEffect {
     /// neither lights nor displays. `steps` and `bounce_estimator` apply as
     /// in the renderer (docs/design.md section 9.5) and need no input of
     /// their own: the bounce's senders are `EffectInputs`' light and the
-    /// effect's own blurred `direct`.
+    /// effect's own blurred `direct`. `extra_views` must be 0 (an error
+    /// otherwise): the extra views are rendered from the scene's meshes,
+    /// which the effect does not have; `guard_band` is the application's
+    /// to render ([`EffectInputs::displayed`]).
     pub fn new(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
@@ -481,6 +488,7 @@ impl SsdoEffect {
             bound: None,
             displayed: DisplayRect::whole(width, height),
             input_bindings_built: 0,
+            no_extra_views: ExtraViews::new(device, 0, 1, 1, 1.0),
         })
     }
 
@@ -752,6 +760,7 @@ impl SsdoEffect {
                 indirect_half: &t.indirect_half.view,
                 layer_depths: &layer_depths,
                 sender2: &sender2,
+                views: &self.no_extra_views.search_group,
             },
         );
         let history = self.temporal.bind(
@@ -865,6 +874,12 @@ impl SsdoEffect {
 fn check_settings(s: &Settings) -> Result<(), EffectError> {
     if !(1..=MAX_SAMPLES).contains(&s.samples) {
         return Err(EffectError::Samples(s.samples));
+    }
+    if s.extra_views != 0 {
+        return Err(EffectError::Setting(format!(
+            "extra_views = {} is not possible in the embedded effect: the extra views are rendered from the scene's meshes, which it does not have (set 0)",
+            s.extra_views
+        )));
     }
     s.validate().map_err(EffectError::Setting)
 }

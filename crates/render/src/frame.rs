@@ -20,12 +20,14 @@ use crate::shadows::far_field::{FarFieldDirection, FarFieldPass};
 use crate::shadows::{ShadowMaps, ShadowPass, ShadowScene};
 use crate::shared::{self, FrameBindings};
 use crate::sky::SkyPass;
-use crate::ssao::SsaoPasses;
+use crate::ssao::{SsaoBindings, SsaoPasses};
 use crate::ssdo::{SsdoBindings, SsdoInputs, SsdoPasses};
 use crate::targets::{FrameTargets, LayerTargets};
 use crate::temporal::{FrameCamera, TemporalHistory, TemporalPass, TemporalViews};
 use crate::uniforms::{self, FrameInputs, FrameUniforms};
 use crate::vb::VbPasses;
+use crate::views::extra::ExtraViews;
+use crate::views::geometry::GeometryViewsPass;
 use crate::views::{DisplayRect, FrameExtent};
 
 /// Why a frame cannot be set up.
@@ -106,6 +108,9 @@ pub struct Renderer {
     frame: FrameBindings,
     targets: FrameTargets,
     binds: PassBindings,
+    /// The extra views' G-buffers (`extra_views`, docs/design.md 9.3).
+    extra_views: ExtraViews,
+    geometry_views: GeometryViewsPass,
     temporal: TemporalPass,
     history: TemporalHistory,
     settings: Settings,
@@ -185,9 +190,17 @@ impl Renderer {
             &material_layout,
             &shadow_pass.lookup_layout,
         );
+        let extra_views = new_extra_views(device, &extent, settings);
+        let geometry_views = GeometryViewsPass::new(
+            device,
+            &frame_layout,
+            &material_layout,
+            &shadow_pass.lookup_layout,
+        );
         let binds = bind_passes(
             device,
             &targets,
+            &extra_views,
             &layers,
             &lighting,
             &far_field_pass,
@@ -218,6 +231,8 @@ impl Renderer {
             frame,
             targets,
             binds,
+            extra_views,
+            geometry_views,
             temporal,
             history,
             settings: *settings,
@@ -298,6 +313,9 @@ impl Renderer {
         }
         if extent != self.targets.extent() {
             self.retarget(gpu, &extent);
+        } else if !self.extra_views_fit() {
+            self.extra_views = new_extra_views(&gpu.device, &extent, settings);
+            self.rebind(gpu);
         } else if relayer {
             let device = &gpu.device;
             let t = &mut self.targets;
@@ -328,6 +346,7 @@ impl Renderer {
         self.binds = bind_passes(
             &gpu.device,
             &self.targets,
+            &self.extra_views,
             &self.layers,
             &self.lighting,
             &self.far_field_pass,
@@ -427,8 +446,24 @@ impl Renderer {
     /// New targets for the rendered frame `extent`, and what binds them.
     fn retarget(&mut self, gpu: &Gpu, extent: &FrameExtent) {
         self.targets = FrameTargets::new(&gpu.device, extent, self.settings.layers >= 2);
+        if !self.extra_views_fit() {
+            self.extra_views = new_extra_views(&gpu.device, extent, &self.settings);
+        }
         self.history = bind_history(&gpu.device, &self.targets, &self.temporal);
         self.rebind(gpu);
+    }
+
+    /// Whether the extra views' targets serve the settings and display.
+    fn extra_views_fit(&self) -> bool {
+        let d = self.targets.display;
+        let s = &self.settings;
+        self.extra_views
+            .fits(s.extra_views, d.width, d.height, s.extra_view_scale)
+    }
+
+    /// The extra views' G-buffers and cameras (`extra_views`).
+    pub fn extra_views(&self) -> &ExtraViews {
+        &self.extra_views
     }
 
     /// The displayed frame's size, pixels.
@@ -458,6 +493,7 @@ impl Renderer {
         timing: Timing,
     ) -> Vec<PassTime> {
         self.upload_frame_uniforms(gpu, camera, view);
+        self.extra_views.update(&gpu.queue, camera);
         let s = &self.settings;
         self.frame.use_frame(&gpu.queue, s.samples, s.frame);
         if s.temporal {
@@ -569,6 +605,10 @@ impl Renderer {
         self.shadow_maps
             .record_if_stale(rec, &self.shadow_pass, &self.scene);
         let shadow_lookups = &self.shadow_maps.lookup_group;
+        // 1c geometry-views: meshes, lights → each extra view's depth,
+        // normal and radiance (every frame: the views follow the camera)
+        self.geometry_views
+            .record(rec, f, shadow_lookups, &self.scene, &self.extra_views);
         // 1b with two layers: the back faces and layer 2 behind layer 1
         if two_layers {
             self.layers
@@ -623,7 +663,7 @@ impl Renderer {
     /// GPU memory of the frame's render targets and the temporal history,
     /// bytes.
     pub fn target_bytes(&self) -> u64 {
-        self.targets.bytes() + self.history.bytes()
+        self.targets.bytes() + self.history.bytes() + self.extra_views.bytes()
     }
 }
 
@@ -658,10 +698,23 @@ fn bind_history(
     )
 }
 
+/// The extra views of `settings` for the display of `extent`.
+fn new_extra_views(device: &wgpu::Device, extent: &FrameExtent, settings: &Settings) -> ExtraViews {
+    let d = extent.display;
+    ExtraViews::new(
+        device,
+        settings.extra_views,
+        d.width,
+        d.height,
+        settings.extra_view_scale,
+    )
+}
+
 #[allow(clippy::too_many_arguments)]
 fn bind_passes(
     device: &wgpu::Device,
     t: &FrameTargets,
+    extra_views: &ExtraViews,
     layers: &LayerPasses,
     lighting: &LightingPass,
     far_field: &FarFieldPass,
@@ -692,6 +745,7 @@ fn bind_passes(
             indirect_half: &t.indirect_half.view,
             layer_depths: &t.layers.depths.view,
             sender2: &t.layers.sender2.view,
+            views: &extra_views.search_group,
         },
     );
     PassBindings {
@@ -723,13 +777,15 @@ pub(crate) struct EstimatorViews<'a> {
     /// ([`crate::ssdo::SsdoInputs`]).
     pub layer_depths: &'a wgpu::TextureView,
     pub sender2: &'a wgpu::TextureView,
+    /// The extra views' group ([`crate::views::extra::ExtraViews`]).
+    pub views: &'a wgpu::BindGroup,
 }
 
 /// The bind groups of passes 3 to 6: SSDO direct and indirect, their SSAO /
 /// unoccluded / visibility-bitmask replacement, and both blurs.
 pub(crate) struct EstimatorBindings {
     pub ssdo: SsdoBindings,
-    pub ssao: wgpu::BindGroup,
+    pub ssao: SsaoBindings,
     pub vb: wgpu::BindGroup,
     pub blur_direct: BlurBindings,
     pub blur_indirect: BlurBindings,
@@ -756,10 +812,11 @@ pub(crate) fn bind_estimators(
         direct: v.direct,
         layer_depths: v.layer_depths,
         sender2: v.sender2,
+        views: v.views,
     };
     EstimatorBindings {
         ssdo: ssdo.bind(device, &inputs),
-        ssao: ssao.bind(device, v.depth, v.normal, v.layer_depths),
+        ssao: ssao.bind(device, v.depth, v.normal, v.layer_depths, v.views),
         vb: vb.bind(device, &inputs),
         blur_direct: blur.bind(device, &geometry, v.direct_raw, v.blur_scratch, v.direct),
         blur_indirect: blur.bind(

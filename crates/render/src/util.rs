@@ -163,6 +163,25 @@ pub fn fullscreen_variant(
     create_fullscreen(device, label, module, variant, Some(&layout), targets)
 }
 
+/// [`fullscreen_variant`] over the bind group layouts `layouts` (group i
+/// at index i).
+pub fn fullscreen_variant_groups(
+    device: &wgpu::Device,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    variant: &Variant,
+    layouts: &[&wgpu::BindGroupLayout],
+    targets: &[wgpu::TextureFormat],
+) -> wgpu::RenderPipeline {
+    let layouts: Vec<_> = layouts.iter().map(|l| Some(*l)).collect();
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: &layouts,
+        ..Default::default()
+    });
+    create_fullscreen(device, label, module, variant, Some(&layout), targets)
+}
+
 /// [`fullscreen_pipeline`] with any pipeline layout (`None`: derived from
 /// the shader), for passes outside the frame's bind groups.
 pub fn fullscreen_pipeline_with(
@@ -257,6 +276,19 @@ pub fn draw_fullscreen_in(
     bind: &wgpu::BindGroup,
     area: Option<DisplayRect>,
 ) {
+    draw_fullscreen_groups(rec, name, targets, pipeline, &[frame, bind], area);
+}
+
+/// [`draw_fullscreen_in`] with the bind groups `groups` (group i at index
+/// i): the passes that search bind the extra views as group 2.
+pub fn draw_fullscreen_groups(
+    rec: &mut Recorder,
+    name: &'static str,
+    targets: &[&wgpu::TextureView],
+    pipeline: &wgpu::RenderPipeline,
+    groups: &[&wgpu::BindGroup],
+    area: Option<DisplayRect>,
+) {
     let attachments: Vec<_> = targets
         .iter()
         .map(|view| cleared_attachment(view))
@@ -267,8 +299,9 @@ pub fn draw_fullscreen_in(
             pass.set_viewport(x, y, w, h, 0.0, 1.0);
         }
         pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, frame, &[]);
-        pass.set_bind_group(1, bind, &[]);
+        for (i, group) in groups.iter().enumerate() {
+            pass.set_bind_group(i as u32, *group, &[]);
+        }
         pass.draw(0..3, 0..1);
     });
 }

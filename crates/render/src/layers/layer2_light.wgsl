@@ -13,37 +13,6 @@
 @group(1) @binding(0) var layer_depths: texture_2d<f32>;
 @group(1) @binding(1) var layer2_surface: texture_2d<f32>;
 
-// Irradiance over π at layer 2's point `pos` (view space, unit normal n)
-// from the lights.
-fn layer2_light(pos: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
-    let world_pos = (frame.world_from_view * vec4<f32>(pos, 1.0)).xyz;
-    let world_n = normalize((frame.world_from_view * vec4<f32>(n, 0.0)).xyz);
-    var e = vec3<f32>(0.0);
-    for (var i = 0u; i < frame.light_count; i++) {
-        let to_light = lights[i].position.xyz - pos;
-        let d2 = max(dot(to_light, to_light), 1e-8);
-        let n_dot_l = dot(n, to_light * inverseSqrt(d2));
-        if n_dot_l <= 0.0 {
-            continue;
-        }
-        let sl = shadow_lights[i];
-        let seen = shadow_visibility(sl, world_pos, world_n, normalize(sl.geometry.xyz - world_pos));
-        e += lights[i].intensity.rgb * frame.light_intensity * (seen * n_dot_l / d2);
-    }
-    let suns = shadow_params.directional_count - u32(frame.env_sun_radiance.w > 0.5);
-    for (var j = 0u; j < suns; j++) {
-        let sl = shadow_lights[shadow_params.point_count + j];
-        let l = normalize((frame.view_from_world * vec4<f32>(sl.geometry.xyz, 0.0)).xyz);
-        let n_dot_l = dot(n, l);
-        if n_dot_l <= 0.0 {
-            continue;
-        }
-        let seen = shadow_visibility(sl, world_pos, world_n, sl.geometry.xyz);
-        e += sl.color.rgb * frame.light_intensity * (seen * n_dot_l);
-    }
-    return e / PI;
-}
-
 // targets.rs SENDER2_FORMAT: x the normal's code, yzw the radiance; 0
 // where there is no layer 2.
 @fragment
@@ -57,6 +26,6 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let surface = textureLoad(layer2_surface, p, 0);
     let n = decode_normal(surface.x);
     let pos = view_position(sc, p, depth);
-    let e = irradiance(n) * (frame.environment_intensity / PI) + layer2_light(pos, n);
+    let e = irradiance(n) * (frame.environment_intensity / PI) + sender_light(pos, n);
     return vec4<f32>(surface.x, surface.yzw * e);
 }

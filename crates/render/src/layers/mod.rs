@@ -100,7 +100,11 @@ impl LayerPasses {
         let light_module = util::shader_from(
             device,
             "layer2-light",
-            &[shadows::LOOKUP_WGSL, include_str!("layer2_light.wgsl")],
+            &[
+                shadows::LOOKUP_WGSL,
+                crate::lighting::SENDER_LIGHT_WGSL,
+                include_str!("layer2_light.wgsl"),
+            ],
         );
         let light_pipeline_layout =
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {

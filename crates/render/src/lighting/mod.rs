@@ -7,6 +7,10 @@ use crate::shadows;
 use crate::targets::FrameTargets;
 use crate::util::{self, HDR_FORMAT};
 
+/// sender_light.wgsl: the lights' diffuse irradiance at a sender the main
+/// lighting pass does not shade (layer 2's, the extra views'), shadowed.
+pub const SENDER_LIGHT_WGSL: &str = include_str!("sender_light.wgsl");
+
 /// What the lighting shader must do for a scene's lights and settings: each
 /// flag a pipeline constant of lighting.wgsl, so that a CPU rasteriser
 /// (which runs both sides of a branch) runs only the code in use.

@@ -475,6 +475,29 @@ declare_settings! {
             range: closed(0.0, 0.5),
             slider: linear("guard band (× frame)", 0.0, 0.5),
         },
+        /// Extra views (docs/design.md section 9.3): low-resolution
+        /// G-buffers (depth, normal, radiance) from cameras placed around
+        /// the main camera's focus by the rule of views/cameras.rs, which
+        /// the occluder search consults beside the main view: a view that
+        /// sees a sample in front of its surface proves it open, a sample
+        /// is occluded only where every view that sees it finds it behind
+        /// a surface, and a sender hidden from the main camera is read from
+        /// a view that sees it. Rendered every frame (they follow the
+        /// camera).
+        pub extra_views: u32 = 0 => {
+            meaning: "extra views: cameras around the main camera's focus whose low-resolution depth, normal and radiance the occluder search and the bounce consult beside the main view (0: the main view alone)",
+            unit: "",
+            range: closed(0.0, 4.0),
+            slider: linear("extra views", 0.0, 4.0),
+        },
+        /// The extra views' resolution as a fraction of the displayed
+        /// frame's width and height.
+        pub extra_view_scale: f32 = 0.5 => {
+            meaning: "the extra views' width and height as a fraction of the displayed frame's",
+            unit: "× frame",
+            range: closed(0.125, 1.0),
+            slider: linear("extra view scale (× frame)", 0.125, 1.0),
+        },
     }
 }
 

@@ -96,6 +96,31 @@ struct PointLight {
     intensity: vec4<f32>,
 };
 
+// One extra view of the occluder search (views/extra.rs ExtraViewGpu,
+// field for field): a camera around the main camera's focus whose
+// low-resolution depth, normal and radiance the search and the bounce read
+// beside the main camera's (docs/design.md section 9.3).
+struct ExtraView {
+    // world to this view's clip space (the geometry-views pass)
+    clip_from_world: mat4x4<f32>,
+    // the main camera's view space to this view's, and back
+    view_from_main: mat4x4<f32>,
+    main_from_view: mat4x4<f32>,
+    // its size in pixels and the inverse
+    size: vec2<f32>,
+    inv_size: vec2<f32>,
+    // its projection's x and y scale and offset, as Frame's
+    proj_scale: vec2<f32>,
+    proj_offset: vec2<f32>,
+    // view z = -depth_b / (depth + depth_a), as Frame's
+    depth_a: f32,
+    depth_b: f32,
+    clear_depth: f32,
+    // the number of extra views in use (the same in every entry)
+    count: u32,
+    _pad: vec4<u32>,
+};
+
 @group(0) @binding(0) var<uniform> frame: Frame;
 // Interleaved sample sets: set k's samples at [k · N, (k + 1) · N): xyz a
 // cosine-distributed direction in the tangent frame (z along the normal),

@@ -1,10 +1,11 @@
 // The occluder search of SSDO direct, its bounce and the SSAO baseline: how
-// one sample direction of a receiver is tested against what the camera saw.
+// one sample direction of a receiver is tested against what the views saw.
 // Prepended (after common.wgsl) to the passes that sample, which leave
-// group 1 bindings 0 to 2 to it. Every caller starts from `load_receiver`
-// and tests its samples with `search`, so a refinement of the search (points
-// along the direction, a second depth layer, another view) changes this
-// file only.
+// group 1 bindings 0 to 2 and group 2 (the extra views) to it. Every caller
+// starts from `load_receiver` (`load_searching_receiver` where it searches
+// the extra views too) and tests its samples with `search`, so a
+// refinement of the search (points along the direction, a second depth
+// layer, another view) changes this file only.
 
 // The G-buffer of view 0, the camera's: depth and unit view-space normals.
 @group(1) @binding(0) var depth_tex: texture_depth_2d;
@@ -21,14 +22,24 @@
 // of the layers behind it too.
 override LAYERS: u32 = 1u;
 
-// A view the search looks through: the screen it projects samples to and
-// reads depth from. Only the camera's (view 0, `depth_tex`) exists today.
+// The extra views (views/extra.rs): their cameras, then depth, the normal
+// in the main camera's view space and the radiance each surface sends, one
+// layer per view. Only the passes that call `search` bind them.
+@group(2) @binding(0) var<uniform> extra_views: array<ExtraView, 4>;
+@group(2) @binding(1) var view_depth_tex: texture_depth_2d_array;
+@group(2) @binding(2) var view_normal_tex: texture_2d_array<f32>;
+@group(2) @binding(3) var view_radiance_tex: texture_2d_array<f32>;
+
+// The views the search looks through: view 0, the camera's (`depth_tex`),
+// and `extra` extra views (0 with `extra_views = 0`, and for callers that
+// do not bind group 2).
 struct OccluderView {
     screen: Screen,
+    extra: u32,
 };
 
 fn camera_view(sc: Screen) -> OccluderView {
-    return OccluderView(sc);
+    return OccluderView(sc, 0u);
 }
 
 // What the search finds along one sample direction.
@@ -42,7 +53,98 @@ struct Occluder {
     point: vec3<f32>,
     // Q lies on layer 2 (LAYERS = 2): the sender is layer 2's surface
     layer2: bool,
+    // the views that found S behind a surface: bit 0 view 0 (then `pixel`
+    // and `point` are its sender), bit k + 1 extra view k
+    votes: u32,
+    // the sample point S (main view space), where the bounce looks for a
+    // sender in the extra views
+    sample: vec3<f32>,
 };
+
+// A point S (main view space) as extra view k sees it: S in that view's
+// space, the pixel it projects to (clamped), whether the view contains S
+// (in front of its camera, inside its frame) and the surface Q seen there
+// in that view's space (depth the clear depth where there is none).
+struct ViewSurface {
+    s: vec3<f32>,
+    pixel: vec2<i32>,
+    contains: bool,
+    seen: bool,
+    q: vec3<f32>,
+};
+
+fn extra_surface(k: u32, s_main: vec3<f32>) -> ViewSurface {
+    let ev = extra_views[k];
+    let s = (ev.view_from_main * vec4<f32>(s_main, 1.0)).xyz;
+    let in_front = s.z < 0.0;
+    let w = select(1.0, -s.z, in_front);
+    let ndc = (ev.proj_scale * s.xy + ev.proj_offset * s.z) / w;
+    let at = floor(vec2<f32>((ndc.x * 0.5 + 0.5) * ev.size.x, (0.5 - ndc.y * 0.5) * ev.size.y));
+    let max_pixel = vec2<i32>(ev.size) - 1;
+    let q_pixel = vec2<i32>(clamp(at, vec2<f32>(-1.0), ev.size));
+    let contains = in_front && all(q_pixel >= vec2<i32>(0)) && all(q_pixel <= max_pixel);
+    let pixel = clamp(q_pixel, vec2<i32>(0), max_pixel);
+    let depth = textureLoad(view_depth_tex, pixel, i32(k), 0);
+    let z = -ev.depth_b / (depth + ev.depth_a);
+    let pndc = vec2<f32>(
+        (f32(pixel.x) + 0.5) * ev.inv_size.x * 2.0 - 1.0,
+        1.0 - (f32(pixel.y) + 0.5) * ev.inv_size.y * 2.0,
+    );
+    let q = vec3<f32>((pndc * -z - ev.proj_offset * z) / ev.proj_scale, z);
+    return ViewSurface(s, pixel, contains, contains && depth != ev.clear_depth, q);
+}
+
+// A view's verdict on S: whether it votes (it contains S and either sees S
+// in front of its surface, or behind it within the thickness rule and
+// above P's tangent plane) and its vote, the occlusion weight (0: open).
+// A view that sees S behind a surface but does not count it (beyond the
+// thickness, below the tangent plane) cannot tell, and abstains.
+struct Vote {
+    votes: bool,
+    weight: f32,
+};
+
+fn view_vote(contains: bool, seen: bool, gap: f32, weight: f32, o: Occlusion) -> Vote {
+    let hidden = seen && gap > o.bias && !(weight > 0.0);
+    return Vote(contains && !hidden, weight);
+}
+
+// Extra view k's vote on S for the receiver at p (normal n): the test of
+// one layer (occlusion_weight, thickness_fade) along that view's axis.
+fn extra_vote(k: u32, o: Occlusion, p: vec3<f32>, n: vec3<f32>, s_main: vec3<f32>) -> Vote {
+    let vs = extra_surface(k, s_main);
+    let gap = vs.q.z - vs.s.z;
+    let q_main = (extra_views[k].main_from_view * vec4<f32>(vs.q, 1.0)).xyz;
+    let height = dot(n, q_main - p);
+    let behind = clamp((gap - o.bias) * o.inv_bias, 0.0, 1.0);
+    let above = clamp((height - o.bias) * o.inv_bias, 0.0, 1.0);
+    let weight = select(0.0, behind * above * thickness_fade(o, gap), vs.seen);
+    return view_vote(vs.contains, vs.seen, gap, weight, o);
+}
+
+// The views' combined verdict on S (docs/design.md section 9.3): a view
+// that sees S in front of its surface proves it open, so S is occluded
+// only where every view that votes finds it behind a surface; the weight
+// is the least of their votes, and 0 where no view votes (S outside every
+// view, or hidden from all). With no extra views this is view 0's test.
+fn combine_views(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, s: vec3<f32>, view0: Vote, found: Occluder) -> Occluder {
+    var out = found;
+    var voted = view0.votes;
+    var weight = select(1.0, view0.weight, voted);
+    var votes = select(0u, 1u, voted && view0.weight > 0.0);
+    for (var k = 0u; k < v.extra; k++) {
+        let e = extra_vote(k, o, p, n, s);
+        if e.votes {
+            weight = min(weight, e.weight);
+            voted = true;
+            votes |= select(0u, 2u << k, e.weight > 0.0);
+        }
+    }
+    out.weight = select(0.0, weight, voted);
+    out.votes = votes;
+    out.sample = s;
+    return out;
+}
 
 // Tests the sample S = p + dir · reach of the receiver at p (normal n) in
 // view `v`: S is projected to the screen, the surfaces seen at its pixel
@@ -56,7 +158,8 @@ struct Occluder {
 // Q where no back face closes it). A thin solid whose surface separates the
 // receiver from S still occludes S behind it (the crossing test below).
 // Samples behind the camera, off screen or over empty pixels are
-// unoccluded (weight 0).
+// unoccluded (weight 0) in view 0; the extra views then have their say
+// (combine_views).
 //
 // Written without branches: the pixel is clamped to the screen and read
 // whatever the sample, and the tests only zero the weight. A CPU rasteriser
@@ -79,7 +182,8 @@ fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir:
         let q = view_position(sc, pixel, depth);
         let seen = in_front && on_screen && has_geometry(sc, depth);
         let w1 = select(0.0, occlusion_weight(o, p, n, s, q) * thickness_fade(o, q.z - s.z), seen);
-        return Occluder(w1, pixel, q, false);
+        let view0 = view_vote(in_front && on_screen, seen, q.z - s.z, w1, o);
+        return combine_views(v, o, p, n, s, view0, Occluder(w1, pixel, q, false, 0u, s));
     }
     let layers = textureLoad(layer_depths_tex, pixel, 0);
     let q = view_position(sc, pixel, layers.r);
@@ -101,7 +205,11 @@ fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir:
     let w2 = select(0.0, occlusion_weight(o, p, n, s, q2) * thickness_fade(o, q2.z - s.z), seen2);
     // Layer 1's interval first: it is the nearer sender.
     let on2 = !(w1 > 0.0) && w2 > 0.0;
-    return Occluder(select(w1, w2, on2), pixel, select(q, q2, on2), on2);
+    let w12 = select(w1, w2, on2);
+    // With the layers view 0 knows the solids behind its first surface: it
+    // votes wherever it contains S.
+    let view0 = Vote(in_front && on_screen, w12);
+    return combine_views(v, o, p, n, s, view0, Occluder(w12, pixel, select(q, q2, on2), on2, 0u, s));
 }
 
 // The occlusion rule's constants, read once per pixel like Screen.
@@ -185,6 +293,14 @@ fn load_receiver(p: vec2<i32>, set_pixel: vec2<i32>) -> Receiver {
         camera_view(sc),
         load_occlusion(),
     );
+}
+
+// `load_receiver` for the passes that bind the extra views (group 2): the
+// search consults them too.
+fn load_searching_receiver(p: vec2<i32>, set_pixel: vec2<i32>) -> Receiver {
+    var r = load_receiver(p, set_pixel);
+    r.view.extra = extra_views[0].count;
+    return r;
 }
 
 // One sample direction of a receiver: the view-space direction ω_i and how

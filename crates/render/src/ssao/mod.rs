@@ -8,6 +8,13 @@ use crate::views::DisplayRect;
 
 /// The passes that replace SSDO's rows 3 to 6: the SSAO baseline and the
 /// unoccluded environment light of `--method none`.
+/// What the SSAO baseline reads: depth, normal and the layer depths, and
+/// the extra views its search consults as SSDO's does.
+pub struct SsaoBindings {
+    textures: wgpu::BindGroup,
+    views: wgpu::BindGroup,
+}
+
 pub struct SsaoPasses {
     layout: wgpu::BindGroupLayout,
     /// By layer count ([`crate::ssdo::layer_variant`]).
@@ -30,8 +37,10 @@ impl SsaoPasses {
             "ssao",
             &[util::OCCLUSION_WGSL, include_str!("ssao.wgsl")],
         );
-        let pipeline = |entry_point, layers: usize| {
-            util::fullscreen_variant(
+        let views_layout = crate::views::extra::search_layout(device);
+        let pipeline = |entry_point, layers: usize, searches: bool| {
+            let with_views = [frame_layout, &layout, &views_layout];
+            util::fullscreen_variant_groups(
                 device,
                 "ssao",
                 &module,
@@ -39,27 +48,36 @@ impl SsaoPasses {
                     entry_point,
                     constants: &[("LAYERS", layers as f64)],
                 },
-                frame_layout,
-                &layout,
+                &with_views[..if searches { 3 } else { 2 }],
                 &[HDR_FORMAT],
             )
         };
         SsaoPasses {
-            ssao: [pipeline("main", 1), pipeline("main", 2)],
-            unoccluded: pipeline("unoccluded", 1),
+            ssao: [pipeline("main", 1, true), pipeline("main", 2, true)],
+            unoccluded: pipeline("unoccluded", 1, false),
             layout,
         }
     }
 
-    /// Reads depth, normal and the layer depths (`layers = 2`).
+    /// Reads depth, normal and the layer depths (`layers = 2`), and the
+    /// extra views (group 2, as SSDO's search).
     pub fn bind(
         &self,
         device: &wgpu::Device,
         depth: &wgpu::TextureView,
         normal: &wgpu::TextureView,
         layer_depths: &wgpu::TextureView,
-    ) -> wgpu::BindGroup {
-        util::texture_bind_group(device, "ssao", &self.layout, &[depth, normal, layer_depths])
+        views: &wgpu::BindGroup,
+    ) -> SsaoBindings {
+        SsaoBindings {
+            textures: util::texture_bind_group(
+                device,
+                "ssao",
+                &self.layout,
+                &[depth, normal, layer_depths],
+            ),
+            views: views.clone(),
+        }
     }
 
     /// SSAO × irradiance → `output` (the raw ambient term), over the
@@ -68,13 +86,14 @@ impl SsaoPasses {
         &self,
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
-        bind: &wgpu::BindGroup,
+        bind: &SsaoBindings,
         layers: u32,
         output: &wgpu::TextureView,
         area: DisplayRect,
     ) {
         let pipeline = &self.ssao[crate::ssdo::layer_variant(layers)];
-        util::draw_fullscreen_in(rec, "ssao", &[output], pipeline, frame, bind, Some(area));
+        let groups = [frame, &bind.textures, &bind.views];
+        util::draw_fullscreen_groups(rec, "ssao", &[output], pipeline, &groups, Some(area));
     }
 
     /// Unoccluded irradiance → `output`, over the displayed pixels `area`.
@@ -82,7 +101,7 @@ impl SsaoPasses {
         &self,
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
-        bind: &wgpu::BindGroup,
+        bind: &SsaoBindings,
         output: &wgpu::TextureView,
         area: DisplayRect,
     ) {
@@ -93,7 +112,7 @@ impl SsaoPasses {
             &[output],
             pipeline,
             frame,
-            bind,
+            &bind.textures,
             Some(area),
         );
     }

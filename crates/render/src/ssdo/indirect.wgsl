@@ -38,7 +38,7 @@ const BOUNCE_PATCH: u32 = 0u;
 const BOUNCE_GATHER: u32 = 1u;
 
 // Group 1: bindings 0 to 2, the depth, normals and layer depths, are
-// occlusion.wgsl's; then the senders' point light and their blurred direct
+// occlusion.wgsl's (group 2 too, the extra views); then the senders' point light and their blurred direct
 // light, and layer 2's normal and outgoing radiance packed in one texel
 // (layers/, targets.rs SENDER2_FORMAT).
 @group(1) @binding(3) var light_diffuse_tex: texture_2d<f32>;
@@ -48,7 +48,7 @@ const BOUNCE_GATHER: u32 = 1u;
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let t = vec2<i32>(frag.xy);
-    let r = load_receiver(t * i32(frame.bounce_stride), t);
+    let r = load_searching_receiver(t * i32(frame.bounce_stride), t);
     if !r.valid {
         return vec4<f32>(0.0);
     }
@@ -67,6 +67,7 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         let qi = occluder.pixel;
         var n_s: vec3<f32>;
         var l_s: vec3<f32>;
+        var q = occluder.point;
         // Layer 2 is the rare sender: each lane reads only its own sender's
         // texels, and a group of pixels with no layer-2 sender skips that
         // read.
@@ -78,7 +79,30 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
             n_s = textureLoad(normal_tex, qi, 0).xyz;
             l_s = textureLoad(light_diffuse_tex, qi, 0).rgb + textureLoad(direct_tex, qi, 0).rgb;
         }
-        let to_receiver = r.pos - occluder.point;
+        // A sender hidden from view 0 (S outside it, or its surface there
+        // faces away from P: another surface hides the one the direction
+        // hits) is read from the first extra view that found S occluded and
+        // sees a surface facing P there; where none does, the first that
+        // found S occluded (its sender then adds nothing).
+        var chosen = (occluder.votes & 1u) != 0u;
+        var facing = chosen && dot(n_s, r.pos - q) > 0.0;
+        for (var k = 0u; k < r.view.extra && !facing; k++) {
+            if ((occluder.votes >> (k + 1u)) & 1u) == 0u {
+                continue;
+            }
+            let vs = extra_surface(k, occluder.sample);
+            let qk = (extra_views[k].main_from_view * vec4<f32>(vs.q, 1.0)).xyz;
+            let nk = textureLoad(view_normal_tex, vs.pixel, i32(k), 0).xyz;
+            let faces = dot(nk, r.pos - qk) > 0.0;
+            if !chosen || faces {
+                n_s = nk;
+                l_s = textureLoad(view_radiance_tex, vs.pixel, i32(k), 0).rgb;
+                q = qk;
+                chosen = true;
+                facing = faces;
+            }
+        }
+        let to_receiver = r.pos - q;
         let dist = length(to_receiver);
         let w = to_receiver / max(dist, 1e-20);
         let cos_s = max(dot(n_s, w), 0.0);

@@ -31,6 +31,49 @@ pub struct SsdoInputs<'a> {
     /// Read only by the `layers = 2` pipelines.
     pub layer_depths: &'a wgpu::TextureView,
     pub sender2: &'a wgpu::TextureView,
+    /// The extra views the search consults (group 2,
+    /// [`crate::views::extra::ExtraViews::search_group`]; one with no
+    /// views where there are none).
+    pub views: &'a wgpu::BindGroup,
+}
+
+/// The layout of the six textures of [`SsdoInputs`] in binding order
+/// (depth, normal, layer depths, light, direct, layer 2's sender): group 1
+/// of the passes that search and bounce (SSDO's indirect, vb's).
+pub(crate) fn inputs_layout(device: &wgpu::Device, label: &str) -> wgpu::BindGroupLayout {
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries: &[
+            util::depth_texture(0),
+            util::float_texture(1),
+            util::float_texture(2),
+            util::float_texture(3),
+            util::float_texture(4),
+            util::float_texture(5),
+        ],
+    })
+}
+
+/// The bind group of [`inputs_layout`] over `i`.
+pub(crate) fn bind_inputs(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::BindGroupLayout,
+    i: &SsdoInputs,
+) -> wgpu::BindGroup {
+    util::texture_bind_group(
+        device,
+        label,
+        layout,
+        &[
+            i.depth,
+            i.normal,
+            i.layer_depths,
+            i.light_diffuse,
+            i.direct,
+            i.sender2,
+        ],
+    )
 }
 
 /// The `LAYERS` pipeline constant of occlusion.wgsl for a layer count
@@ -53,6 +96,7 @@ pub struct SsdoPasses {
 pub struct SsdoBindings {
     direct: wgpu::BindGroup,
     indirect: wgpu::BindGroup,
+    views: wgpu::BindGroup,
 }
 
 impl SsdoPasses {
@@ -65,17 +109,8 @@ impl SsdoPasses {
                 util::float_texture(2),
             ],
         });
-        let indirect_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("ssdo indirect"),
-            entries: &[
-                util::depth_texture(0),
-                util::float_texture(1),
-                util::float_texture(2),
-                util::float_texture(3),
-                util::float_texture(4),
-                util::float_texture(5),
-            ],
-        });
+        let indirect_layout = inputs_layout(device, "ssdo indirect");
+        let views_layout = crate::views::extra::search_layout(device);
         let direct_module = util::shader_from(
             device,
             "ssdo direct",
@@ -90,7 +125,7 @@ impl SsdoPasses {
         let direct = std::array::from_fn(|variant| {
             (0..=Lookup::Sh.shader_index())
                 .map(|index| {
-                    util::fullscreen_variant(
+                    util::fullscreen_variant_groups(
                         device,
                         "ssdo direct",
                         &direct_module,
@@ -98,15 +133,14 @@ impl SsdoPasses {
                             entry_point: "main",
                             constants: &[("LOOKUP", index as f64), ("LAYERS", layers(variant))],
                         },
-                        frame_layout,
-                        &direct_layout,
+                        &[frame_layout, &direct_layout, &views_layout],
                         &[HDR_FORMAT],
                     )
                 })
                 .collect()
         });
         let indirect = std::array::from_fn(|variant| {
-            util::fullscreen_variant(
+            util::fullscreen_variant_groups(
                 device,
                 "ssdo indirect",
                 &indirect_module,
@@ -114,8 +148,7 @@ impl SsdoPasses {
                     entry_point: "main",
                     constants: &[("LAYERS", layers(variant))],
                 },
-                frame_layout,
-                &indirect_layout,
+                &[frame_layout, &indirect_layout, &views_layout],
                 &[HDR_FORMAT],
             )
         });
@@ -135,19 +168,8 @@ impl SsdoPasses {
                 &self.direct_layout,
                 &[i.depth, i.normal, i.layer_depths],
             ),
-            indirect: util::texture_bind_group(
-                device,
-                "ssdo indirect",
-                &self.indirect_layout,
-                &[
-                    i.depth,
-                    i.normal,
-                    i.layer_depths,
-                    i.light_diffuse,
-                    i.direct,
-                    i.sender2,
-                ],
-            ),
+            indirect: bind_inputs(device, "ssdo indirect", &self.indirect_layout, i),
+            views: i.views.clone(),
         }
     }
 
@@ -164,13 +186,12 @@ impl SsdoPasses {
         direct_raw: &wgpu::TextureView,
         area: DisplayRect,
     ) {
-        util::draw_fullscreen_in(
+        util::draw_fullscreen_groups(
             rec,
             "ssdo-direct",
             &[direct_raw],
             &self.direct[layer_variant(layers)][lookup.shader_index() as usize],
-            frame,
-            &b.direct,
+            &[frame, &b.direct, &b.views],
             Some(area),
         );
     }
@@ -187,13 +208,12 @@ impl SsdoPasses {
         indirect_raw: &wgpu::TextureView,
         area: DisplayRect,
     ) {
-        util::draw_fullscreen_in(
+        util::draw_fullscreen_groups(
             rec,
             "ssdo-indirect",
             &[indirect_raw],
             &self.indirect[layer_variant(layers)],
-            frame,
-            &b.indirect,
+            &[frame, &b.indirect, &b.views],
             Some(area),
         );
     }

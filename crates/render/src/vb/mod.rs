@@ -9,7 +9,7 @@ pub mod cpu;
 
 use crate::recorder::Recorder;
 use crate::settings::Lookup;
-use crate::ssdo::{SsdoInputs, layer_variant};
+use crate::ssdo::{self, SsdoInputs, layer_variant};
 use crate::util::{self, HDR_FORMAT};
 use crate::views::DisplayRect;
 
@@ -32,17 +32,7 @@ pub struct VbPasses {
 
 impl VbPasses {
     pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout) -> Self {
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("vb"),
-            entries: &[
-                util::depth_texture(0),
-                util::float_texture(1),
-                util::float_texture(2),
-                util::float_texture(3),
-                util::float_texture(4),
-                util::float_texture(5),
-            ],
-        });
+        let layout = ssdo::inputs_layout(device, "vb");
         let module = util::shader_from(
             device,
             "vb",
@@ -82,21 +72,10 @@ impl VbPasses {
         }
     }
 
-    /// Reads what SSDO's passes read ([`SsdoInputs`]).
+    /// Reads what SSDO's passes read ([`SsdoInputs`]) but the extra views:
+    /// vb's slices march the main view alone.
     pub fn bind(&self, device: &wgpu::Device, i: &SsdoInputs) -> wgpu::BindGroup {
-        util::texture_bind_group(
-            device,
-            "vb",
-            &self.layout,
-            &[
-                i.depth,
-                i.normal,
-                i.layer_depths,
-                i.light_diffuse,
-                i.direct,
-                i.sender2,
-            ],
-        )
+        ssdo::bind_inputs(device, "vb", &self.layout, i)
     }
 
     /// G-buffer, environment → `direct_raw`, over the displayed pixels

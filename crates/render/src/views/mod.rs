@@ -5,7 +5,14 @@
 //! the displayed frame is the central part at the same pixel density; every
 //! later pass shades the displayed part alone (a viewport), and the search
 //! reads the whole, so an occluder just off screen still occludes and sends
-//! light.
+//! light. The extra views, cameras placed around the main camera's focus
+//! whose low-resolution G-buffers the search consults too, are
+//! [`cameras`] (where they stand), [`extra`] (their targets and what the
+//! search binds) and [`geometry`] (the `geometry-views` pass).
+
+pub mod cameras;
+pub mod extra;
+pub(crate) mod geometry;
 
 use glam::Mat4;
 

@@ -1,0 +1,36 @@
+// Irradiance over π at a sender's point `pos` (the main camera's view
+// space, unit normal n) from the point and directional lights, each times
+// the fraction of it the shadow maps say the point sees (one filtered tap:
+// the bounce it feeds is a smooth term), the environment's sun left out
+// (it joins `direct` only in the composite). Layer 2's senders
+// (layers/layer2_light.wgsl) and the extra views' (views/geometry.wgsl)
+// are lit by it; shadows/lookup.wgsl comes first.
+fn sender_light(pos: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    let world_pos = (frame.world_from_view * vec4<f32>(pos, 1.0)).xyz;
+    let world_n = normalize((frame.world_from_view * vec4<f32>(n, 0.0)).xyz);
+    var e = vec3<f32>(0.0);
+    for (var i = 0u; i < frame.light_count; i++) {
+        let to_light = lights[i].position.xyz - pos;
+        let d2 = max(dot(to_light, to_light), 1e-8);
+        let n_dot_l = dot(n, to_light * inverseSqrt(d2));
+        if n_dot_l <= 0.0 {
+            continue;
+        }
+        let sl = shadow_lights[i];
+        let seen = shadow_visibility(sl, world_pos, world_n, normalize(sl.geometry.xyz - world_pos));
+        e += lights[i].intensity.rgb * frame.light_intensity * (seen * n_dot_l / d2);
+    }
+    let suns = shadow_params.directional_count - u32(frame.env_sun_radiance.w > 0.5);
+    for (var j = 0u; j < suns; j++) {
+        let sl = shadow_lights[shadow_params.point_count + j];
+        let l = normalize((frame.view_from_world * vec4<f32>(sl.geometry.xyz, 0.0)).xyz);
+        let n_dot_l = dot(n, l);
+        if n_dot_l <= 0.0 {
+            continue;
+        }
+        let seen = shadow_visibility(sl, world_pos, world_n, sl.geometry.xyz);
+        e += sl.color.rgb * frame.light_intensity * (seen * n_dot_l);
+    }
+    return e / PI;
+}
+

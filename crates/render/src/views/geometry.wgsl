@@ -1,0 +1,45 @@
+// `geometry-views`: the scene rasterised from one extra view (views/
+// cameras.rs) into its layer of the views' G-buffer: depth, the normal in
+// the main camera's view space (facing this view's camera: surfaces are
+// two-sided) and the radiance the surface sends in the bounce, a cheap
+// forward shading matching what the main frame gives its senders: albedo
+// times, over π, the unoccluded environment's irradiance (the SH) and the
+// lights' (sender_light, shadowed as the shadow maps say). Follows
+// gbuffer.wgsl (material, vertex layout) and shadows/lookup.wgsl and
+// lighting/sender_light.wgsl, prepended.
+
+// The view being rendered (views/extra.rs, its entry of the views' uniforms).
+@group(3) @binding(0) var<uniform> this_view: ExtraView;
+
+struct ViewVertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) normal_world: vec3<f32>,
+    @location(1) uv: vec2<f32>,
+    @location(2) world: vec3<f32>,
+};
+
+@vertex
+fn views_vs(v: VertexIn) -> ViewVertexOut {
+    var out: ViewVertexOut;
+    out.clip = this_view.clip_from_world * vec4<f32>(v.position, 1.0);
+    out.normal_world = v.normal;
+    out.uv = v.uv;
+    out.world = v.position;
+    return out;
+}
+
+struct ViewOut {
+    // unit normal, the main camera's view space
+    @location(0) normal: vec4<f32>,
+    // outgoing diffuse radiance
+    @location(1) radiance: vec4<f32>,
+};
+
+@fragment
+fn views_fs(in: ViewVertexOut, @builtin(front_facing) front: bool) -> ViewOut {
+    let nw = normalize(in.normal_world);
+    let n = normalize((frame.view_from_world * vec4<f32>(select(-nw, nw, front), 0.0)).xyz);
+    let pos = (frame.view_from_world * vec4<f32>(in.world, 1.0)).xyz;
+    let e = irradiance(n) * (frame.environment_intensity / PI) + sender_light(pos, n);
+    return ViewOut(vec4<f32>(n, 1.0), vec4<f32>(surface_albedo(in.uv) * e, 1.0));
+}
