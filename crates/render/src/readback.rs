@@ -160,6 +160,19 @@ pub fn read_depth(gpu: &Gpu, texture: &wgpu::Texture) -> Vec<f32> {
     .to_vec()
 }
 
+/// One layer of a Depth32Float array texture as depth values.
+pub fn read_depth_layer(gpu: &Gpu, texture: &wgpu::Texture, layer: u32) -> Vec<f32> {
+    bytemuck::cast_slice(&read_layer_bytes(
+        gpu,
+        texture,
+        wgpu::TextureAspect::DepthOnly,
+        0,
+        layer,
+        None,
+    ))
+    .to_vec()
+}
+
 /// IEEE half to single precision.
 pub fn f16_to_f32(h: u16) -> f32 {
     let sign = ((h >> 15) as u32) << 31;

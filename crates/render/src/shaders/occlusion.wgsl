@@ -94,53 +94,54 @@ fn extra_surface(k: u32, s_main: vec3<f32>) -> ViewSurface {
     return ViewSurface(s, pixel, contains, contains && depth != ev.clear_depth, q);
 }
 
-// A view's verdict on S: whether it votes (it contains S and either sees S
-// in front of its surface, or behind it within the thickness rule and
-// above P's tangent plane) and its vote, the occlusion weight (0: open).
-// A view that sees S behind a surface but does not count it (beyond the
-// thickness, below the tangent plane) cannot tell, and abstains.
+// A view's verdict on S: whether it contains S (in front of its camera,
+// inside its frame), how far S lies behind its surface (`behind`, the
+// ramp of occlusion_weight: 0 where S lies in front of the surface or
+// over an empty pixel, which proves S open) and its occlusion weight (S
+// behind the surface within the thickness rule, the surface above P's
+// tangent plane).
 struct Vote {
-    votes: bool,
+    contains: bool,
+    behind: f32,
     weight: f32,
 };
 
-fn view_vote(contains: bool, seen: bool, gap: f32, weight: f32, o: Occlusion) -> Vote {
-    let hidden = seen && gap > o.bias && !(weight > 0.0);
-    return Vote(contains && !hidden, weight);
-}
-
-// Extra view k's vote on S for the receiver at p (normal n): the test of
-// one layer (occlusion_weight, thickness_fade) along that view's axis.
+// Extra view k's verdict on S for the receiver at p (normal n): the test
+// of one layer (occlusion_weight, thickness_fade) along that view's axis.
 fn extra_vote(k: u32, o: Occlusion, p: vec3<f32>, n: vec3<f32>, s_main: vec3<f32>) -> Vote {
     let vs = extra_surface(k, s_main);
     let gap = vs.q.z - vs.s.z;
     let q_main = (extra_views[k].main_from_view * vec4<f32>(vs.q, 1.0)).xyz;
     let height = dot(n, q_main - p);
-    let behind = clamp((gap - o.bias) * o.inv_bias, 0.0, 1.0);
+    let behind = select(0.0, clamp((gap - o.bias) * o.inv_bias, 0.0, 1.0), vs.seen);
     let above = clamp((height - o.bias) * o.inv_bias, 0.0, 1.0);
-    let weight = select(0.0, behind * above * thickness_fade(o, gap), vs.seen);
-    return view_vote(vs.contains, vs.seen, gap, weight, o);
+    return Vote(vs.contains, behind, behind * above * thickness_fade(o, gap));
 }
 
-// The views' combined verdict on S (docs/design.md section 9.3): a view
+// The views' combined verdict on S (docs/design.md section 9.3). A view
 // that sees S in front of its surface proves it open, so S is occluded
-// only where every view that votes finds it behind a surface; the weight
-// is the least of their votes, and 0 where no view votes (S outside every
-// view, or hidden from all). With no extra views this is view 0's test.
+// only as far as every view that contains it finds it behind a surface
+// (the least `behind`); and then as much as the surest view says, the
+// largest weight: a view that sees S far behind its surface cannot tell
+// a solid from a separate object in front (the thickness rule's guess),
+// and one that sees S just behind a surface can. Where no extra view
+// contains S, view 0's own test (as without extra views).
 fn combine_views(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, s: vec3<f32>, view0: Vote, found: Occluder) -> Occluder {
     var out = found;
-    var voted = view0.votes;
-    var weight = select(1.0, view0.weight, voted);
-    var votes = select(0u, 1u, voted && view0.weight > 0.0);
+    var open = select(1.0, view0.behind, view0.contains);
+    var weight = select(0.0, view0.weight, view0.contains);
+    var votes = select(0u, 1u, view0.contains && view0.weight > 0.0);
+    var seen = false;
     for (var k = 0u; k < v.extra; k++) {
         let e = extra_vote(k, o, p, n, s);
-        if e.votes {
-            weight = min(weight, e.weight);
-            voted = true;
+        if e.contains {
+            open = min(open, e.behind);
+            weight = max(weight, e.weight);
+            seen = true;
             votes |= select(0u, 2u << k, e.weight > 0.0);
         }
     }
-    out.weight = select(0.0, weight, voted);
+    out.weight = select(view0.weight, open * weight, seen);
     out.votes = votes;
     out.sample = s;
     return out;
@@ -182,7 +183,8 @@ fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir:
         let q = view_position(sc, pixel, depth);
         let seen = in_front && on_screen && has_geometry(sc, depth);
         let w1 = select(0.0, occlusion_weight(o, p, n, s, q) * thickness_fade(o, q.z - s.z), seen);
-        let view0 = view_vote(in_front && on_screen, seen, q.z - s.z, w1, o);
+        let behind0 = select(0.0, clamp((q.z - s.z - o.bias) * o.inv_bias, 0.0, 1.0), seen);
+        let view0 = Vote(in_front && on_screen, behind0, w1);
         return combine_views(v, o, p, n, s, view0, Occluder(w1, pixel, q, false, 0u, s));
     }
     let layers = textureLoad(layer_depths_tex, pixel, 0);
@@ -206,9 +208,9 @@ fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir:
     // Layer 1's interval first: it is the nearer sender.
     let on2 = !(w1 > 0.0) && w2 > 0.0;
     let w12 = select(w1, w2, on2);
-    // With the layers view 0 knows the solids behind its first surface: it
-    // votes wherever it contains S.
-    let view0 = Vote(in_front && on_screen, w12);
+    // S in front of layer 1 proves it open.
+    let behind0 = select(0.0, clamp((gap - o.bias) * o.inv_bias, 0.0, 1.0), seen);
+    let view0 = Vote(in_front && on_screen, behind0, w12);
     return combine_views(v, o, p, n, s, view0, Occluder(w12, pixel, select(q, q2, on2), on2, 0u, s));
 }
 

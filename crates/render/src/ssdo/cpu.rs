@@ -3,13 +3,15 @@
 //! occluder search they share (occlusion.wgsl, its steps along each
 //! direction included), run on a read-back G-buffer with
 //! the same frame uniforms and sample sets, with one depth layer or (given
-//! [`CpuLayers`]) the two of `layers = 2`. The tests hold the shaders to it;
+//! [`CpuLayers`]) the two of `layers = 2`, and with the extra views
+//! ([`CpuView`]) the combination of every view's verdict. The tests hold the shaders to it;
 //! it is also the readable reference for embedding the method elsewhere.
 
 use glam::{IVec2, Mat3, Vec2, Vec3, Vec4};
 
 use crate::uniforms::FrameUniforms;
 use crate::views::DisplayRect;
+use crate::views::extra::ExtraViewGpu;
 
 /// A read-back G-buffer plus the bounce inputs, row-major, row 0 at the top,
 /// over the rendered frame: the displayed frame and its guard band.
@@ -30,6 +32,82 @@ pub struct CpuGBuffer {
     /// The layers behind layer 1: with them the search is the `layers = 2`
     /// one.
     pub layers: Option<CpuLayers>,
+    /// The extra views the search consults (none: view 0 alone).
+    pub views: Vec<CpuView>,
+}
+
+/// One extra view read back (views/extra.rs): its uniforms and its layer of
+/// the views' depth, normal (main view space) and radiance, row-major.
+#[derive(Clone)]
+pub struct CpuView {
+    pub uniforms: ExtraViewGpu,
+    pub width: u32,
+    pub height: u32,
+    pub depth: Vec<f32>,
+    pub normal: Vec<Vec3>,
+    pub radiance: Vec<Vec3>,
+}
+
+/// `ViewSurface` of occlusion.wgsl: S as an extra view sees it.
+struct ViewSurface {
+    s: Vec3,
+    index: usize,
+    contains: bool,
+    seen: bool,
+    q: Vec3,
+}
+
+impl CpuView {
+    fn m(a: &[[f32; 4]; 4]) -> glam::Mat4 {
+        glam::Mat4::from_cols_array_2d(a)
+    }
+    /// S (main view space) to this view's space.
+    fn to_view(&self, s: Vec3) -> Vec3 {
+        Self::m(&self.uniforms.view_from_main).transform_point3(s)
+    }
+    /// A point of this view's space to the main view's.
+    fn to_main(&self, q: Vec3) -> Vec3 {
+        Self::m(&self.uniforms.main_from_view).transform_point3(q)
+    }
+    /// `extra_surface` of occlusion.wgsl.
+    fn surface(&self, s_main: Vec3) -> ViewSurface {
+        let u = &self.uniforms;
+        let s = self.to_view(s_main);
+        let in_front = s.z < 0.0;
+        let w = if in_front { -s.z } else { 1.0 };
+        let ndc = (Vec2::from(u.proj_scale) * s.truncate() + Vec2::from(u.proj_offset) * s.z) / w;
+        let size = Vec2::from(u.size);
+        let at = Vec2::new((ndc.x * 0.5 + 0.5) * size.x, (0.5 - ndc.y * 0.5) * size.y).floor();
+        let max_pixel = IVec2::new(self.width as i32 - 1, self.height as i32 - 1);
+        let q_pixel = at.clamp(Vec2::splat(-1.0), size).as_ivec2();
+        let contains =
+            in_front && q_pixel.cmpge(IVec2::ZERO).all() && q_pixel.cmple(max_pixel).all();
+        let pixel = q_pixel.clamp(IVec2::ZERO, max_pixel);
+        let index = pixel.y as usize * self.width as usize + pixel.x as usize;
+        let depth = self.depth[index];
+        let z = -u.depth_b / (depth + u.depth_a);
+        let inv = Vec2::from(u.inv_size);
+        let pndc = Vec2::new(
+            (pixel.x as f32 + 0.5) * inv.x * 2.0 - 1.0,
+            1.0 - (pixel.y as f32 + 0.5) * inv.y * 2.0,
+        );
+        let q = ((pndc * -z - Vec2::from(u.proj_offset) * z) / Vec2::from(u.proj_scale)).extend(z);
+        ViewSurface {
+            s,
+            index,
+            contains,
+            seen: contains && depth != u.clear_depth,
+            q,
+        }
+    }
+}
+
+/// A view's verdict on S (`Vote` of occlusion.wgsl).
+#[derive(Clone, Copy)]
+struct Vote {
+    contains: bool,
+    behind: f32,
+    weight: f32,
 }
 
 /// The read-back layer targets ([`crate::targets::LayerTargets`]).
@@ -64,14 +142,12 @@ struct Occluder {
     point: Vec3,
     /// Q lies on layer 2.
     layer2: bool,
+    /// The views that found S behind a surface: bit 0 view 0, bit k + 1
+    /// extra view k.
+    votes: u32,
+    /// The sample point S, main view space.
+    sample: Vec3,
 }
-
-const NO_OCCLUDER: Occluder = Occluder {
-    weight: 0.0,
-    pixel: IVec2::splat(-1),
-    point: Vec3::ZERO,
-    layer2: false,
-};
 
 impl Frame<'_> {
     fn has_geometry(&self, d: f32) -> bool {
@@ -122,23 +198,82 @@ impl Frame<'_> {
     fn interval_fade(&self, gap: f32, depth: f32) -> f32 {
         ((depth - gap) * self.inv_bias() + 1.0).clamp(0.0, 1.0)
     }
-    /// `find_occluder` of occlusion.wgsl: the sample p + dir · reach of the
-    /// receiver at p (normal n), tested against the surfaces seen at its
-    /// pixel: layer 1 and its constant thickness, or, with the layers, the
-    /// solid intervals of layer 1 (to its back face) and layer 2.
+    /// The ramp of `occlusion_weight` along the view axis: 0 where S lies
+    /// in front of the surface (`gap` ≤ bias), 1 from twice the bias.
+    fn behind(&self, gap: f32) -> f32 {
+        ((gap - self.u.bias) * self.inv_bias()).clamp(0.0, 1.0)
+    }
+    /// `extra_vote` of occlusion.wgsl.
+    fn extra_vote(&self, v: &CpuView, p: Vec3, n: Vec3, s: Vec3) -> Vote {
+        let vs = v.surface(s);
+        let gap = vs.q.z - vs.s.z;
+        let q_main = v.to_main(vs.q);
+        let height = n.dot(q_main - p);
+        let behind = if vs.seen { self.behind(gap) } else { 0.0 };
+        let above = ((height - self.u.bias) * self.inv_bias()).clamp(0.0, 1.0);
+        Vote {
+            contains: vs.contains,
+            behind,
+            weight: behind * above * self.thickness_fade(gap),
+        }
+    }
+    /// `find_occluder` of occlusion.wgsl: view 0's test of the sample
+    /// p + dir · reach, then the extra views' (`combine_views`): the least
+    /// `behind` of the views that contain S times their largest weight, or
+    /// view 0's weight where no extra view contains S.
     fn find_occluder(&self, p: Vec3, n: Vec3, dir: Vec3, reach: f32) -> Occluder {
         let s = p + dir * reach;
+        let (mut found, view0) = self.view0(p, n, s);
+        let mut open = if view0.contains { view0.behind } else { 1.0 };
+        let mut weight = if view0.contains { view0.weight } else { 0.0 };
+        let mut votes = u32::from(view0.contains && view0.weight > 0.0);
+        let mut seen = false;
+        for (k, v) in self.g.views.iter().enumerate() {
+            let e = self.extra_vote(v, p, n, s);
+            if e.contains {
+                open = open.min(e.behind);
+                weight = weight.max(e.weight);
+                seen = true;
+                if e.weight > 0.0 {
+                    votes |= 2 << k;
+                }
+            }
+        }
+        found.weight = if seen { open * weight } else { view0.weight };
+        found.votes = votes;
+        found.sample = s;
+        found
+    }
+    /// View 0's test of sample `s` of the receiver at p (normal n) against
+    /// the surfaces seen at its pixel: layer 1 and its constant thickness,
+    /// or, with the layers, the solid intervals of layer 1 (to its back
+    /// face) and layer 2; and view 0's vote.
+    fn view0(&self, p: Vec3, n: Vec3, s: Vec3) -> (Occluder, Vote) {
+        let none = Occluder {
+            weight: 0.0,
+            pixel: IVec2::splat(-1),
+            point: Vec3::ZERO,
+            layer2: false,
+            votes: 0,
+            sample: s,
+        };
+        let outside = Vote {
+            contains: false,
+            behind: 0.0,
+            weight: 0.0,
+        };
         if s.z >= 0.0 {
-            return NO_OCCLUDER;
+            return (none, outside);
         }
         let Some(pixel) = self.project_to_pixel(s) else {
-            return NO_OCCLUDER;
+            return (none, outside);
         };
         let i = index(self.g, pixel);
         let depth = self.g.depth[i];
         let point = self.view_position(pixel, depth);
         let gap = point.z - s.z;
-        let w1 = if self.has_geometry(depth) {
+        let seen = self.has_geometry(depth);
+        let w1 = if seen {
             let fade = match &self.g.layers {
                 Some(l) if self.has_geometry(l.back_depth[i]) => {
                     let inside = self.interval_fade(gap, point.z - self.view_z(l.back_depth[i]));
@@ -159,25 +294,34 @@ impl Frame<'_> {
             weight: w1,
             pixel,
             point,
-            layer2: false,
+            ..none
+        };
+        // S in front of layer 1 proves it open.
+        let behind = if seen { self.behind(gap) } else { 0.0 };
+        let votes = |w: f32| Vote {
+            contains: true,
+            behind,
+            weight: w,
         };
         let Some(l) = &self.g.layers else {
-            return layer1;
+            return (layer1, votes(w1));
         };
         if w1 > 0.0 || !self.has_geometry(l.depth2[i]) {
-            return layer1;
+            return (layer1, votes(w1));
         }
         let q2 = self.view_position(pixel, l.depth2[i]);
         let w2 = self.occlusion_weight(p, n, s, q2) * self.thickness_fade(q2.z - s.z);
         if w2 > 0.0 {
-            Occluder {
+            let on2 = Occluder {
                 weight: w2,
                 pixel,
                 point: q2,
                 layer2: true,
-            }
+                ..none
+            };
+            (on2, votes(w2))
         } else {
-            layer1
+            (layer1, votes(w1))
         }
     }
     fn set(&self, p: IVec2) -> usize {
@@ -401,14 +545,10 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
                 if occluder.weight <= 0.0 {
                     continue;
                 }
-                let qidx = index(g, occluder.pixel);
-                let to_receiver = r.pos - occluder.point;
+                let (n_s, l_s, q) = sender(g, &r, &occluder);
+                let to_receiver = r.pos - q;
                 let dist = to_receiver.length();
                 let w = to_receiver / dist.max(1e-20);
-                let (n_s, l_s) = match &g.layers {
-                    Some(l) if occluder.layer2 => (l.normal2[qidx], l.radiance2[qidx]),
-                    _ => (g.normal[qidx], g.light_diffuse[qidx] + g.direct[qidx]),
-                };
                 let cos_s = n_s.dot(w).max(0.0);
                 let cos_r = r.n.dot(-w).max(0.0);
                 let d = dist.max(u.distance_clamp);
@@ -434,6 +574,44 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
             }
         })
         .collect()
+}
+
+/// The sender of an occluded direction (indirect.wgsl): view 0's surface
+/// at the occluder's pixel (layer 2's where the search found it there);
+/// where view 0 did not find S occluded or its surface faces away from P,
+/// the first extra view that found S occluded and sees a surface facing
+/// P, or else the first that found S occluded. Its normal, radiance and
+/// point.
+fn sender(g: &CpuGBuffer, r: &Receiver, o: &Occluder) -> (Vec3, Vec3, Vec3) {
+    let (mut n_s, mut l_s, mut q) = if o.pixel.x >= 0 {
+        let i = index(g, o.pixel);
+        match &g.layers {
+            Some(l) if o.layer2 => (l.normal2[i], l.radiance2[i], o.point),
+            _ => (g.normal[i], g.light_diffuse[i] + g.direct[i], o.point),
+        }
+    } else {
+        (Vec3::ZERO, Vec3::ZERO, o.point)
+    };
+    let mut chosen = o.votes & 1 != 0;
+    let mut facing = chosen && n_s.dot(r.pos - q) > 0.0;
+    for (k, v) in g.views.iter().enumerate() {
+        if facing {
+            break;
+        }
+        if (o.votes >> (k + 1)) & 1 == 0 {
+            continue;
+        }
+        let vs = v.surface(o.sample);
+        let qk = v.to_main(vs.q);
+        let nk = v.normal[vs.index];
+        let faces = nk.dot(r.pos - qk) > 0.0;
+        if !chosen || faces {
+            (n_s, l_s, q) = (nk, v.radiance[vs.index], qk);
+            chosen = true;
+            facing = faces;
+        }
+    }
+    (n_s, l_s, q)
 }
 
 /// `BOUNCE_GATHER` of indirect.wgsl: the uniforms' `bounce_estimator` of

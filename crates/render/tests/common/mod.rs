@@ -184,6 +184,7 @@ pub fn render(
             normal2: l.normal2.clone(),
             radiance2: l.radiance2.clone(),
         }),
+        views: read_extra_views(gpu, &h.renderer, &scene.camera),
     };
     let crop_f32 = |v: &[f32]| shown.crop(v, rw);
     let crop_v3 = |v: &[Vec3]| shown.crop(v, rw);
@@ -219,6 +220,35 @@ pub fn render(
         }),
         gbuffer,
     }
+}
+
+/// The extra views of the last frame seen by `camera`, read back for the
+/// CPU port (their uniforms as the renderer uploads them).
+pub fn read_extra_views(
+    gpu: &Gpu,
+    renderer: &ssdo_render::Renderer,
+    camera: &Camera,
+) -> Vec<ssdo_render::ssdo::cpu::CpuView> {
+    use ssdo_render::views::{cameras, extra};
+    let v = renderer.extra_views();
+    let cams = cameras::extra_cameras(camera, v.count as usize);
+    let u = extra::view_uniforms(camera.view_matrix(), &cams, v.width, v.height);
+    let rgb = |texture: &wgpu::Texture, k: u32| -> Vec<Vec3> {
+        readback::read_rgba16f_layer(gpu, texture, 0, k)
+            .iter()
+            .map(|p| Vec3::new(p[0], p[1], p[2]))
+            .collect()
+    };
+    (0..v.count)
+        .map(|k| ssdo_render::ssdo::cpu::CpuView {
+            uniforms: u[k as usize],
+            width: v.width,
+            height: v.height,
+            depth: readback::read_depth_layer(gpu, &v.depth.texture, k),
+            normal: rgb(&v.normal.texture, k),
+            radiance: rgb(&v.radiance.texture, k),
+        })
+        .collect()
 }
 
 impl Frame {
