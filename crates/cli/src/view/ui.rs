@@ -21,6 +21,10 @@ pub struct Ui {
     pub repaint_at: Option<Instant>,
     /// Texture changes of frames that were not drawn, for the next one.
     deferred: egui::TexturesDelta,
+    /// The extra views' radiance layers shown as insets, as registered
+    /// with egui, and their size in pixels.
+    insets: Vec<(wgpu::TextureView, egui::TextureId)>,
+    inset_size: (u32, u32),
 }
 
 /// What a run of the panel produced, to be painted once a frame is
@@ -59,7 +63,30 @@ impl Ui {
             panel,
             repaint_at: None,
             deferred: egui::TexturesDelta::default(),
+            insets: Vec::new(),
+            inset_size: (1, 1),
         }
+    }
+
+    /// Shows `layers` (the extra views' radiance, `size` pixels each) as
+    /// insets, registering them with egui when they changed (the renderer
+    /// makes new ones when `extra_views` or the size changes).
+    pub fn sync_insets(&mut self, gpu: &Gpu, layers: &[wgpu::TextureView], size: (u32, u32)) {
+        let same = layers.len() == self.insets.len()
+            && layers.iter().zip(&self.insets).all(|(a, (b, _))| a == b);
+        if same {
+            return;
+        }
+        for (_, id) in self.insets.drain(..) {
+            self.renderer.free_texture(&id);
+        }
+        for view in layers {
+            let id =
+                self.renderer
+                    .register_native_texture(&gpu.device, view, wgpu::FilterMode::Linear);
+            self.insets.push((view.clone(), id));
+        }
+        self.inset_size = size;
     }
 
     pub fn on_window_event(
@@ -92,6 +119,9 @@ impl Ui {
             if self.panel.show_help {
                 panel::help(ui.ctx(), &mut self.panel.show_help);
             }
+            if self.panel.show_panel && !self.insets.is_empty() {
+                self.show_insets(ui.ctx());
+            }
         });
         self.state
             .handle_platform_output(window, output.platform_output);
@@ -109,6 +139,26 @@ impl Ui {
             textures,
         };
         (out, requests)
+    }
+
+    /// The extra views' radiance (linear, as the bounce reads it) in a row
+    /// along the window's bottom-left corner, 160 points wide each.
+    fn show_insets(&self, ctx: &egui::Context) {
+        let (w, h) = self.inset_size;
+        let size = egui::vec2(160.0, 160.0 * h as f32 / w.max(1) as f32);
+        egui::Area::new(egui::Id::unique("extra views"))
+            .anchor(egui::Align2::LEFT_BOTTOM, egui::vec2(8.0, -8.0))
+            .interactable(false)
+            .show(ctx, |ui| {
+                ui.horizontal(|ui| {
+                    for (k, (_, id)) in self.insets.iter().enumerate() {
+                        ui.vertical(|ui| {
+                            ui.image((*id, size));
+                            ui.small(format!("extra view {}", k + 1));
+                        });
+                    }
+                });
+            });
     }
 
     /// Tessellates the panel and uploads its textures and buffers for a
@@ -194,6 +244,10 @@ impl Viewer {
     /// Runs the panel with what it shows of the viewer, then applies its
     /// requests.
     pub(super) fn run_ui(&mut self, start: Instant) -> UiOutput {
+        let views = self.renderer.extra_views();
+        let layers = &views.radiance.layers[..views.count as usize];
+        self.ui
+            .sync_insets(&self.gpu, layers, (views.width, views.height));
         let adapter = self.gpu.adapter_description();
         let unsavable = self.shown.source.unsavable();
         let info = PanelInfo {
