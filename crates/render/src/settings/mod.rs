@@ -483,7 +483,10 @@ declare_settings! {
         /// is occluded only where every view that sees it finds it behind
         /// a surface, and a sender hidden from the main camera is read from
         /// a view that sees it. Rendered every frame (they follow the
-        /// camera).
+        /// camera). 0 by measurement: one view lowers the dragon's
+        /// full-visibility error (docs/quality.md, Extra views) but costs
+        /// 60 % of the SSDO frame on lavapipe, twice the budget
+        /// (docs/performance.md, Extra views).
         pub extra_views: u32 = 0 => {
             meaning: "extra views: cameras around the main camera's focus whose low-resolution depth, normal and radiance the occluder search and the bounce consult beside the main view (0: the main view alone)",
             unit: "",
@@ -491,7 +494,8 @@ declare_settings! {
             slider: linear("extra views", 0.0, 4.0),
         },
         /// The extra views' resolution as a fraction of the displayed
-        /// frame's width and height.
+        /// frame's width and height. 0.5: 0.25 and 1 change the error by
+        /// under 1 % (docs/quality.md, Extra views).
         pub extra_view_scale: f32 = 0.5 => {
             meaning: "the extra views' width and height as a fraction of the displayed frame's",
             unit: "× frame",
