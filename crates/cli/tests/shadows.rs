@@ -254,7 +254,19 @@ fn a_plane_lit_at_80_degrees_has_no_acne() {
         Vec3::ONE,
         5.0,
     )];
-    for (name, s) in [("directional", sun_scene), ("point", lamp_scene)] {
+    // Wide lights: their penumbra search and filter span more texels of the
+    // tilted plane, so the bias has to grow with the kernel (not only with
+    // the slope) for the plane to stay unshadowed.
+    let mut wide_sun_scene = sun_scene.clone();
+    wide_sun_scene.directional_lights[0].angle_deg = 30.0;
+    let mut wide_lamp_scene = lamp_scene.clone();
+    wide_lamp_scene.lights[0].radius = 1.0;
+    for (name, s) in [
+        ("directional", sun_scene),
+        ("point", lamp_scene),
+        ("directional of 30°", wide_sun_scene),
+        ("point of radius 1", wide_lamp_scene),
+    ] {
         let shadowed = raster_light(&gpu, &s, &Settings::default(), w, h);
         let off = Settings {
             shadows: ssdo_render::settings::Shadows::Off,
@@ -262,6 +274,13 @@ fn a_plane_lit_at_80_degrees_has_no_acne() {
         };
         let unshadowed = raster_light(&gpu, &s, &off, w, h);
         let mut checked = 0;
+        let mut lowest = f32::INFINITY;
+        for (a, b) in shadowed.iter().zip(&unshadowed) {
+            if b.x > 1e-4 {
+                lowest = lowest.min(a.x / b.x);
+            }
+        }
+        eprintln!("{name}: lowest shadowed / unshadowed light {lowest:.4}");
         for (i, (a, b)) in shadowed.iter().zip(&unshadowed).enumerate() {
             if b.x <= 1e-4 {
                 continue;
