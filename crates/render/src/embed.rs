@@ -841,6 +841,7 @@ impl SsdoEffect {
             ssao: &self.ssao,
             vb: &self.vb,
             blur: &self.blur,
+            far_field: None,
         };
         let out = frame::EstimatorOutputs {
             direct_raw: &t.direct_raw.view,

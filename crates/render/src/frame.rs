@@ -77,6 +77,8 @@ struct PassBindings {
     layers: LayerBinds,
     lighting: wgpu::BindGroup,
     far_field: wgpu::BindGroup,
+    /// What `direct` × F reads (the factor).
+    far_field_apply: wgpu::BindGroup,
     estimators: EstimatorBindings,
     sky: wgpu::BindGroup,
     composite: wgpu::BindGroup,
@@ -492,7 +494,19 @@ impl Renderer {
             ssao: &self.ssao_passes,
             vb: &self.vb,
             blur: &self.blur,
+            far_field: self.far_field_on().then_some(FarFieldApply {
+                pass: &self.far_field_pass,
+                bind: &self.binds.far_field_apply,
+                direct: &self.targets.direct.view,
+            }),
         }
+    }
+
+    /// Whether the frame runs a bounce (rows 5 and 6), whose senders read
+    /// `light` and `direct` in the guard band too.
+    fn bounce_runs(&self) -> bool {
+        let s = &self.settings;
+        s.indirect && matches!(s.method, Method::Ssdo | Method::Vb)
     }
 
     /// How occluded directions read the environment on this adapter.
@@ -574,19 +588,25 @@ impl Renderer {
             self.layers
                 .record(rec, f, &b.layers, shadow_lookups, &self.scene, &t.layers);
         }
-        // 2 lighting: G-buffer, lights, shadow maps → light
-        self.lighting.record(rec, f, &b.lighting, shadow_lookups, t);
         // 2b env-shadows: G-buffer, the far-field directions' maps → the
-        // far-field factor composite multiplies `direct` by
+        // far-field factor F, which multiplies `direct` after its blur and
+        // the guard band's stand-in for it in pass 2. The band's F is read
+        // only by the bounce's senders there, so without a bounce the pass
+        // shades the displayed pixels alone.
         if self.far_field_on() {
+            let area = (!self.bounce_runs()).then_some(t.display);
             self.far_field_pass.record(
                 rec,
                 f,
                 &b.far_field,
                 &self.shadow_maps.far_field_group,
                 &t.far_field.view,
+                area,
             );
         }
+        // 2 lighting: G-buffer, lights, shadow maps (and F in the band) →
+        // light
+        self.lighting.record(rec, f, &b.lighting, shadow_lookups, t);
         // 3-6 SSDO direct and indirect, each blurred (or their SSAO /
         // unoccluded replacement) → direct, indirect
         let bounce = self.estimator_rows().record(
@@ -698,6 +718,7 @@ fn bind_passes(
         layers: layers.bind(device, g, &t.layers),
         lighting: lighting.bind(device, t),
         far_field: far_field.bind(device, &g.depth.view, &g.normal.view),
+        far_field_apply: far_field.bind_apply(device, &t.far_field.view),
         estimators,
         sky: sky.bind(device, &g.depth.view),
         composite: composite.bind(device, t),
@@ -782,6 +803,16 @@ pub(crate) struct EstimatorRows<'a> {
     pub ssao: &'a SsaoPasses,
     pub vb: &'a VbPasses,
     pub blur: &'a BlurPass,
+    /// `direct` × the far-field factor after `direct`'s blur, when
+    /// `env_shadows` is on (the embedded effect has none).
+    pub far_field: Option<FarFieldApply<'a>>,
+}
+
+/// The far-field factor's application to `direct` (shadows/far_field.rs).
+pub(crate) struct FarFieldApply<'a> {
+    pub pass: &'a FarFieldPass,
+    pub bind: &'a wgpu::BindGroup,
+    pub direct: &'a wgpu::TextureView,
 }
 
 /// Where rows 3 to 6 draw before their blurs (which write `direct` and
@@ -819,6 +850,9 @@ impl EstimatorRows<'_> {
                 // 4 blur direct: direct-raw, G-buffer → direct
                 self.blur
                     .record(rec, "blur-direct", f, &b.blur_direct, s.blur, out.area);
+                // 4b direct × F, so the senders' `direct` is far-field
+                // shadowed as the receivers' is
+                self.apply_far_field(rec, f, out.area);
                 if !s.indirect {
                     return false;
                 }
@@ -842,6 +876,7 @@ impl EstimatorRows<'_> {
                 // 4 blur direct: direct-raw, G-buffer → direct
                 self.blur
                     .record(rec, "blur-vb", f, &b.blur_direct, s.blur, out.area);
+                self.apply_far_field(rec, f, out.area);
                 if !s.indirect {
                     return false;
                 }
@@ -859,6 +894,7 @@ impl EstimatorRows<'_> {
                     .record_ssao(rec, f, &b.ssao, layers, out.direct_raw, out.area);
                 self.blur
                     .record(rec, "blur-ssao", f, &b.blur_direct, s.blur, out.area);
+                self.apply_far_field(rec, f, out.area);
                 false
             }
             Method::None => {
@@ -867,6 +903,7 @@ impl EstimatorRows<'_> {
                     .record_unoccluded(rec, f, &b.ssao, out.direct_raw, out.area);
                 self.blur
                     .record(rec, "modulate", f, &b.blur_direct, false, out.area);
+                self.apply_far_field(rec, f, out.area);
                 false
             }
         }
@@ -874,6 +911,13 @@ impl EstimatorRows<'_> {
 }
 
 impl EstimatorRows<'_> {
+    /// `direct` × F over `area` when the far-field shadows are on.
+    fn apply_far_field(&self, rec: &mut Recorder, f: &wgpu::BindGroup, area: DisplayRect) {
+        if let Some(a) = &self.far_field {
+            a.pass.record_apply(rec, f, a.bind, a.direct, area);
+        }
+    }
+
     /// The texels the bounce shades: the displayed pixels, or at half
     /// resolution the texels that stand for them.
     fn bounce_texels(&self, s: &Settings, out: &EstimatorOutputs) -> DisplayRect {

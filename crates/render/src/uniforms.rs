@@ -89,8 +89,9 @@ pub struct FrameUniforms {
     /// light, composite adds it to `direct`, the sky pass draws its disc),
     /// else 0.
     pub env_sun_radiance: [f32; 4],
-    /// x: 1 when the `env-shadows` pass ran and composite multiplies
-    /// `direct` by its far-field factor (shadows/far_field.rs), else 0.
+    /// x: 1 when the `env-shadows` pass ran, so that `direct` and the
+    /// guard band's stand-in for it are multiplied by its far-field factor
+    /// (shadows/far_field.rs), else 0.
     pub far_field: [u32; 4],
     /// Points tested along each sample direction (1 to 8).
     pub steps: u32,

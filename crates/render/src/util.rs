@@ -378,6 +378,10 @@ mod tests {
             ("temporal", &[include_str!("temporal/temporal.wgsl")]),
             ("sky", &[include_str!("sky/sky.wgsl")]),
             ("env-shadows", &[crate::shadows::far_field::FAR_FIELD_WGSL]),
+            (
+                "far-field apply",
+                &[crate::shadows::far_field::FAR_FIELD_APPLY_WGSL],
+            ),
             ("composite", &[include_str!("composite/composite.wgsl")]),
         ];
         for (name, parts) in passes {

@@ -249,3 +249,69 @@ fn the_factor_matches_a_cpu_port_traced_with_rays() {
     let total: f32 = directions.iter().map(|d| d.power.x).sum();
     assert!(total > 0.5 * 4.0 * PI && total < 4.0 * 4.0 * PI, "{total}");
 }
+
+#[test]
+fn the_bounces_senders_are_shadowed_by_the_far_field_too() {
+    // A roof 4r above the floor hides the bright sky above 30° of elevation
+    // from everything under it, and a 0.3 cube on the floor sends the
+    // bounce to the floor beside it. The roof is beyond r of every sender,
+    // so only the far-field factor knows of it: the senders' `direct`, and
+    // with it the bounce they send, must fall by that factor.
+    let sin30 = 30f32.to_radians().sin();
+    let env = common::panorama("bright above 30°", |d| if d.y > sin30 { 4.0 } else { 0.1 });
+    let roof = cuboid(
+        Vec3::new(10.0, 0.2, 10.0),
+        Vec3::new(0.0, 4.0 * RADIUS + 0.1, 0.0),
+        Vec3::splat(0.7),
+    );
+    let cube = cuboid(
+        Vec3::splat(0.3),
+        Vec3::new(0.0, 0.15, 0.0),
+        Vec3::splat(0.9),
+    );
+    let s = scene(
+        vec![floor(Vec3::splat(0.7)), roof, cube],
+        env,
+        camera(Vec3::new(-1.4, 1.2, 0.3), Vec3::new(0.0, 0.1, 0.0)),
+        vec![],
+    );
+    let bounce = |k: u32| Settings {
+        indirect: true,
+        ..settings(k)
+    };
+    let gpu = gpu();
+    // The composite's `direct` view: `direct` as the frame shows it, the
+    // factor applied.
+    let off = render(&gpu, &s, &bounce(0), SIZE.0, SIZE.1, View::Direct);
+    let on = render(&gpu, &s, &bounce(16), SIZE.0, SIZE.1, View::Direct);
+    // The cube's face towards the camera (x = -0.15): the senders.
+    let senders = off.pixels_where(|i, p| {
+        off.has_geometry(i) && (p.x + 0.15).abs() < 1e-3 && (0.03..0.27).contains(&p.y)
+    });
+    // The floor in front of that face, within r of it: the receivers.
+    let receivers = off.pixels_where(|i, p| {
+        off.has_geometry(i) && p.y.abs() < 1e-3 && (-0.4..-0.17).contains(&p.x) && p.z.abs() < 0.1
+    });
+    assert!(
+        senders.len() > 10 && receivers.len() > 10,
+        "{} senders, {} receivers",
+        senders.len(),
+        receivers.len()
+    );
+    let ratio = |a: &[Vec3], b: &[Vec3], pixels: &[usize]| {
+        mean(pixels.iter().map(|i| a[*i].x)) / mean(pixels.iter().map(|i| b[*i].x))
+    };
+    let senders_factor = ratio(&on.view, &off.view, &senders);
+    let bounce_factor = ratio(&on.indirect, &off.indirect, &receivers);
+    eprintln!(
+        "senders' direct on/off {senders_factor:.4}, receivers' bounce on/off {bounce_factor:.4}"
+    );
+    // The roof does hide most of the senders' light ...
+    assert!(senders_factor < 0.5, "senders' factor {senders_factor}");
+    // ... and the bounce they send falls with it (unshadowed senders
+    // would leave it at 1).
+    assert!(
+        (bounce_factor / senders_factor - 1.0).abs() < 0.15,
+        "bounce on/off {bounce_factor} against the senders' {senders_factor}"
+    );
+}

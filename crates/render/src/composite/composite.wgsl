@@ -17,8 +17,6 @@
 @group(1) @binding(11) var sender2_tex: texture_2d<f32>;
 // The environment's sun's diffuse light (env/sun.rs): part of `direct`.
 @group(1) @binding(12) var env_sun_tex: texture_2d<f32>;
-// The far-field visibility factor of `direct` (shadows/far_field.rs).
-@group(1) @binding(13) var far_field_tex: texture_2d<f32>;
 
 // VIEW_* (the view indices) are generated from View::ALL (util.rs).
 
@@ -45,12 +43,9 @@ fn view_value(p: vec2<i32>) -> vec3<f32> {
     }
     let albedo = textureLoad(albedo_tex, p, 0).rgb;
     let light = textureLoad(light_diffuse_tex, p, 0).rgb + textureLoad(light_specular_tex, p, 0).rgb;
+    // Already × the far-field factor with `env_shadows` (frame.rs, after
+    // `direct`'s blur); the sun has its own shadow map.
     var direct = textureLoad(direct_tex, p, 0).rgb;
-    if frame.far_field.x != 0u {
-        // The residual environment's visibility beyond r (the sun has its
-        // own shadow map).
-        direct *= textureLoad(far_field_tex, p, 0).rgb;
-    }
     if frame.env_sun_radiance.w > 0.5 {
         // Added after the blur, so its shadow edges stay sharp.
         direct += textureLoad(env_sun_tex, p, 0).rgb;

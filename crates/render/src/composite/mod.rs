@@ -28,7 +28,7 @@ impl CompositePass {
         display_format: wgpu::TextureFormat,
     ) -> Self {
         let mut entries = vec![util::depth_texture(0)];
-        entries.extend((1..14).map(util::float_texture));
+        entries.extend((1..13).map(util::float_texture));
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("composite"),
             entries: &entries,
@@ -78,7 +78,6 @@ impl CompositePass {
                 &t.layers.depths.view,
                 &t.layers.sender2.view,
                 &t.env_sun.view,
-                &t.far_field.view,
             ],
         )
     }

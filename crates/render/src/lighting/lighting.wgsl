@@ -8,6 +8,9 @@
 @group(1) @binding(0) var depth_tex: texture_depth_2d;
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
 @group(1) @binding(2) var albedo_tex: texture_2d<f32>;
+// The far-field factor (shadows/far_field.wgsl), drawn before this pass:
+// the guard band's stand-in for `direct` is shadowed by it as `direct` is.
+@group(1) @binding(3) var far_field_tex: texture_2d<f32>;
 
 // Pipeline constant (mod.rs LightingVariant): the scene has directional
 // lights.
@@ -101,7 +104,11 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
         // environment light stands in for it there, as for layer 2's
         // senders (only the bounce reads the band's light).
         if !is_displayed(load_display(), p) {
-            diffuse += albedo.rgb * irradiance(n) * (frame.environment_intensity / PI);
+            var stand_in = albedo.rgb * irradiance(n) * (frame.environment_intensity / PI);
+            if frame.far_field.x != 0u {
+                stand_in *= textureLoad(far_field_tex, p, 0).rgb;
+            }
+            diffuse += stand_in;
         }
     }
     return LightOut(vec4<f32>(diffuse, 1.0), vec4<f32>(specular, 1.0), vec4<f32>(env_sun, 1.0));

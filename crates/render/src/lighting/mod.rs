@@ -56,6 +56,7 @@ impl LightingPass {
                 util::depth_texture(0),
                 util::float_texture(1),
                 util::float_texture(2),
+                util::float_texture(3),
             ],
         });
         let module = util::shader_from(
@@ -111,7 +112,12 @@ impl LightingPass {
             device,
             "lighting",
             &self.layout,
-            &[&g.depth.view, &g.normal.view, &g.albedo.view],
+            &[
+                &g.depth.view,
+                &g.normal.view,
+                &g.albedo.view,
+                &t.far_field.view,
+            ],
         )
     }
 

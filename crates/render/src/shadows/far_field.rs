@@ -3,7 +3,8 @@
 //! environment's light is split into K regions, each stood for by one
 //! direction with a small orthographic shadow map in the shadow atlas, and
 //! the `env-shadows` pass turns those maps into a per-pixel far-field
-//! visibility factor that composite multiplies `direct` by.
+//! visibility factor that `direct` is multiplied by right after its blur,
+//! before the bounce reads it as the senders' light.
 //!
 //! - Directions: the environment's power binned on a 64 x 32 latitude-
 //!   longitude grid ([`FarFieldGrid`], made once per environment), K
@@ -26,6 +27,7 @@ use ssdo_scene::{Environment, EnvironmentSource, environment::equirect_to_dir};
 
 use crate::recorder::Recorder;
 use crate::util;
+use crate::views::DisplayRect;
 
 /// Bins of the power grid along the longitude and the latitude.
 pub const GRID_WIDTH: u32 = 64;
@@ -35,6 +37,8 @@ const REFINE_ROUNDS: usize = 8;
 
 /// shadows/far_field.wgsl: the `env-shadows` pass.
 pub const FAR_FIELD_WGSL: &str = include_str!("far_field.wgsl");
+/// shadows/far_field_apply.wgsl: `direct` × F in place.
+pub const FAR_FIELD_APPLY_WGSL: &str = include_str!("far_field_apply.wgsl");
 
 /// Most directions (`env_shadows`' upper bound): the size of the pass's
 /// uniform array.
@@ -286,10 +290,13 @@ pub fn far_field_factor(directions: &[FarFieldDirection], n: Vec3, seen: &[f32])
 }
 
 /// The `env-shadows` pass: depth and normal → the far-field visibility
-/// factor per pixel (rgb), which composite multiplies `direct` by.
+/// factor per pixel (rgb); and its application, `direct` × F in place
+/// after `direct`'s blur (before the bounce, whose senders read `direct`).
 pub struct FarFieldPass {
     layout: wgpu::BindGroupLayout,
     pipeline: wgpu::RenderPipeline,
+    apply_layout: wgpu::BindGroupLayout,
+    apply_pipeline: wgpu::RenderPipeline,
 }
 
 impl FarFieldPass {
@@ -317,7 +324,58 @@ impl FarFieldPass {
             Some(&pipeline_layout),
             &[util::HDR_FORMAT],
         );
-        FarFieldPass { layout, pipeline }
+        let apply_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("far-field apply"),
+            entries: &[util::float_texture(0)],
+        });
+        let apply_module = util::shader_from(device, "far-field apply", &[FAR_FIELD_APPLY_WGSL]);
+        let apply_pipeline_layout =
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("far-field apply"),
+                bind_group_layouts: &[Some(frame_layout), Some(&apply_layout)],
+                ..Default::default()
+            });
+        // destination × source: `direct` × F, without reading `direct` in
+        // the shader (a target cannot be read and written in one pass).
+        let multiply = wgpu::BlendComponent {
+            src_factor: wgpu::BlendFactor::Zero,
+            dst_factor: wgpu::BlendFactor::Src,
+            operation: wgpu::BlendOperation::Add,
+        };
+        let apply_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("far-field apply"),
+            layout: Some(&apply_pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &apply_module,
+                entry_point: Some("fullscreen"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: Default::default(),
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &apply_module,
+                entry_point: Some("apply_far_field"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: util::HDR_FORMAT,
+                    blend: Some(wgpu::BlendState {
+                        color: multiply,
+                        alpha: wgpu::BlendComponent::REPLACE,
+                    }),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        FarFieldPass {
+            layout,
+            pipeline,
+            apply_layout,
+            apply_pipeline,
+        }
     }
 
     pub fn bind(
@@ -329,8 +387,14 @@ impl FarFieldPass {
         util::texture_bind_group(device, "env-shadows", &self.layout, &[depth, normal])
     }
 
+    /// What the application reads: the factor F (the `env-shadows` target).
+    pub fn bind_apply(&self, device: &wgpu::Device, factor: &wgpu::TextureView) -> wgpu::BindGroup {
+        util::texture_bind_group(device, "far-field apply", &self.apply_layout, &[factor])
+    }
+
     /// depth, normal, the shadow atlas and the directions (`maps`, the
-    /// shadow maps' far-field group) → `target` (the factor F).
+    /// shadow maps' far-field group) → `target` (the factor F), over the
+    /// pixels of `area` (all of them when `None`).
     pub fn record(
         &self,
         rec: &mut Recorder,
@@ -338,12 +402,17 @@ impl FarFieldPass {
         bind: &wgpu::BindGroup,
         maps: &wgpu::BindGroup,
         target: &wgpu::TextureView,
+        area: Option<DisplayRect>,
     ) {
         rec.render(
             "env-shadows",
             &[util::cleared_attachment(target)],
             None,
             |pass| {
+                if let Some(r) = area {
+                    let (x, y, w, h) = (r.x as f32, r.y as f32, r.width as f32, r.height as f32);
+                    pass.set_viewport(x, y, w, h, 0.0, 1.0);
+                }
                 pass.set_pipeline(&self.pipeline);
                 pass.set_bind_group(0, frame, &[]);
                 pass.set_bind_group(1, bind, &[]);
@@ -351,6 +420,41 @@ impl FarFieldPass {
                 pass.draw(0..3, 0..1);
             },
         );
+    }
+
+    /// `direct` × F (`bind`: [`FarFieldPass::bind_apply`]) in place over
+    /// the pixels of `area`; part of the `env-shadows` work, timed as
+    /// `far-field-apply`.
+    pub fn record_apply(
+        &self,
+        rec: &mut Recorder,
+        frame: &wgpu::BindGroup,
+        bind: &wgpu::BindGroup,
+        direct: &wgpu::TextureView,
+        area: DisplayRect,
+    ) {
+        let attachment = Some(wgpu::RenderPassColorAttachment {
+            view: direct,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Load,
+                store: wgpu::StoreOp::Store,
+            },
+        });
+        rec.render("far-field-apply", &[attachment], None, |pass| {
+            let (x, y, w, h) = (
+                area.x as f32,
+                area.y as f32,
+                area.width as f32,
+                area.height as f32,
+            );
+            pass.set_viewport(x, y, w, h, 0.0, 1.0);
+            pass.set_pipeline(&self.apply_pipeline);
+            pass.set_bind_group(0, frame, &[]);
+            pass.set_bind_group(1, bind, &[]);
+            pass.draw(0..3, 0..1);
+        });
     }
 }
 
