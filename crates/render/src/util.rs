@@ -347,7 +347,7 @@ mod tests {
     #[test]
     fn every_pass_shader_validates() {
         use wgpu::naga;
-        let passes: [(&str, &[&str]); 12] = [
+        let passes: [(&str, &[&str]); 13] = [
             ("geometry", &[include_str!("gbuffer/gbuffer.wgsl")]),
             (
                 "layers",
