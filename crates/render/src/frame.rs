@@ -404,6 +404,37 @@ impl Renderer {
         self.set_environment(gpu, &scene.environment);
     }
 
+    /// Replaces the scene's lights alone (the viewer's light edits): the
+    /// geometry stays on the GPU, and the shadow maps are drawn again (next
+    /// frame) only when a light differs from the current ones.
+    pub fn set_lights(
+        &mut self,
+        gpu: &Gpu,
+        points: &[ssdo_scene::PointLight],
+        directionals: &[ssdo_scene::DirectionalLight],
+    ) {
+        if points == self.lights.as_slice() && directionals == self.directional_lights.as_slice() {
+            return;
+        }
+        let resized = points.len() != self.lights.len();
+        self.lights = points.to_vec();
+        self.directional_lights = directionals.to_vec();
+        if resized {
+            // The light buffer of group 0 is sized for the lights.
+            self.rebuild_frame_bindings(gpu);
+        }
+        let settings = self.settings;
+        self.rebuild_shadow_maps(gpu, &settings);
+        self.lighting
+            .select(&gpu.device, self.shadow_maps.variant(&settings));
+    }
+
+    /// Whether the next frame draws the shadow maps again (`shadow-maps`):
+    /// after a change of lights, geometry or shadow settings only.
+    pub fn shadow_maps_stale(&self) -> bool {
+        self.shadow_maps.is_stale()
+    }
+
     /// Rebuilds what depends on N and the environment: the sample sets, the
     /// sample map and group 0.
     fn rebuild_frame_bindings(&mut self, gpu: &Gpu) {

@@ -8,6 +8,7 @@
 //! - [`device`]: device loss and GPU errors reported by wgpu
 //! - [`ui`]: running the egui panel, applying its requests, painting it
 //! - [`panel`]: the egui panel and help overlay
+//! - [`lights_panel`]: the panel's lights and their shadows, edited
 //! - [`controls`]: held keys and buttons, what drags and actions do
 //! - [`input`]: key bindings and the help text (pure)
 //! - [`camera_control`]: orbit and fly navigation (pure maths)
@@ -26,6 +27,7 @@ mod capture;
 mod controls;
 mod device;
 pub mod input;
+mod lights_panel;
 mod loading;
 mod panel;
 pub mod save;

@@ -9,6 +9,7 @@ use ssdo_scene::SkyParams;
 
 use super::camera_control::Mode;
 use super::input::HELP;
+use super::lights_panel::{self, LightEdit};
 use super::save::EnvChoice;
 use super::tuning::{self, PRESETS, Preset};
 
@@ -54,6 +55,10 @@ pub struct PanelInfo<'a> {
     pub unsavable: Option<&'a str>,
     pub loading: Option<&'a str>,
     pub light: Option<glam::Vec3>,
+    /// The scene's lights, which the "Lights and shadows" section edits.
+    pub points: &'a [ssdo_scene::PointLight],
+    pub directionals: &'a [ssdo_scene::DirectionalLight],
+    pub scene_size: f32,
 }
 
 /// Actions for the application.
@@ -66,6 +71,7 @@ pub enum Request {
     LoadEnvironment(String),
     ResetCamera,
     ToggleMode,
+    EditLight(LightEdit),
 }
 
 impl PanelState {
@@ -391,6 +397,12 @@ fn contents(ui: &mut Ui, p: &mut PanelState, info: &PanelInfo<'_>, requests: &mu
             }
         }
         slider(ui, &mut p.settings.exposure, "exposure");
+    });
+
+    section(ui, "Lights and shadows", false, |ui| {
+        let edits =
+            lights_panel::lights_section(ui, info.points, info.directionals, info.scene_size);
+        requests.extend(edits.into_iter().map(Request::EditLight));
     });
 
     section(ui, "Camera", false, |ui| {

@@ -35,7 +35,8 @@ pub struct SceneState {
     pub camera: CameraControl,
     /// An environment chosen in the panel, for the next frame.
     pub pending_env: Option<EnvChoice>,
-    /// A light moved: the scene goes to the GPU again next frame.
+    /// A light moved or was edited: the lights go to the GPU (and the
+    /// shadow maps are redrawn) next frame.
     pub lights_dirty: bool,
 }
 
@@ -124,14 +125,13 @@ impl SceneState {
                 env.intensity = intensity;
                 self.scene.environment = env;
                 self.env = choice;
-                if !self.lights_dirty {
-                    renderer.set_environment(gpu, &self.scene.environment);
-                }
+                renderer.set_environment(gpu, &self.scene.environment);
             }
         }
         if self.lights_dirty {
-            // Lights only reach the GPU with the scene.
-            renderer.set_scene(gpu, &self.scene);
+            // The lights alone: the geometry stays, the shadow maps are
+            // drawn again once.
+            renderer.set_lights(gpu, &self.scene.lights, &self.scene.directional_lights);
             self.lights_dirty = false;
         }
         problem

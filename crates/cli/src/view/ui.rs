@@ -208,6 +208,9 @@ impl Viewer {
             unsavable: unsavable.as_deref(),
             loading: self.loader.busy(),
             light: self.shown.scene.lights.first().map(|l| l.position),
+            points: &self.shown.scene.lights,
+            directionals: &self.shown.scene.directional_lights,
+            scene_size: self.shown.camera.scene_size(),
         };
         let (output, requests) = self.ui.run(&self.surface.window, &info, start);
         for r in requests {
@@ -226,6 +229,11 @@ impl Viewer {
             Request::SetEnvironment(choice) => self.shown.pending_env = Some(choice),
             Request::ResetCamera => self.shown.camera.reset(),
             Request::ToggleMode => self.shown.camera.toggle_mode(),
+            Request::EditLight(edit) => {
+                if let Err(e) = super::lights_panel::apply(&mut self.shown, edit) {
+                    self.ui.panel.fail(e);
+                }
+            }
         }
     }
 

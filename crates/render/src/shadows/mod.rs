@@ -750,6 +750,11 @@ impl ShadowMaps {
         self.layout.env_count()
     }
 
+    /// Whether the atlas is drawn again before the next frame reads it.
+    pub fn is_stale(&self) -> bool {
+        self.stale.get()
+    }
+
     /// Marks the atlas to be drawn again before the next frame (what the
     /// renderer does when lights or geometry change; bench uses it to time
     /// a re-render).
