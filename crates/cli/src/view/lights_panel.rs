@@ -42,7 +42,7 @@ pub fn elevation_azimuth(travel: Vec3) -> (f32, f32) {
 pub fn apply(scene: &mut SceneState, edit: LightEdit) -> Result<(), String> {
     match edit {
         LightEdit::Point(i, l) => {
-            if !(l.intensity >= 0.0 && l.radius >= 0.0) || !l.position.is_finite() {
+            if !(l.intensity >= 0.0 && l.radius >= 0.0 && l.position.is_finite()) {
                 return Err(format!(
                     "point light {}: intensity and radius must be at least 0",
                     i + 1
