@@ -24,6 +24,7 @@ use crate::env::sample_map::SampleMap;
 use crate::frame::{self, EstimatorBindings, EstimatorViews, FrameError};
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::settings::{Lookup, MAX_SAMPLES, Settings, View};
+use crate::shadows::far_field::FarFieldApplyPass;
 use crate::shared::{self, FrameBindings};
 use crate::ssao::SsaoPasses;
 use crate::ssdo::SsdoPasses;
@@ -215,6 +216,22 @@ pub struct EffectInputs<'a> {
     /// (`Settings::guard_band` is the renderer's; the effect takes the
     /// application's band from here.)
     pub displayed: Option<DisplayRect>,
+    /// The far-field visibility factor F of the environment light, linear
+    /// rgb in [0, 1] of a float-sampled colour texture (`Rgba16Float` in
+    /// the renderer): the fraction of the environment's irradiance around
+    /// each pixel's normal that reaches it past occluders beyond
+    /// `Settings::radius`, which the application computes with its own
+    /// shadow maps (the renderer's `env_shadows`, docs/design.md section
+    /// 9.1, does it from P + r·ω so occluders within r, SSDO's, are not
+    /// counted twice). The effect multiplies `direct` by it right after the
+    /// blur, before the bounce reads `direct` as the senders' light, as
+    /// the renderer does. `None`: no far-field shadows (F = 1).
+    /// `Settings::env_shadows` is the renderer's and is not read here; the
+    /// effect draws no shadow maps (it has no scene geometry), so the
+    /// application's lights and suns are its own too: shadowed in
+    /// `light_diffuse`, and a sun's light added to `direct` (and, for the
+    /// bounce, to `light_diffuse`) by the application.
+    pub far_field: Option<&'a wgpu::Texture>,
 }
 
 /// What lies behind the G-buffer at each pixel, for `layers = 2`: the same
@@ -256,6 +273,7 @@ impl<'a> EffectInputs<'a> {
             light_diffuse: None,
             layers: None,
             displayed: None,
+            far_field: None,
         }
     }
 }
@@ -378,6 +396,8 @@ struct BoundInputs {
     albedo: wgpu::Texture,
     light_diffuse: Option<wgpu::Texture>,
     layers: Option<[wgpu::Texture; 2]>,
+    /// The far-field factor and what the application of it reads.
+    far_field: Option<(wgpu::Texture, wgpu::BindGroup)>,
     binds: EstimatorBindings,
     /// The temporal pass's history over these inputs (reset with them).
     history: TemporalHistory,
@@ -394,6 +414,7 @@ impl BoundInputs {
                 (Some([d, s]), Some(l)) => d == l.depths && s == l.sender,
                 _ => false,
             }
+            && self.far_field.as_ref().map(|(t, _)| t) == i.far_field
     }
 }
 
@@ -425,6 +446,7 @@ pub struct SsdoEffect {
     vb: VbPasses,
     blur: BlurPass,
     temporal: TemporalPass,
+    far_field: FarFieldApplyPass,
     env: EnvironmentGpu,
     sample_map: SampleMap,
     frame: FrameBindings,
@@ -471,6 +493,7 @@ impl SsdoEffect {
             vb: VbPasses::new(device, &frame_layout),
             blur: BlurPass::new(device, &frame_layout),
             temporal: TemporalPass::new(device, &frame_layout),
+            far_field: FarFieldApplyPass::new(device, &frame_layout),
             env,
             sample_map,
             frame,
@@ -676,6 +699,9 @@ impl SsdoEffect {
             check_texture("layers.depths", l.depths, size, 3)?;
             check_sender("layers.sender", l.sender, size)?;
         }
+        if let Some(f) = inputs.far_field {
+            check_input("far_field", f, size, false)?;
+        }
 
         let view = |t: &wgpu::Texture, aspect| {
             t.create_view(&wgpu::TextureViewDescriptor {
@@ -732,6 +758,10 @@ impl SsdoEffect {
                 [0, 1].map(|i| none[i].view.clone())
             }
         };
+        let far_field = inputs.far_field.map(|f| {
+            let bind = self.far_field.bind(device, &view(f, colour));
+            (f.clone(), bind)
+        });
         let t = &self.targets;
         let binds = frame::bind_estimators(
             device,
@@ -774,6 +804,7 @@ impl SsdoEffect {
             albedo: inputs.albedo.clone(),
             light_diffuse: inputs.light_diffuse.cloned(),
             layers: inputs.layers.map(|l| [l.depths.clone(), l.sender.clone()]),
+            far_field,
             binds,
             history,
         });
@@ -841,7 +872,14 @@ impl SsdoEffect {
             ssao: &self.ssao,
             vb: &self.vb,
             blur: &self.blur,
-            far_field: None,
+            far_field: bound
+                .far_field
+                .as_ref()
+                .map(|(_, bind)| frame::FarFieldApply {
+                    pass: &self.far_field,
+                    bind,
+                    direct: &t.direct.view,
+                }),
         };
         let out = frame::EstimatorOutputs {
             direct_raw: &t.direct_raw.view,

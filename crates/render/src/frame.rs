@@ -16,7 +16,7 @@ use crate::lighting::LightingPass;
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::scene_gpu::{self, SceneGpu};
 use crate::settings::{Lookup, Method, Resolution, Settings, View};
-use crate::shadows::far_field::{FarFieldDirection, FarFieldPass};
+use crate::shadows::far_field::{FarFieldApplyPass, FarFieldDirection, FarFieldPass};
 use crate::shadows::{ShadowMaps, ShadowPass, ShadowScene};
 use crate::shared::{self, FrameBindings};
 use crate::sky::SkyPass;
@@ -526,7 +526,7 @@ impl Renderer {
             vb: &self.vb,
             blur: &self.blur,
             far_field: self.far_field_on().then_some(FarFieldApply {
-                pass: &self.far_field_pass,
+                pass: &self.far_field_pass.apply,
                 bind: &self.binds.far_field_apply,
                 direct: &self.targets.direct.view,
             }),
@@ -749,7 +749,7 @@ fn bind_passes(
         layers: layers.bind(device, g, &t.layers),
         lighting: lighting.bind(device, t),
         far_field: far_field.bind(device, &g.depth.view, &g.normal.view),
-        far_field_apply: far_field.bind_apply(device, &t.far_field.view),
+        far_field_apply: far_field.apply.bind(device, &t.far_field.view),
         estimators,
         sky: sky.bind(device, &g.depth.view),
         composite: composite.bind(device, t),
@@ -841,7 +841,7 @@ pub(crate) struct EstimatorRows<'a> {
 
 /// The far-field factor's application to `direct` (shadows/far_field.rs).
 pub(crate) struct FarFieldApply<'a> {
-    pub pass: &'a FarFieldPass,
+    pub pass: &'a FarFieldApplyPass,
     pub bind: &'a wgpu::BindGroup,
     pub direct: &'a wgpu::TextureView,
 }
@@ -945,7 +945,7 @@ impl EstimatorRows<'_> {
     /// `direct` × F over `area` when the far-field shadows are on.
     fn apply_far_field(&self, rec: &mut Recorder, f: &wgpu::BindGroup, area: DisplayRect) {
         if let Some(a) = &self.far_field {
-            a.pass.record_apply(rec, f, a.bind, a.direct, area);
+            a.pass.record(rec, f, a.bind, a.direct, area);
         }
     }
 

@@ -41,6 +41,7 @@ fn inputs(t: &FrameTargets) -> EffectInputs<'_> {
             sender: &t.layers.sender2.texture,
         }),
         displayed: Some(t.display),
+        far_field: None,
     }
 }
 
@@ -194,6 +195,46 @@ fn effect_on_the_renderers_gbuffer_gives_the_renderers_direct_and_indirect() {
     // The same textures all along (the settings changed, not the inputs),
     // but for the layer targets `layers = 2` brought: bound twice.
     assert_eq!(effect.input_bindings_built(), 2);
+}
+
+#[test]
+fn with_the_renderers_far_field_factor_the_effect_gives_its_shadowed_direct_and_bounce() {
+    // `env_shadows` on: the renderer multiplies `direct` by its far-field
+    // factor before the bounce; the effect, handed that factor, must give
+    // the same `direct` and `indirect`, and without it differ.
+    let gpu = gpu();
+    let scene = ssdo_scene::builtin::default_scene();
+    let settings = Settings {
+        env_shadows: 16,
+        ..Settings::for_scene(&scene).unwrap()
+    };
+    let mut h = Headless::new(&gpu, &scene, &settings, W, H).unwrap();
+    h.render(&gpu, &scene.camera, View::Final, Timing::Off);
+    let t = h.renderer.targets();
+    let (direct, indirect) = (rgb(&gpu, &t.direct.texture), rgb(&gpu, &t.indirect.texture));
+    let camera = renderer_matrices(&h, &scene.camera);
+    let mut effect = effect_for(&gpu, &h, &scene.environment, &settings);
+    let shadowed = EffectInputs {
+        far_field: Some(&t.far_field.texture),
+        ..inputs(t)
+    };
+    let (e_direct, e_indirect) =
+        run(&gpu, &mut effect, &camera, &shadowed).unwrap_or_else(|e| panic!("{e}"));
+    assert!(mean_luminance(&indirect) > 1e-3);
+    assert_agree("direct", &settings, &direct, &e_direct);
+    assert_agree("indirect", &settings, &indirect, &e_indirect);
+    // Without the factor the effect's `direct` and bounce are brighter.
+    effect.reset_history();
+    let (open_direct, open_indirect) =
+        run(&gpu, &mut effect, &camera, &inputs(t)).unwrap_or_else(|e| panic!("{e}"));
+    let gain = |a: &[Vec3], b: &[Vec3]| mean_luminance(a) / mean_luminance(b);
+    eprintln!(
+        "without the factor: direct x{:.3}, indirect x{:.3}",
+        gain(&open_direct, &direct),
+        gain(&open_indirect, &indirect)
+    );
+    assert!(gain(&open_direct, &direct) > 1.05);
+    assert!(gain(&open_indirect, &indirect) > 1.02);
 }
 
 #[test]
@@ -634,6 +675,7 @@ fn bad_sizes_inputs_and_matrices_are_one_line_errors() {
     ] {
         let off = EffectInputs {
             displayed: Some(displayed),
+            far_field: None,
             ..inputs(&right)
         };
         one_line(fails(&mut effect, &cam, &off), "'displayed'");

@@ -290,13 +290,11 @@ pub fn far_field_factor(directions: &[FarFieldDirection], n: Vec3, seen: &[f32])
 }
 
 /// The `env-shadows` pass: depth and normal → the far-field visibility
-/// factor per pixel (rgb); and its application, `direct` × F in place
-/// after `direct`'s blur (before the bounce, whose senders read `direct`).
+/// factor per pixel (rgb); and its application ([`FarFieldApplyPass`]).
 pub struct FarFieldPass {
     layout: wgpu::BindGroupLayout,
     pipeline: wgpu::RenderPipeline,
-    apply_layout: wgpu::BindGroupLayout,
-    apply_pipeline: wgpu::RenderPipeline,
+    pub apply: FarFieldApplyPass,
 }
 
 impl FarFieldPass {
@@ -324,57 +322,10 @@ impl FarFieldPass {
             Some(&pipeline_layout),
             &[util::HDR_FORMAT],
         );
-        let apply_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("far-field apply"),
-            entries: &[util::float_texture(0)],
-        });
-        let apply_module = util::shader_from(device, "far-field apply", &[FAR_FIELD_APPLY_WGSL]);
-        let apply_pipeline_layout =
-            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("far-field apply"),
-                bind_group_layouts: &[Some(frame_layout), Some(&apply_layout)],
-                ..Default::default()
-            });
-        // destination × source: `direct` × F, without reading `direct` in
-        // the shader (a target cannot be read and written in one pass).
-        let multiply = wgpu::BlendComponent {
-            src_factor: wgpu::BlendFactor::Zero,
-            dst_factor: wgpu::BlendFactor::Src,
-            operation: wgpu::BlendOperation::Add,
-        };
-        let apply_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("far-field apply"),
-            layout: Some(&apply_pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &apply_module,
-                entry_point: Some("fullscreen"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &apply_module,
-                entry_point: Some("apply_far_field"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: util::HDR_FORMAT,
-                    blend: Some(wgpu::BlendState {
-                        color: multiply,
-                        alpha: wgpu::BlendComponent::REPLACE,
-                    }),
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
         FarFieldPass {
             layout,
             pipeline,
-            apply_layout,
-            apply_pipeline,
+            apply: FarFieldApplyPass::new(device, frame_layout),
         }
     }
 
@@ -385,11 +336,6 @@ impl FarFieldPass {
         normal: &wgpu::TextureView,
     ) -> wgpu::BindGroup {
         util::texture_bind_group(device, "env-shadows", &self.layout, &[depth, normal])
-    }
-
-    /// What the application reads: the factor F (the `env-shadows` target).
-    pub fn bind_apply(&self, device: &wgpu::Device, factor: &wgpu::TextureView) -> wgpu::BindGroup {
-        util::texture_bind_group(device, "far-field apply", &self.apply_layout, &[factor])
     }
 
     /// depth, normal, the shadow atlas and the directions (`maps`, the
@@ -421,11 +367,74 @@ impl FarFieldPass {
             },
         );
     }
+}
 
-    /// `direct` × F (`bind`: [`FarFieldPass::bind_apply`]) in place over
-    /// the pixels of `area`; part of the `env-shadows` work, timed as
-    /// `far-field-apply`.
-    pub fn record_apply(
+/// `direct` × F in place, right after `direct`'s blur and before the
+/// bounce, whose senders read `direct`: the renderer's factor, or the one
+/// an embedding application hands to [`crate::embed::SsdoEffect`].
+pub struct FarFieldApplyPass {
+    layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::RenderPipeline,
+}
+
+impl FarFieldApplyPass {
+    pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout) -> FarFieldApplyPass {
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("far-field apply"),
+            entries: &[util::float_texture(0)],
+        });
+        let module = util::shader_from(device, "far-field apply", &[FAR_FIELD_APPLY_WGSL]);
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("far-field apply"),
+            bind_group_layouts: &[Some(frame_layout), Some(&layout)],
+            ..Default::default()
+        });
+        // destination × source: `direct` × F, without reading `direct` in
+        // the shader (a target cannot be read and written in one pass).
+        let multiply = wgpu::BlendComponent {
+            src_factor: wgpu::BlendFactor::Zero,
+            dst_factor: wgpu::BlendFactor::Src,
+            operation: wgpu::BlendOperation::Add,
+        };
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("far-field apply"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("fullscreen"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: Default::default(),
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("apply_far_field"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: util::HDR_FORMAT,
+                    blend: Some(wgpu::BlendState {
+                        color: multiply,
+                        alpha: wgpu::BlendComponent::REPLACE,
+                    }),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        FarFieldApplyPass { layout, pipeline }
+    }
+
+    /// What the application reads: the factor F.
+    pub fn bind(&self, device: &wgpu::Device, factor: &wgpu::TextureView) -> wgpu::BindGroup {
+        util::texture_bind_group(device, "far-field apply", &self.layout, &[factor])
+    }
+
+    /// `direct` × F (`bind`: [`FarFieldApplyPass::bind`]) in place over the
+    /// pixels of `area`, timed as `far-field-apply`.
+    pub fn record(
         &self,
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
@@ -450,7 +459,7 @@ impl FarFieldPass {
                 area.height as f32,
             );
             pass.set_viewport(x, y, w, h, 0.0, 1.0);
-            pass.set_pipeline(&self.apply_pipeline);
+            pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, frame, &[]);
             pass.set_bind_group(1, bind, &[]);
             pass.draw(0..3, 0..1);
