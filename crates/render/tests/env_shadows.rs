@@ -315,3 +315,47 @@ fn the_bounces_senders_are_shadowed_by_the_far_field_too() {
         "bounce on/off {bounce_factor} against the senders' {senders_factor}"
     );
 }
+
+#[test]
+fn a_moving_cameras_temporal_blend_keeps_the_far_field_shadow() {
+    // While the camera moves the temporal pass clamps its history to this
+    // frame's neighbourhood, whose raw estimate is before the factor: the
+    // range reaches down to the current (shadowed) `direct`, so the clamp
+    // must not lift a far-field shadow back towards the unshadowed light.
+    let env = bright_side(4.0, 0.25);
+    let wall = cuboid(
+        Vec3::new(0.2, 3.0, 8.0),
+        Vec3::new(3.0 * RADIUS + 0.1, 1.5, 0.0),
+        Vec3::splat(0.7),
+    );
+    let s = floor_scene(vec![wall], env);
+    let gpu = gpu();
+    let moving = Settings {
+        temporal: true,
+        ..settings(16)
+    };
+    let mut h = Headless::new(&gpu, &s, &moving, SIZE.0, SIZE.1).unwrap();
+    let mut camera = s.camera;
+    for i in 0..6 {
+        let turn = glam::Mat3::from_rotation_y(0.01 * i as f32);
+        camera.position = turn * s.camera.position;
+        h.render(&gpu, &camera, View::Direct, Timing::Off);
+    }
+    let blended = h.read_hdr(&gpu);
+    let mut still = s.clone();
+    still.camera = camera;
+    let single = render(&gpu, &still, &settings(16), SIZE.0, SIZE.1, View::Direct);
+    let patch = single.pixels_where(|_, p| p.y.abs() < 1e-3 && p.x.abs() < 0.3 && p.z.abs() < 0.5);
+    assert!(patch.len() > 10, "{} pixels", patch.len());
+    let of = |v: &[Vec3]| mean(patch.iter().map(|i| v[*i].x));
+    let blended: Vec<Vec3> = blended
+        .iter()
+        .map(|p| Vec3::new(p[0], p[1], p[2]))
+        .collect();
+    let (b, one) = (of(&blended), of(&single.view));
+    eprintln!("moving camera, temporal: patch direct {b:.4}, one frame {one:.4}");
+    assert!(
+        (b / one - 1.0).abs() < 0.1,
+        "temporal {b} against one frame {one}"
+    );
+}
