@@ -380,7 +380,7 @@ mod tests {
     #[test]
     fn every_pass_shader_validates() {
         use wgpu::naga;
-        let passes: [(&str, &[&str]); 12] = [
+        let passes: [(&str, &[&str]); 13] = [
             ("geometry", &[include_str!("gbuffer/gbuffer.wgsl")]),
             (
                 "layers",
@@ -411,6 +411,10 @@ mod tests {
             ("temporal", &[include_str!("temporal/temporal.wgsl")]),
             ("sky", &[include_str!("sky/sky.wgsl")]),
             ("env-shadows", &[crate::shadows::far_field::FAR_FIELD_WGSL]),
+            (
+                "far-field apply",
+                &[crate::shadows::far_field::FAR_FIELD_APPLY_WGSL],
+            ),
             ("composite", &[include_str!("composite/composite.wgsl")]),
         ];
         for (name, parts) in passes {
