@@ -24,6 +24,7 @@ use crate::env::sample_map::SampleMap;
 use crate::frame::{self, EstimatorBindings, EstimatorViews, FrameError};
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::settings::{Lookup, MAX_SAMPLES, Settings, View};
+use crate::shadows::far_field::FarFieldApplyPass;
 use crate::shared::{self, FrameBindings};
 use crate::ssao::SsaoPasses;
 use crate::ssdo::SsdoPasses;
@@ -33,6 +34,7 @@ use crate::uniforms::{FrameInputs, FrameUniforms};
 use crate::util::{self, HDR_FORMAT};
 use crate::vb::VbPasses;
 use crate::views::DisplayRect;
+use crate::views::extra::ExtraViews;
 
 /// How the application's depth buffer orders distances, which fixes the
 /// value of pixels without geometry.
@@ -215,6 +217,22 @@ pub struct EffectInputs<'a> {
     /// (`Settings::guard_band` is the renderer's; the effect takes the
     /// application's band from here.)
     pub displayed: Option<DisplayRect>,
+    /// The far-field visibility factor F of the environment light, linear
+    /// rgb in [0, 1] of a float-sampled colour texture (`Rgba16Float` in
+    /// the renderer): the fraction of the environment's irradiance around
+    /// each pixel's normal that reaches it past occluders beyond
+    /// `Settings::radius`, which the application computes with its own
+    /// shadow maps (the renderer's `env_shadows`, docs/design.md section
+    /// 9.1, does it from P + r·ω so occluders within r, SSDO's, are not
+    /// counted twice). The effect multiplies `direct` by it right after the
+    /// blur, before the bounce reads `direct` as the senders' light, as
+    /// the renderer does. `None`: no far-field shadows (F = 1).
+    /// `Settings::env_shadows` is the renderer's and is not read here; the
+    /// effect draws no shadow maps (it has no scene geometry), so the
+    /// application's lights and suns are its own too: shadowed in
+    /// `light_diffuse`, and a sun's light added to `direct` (and, for the
+    /// bounce, to `light_diffuse`) by the application.
+    pub far_field: Option<&'a wgpu::Texture>,
 }
 
 /// What lies behind the G-buffer at each pixel, for `layers = 2`: the same
@@ -256,6 +274,7 @@ impl<'a> EffectInputs<'a> {
             light_diffuse: None,
             layers: None,
             displayed: None,
+            far_field: None,
         }
     }
 }
@@ -378,6 +397,8 @@ struct BoundInputs {
     albedo: wgpu::Texture,
     light_diffuse: Option<wgpu::Texture>,
     layers: Option<[wgpu::Texture; 2]>,
+    /// The far-field factor and what the application of it reads.
+    far_field: Option<(wgpu::Texture, wgpu::BindGroup)>,
     binds: EstimatorBindings,
     /// The temporal pass's history over these inputs (reset with them).
     history: TemporalHistory,
@@ -394,6 +415,7 @@ impl BoundInputs {
                 (Some([d, s]), Some(l)) => d == l.depths && s == l.sender,
                 _ => false,
             }
+            && self.far_field.as_ref().map(|(t, _)| t) == i.far_field
     }
 }
 
@@ -425,6 +447,7 @@ pub struct SsdoEffect {
     vb: VbPasses,
     blur: BlurPass,
     temporal: TemporalPass,
+    far_field: FarFieldApplyPass,
     env: EnvironmentGpu,
     sample_map: SampleMap,
     frame: FrameBindings,
@@ -438,6 +461,9 @@ pub struct SsdoEffect {
     displayed: DisplayRect,
     /// How many times input bind groups were built.
     input_bindings_built: u64,
+    /// The search's extra views: none (`extra_views` must be 0, see
+    /// [`SsdoEffect::new`]), bound so the search's group 2 is valid.
+    no_extra_views: ExtraViews,
 }
 
 impl SsdoEffect {
@@ -450,7 +476,10 @@ impl SsdoEffect {
     /// neither lights nor displays. `steps` and `bounce_estimator` apply as
     /// in the renderer (docs/design.md section 9.5) and need no input of
     /// their own: the bounce's senders are `EffectInputs`' light and the
-    /// effect's own blurred `direct`.
+    /// effect's own blurred `direct`. `extra_views` must be 0 (an error
+    /// otherwise): the extra views are rendered from the scene's meshes,
+    /// which the effect does not have; `guard_band` is the application's
+    /// to render ([`EffectInputs::displayed`]).
     pub fn new(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
@@ -471,6 +500,7 @@ impl SsdoEffect {
             vb: VbPasses::new(device, &frame_layout),
             blur: BlurPass::new(device, &frame_layout),
             temporal: TemporalPass::new(device, &frame_layout),
+            far_field: FarFieldApplyPass::new(device, &frame_layout),
             env,
             sample_map,
             frame,
@@ -481,6 +511,7 @@ impl SsdoEffect {
             bound: None,
             displayed: DisplayRect::whole(width, height),
             input_bindings_built: 0,
+            no_extra_views: ExtraViews::new(device, 0, 1, 1, 1.0),
         })
     }
 
@@ -676,6 +707,9 @@ impl SsdoEffect {
             check_texture("layers.depths", l.depths, size, 3)?;
             check_sender("layers.sender", l.sender, size)?;
         }
+        if let Some(f) = inputs.far_field {
+            check_input("far_field", f, size, false)?;
+        }
 
         let view = |t: &wgpu::Texture, aspect| {
             t.create_view(&wgpu::TextureViewDescriptor {
@@ -732,6 +766,10 @@ impl SsdoEffect {
                 [0, 1].map(|i| none[i].view.clone())
             }
         };
+        let far_field = inputs.far_field.map(|f| {
+            let bind = self.far_field.bind(device, &view(f, colour));
+            (f.clone(), bind)
+        });
         let t = &self.targets;
         let binds = frame::bind_estimators(
             device,
@@ -752,6 +790,7 @@ impl SsdoEffect {
                 indirect_half: &t.indirect_half.view,
                 layer_depths: &layer_depths,
                 sender2: &sender2,
+                views: &self.no_extra_views.search_group,
             },
         );
         let history = self.temporal.bind(
@@ -774,6 +813,7 @@ impl SsdoEffect {
             albedo: inputs.albedo.clone(),
             light_diffuse: inputs.light_diffuse.cloned(),
             layers: inputs.layers.map(|l| [l.depths.clone(), l.sender.clone()]),
+            far_field,
             binds,
             history,
         });
@@ -841,6 +881,14 @@ impl SsdoEffect {
             ssao: &self.ssao,
             vb: &self.vb,
             blur: &self.blur,
+            far_field: bound
+                .far_field
+                .as_ref()
+                .map(|(_, bind)| frame::FarFieldApply {
+                    pass: &self.far_field,
+                    bind,
+                    direct: &t.direct.view,
+                }),
         };
         let out = frame::EstimatorOutputs {
             direct_raw: &t.direct_raw.view,
@@ -865,6 +913,12 @@ impl SsdoEffect {
 fn check_settings(s: &Settings) -> Result<(), EffectError> {
     if !(1..=MAX_SAMPLES).contains(&s.samples) {
         return Err(EffectError::Samples(s.samples));
+    }
+    if s.extra_views != 0 {
+        return Err(EffectError::Setting(format!(
+            "extra_views = {} is not possible in the embedded effect: the extra views are rendered from the scene's meshes, which it does not have (set 0)",
+            s.extra_views
+        )));
     }
     s.validate().map_err(EffectError::Setting)
 }

@@ -16,16 +16,18 @@ use crate::lighting::LightingPass;
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::scene_gpu::{self, SceneGpu};
 use crate::settings::{Lookup, Method, Resolution, Settings, View};
-use crate::shadows::far_field::{FarFieldDirection, FarFieldPass};
+use crate::shadows::far_field::{FarFieldApplyPass, FarFieldDirection, FarFieldPass};
 use crate::shadows::{ShadowMaps, ShadowPass, ShadowScene};
 use crate::shared::{self, FrameBindings};
 use crate::sky::SkyPass;
-use crate::ssao::SsaoPasses;
+use crate::ssao::{SsaoBindings, SsaoPasses};
 use crate::ssdo::{SsdoBindings, SsdoInputs, SsdoPasses};
 use crate::targets::{FrameTargets, LayerTargets};
 use crate::temporal::{FrameCamera, TemporalHistory, TemporalPass, TemporalViews};
 use crate::uniforms::{self, FrameInputs, FrameUniforms};
 use crate::vb::VbPasses;
+use crate::views::extra::ExtraViews;
+use crate::views::geometry::GeometryViewsPass;
 use crate::views::{DisplayRect, FrameExtent};
 
 /// Why a frame cannot be set up.
@@ -77,6 +79,8 @@ struct PassBindings {
     layers: LayerBinds,
     lighting: wgpu::BindGroup,
     far_field: wgpu::BindGroup,
+    /// What `direct` × F reads (the factor).
+    far_field_apply: wgpu::BindGroup,
     estimators: EstimatorBindings,
     sky: wgpu::BindGroup,
     composite: wgpu::BindGroup,
@@ -106,6 +110,9 @@ pub struct Renderer {
     frame: FrameBindings,
     targets: FrameTargets,
     binds: PassBindings,
+    /// The extra views' G-buffers (`extra_views`, docs/design.md 9.3).
+    extra_views: ExtraViews,
+    geometry_views: GeometryViewsPass,
     temporal: TemporalPass,
     history: TemporalHistory,
     settings: Settings,
@@ -185,9 +192,17 @@ impl Renderer {
             &material_layout,
             &shadow_pass.lookup_layout,
         );
+        let extra_views = new_extra_views(device, &extent, settings);
+        let geometry_views = GeometryViewsPass::new(
+            device,
+            &frame_layout,
+            &material_layout,
+            &shadow_pass.lookup_layout,
+        );
         let binds = bind_passes(
             device,
             &targets,
+            &extra_views,
             &layers,
             &lighting,
             &far_field_pass,
@@ -218,6 +233,8 @@ impl Renderer {
             frame,
             targets,
             binds,
+            extra_views,
+            geometry_views,
             temporal,
             history,
             settings: *settings,
@@ -298,6 +315,9 @@ impl Renderer {
         }
         if extent != self.targets.extent() {
             self.retarget(gpu, &extent);
+        } else if !self.extra_views_fit() {
+            self.extra_views = new_extra_views(&gpu.device, &extent, settings);
+            self.rebind(gpu);
         } else if relayer {
             let device = &gpu.device;
             let t = &mut self.targets;
@@ -328,6 +348,7 @@ impl Renderer {
         self.binds = bind_passes(
             &gpu.device,
             &self.targets,
+            &self.extra_views,
             &self.layers,
             &self.lighting,
             &self.far_field_pass,
@@ -402,6 +423,37 @@ impl Renderer {
         self.set_environment(gpu, &scene.environment);
     }
 
+    /// Replaces the scene's lights alone (the viewer's light edits): the
+    /// geometry stays on the GPU, and the shadow maps are drawn again (next
+    /// frame) only when a light differs from the current ones.
+    pub fn set_lights(
+        &mut self,
+        gpu: &Gpu,
+        points: &[ssdo_scene::PointLight],
+        directionals: &[ssdo_scene::DirectionalLight],
+    ) {
+        if points == self.lights.as_slice() && directionals == self.directional_lights.as_slice() {
+            return;
+        }
+        let resized = points.len() != self.lights.len();
+        self.lights = points.to_vec();
+        self.directional_lights = directionals.to_vec();
+        if resized {
+            // The light buffer of group 0 is sized for the lights.
+            self.rebuild_frame_bindings(gpu);
+        }
+        let settings = self.settings;
+        self.rebuild_shadow_maps(gpu, &settings);
+        self.lighting
+            .select(&gpu.device, self.shadow_maps.variant(&settings));
+    }
+
+    /// Whether the next frame draws the shadow maps again (`shadow-maps`):
+    /// after a change of lights, geometry or shadow settings only.
+    pub fn shadow_maps_stale(&self) -> bool {
+        self.shadow_maps.is_stale()
+    }
+
     /// Rebuilds what depends on N and the environment: the sample sets, the
     /// sample map and group 0.
     fn rebuild_frame_bindings(&mut self, gpu: &Gpu) {
@@ -427,8 +479,24 @@ impl Renderer {
     /// New targets for the rendered frame `extent`, and what binds them.
     fn retarget(&mut self, gpu: &Gpu, extent: &FrameExtent) {
         self.targets = FrameTargets::new(&gpu.device, extent, self.settings.layers >= 2);
+        if !self.extra_views_fit() {
+            self.extra_views = new_extra_views(&gpu.device, extent, &self.settings);
+        }
         self.history = bind_history(&gpu.device, &self.targets, &self.temporal);
         self.rebind(gpu);
+    }
+
+    /// Whether the extra views' targets serve the settings and display.
+    fn extra_views_fit(&self) -> bool {
+        let d = self.targets.display;
+        let s = &self.settings;
+        self.extra_views
+            .fits(s.extra_views, d.width, d.height, s.extra_view_scale)
+    }
+
+    /// The extra views' G-buffers and cameras (`extra_views`).
+    pub fn extra_views(&self) -> &ExtraViews {
+        &self.extra_views
     }
 
     /// The displayed frame's size, pixels.
@@ -458,6 +526,7 @@ impl Renderer {
         timing: Timing,
     ) -> Vec<PassTime> {
         self.upload_frame_uniforms(gpu, camera, view);
+        self.extra_views.update(&gpu.queue, camera);
         let s = &self.settings;
         self.frame.use_frame(&gpu.queue, s.samples, s.frame);
         if s.temporal {
@@ -492,7 +561,19 @@ impl Renderer {
             ssao: &self.ssao_passes,
             vb: &self.vb,
             blur: &self.blur,
+            far_field: self.far_field_on().then_some(FarFieldApply {
+                pass: &self.far_field_pass.apply,
+                bind: &self.binds.far_field_apply,
+                direct: &self.targets.direct.view,
+            }),
         }
+    }
+
+    /// Whether the frame runs a bounce (rows 5 and 6), whose senders read
+    /// `light` and `direct` in the guard band too.
+    fn bounce_runs(&self) -> bool {
+        let s = &self.settings;
+        s.indirect && matches!(s.method, Method::Ssdo | Method::Vb)
     }
 
     /// How occluded directions read the environment on this adapter.
@@ -569,24 +650,34 @@ impl Renderer {
         self.shadow_maps
             .record_if_stale(rec, &self.shadow_pass, &self.scene);
         let shadow_lookups = &self.shadow_maps.lookup_group;
+        // 1c geometry-views: meshes, lights → each extra view's depth,
+        // normal and radiance (every frame: the views follow the camera)
+        self.geometry_views
+            .record(rec, f, shadow_lookups, &self.scene, &self.extra_views);
         // 1b with two layers: the back faces and layer 2 behind layer 1
         if two_layers {
             self.layers
                 .record(rec, f, &b.layers, shadow_lookups, &self.scene, &t.layers);
         }
-        // 2 lighting: G-buffer, lights, shadow maps → light
-        self.lighting.record(rec, f, &b.lighting, shadow_lookups, t);
         // 2b env-shadows: G-buffer, the far-field directions' maps → the
-        // far-field factor composite multiplies `direct` by
+        // far-field factor F, which multiplies `direct` after its blur and
+        // the guard band's stand-in for it in pass 2. The band's F is read
+        // only by the bounce's senders there, so without a bounce the pass
+        // shades the displayed pixels alone.
         if self.far_field_on() {
+            let area = (!self.bounce_runs()).then_some(t.display);
             self.far_field_pass.record(
                 rec,
                 f,
                 &b.far_field,
                 &self.shadow_maps.far_field_group,
                 &t.far_field.view,
+                area,
             );
         }
+        // 2 lighting: G-buffer, lights, shadow maps (and F in the band) →
+        // light
+        self.lighting.record(rec, f, &b.lighting, shadow_lookups, t);
         // 3-6 SSDO direct and indirect, each blurred (or their SSAO /
         // unoccluded replacement) → direct, indirect
         let bounce = self.estimator_rows().record(
@@ -623,7 +714,7 @@ impl Renderer {
     /// GPU memory of the frame's render targets and the temporal history,
     /// bytes.
     pub fn target_bytes(&self) -> u64 {
-        self.targets.bytes() + self.history.bytes()
+        self.targets.bytes() + self.history.bytes() + self.extra_views.bytes()
     }
 }
 
@@ -658,10 +749,23 @@ fn bind_history(
     )
 }
 
+/// The extra views of `settings` for the display of `extent`.
+fn new_extra_views(device: &wgpu::Device, extent: &FrameExtent, settings: &Settings) -> ExtraViews {
+    let d = extent.display;
+    ExtraViews::new(
+        device,
+        settings.extra_views,
+        d.width,
+        d.height,
+        settings.extra_view_scale,
+    )
+}
+
 #[allow(clippy::too_many_arguments)]
 fn bind_passes(
     device: &wgpu::Device,
     t: &FrameTargets,
+    extra_views: &ExtraViews,
     layers: &LayerPasses,
     lighting: &LightingPass,
     far_field: &FarFieldPass,
@@ -692,12 +796,14 @@ fn bind_passes(
             indirect_half: &t.indirect_half.view,
             layer_depths: &t.layers.depths.view,
             sender2: &t.layers.sender2.view,
+            views: &extra_views.search_group,
         },
     );
     PassBindings {
         layers: layers.bind(device, g, &t.layers),
         lighting: lighting.bind(device, t),
         far_field: far_field.bind(device, &g.depth.view, &g.normal.view),
+        far_field_apply: far_field.apply.bind(device, &t.far_field.view),
         estimators,
         sky: sky.bind(device, &g.depth.view),
         composite: composite.bind(device, t),
@@ -723,13 +829,15 @@ pub(crate) struct EstimatorViews<'a> {
     /// ([`crate::ssdo::SsdoInputs`]).
     pub layer_depths: &'a wgpu::TextureView,
     pub sender2: &'a wgpu::TextureView,
+    /// The extra views' group ([`crate::views::extra::ExtraViews`]).
+    pub views: &'a wgpu::BindGroup,
 }
 
 /// The bind groups of passes 3 to 6: SSDO direct and indirect, their SSAO /
 /// unoccluded / visibility-bitmask replacement, and both blurs.
 pub(crate) struct EstimatorBindings {
     pub ssdo: SsdoBindings,
-    pub ssao: wgpu::BindGroup,
+    pub ssao: SsaoBindings,
     pub vb: wgpu::BindGroup,
     pub blur_direct: BlurBindings,
     pub blur_indirect: BlurBindings,
@@ -756,10 +864,11 @@ pub(crate) fn bind_estimators(
         direct: v.direct,
         layer_depths: v.layer_depths,
         sender2: v.sender2,
+        views: v.views,
     };
     EstimatorBindings {
         ssdo: ssdo.bind(device, &inputs),
-        ssao: ssao.bind(device, v.depth, v.normal, v.layer_depths),
+        ssao: ssao.bind(device, v.depth, v.normal, v.layer_depths, v.views),
         vb: vb.bind(device, &inputs),
         blur_direct: blur.bind(device, &geometry, v.direct_raw, v.blur_scratch, v.direct),
         blur_indirect: blur.bind(
@@ -782,6 +891,16 @@ pub(crate) struct EstimatorRows<'a> {
     pub ssao: &'a SsaoPasses,
     pub vb: &'a VbPasses,
     pub blur: &'a BlurPass,
+    /// `direct` × the far-field factor after `direct`'s blur, when
+    /// `env_shadows` is on (the embedded effect has none).
+    pub far_field: Option<FarFieldApply<'a>>,
+}
+
+/// The far-field factor's application to `direct` (shadows/far_field.rs).
+pub(crate) struct FarFieldApply<'a> {
+    pub pass: &'a FarFieldApplyPass,
+    pub bind: &'a wgpu::BindGroup,
+    pub direct: &'a wgpu::TextureView,
 }
 
 /// Where rows 3 to 6 draw before their blurs (which write `direct` and
@@ -819,6 +938,9 @@ impl EstimatorRows<'_> {
                 // 4 blur direct: direct-raw, G-buffer → direct
                 self.blur
                     .record(rec, "blur-direct", f, &b.blur_direct, s.blur, out.area);
+                // 4b direct × F, so the senders' `direct` is far-field
+                // shadowed as the receivers' is
+                self.apply_far_field(rec, f, out.area);
                 if !s.indirect {
                     return false;
                 }
@@ -842,6 +964,7 @@ impl EstimatorRows<'_> {
                 // 4 blur direct: direct-raw, G-buffer → direct
                 self.blur
                     .record(rec, "blur-vb", f, &b.blur_direct, s.blur, out.area);
+                self.apply_far_field(rec, f, out.area);
                 if !s.indirect {
                     return false;
                 }
@@ -859,6 +982,7 @@ impl EstimatorRows<'_> {
                     .record_ssao(rec, f, &b.ssao, layers, out.direct_raw, out.area);
                 self.blur
                     .record(rec, "blur-ssao", f, &b.blur_direct, s.blur, out.area);
+                self.apply_far_field(rec, f, out.area);
                 false
             }
             Method::None => {
@@ -867,6 +991,7 @@ impl EstimatorRows<'_> {
                     .record_unoccluded(rec, f, &b.ssao, out.direct_raw, out.area);
                 self.blur
                     .record(rec, "modulate", f, &b.blur_direct, false, out.area);
+                self.apply_far_field(rec, f, out.area);
                 false
             }
         }
@@ -874,6 +999,13 @@ impl EstimatorRows<'_> {
 }
 
 impl EstimatorRows<'_> {
+    /// `direct` × F over `area` when the far-field shadows are on.
+    fn apply_far_field(&self, rec: &mut Recorder, f: &wgpu::BindGroup, area: DisplayRect) {
+        if let Some(a) = &self.far_field {
+            a.pass.record(rec, f, a.bind, a.direct, area);
+        }
+    }
+
     /// The texels the bounce shades: the displayed pixels, or at half
     /// resolution the texels that stand for them.
     fn bounce_texels(&self, s: &Settings, out: &EstimatorOutputs) -> DisplayRect {

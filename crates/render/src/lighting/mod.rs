@@ -7,6 +7,10 @@ use crate::shadows;
 use crate::targets::FrameTargets;
 use crate::util::{self, HDR_FORMAT};
 
+/// sender_light.wgsl: the lights' diffuse irradiance at a sender the main
+/// lighting pass does not shade (layer 2's, the extra views'), shadowed.
+pub const SENDER_LIGHT_WGSL: &str = include_str!("sender_light.wgsl");
+
 /// What the lighting shader must do for a scene's lights and settings: each
 /// flag a pipeline constant of lighting.wgsl, so that a CPU rasteriser
 /// (which runs both sides of a branch) runs only the code in use.
@@ -56,6 +60,7 @@ impl LightingPass {
                 util::depth_texture(0),
                 util::float_texture(1),
                 util::float_texture(2),
+                util::float_texture(3),
             ],
         });
         let module = util::shader_from(
@@ -111,7 +116,12 @@ impl LightingPass {
             device,
             "lighting",
             &self.layout,
-            &[&g.depth.view, &g.normal.view, &g.albedo.view],
+            &[
+                &g.depth.view,
+                &g.normal.view,
+                &g.albedo.view,
+                &t.far_field.view,
+            ],
         )
     }
 

@@ -488,6 +488,33 @@ declare_settings! {
             range: open_closed(0.0, 180.0),
             slider: log("temporal arc (degrees)", 0.5, 180.0),
         },
+        /// Extra views (docs/design.md section 9.3): low-resolution
+        /// G-buffers (depth, normal, radiance) from cameras placed around
+        /// the main camera's focus by the rule of views/cameras.rs, which
+        /// the occluder search consults beside the main view: a view that
+        /// sees a sample in front of its surface proves it open, a sample
+        /// is occluded only where every view that sees it finds it behind
+        /// a surface, and a sender hidden from the main camera is read from
+        /// a view that sees it. Rendered every frame (they follow the
+        /// camera). 0 by measurement: one view lowers the dragon's
+        /// full-visibility error (docs/quality.md, Extra views) but costs
+        /// 60 % of the SSDO frame on lavapipe, twice the budget
+        /// (docs/performance.md, Extra views).
+        pub extra_views: u32 = 0 => {
+            meaning: "extra views: cameras around the main camera's focus whose low-resolution depth, normal and radiance the occluder search and the bounce consult beside the main view (0: the main view alone)",
+            unit: "",
+            range: closed(0.0, 4.0),
+            slider: linear("extra views", 0.0, 4.0),
+        },
+        /// The extra views' resolution as a fraction of the displayed
+        /// frame's width and height. 0.5: 0.25 and 1 change the error by
+        /// under 1 % (docs/quality.md, Extra views).
+        pub extra_view_scale: f32 = 0.5 => {
+            meaning: "the extra views' width and height as a fraction of the displayed frame's",
+            unit: "× frame",
+            range: closed(0.125, 1.0),
+            slider: linear("extra view scale (× frame)", 0.125, 1.0),
+        },
     }
 }
 
