@@ -142,12 +142,13 @@ impl Ui {
     }
 
     /// The extra views' radiance (linear, as the bounce reads it) in a row
-    /// along the window's bottom-left corner, 160 points wide each.
+    /// along the window's bottom-right corner, 160 points wide each: the
+    /// panel opens at the left, so the insets never cover it.
     fn show_insets(&self, ctx: &egui::Context) {
         let (w, h) = self.inset_size;
         let size = egui::vec2(160.0, 160.0 * h as f32 / w.max(1) as f32);
         egui::Area::new(egui::Id::unique("extra views"))
-            .anchor(egui::Align2::LEFT_BOTTOM, egui::vec2(8.0, -8.0))
+            .anchor(egui::Align2::RIGHT_BOTTOM, egui::vec2(-8.0, -8.0))
             .interactable(false)
             .show(ctx, |ui| {
                 ui.horizontal(|ui| {
