@@ -6,34 +6,12 @@
 
 mod common;
 
+use common::frame_edge::*;
 use common::*;
-use glam::{Mat3, Vec3};
+use glam::Vec3;
 use ssdo_render::ssdo::cpu;
 use ssdo_render::{Lookup, Resolution, Settings, View, samples};
 use ssdo_scene::{Camera, Environment, Scene};
-
-const W: u32 = 128;
-const H: u32 = 96;
-/// Exactly 204/255 in the albedo target.
-const RHO: f32 = 0.8;
-
-/// A floor under a uniform sky and a box 3 high whose right face stands
-/// 0.4 to the left of the floor point at the origin.
-fn wall_scene() -> Scene {
-    scene(
-        vec![
-            floor(Vec3::splat(RHO)),
-            cuboid(
-                Vec3::new(1.0, 3.0, 3.0),
-                Vec3::new(-0.9, 1.5, 0.0),
-                Vec3::splat(RHO),
-            ),
-        ],
-        Environment::uniform(Vec3::ONE),
-        camera(Vec3::new(0.0, 6.0, 6.0), Vec3::ZERO),
-        vec![],
-    )
-}
 
 fn settings(guard_band: f32, extra_views: u32, samples: u32) -> Settings {
     Settings {
@@ -45,36 +23,6 @@ fn settings(guard_band: f32, extra_views: u32, samples: u32) -> Settings {
         temporal: false,
         ..Settings::default()
     }
-}
-
-/// `camera` turned by `degrees` about the world's up axis through its
-/// position (positive: counter-clockwise seen from above, to the left).
-fn turned(camera: &Camera, degrees: f32) -> Camera {
-    let r = Mat3::from_rotation_y(degrees.to_radians());
-    Camera {
-        look_at: camera.position + r * (camera.look_at - camera.position),
-        ..*camera
-    }
-}
-
-/// The pixel (fractional) where a world point lands through `camera`.
-fn pixel_of(camera: &Camera, p: Vec3) -> (f32, f32) {
-    let view = camera.view_matrix().transform_point3(p);
-    let clip = camera.projection(W as f32 / H as f32) * view.extend(1.0);
-    (
-        (clip.x / clip.w * 0.5 + 0.5) * W as f32,
-        (0.5 - clip.y / clip.w * 0.5) * H as f32,
-    )
-}
-
-/// The turn to the right (negative) that first puts the origin at pixel
-/// column 4.5 or left of it: its 8 x 8 patch touches the left edge, the
-/// box's face 0.4 (about 6 pixels) beyond it.
-fn turn_to_left_edge(camera: &Camera) -> f32 {
-    (0..=4000)
-        .map(|i| -(i as f32) * 0.01)
-        .find(|&d| pixel_of(&turned(camera, d), Vec3::ZERO).0 <= 4.5)
-        .expect("a turn that puts the origin at the edge")
 }
 
 /// Mean of `value` over the 8 x 8-pixel square centred on world point `p`
@@ -250,19 +198,6 @@ fn a_sender_facing_away_from_the_camera_tints_its_neighbour_with_the_views() {
     assert!(r0 < 0.01, "without extra views: red {r0}");
     assert!(r1 > 0.03, "with one extra view: red {r1}");
     assert!(r1 > 4.0 * g1, "the bounce is not red: {r1} vs {g1}");
-}
-
-/// A floor and a cube above it under a uniform sky (the furnace).
-fn furnace_scene() -> Scene {
-    scene(
-        vec![
-            floor(Vec3::splat(RHO)),
-            cuboid(Vec3::splat(1.0), Vec3::new(0.0, 1.5, 0.0), Vec3::splat(RHO)),
-        ],
-        Environment::uniform(Vec3::ONE),
-        camera(Vec3::new(0.0, 3.0, 5.0), Vec3::new(0.0, 0.8, 0.0)),
-        vec![],
-    )
 }
 
 #[test]

@@ -5,37 +5,16 @@
 
 mod common;
 
+use common::frame_edge::*;
 use common::*;
-use glam::{Mat3, Vec3};
+use glam::Vec3;
 use ssdo_render::ssdo::cpu;
 use ssdo_render::{Lookup, Resolution, Settings, View, samples};
-use ssdo_scene::{Camera, Environment, Scene};
+use ssdo_scene::{Camera, Scene};
 
-const W: u32 = 128;
-const H: u32 = 96;
-/// Exactly 204/255 in the albedo target.
-const RHO: f32 = 0.8;
 /// The band the tests turn on: 16 pixels at 128 x 96, 1.2 radii at the
 /// floor point's distance.
 const BAND: f32 = 0.1;
-
-/// A floor under a uniform sky and a box 3 high whose right face stands
-/// 0.4 to the left of the floor point at the origin.
-fn wall_scene() -> Scene {
-    scene(
-        vec![
-            floor(Vec3::splat(RHO)),
-            cuboid(
-                Vec3::new(1.0, 3.0, 3.0),
-                Vec3::new(-0.9, 1.5, 0.0),
-                Vec3::splat(RHO),
-            ),
-        ],
-        Environment::uniform(Vec3::ONE),
-        camera(Vec3::new(0.0, 6.0, 6.0), Vec3::ZERO),
-        vec![],
-    )
-}
 
 fn settings(guard_band: f32, samples: u32) -> Settings {
     Settings {
@@ -48,39 +27,11 @@ fn settings(guard_band: f32, samples: u32) -> Settings {
     }
 }
 
-/// `camera` turned by `degrees` about the world's up axis through its
-/// position (positive: counter-clockwise seen from above, to the left).
-fn turned(camera: &Camera, degrees: f32) -> Camera {
-    let r = Mat3::from_rotation_y(degrees.to_radians());
-    Camera {
-        look_at: camera.position + r * (camera.look_at - camera.position),
-        ..*camera
-    }
-}
-
-/// The pixel column (fractional) where the origin lands through `camera`.
-fn origin_column(camera: &Camera) -> f32 {
-    let view = camera.view_matrix().transform_point3(Vec3::ZERO);
-    let clip = camera.projection(W as f32 / H as f32) * view.extend(1.0);
-    (clip.x / clip.w * 0.5 + 0.5) * W as f32
-}
-
-/// The turn to the right (negative) that first puts the origin at pixel
-/// column 4.5 or left of it: its 8 x 8 patch touches the left edge.
-fn turn_to_left_edge(camera: &Camera) -> f32 {
-    (0..=4000)
-        .map(|i| -(i as f32) * 0.01)
-        .find(|&d| origin_column(&turned(camera, d)) <= 4.5)
-        .expect("a turn that puts the origin at the edge")
-}
-
 /// Mean luminance of a displayed `direct` seen through `camera` over the
 /// 8 x 8 pixels around the origin's pixel.
 fn patch_direct(camera: &Camera, direct: &[Vec3]) -> f32 {
-    let view = camera.view_matrix().transform_point3(Vec3::ZERO);
-    let clip = camera.projection(W as f32 / H as f32) * view.extend(1.0);
-    let x = ((clip.x / clip.w * 0.5 + 0.5) * W as f32) as i32;
-    let y = ((0.5 - clip.y / clip.w * 0.5) * H as f32) as i32;
+    let (x, y) = pixel_of(camera, Vec3::ZERO);
+    let (x, y) = (x as i32, y as i32);
     assert!(
         x >= 4 && x + 4 <= W as i32 && y >= 4 && y + 4 <= H as i32,
         "patch at ({x}, {y}) leaves the frame"
@@ -181,19 +132,6 @@ fn turning_past_a_wall_moves_the_floor_patch_smoothly_with_the_band() {
     let with = jumps(BAND);
     assert!(with < 0.05, "with the band a step of {with}");
     assert!(without > with, "without the band {without}, with {with}");
-}
-
-/// A floor and a sphere above it under a uniform sky (the furnace).
-fn furnace_scene() -> Scene {
-    scene(
-        vec![
-            floor(Vec3::splat(RHO)),
-            cuboid(Vec3::splat(1.0), Vec3::new(0.0, 1.5, 0.0), Vec3::splat(RHO)),
-        ],
-        Environment::uniform(Vec3::ONE),
-        camera(Vec3::new(0.0, 3.0, 5.0), Vec3::new(0.0, 0.8, 0.0)),
-        vec![],
-    )
 }
 
 #[test]

@@ -2,6 +2,8 @@
 //! the test adapter (lavapipe in CI), every target read back.
 #![allow(dead_code)]
 
+pub mod frame_edge;
+
 use glam::{Mat4, Vec3, Vec4};
 use ssdo_render::readback;
 use ssdo_render::ssdo::cpu::{CpuGBuffer, CpuLayers};
