@@ -221,6 +221,19 @@ fn create_fullscreen(
 ) -> wgpu::RenderPipeline {
     let targets: Vec<Option<wgpu::ColorTargetState>> =
         targets.iter().map(|f| Some((*f).into())).collect();
+    fullscreen_with_states(device, label, module, variant, layout, &targets)
+}
+
+/// [`fullscreen_variant_with`] whose targets carry their own blend state
+/// and write mask (a pass that blends into what a target holds).
+pub fn fullscreen_with_states(
+    device: &wgpu::Device,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    variant: &Variant,
+    layout: Option<&wgpu::PipelineLayout>,
+    targets: &[Option<wgpu::ColorTargetState>],
+) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
         layout,
@@ -240,7 +253,7 @@ fn create_fullscreen(
                 constants: variant.constants,
                 ..Default::default()
             },
-            targets: &targets,
+            targets,
         }),
         multiview_mask: None,
         cache: None,

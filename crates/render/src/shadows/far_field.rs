@@ -396,34 +396,26 @@ impl FarFieldApplyPass {
             dst_factor: wgpu::BlendFactor::Src,
             operation: wgpu::BlendOperation::Add,
         };
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("far-field apply"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("fullscreen"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("apply_far_field"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: util::HDR_FORMAT,
-                    blend: Some(wgpu::BlendState {
-                        color: multiply,
-                        alpha: wgpu::BlendComponent::REPLACE,
-                    }),
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
+        let target = wgpu::ColorTargetState {
+            format: util::HDR_FORMAT,
+            blend: Some(wgpu::BlendState {
+                color: multiply,
+                alpha: wgpu::BlendComponent::REPLACE,
             }),
-            multiview_mask: None,
-            cache: None,
-        });
+            write_mask: wgpu::ColorWrites::ALL,
+        };
+        let variant = util::Variant {
+            entry_point: "apply_far_field",
+            constants: &[],
+        };
+        let pipeline = util::fullscreen_with_states(
+            device,
+            "far-field apply",
+            &module,
+            &variant,
+            Some(&pipeline_layout),
+            &[Some(target)],
+        );
         FarFieldApplyPass { layout, pipeline }
     }
 
