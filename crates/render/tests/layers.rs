@@ -242,12 +242,11 @@ fn a_thin_plank_casts_no_halo_behind_it() {
 }
 
 #[test]
-#[ignore = "not met: a sample between the floor and the plank lies in free air, so the point \
-            test counts it open once the plank's real thickness is known; `steps` (docs/design.md \
-            section 9.5) finds the plank only where a point lands inside its 0.05 r (measured \
-            with layers = 2: 0.573 at steps = 1, 0.534 at 4, 0.443 at 8, against 0.419 to 0.182 \
-            with one layer and 0.239 near reference); a test of the crossing between \
-            consecutive points would lift it"]
+#[ignore = "not met: a sample between the floor and the plank lies in free air; the straddle \
+            rule (docs/design.md section 9.2) finds the plank between consecutive points only \
+            where one of their two pixels sees it between them (measured with layers = 2 at \
+            steps = 4: 0.534 without the rule, 0.383 with it, against 0.182 with one layer and \
+            0.239 near reference)"]
 fn the_floor_under_a_thin_plank_keeps_its_occlusion() {
     let gpu = gpu();
     let s = plank_scene();

@@ -59,7 +59,13 @@ struct Occluder {
     // the sample point S (main view space), where the bounce looks for a
     // sender in the extra views
     sample: vec3<f32>,
+    // view 0's solid at S's pixel: layer 1's front and back view z (the
+    // back NO_BACK where none closes it), for the next point's straddle test
+    interval: vec2<f32>,
 };
+
+// The back face's view z where none is known: nothing lies behind it.
+const NO_BACK: f32 = -3.0e38;
 
 // A point S (main view space) as extra view k sees it: S in that view's
 // space, the pixel it projects to (clamped), whether the view contains S
@@ -157,7 +163,10 @@ fn combine_views(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, s: v
 // of it (the parity test): between Q and its back face, or behind Q2 (whose
 // own back face is not known: the constant thickness applies, and behind
 // Q where no back face closes it). A thin solid whose surface separates the
-// receiver from S still occludes S behind it (the crossing test below).
+// receiver from S still occludes S behind it (the crossing test below),
+// and so does one that the previous point along the direction lies behind
+// while S lies in front of it (the straddle test: `prev_reach` is that
+// point's distance from p, 0 for the first).
 // Samples behind the camera, off screen or over empty pixels are
 // unoccluded (weight 0) in view 0; the extra views then have their say
 // (combine_views).
@@ -167,7 +176,7 @@ fn combine_views(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, s: v
 // runs a branch's body for the whole group of pixels anyway, and merging the
 // occluder's pixel and point out of several branches costs the bounce more
 // than the read it would skip.
-fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir: vec3<f32>, reach: f32) -> Occluder {
+fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir: vec3<f32>, reach: f32, prev_reach: f32, prev_interval: vec2<f32>) -> Occluder {
     let sc = v.screen;
     let s = p + dir * reach;
     let in_front = s.z < 0.0;
@@ -185,7 +194,7 @@ fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir:
         let w1 = select(0.0, occlusion_weight(o, p, n, s, q) * thickness_fade(o, q.z - s.z), seen);
         let behind0 = select(0.0, clamp((q.z - s.z - o.bias) * o.inv_bias, 0.0, 1.0), seen);
         let view0 = Vote(in_front && on_screen, behind0, w1);
-        return combine_views(v, o, p, n, s, view0, Occluder(w1, pixel, q, false, 0u, s));
+        return combine_views(v, o, p, n, s, view0, Occluder(w1, pixel, q, false, 0u, s, vec2<f32>(q.z, NO_BACK)));
     }
     let layers = textureLoad(layer_depths_tex, pixel, 0);
     let q = view_position(sc, pixel, layers.r);
@@ -200,18 +209,34 @@ fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir:
     let back_z = view_z_from_depth(sc, layers.g);
     let crosses = dot(decode_normal(layers.a), p - q) > o.bias;
     let measured = max(interval_fade(o, gap, q.z - back_z), select(0.0, thickness_fade(o, gap), crosses));
-    let fade1 = select(thickness_fade(o, gap), measured, has_geometry(sc, layers.g));
-    let w1 = select(0.0, occlusion_weight(o, p, n, s, q) * fade1, seen);
+    let has_back = has_geometry(sc, layers.g);
+    let fade1 = select(thickness_fade(o, gap), measured, has_back);
+    // The straddle test: the previous point along the direction (P itself
+    // for the first) lies behind the solid's back face at S's pixel and S
+    // in front of its front face, so the way between them passed through
+    // the solid (a thin plank the points straddle, which no point lands in).
+    // Tested at S's pixel and at the previous point's (`prev_interval`),
+    // as the solid between them is seen at both.
+    let prev_z = p.z + dir.z * prev_reach;
+    let above = clamp((dot(n, q - p) - o.bias) * o.inv_bias, 0.0, 1.0);
+    let here = select(0.0, clamp((back_z - prev_z - o.bias) * o.inv_bias, 0.0, 1.0), has_back)
+        * (1.0 - clamp((gap - o.bias) * o.inv_bias, 0.0, 1.0));
+    let there = clamp((prev_interval.y - prev_z - o.bias) * o.inv_bias, 0.0, 1.0)
+        * clamp((s.z - prev_interval.x - o.bias) * o.inv_bias, 0.0, 1.0);
+    let crossing = max(here, there) * above;
+    let w1 = select(0.0, max(occlusion_weight(o, p, n, s, q) * fade1, crossing), seen);
     let q2 = view_position(sc, pixel, layers.b);
     let seen2 = in_front && on_screen && has_geometry(sc, layers.b);
     let w2 = select(0.0, occlusion_weight(o, p, n, s, q2) * thickness_fade(o, q2.z - s.z), seen2);
     // Layer 1's interval first: it is the nearer sender.
     let on2 = !(w1 > 0.0) && w2 > 0.0;
     let w12 = select(w1, w2, on2);
-    // S in front of layer 1 proves it open.
-    let behind0 = select(0.0, clamp((gap - o.bias) * o.inv_bias, 0.0, 1.0), seen);
+    // S in front of layer 1 proves it open, unless the way to it
+    // straddled the solid.
+    let behind0 = select(0.0, max(clamp((gap - o.bias) * o.inv_bias, 0.0, 1.0), crossing), seen);
     let view0 = Vote(in_front && on_screen, behind0, w12);
-    return combine_views(v, o, p, n, s, view0, Occluder(w12, pixel, select(q, q2, on2), on2, 0u, s));
+    let interval = vec2<f32>(q.z, select(NO_BACK, back_z, has_back && seen));
+    return combine_views(v, o, p, n, s, view0, Occluder(w12, pixel, select(q, q2, on2), on2, 0u, s, interval));
 }
 
 // The occlusion rule's constants, read once per pixel like Screen.
@@ -331,11 +356,14 @@ fn receiver_sample(r: Receiver, i: u32) -> SampleRay {
 // point could fall short of (docs/design.md, estimators). The search stops
 // at the first occluding point, so only open directions pay every step.
 fn search(r: Receiver, ray: SampleRay) -> Occluder {
-    var found = find_occluder(r.view, r.rule, r.pos, r.n, ray.dir, ray.reach * r.inv_steps);
+    var prev = ray.reach * r.inv_steps;
+    // P is the surface seen at its own pixel: nothing there hides it.
+    var found = find_occluder(r.view, r.rule, r.pos, r.n, ray.dir, prev, 0.0, vec2<f32>(r.pos.z, NO_BACK));
     for (var j = 1u; j < r.steps && !(found.weight > 0.0); j++) {
         let stratum = (ray.reach + f32(j) * r.radius) * r.inv_steps;
         let reach = select(stratum, r.radius, j + 1u == r.steps);
-        found = find_occluder(r.view, r.rule, r.pos, r.n, ray.dir, reach);
+        found = find_occluder(r.view, r.rule, r.pos, r.n, ray.dir, reach, prev, found.interval);
+        prev = reach;
     }
     return found;
 }

@@ -147,7 +147,13 @@ struct Occluder {
     votes: u32,
     /// The sample point S, main view space.
     sample: Vec3,
+    /// View 0's solid at S's pixel: layer 1's front and back view z
+    /// (`NO_BACK` where none closes it), for the next point's straddle test.
+    interval: (f32, f32),
 }
+
+/// `NO_BACK` of occlusion.wgsl: nothing lies behind it.
+const NO_BACK: f32 = -3.0e38;
 
 impl Frame<'_> {
     fn has_geometry(&self, d: f32) -> bool {
@@ -221,9 +227,18 @@ impl Frame<'_> {
     /// p + dir · reach, then the extra views' (`combine_views`): the least
     /// `behind` of the views that contain S times their largest weight, or
     /// view 0's weight where no extra view contains S.
-    fn find_occluder(&self, p: Vec3, n: Vec3, dir: Vec3, reach: f32) -> Occluder {
+    fn find_occluder(
+        &self,
+        p: Vec3,
+        n: Vec3,
+        dir: Vec3,
+        reach: f32,
+        prev_reach: f32,
+        prev_interval: (f32, f32),
+    ) -> Occluder {
         let s = p + dir * reach;
-        let (mut found, view0) = self.view0(p, n, s);
+        let prev_z = p.z + dir.z * prev_reach;
+        let (mut found, view0) = self.view0(p, n, s, prev_z, prev_interval);
         let mut open = if view0.contains { view0.behind } else { 1.0 };
         let mut weight = if view0.contains { view0.weight } else { 0.0 };
         let mut votes = u32::from(view0.contains && view0.weight > 0.0);
@@ -247,8 +262,17 @@ impl Frame<'_> {
     /// View 0's test of sample `s` of the receiver at p (normal n) against
     /// the surfaces seen at its pixel: layer 1 and its constant thickness,
     /// or, with the layers, the solid intervals of layer 1 (to its back
-    /// face) and layer 2; and view 0's vote.
-    fn view0(&self, p: Vec3, n: Vec3, s: Vec3) -> (Occluder, Vote) {
+    /// face) and layer 2, and the straddle test of the previous point along
+    /// the direction (at view depth `prev_z`, its pixel's solid
+    /// `prev_interval`); and view 0's vote.
+    fn view0(
+        &self,
+        p: Vec3,
+        n: Vec3,
+        s: Vec3,
+        prev_z: f32,
+        prev_interval: (f32, f32),
+    ) -> (Occluder, Vote) {
         let none = Occluder {
             weight: 0.0,
             pixel: IVec2::splat(-1),
@@ -256,6 +280,7 @@ impl Frame<'_> {
             layer2: false,
             votes: 0,
             sample: s,
+            interval: (0.0, NO_BACK),
         };
         let outside = Vote {
             contains: false,
@@ -273,10 +298,14 @@ impl Frame<'_> {
         let point = self.view_position(pixel, depth);
         let gap = point.z - s.z;
         let seen = self.has_geometry(depth);
+        let mut straddle = 0.0;
+        let mut interval = (point.z, NO_BACK);
         let w1 = if seen {
             let fade = match &self.g.layers {
                 Some(l) if self.has_geometry(l.back_depth[i]) => {
-                    let inside = self.interval_fade(gap, point.z - self.view_z(l.back_depth[i]));
+                    let back_z = self.view_z(l.back_depth[i]);
+                    interval.1 = back_z;
+                    let inside = self.interval_fade(gap, point.z - back_z);
                     let crosses = decode_normal(l.normal_code[i]).dot(p - point) > self.u.bias;
                     inside.max(if crosses {
                         self.thickness_fade(gap)
@@ -286,7 +315,19 @@ impl Frame<'_> {
                 }
                 _ => self.thickness_fade(gap),
             };
-            self.occlusion_weight(p, n, s, point) * fade
+            if self.g.layers.is_some() {
+                // The straddle test, at S's pixel and at the previous point's.
+                let here = if interval.1 > NO_BACK {
+                    self.behind(interval.1 - prev_z) * (1.0 - self.behind(gap))
+                } else {
+                    0.0
+                };
+                let there =
+                    self.behind(prev_interval.1 - prev_z) * self.behind(s.z - prev_interval.0);
+                let above = ((n.dot(point - p) - self.u.bias) * self.inv_bias()).clamp(0.0, 1.0);
+                straddle = here.max(there) * above;
+            }
+            (self.occlusion_weight(p, n, s, point) * fade).max(straddle)
         } else {
             0.0
         };
@@ -294,10 +335,15 @@ impl Frame<'_> {
             weight: w1,
             pixel,
             point,
+            interval,
             ..none
         };
         // S in front of layer 1 proves it open.
-        let behind = if seen { self.behind(gap) } else { 0.0 };
+        let behind = if seen {
+            self.behind(gap).max(straddle)
+        } else {
+            0.0
+        };
         let votes = |w: f32| Vote {
             contains: true,
             behind,
@@ -317,6 +363,7 @@ impl Frame<'_> {
                 pixel,
                 point: q2,
                 layer2: true,
+                interval,
                 ..none
             };
             (on2, votes(w2))
@@ -359,7 +406,9 @@ impl Frame<'_> {
     fn search(&self, r: &Receiver, dir: Vec3, reach: f32) -> Occluder {
         let steps = self.u.steps;
         let inv_steps = 1.0 / steps as f32;
-        let mut found = self.find_occluder(r.pos, r.n, dir, reach * inv_steps);
+        let mut prev = reach * inv_steps;
+        // P is the surface seen at its own pixel: nothing there hides it.
+        let mut found = self.find_occluder(r.pos, r.n, dir, prev, 0.0, (r.pos.z, NO_BACK));
         let mut j = 1;
         while j < steps && found.weight <= 0.0 {
             let at = if j + 1 == steps {
@@ -367,7 +416,8 @@ impl Frame<'_> {
             } else {
                 (reach + j as f32 * self.u.radius) * inv_steps
             };
-            found = self.find_occluder(r.pos, r.n, dir, at);
+            found = self.find_occluder(r.pos, r.n, dir, at, prev, found.interval);
+            prev = at;
             j += 1;
         }
         found
