@@ -55,6 +55,18 @@ fn bright_side(bright: f32, dim: f32) -> Environment {
     }
 }
 
+/// The floor beside a wall 3r away on the bright side of the sky: screen
+/// space (within r) cannot see the wall, which hides most of the floor's
+/// light.
+fn far_wall_scene() -> Scene {
+    let wall = cuboid(
+        Vec3::new(0.2, 3.0, 8.0),
+        Vec3::new(3.0 * RADIUS + 0.1, 1.5, 0.0),
+        Vec3::splat(0.7),
+    );
+    floor_scene(vec![wall], bright_side(4.0, 0.25))
+}
+
 fn floor_scene(objects: Vec<ssdo_scene::Object>, env: Environment) -> Scene {
     let mut all = vec![floor(Vec3::splat(0.7))];
     all.extend(objects);
@@ -144,13 +156,7 @@ fn reference_direct(scene: &Scene, keep: impl Fn(Vec3) -> bool) -> f32 {
 fn a_wall_beyond_r_darkens_direct_towards_the_full_reference() {
     // A wall 3r away on the bright side: screen space (within r) cannot
     // see it; it hides most of the floor's light.
-    let env = bright_side(4.0, 0.25);
-    let wall = cuboid(
-        Vec3::new(0.2, 3.0, 8.0),
-        Vec3::new(3.0 * RADIUS + 0.1, 1.5, 0.0),
-        Vec3::splat(0.7),
-    );
-    let s = floor_scene(vec![wall], env);
+    let s = far_wall_scene();
     let patch = |p: Vec3| p.x.abs() < 0.3 && p.z.abs() < 0.5;
     let off = floor_direct(&s, &settings(0), patch);
     let on = floor_direct(&s, &settings(16), patch);
@@ -322,13 +328,7 @@ fn a_moving_cameras_temporal_blend_keeps_the_far_field_shadow() {
     // frame's neighbourhood, whose raw estimate is before the factor: the
     // range reaches down to the current (shadowed) `direct`, so the clamp
     // must not lift a far-field shadow back towards the unshadowed light.
-    let env = bright_side(4.0, 0.25);
-    let wall = cuboid(
-        Vec3::new(0.2, 3.0, 8.0),
-        Vec3::new(3.0 * RADIUS + 0.1, 1.5, 0.0),
-        Vec3::splat(0.7),
-    );
-    let s = floor_scene(vec![wall], env);
+    let s = far_wall_scene();
     let gpu = gpu();
     let moving = Settings {
         temporal: true,

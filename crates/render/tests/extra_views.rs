@@ -206,16 +206,9 @@ fn the_open_floor_stays_at_rho_l_with_the_views() {
     let s = furnace_scene();
     for views in [1, 4] {
         let f = render(&gpu, &s, &settings(0.1, views, 16), W, H, View::Direct);
-        let open =
-            f.pixels_where(|_, p| p.y.abs() < 1e-3 && glam::Vec2::new(p.x, p.z).length() > 2.5);
-        assert!(open.len() > 1500, "{} open floor pixels", open.len());
-        let worst = open
-            .iter()
-            .map(|&i| (f.direct[i] / RHO - Vec3::ONE).abs().max_element())
-            .fold(0.0, f32::max);
+        let (worst, pixels) = open_floor_deviation(&f);
         eprintln!(
-            "furnace with {views} extra views: worst deviation {worst:.2e} over {} pixels",
-            open.len()
+            "furnace with {views} extra views: worst deviation {worst:.2e} over {pixels} pixels"
         );
         assert!(worst < 0.01, "{views} views: {worst}");
     }

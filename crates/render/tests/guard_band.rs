@@ -140,16 +140,9 @@ fn the_open_floor_stays_at_rho_l_with_the_band() {
     let s = furnace_scene();
     for band in [BAND, 0.5] {
         let f = render(&gpu, &s, &settings(band, 16), W, H, View::Direct);
-        let open =
-            f.pixels_where(|_, p| p.y.abs() < 1e-3 && glam::Vec2::new(p.x, p.z).length() > 2.5);
-        assert!(open.len() > 1500, "{} open floor pixels", open.len());
-        let worst = open
-            .iter()
-            .map(|&i| (f.direct[i] / RHO - Vec3::ONE).abs().max_element())
-            .fold(0.0, f32::max);
+        let (worst, pixels) = open_floor_deviation(&f);
         eprintln!(
-            "furnace with guard band {band}: worst deviation {worst:.2e} over {} pixels",
-            open.len()
+            "furnace with guard band {band}: worst deviation {worst:.2e} over {pixels} pixels"
         );
         assert!(worst < 0.01, "band {band}: {worst}");
     }

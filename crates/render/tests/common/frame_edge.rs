@@ -2,7 +2,7 @@
 //! share: a box just beside a floor point that the camera turns away from,
 //! and the furnace.
 
-use super::{camera, cuboid, floor, scene};
+use super::{Frame, camera, cuboid, floor, scene};
 use glam::{Mat3, Vec3};
 use ssdo_scene::{Camera, Environment, Scene};
 
@@ -71,4 +71,17 @@ pub fn turn_to_left_edge(camera: &Camera) -> f32 {
         .map(|i| -(i as f32) * 0.01)
         .find(|&d| pixel_of(&turned(camera, d), Vec3::ZERO).0 <= 4.5)
         .expect("a turn that puts the origin at the edge")
+}
+
+/// The furnace's open floor (beyond 2.5 of the cube's axis) in a frame of
+/// [`furnace_scene`]: the largest relative deviation of `direct` from ρL
+/// (L = 1), and how many pixels it was taken over.
+pub fn open_floor_deviation(f: &Frame) -> (f32, usize) {
+    let open = f.pixels_where(|_, p| p.y.abs() < 1e-3 && glam::Vec2::new(p.x, p.z).length() > 2.5);
+    assert!(open.len() > 1500, "{} open floor pixels", open.len());
+    let worst = open
+        .iter()
+        .map(|&i| (f.direct[i] / RHO - Vec3::ONE).abs().max_element())
+        .fold(0.0, f32::max);
+    (worst, open.len())
 }
