@@ -23,7 +23,7 @@ use crate::env::EnvironmentGpu;
 use crate::env::sample_map::SampleMap;
 use crate::frame::{self, EstimatorBindings, EstimatorViews, FrameError};
 use crate::recorder::{PassTime, Recorder, Timing};
-use crate::settings::{Lookup, MAX_SAMPLES, Settings, View};
+use crate::settings::{Lookup, MAX_SAMPLES, Resolution, Settings, View};
 use crate::shadows::far_field::FarFieldApplyPass;
 use crate::shared::{self, FrameBindings};
 use crate::ssao::SsaoPasses;
@@ -256,8 +256,15 @@ pub struct LayerInputs<'a> {
     /// Layer 2 as a sender, `Rgba32Float`: x its unit view-space normal
     /// facing the camera, coded as the a of `depths` is; yzw its outgoing
     /// diffuse radiance, albedo included (what it sends in the bounce; the
-    /// renderer's: its lights, shadowed, and unoccluded environment light).
+    /// renderer's: its lights, shadowed, and environment light, far-field
+    /// shadowed where `env_shadows` is on).
     pub sender: &'a wgpu::Texture,
+    /// How densely `sender` is lit: `Full`, a texel per pixel; `Half`, a
+    /// texel per 2 x 2 block of pixels, texel t for the block from pixel
+    /// 2t, in the top-left quarter of the texture (as the renderer lights
+    /// its own when the bounce runs at half resolution: only the bounce
+    /// reads it). The bounce reads the occluder's texel either way.
+    pub sender_resolution: Resolution,
 }
 
 impl<'a> EffectInputs<'a> {
@@ -397,6 +404,8 @@ struct BoundInputs {
     albedo: wgpu::Texture,
     light_diffuse: Option<wgpu::Texture>,
     layers: Option<[wgpu::Texture; 2]>,
+    /// [`LayerInputs::sender_resolution`] (`Full` without layers).
+    sender_resolution: Resolution,
     /// The far-field factor and what the application of it reads.
     far_field: Option<(wgpu::Texture, wgpu::BindGroup)>,
     binds: EstimatorBindings,
@@ -412,7 +421,9 @@ impl BoundInputs {
             && self.light_diffuse.as_ref() == i.light_diffuse
             && match (&self.layers, &i.layers) {
                 (None, None) => true,
-                (Some([d, s]), Some(l)) => d == l.depths && s == l.sender,
+                (Some([d, s]), Some(l)) => {
+                    d == l.depths && s == l.sender && self.sender_resolution == l.sender_resolution
+                }
                 _ => false,
             }
             && self.far_field.as_ref().map(|(t, _)| t) == i.far_field
@@ -813,6 +824,9 @@ impl SsdoEffect {
             albedo: inputs.albedo.clone(),
             light_diffuse: inputs.light_diffuse.cloned(),
             layers: inputs.layers.map(|l| [l.depths.clone(), l.sender.clone()]),
+            sender_resolution: inputs
+                .layers
+                .map_or(Resolution::Full, |l| l.sender_resolution),
             far_field,
             binds,
             history,
@@ -843,7 +857,7 @@ impl SsdoEffect {
     /// The uniforms a frame seen through `camera` gets (those of
     /// [`crate::Renderer::frame_uniforms`] that passes 3 to 6 read).
     pub(crate) fn frame_uniforms(&self, camera: &CameraMatrices) -> FrameUniforms {
-        FrameUniforms::new(&FrameInputs {
+        let mut u = FrameUniforms::new(&FrameInputs {
             view_from_world: camera.view_from_world,
             clip_from_view: camera.clip_from_view,
             clear_depth: camera.depth.clear_depth(),
@@ -860,7 +874,11 @@ impl SsdoEffect {
             light_count: 0,
             max_depth: 1.0,
             manual_srgb: false,
-        })
+        });
+        if let Some(b) = &self.bound {
+            u.sender2_stride = b.sender_resolution.stride();
+        }
+        u
     }
 
     /// Rows 3 to 6 of the pass table, as [`crate::Renderer`] records them,

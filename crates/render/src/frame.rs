@@ -11,7 +11,7 @@ use crate::env::EnvironmentGpu;
 use crate::env::sample_map::SampleMap;
 use crate::env::sun as env_sun;
 use crate::gbuffer::GeometryPass;
-use crate::layers::{LayerBinds, LayerPasses};
+use crate::layers::{Layer2Light, LayerBinds, LayerPasses};
 use crate::lighting::LightingPass;
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::scene_gpu::{self, SceneGpu};
@@ -191,6 +191,7 @@ impl Renderer {
             &frame_layout,
             &material_layout,
             &shadow_pass.lookup_layout,
+            &shadow_pass.far_field_layout,
         );
         let extra_views = new_extra_views(device, &extent, settings);
         let geometry_views = GeometryViewsPass::new(
@@ -606,7 +607,14 @@ impl Renderer {
         });
         env_sun::write_uniforms(&mut u, self.env_sun.as_ref());
         u.far_field[0] = self.far_field_on() as u32;
+        u.sender2_stride = self.sender2_stride();
         u
+    }
+
+    /// Full-resolution pixels per texel of layer 2's sender: layer 2 is
+    /// lit at the bounce's resolution, for the bounce alone reads it.
+    fn sender2_stride(&self) -> u32 {
+        self.settings.indirect_resolution.stride()
     }
 
     /// Whether the frame runs the `env-shadows` pass: `env_shadows` > 0 and
@@ -654,10 +662,17 @@ impl Renderer {
         // normal and radiance (every frame: the views follow the camera)
         self.geometry_views
             .record(rec, f, shadow_lookups, &self.scene, &self.extra_views);
-        // 1b with two layers: the back faces and layer 2 behind layer 1
+        // 1b with two layers: the back faces and layer 2 behind layer 1,
+        // and layer 2's light at the bounce's resolution
         if two_layers {
+            let light = Layer2Light {
+                shadow_lookups,
+                far_field_maps: &self.shadow_maps.far_field_group,
+                far_field: self.far_field_on(),
+                stride: self.sender2_stride(),
+            };
             self.layers
-                .record(rec, f, &b.layers, shadow_lookups, &self.scene, &t.layers);
+                .record(rec, f, &b.layers, &light, &self.scene, &t.layers);
         }
         // 2b env-shadows: G-buffer, the far-field directions' maps → the
         // far-field factor F, which multiplies `direct` after its blur and

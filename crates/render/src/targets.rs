@@ -18,7 +18,10 @@ pub const LAYER_DEPTHS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32
 /// Layer 2 as the bounce reads a sender, in one texel: x its unit
 /// view-space normal (facing the camera) as common.wgsl `normal_code`, yzw
 /// its outgoing diffuse radiance (its albedo times, over π, the irradiance
-/// of the lights, shadowed, and of the unoccluded environment).
+/// of the lights, shadowed, and of the environment, far-field shadowed
+/// where `env_shadows` is on). At the bounce's resolution: with a
+/// half-resolution bounce a texel per 2 x 2 block, in the top-left quarter
+/// (common.wgsl `sender2_texel`).
 pub const SENDER2_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 /// Linear HDR copy of the displayed view, for EXR output.
 pub const HDR_OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
@@ -100,7 +103,7 @@ impl LayerTargets {
             scratch: t(
                 "layer 1 depth and object, then layer 2 surface",
                 LAYER_DEPTHS_FORMAT,
-                U::COPY_DST | U::TEXTURE_BINDING | U::RENDER_ATTACHMENT,
+                U::COPY_DST | U::TEXTURE_BINDING | U::RENDER_ATTACHMENT | U::COPY_SRC,
             ),
             sender2: t("sender2", SENDER2_FORMAT, attach),
             peel_depth: t("peel depth", DEPTH_FORMAT, U::RENDER_ATTACHMENT),

@@ -80,7 +80,12 @@ pub struct FrameUniforms {
     pub radiance: [[f32; 4]; 10],
     /// Least distance of layer 2 behind layer 1, world units.
     pub layer_separation: f32,
-    pub _pad_layers: [u32; 3],
+    /// Full-resolution pixels per texel of layer 2's sender along each axis
+    /// (1 or 2): the renderer lights layer 2 at the bounce's resolution
+    /// (layers/layer2_light.wgsl); an embedding application's sender is
+    /// full resolution.
+    pub sender2_stride: u32,
+    pub _pad_layers: [u32; 2],
     /// The sun taken out of the environment (env/sun.rs): the world
     /// direction towards it, w the cosine of its angular radius.
     pub env_sun_direction: [f32; 4],
@@ -200,7 +205,8 @@ impl FrameUniforms {
             sh,
             radiance: radiance_polynomial(f.irradiance, view.inverse()),
             layer_separation: s.layer_separation * r,
-            _pad_layers: [0; 3],
+            sender2_stride: 1,
+            _pad_layers: [0; 2],
             env_sun_direction: [0.0; 4],
             env_sun_radiance: [0.0; 4],
             far_field: [0; 4],
@@ -311,7 +317,7 @@ mod tests {
             thickness, distance_clamp, bounce_area, environment_lod, blur_depth,
             blur_normal, environment_intensity, light_intensity, exposure_scale,
             max_depth, samples, light_count, shown_view, bounce_stride, indirect,
-            encode_srgb, sh, radiance, layer_separation, env_sun_direction, env_sun_radiance,
+            encode_srgb, sh, radiance, layer_separation, sender2_stride, env_sun_direction, env_sun_radiance,
             far_field,
             steps, bounce_estimator, bounce_strength,
             display_min, display_max,

@@ -423,7 +423,13 @@ mod tests {
             ("blur", &[include_str!("blur/blur.wgsl")]),
             ("temporal", &[include_str!("temporal/temporal.wgsl")]),
             ("sky", &[include_str!("sky/sky.wgsl")]),
-            ("env-shadows", &[crate::shadows::far_field::FAR_FIELD_WGSL]),
+            (
+                "env-shadows",
+                &[
+                    crate::shadows::far_field::FAR_FIELD_MAPS_WGSL,
+                    crate::shadows::far_field::FAR_FIELD_WGSL,
+                ],
+            ),
             (
                 "far-field apply",
                 &[crate::shadows::far_field::FAR_FIELD_APPLY_WGSL],

@@ -7,7 +7,6 @@ mod common;
 
 use common::*;
 use glam::Vec3;
-use ssdo_render::ssdo::cpu::decode_normal;
 use ssdo_render::{Settings, View};
 
 fn two_layers() -> Settings {
@@ -91,11 +90,10 @@ fn each_layer_view_shows_its_layer_target() {
     let f = render(&gpu, &s, &two_layers(), w, h, View::Normal2);
     let l = f.layers.as_ref().unwrap();
     assert_view(&f, "normal2", |i| {
-        // Empty where layer 2's texel is all zero: code 0 (decoded) and no
-        // radiance.
-        let empty = l.normal2[i] == decode_normal(0.0) && l.radiance2[i] == Vec3::ZERO;
-        if f.has_geometry(i) && !empty {
-            l.normal2[i]
+        // Layer 2's own normal (full resolution, not its sender's), empty
+        // where there is no layer 2.
+        if f.has_geometry(i) && l.depth2[i] != f.uniforms.clear_depth {
+            l.surface_normal2[i]
         } else {
             Vec3::ZERO
         }

@@ -39,6 +39,9 @@ fn inputs(t: &FrameTargets) -> EffectInputs<'_> {
         layers: (t.layers.depths.texture.width() == t.width).then_some(LayerInputs {
             depths: &t.layers.depths.texture,
             sender: &t.layers.sender2.texture,
+            // The renderer lights it at its bounce's resolution: where
+            // that is half, the caller says so.
+            sender_resolution: Resolution::Full,
         }),
         displayed: Some(t.display),
         far_field: None,
@@ -177,8 +180,16 @@ fn effect_on_the_renderers_gbuffer_gives_the_renderers_direct_and_indirect() {
             .unwrap();
         effect.resize(&gpu.device, t.width, t.height).unwrap();
         let camera = renderer_matrices(&h, &scene.camera);
+        // The renderer's layer-2 sender, lit at its bounce's resolution.
+        let given = EffectInputs {
+            layers: inputs(t).layers.map(|l| LayerInputs {
+                sender_resolution: settings.indirect_resolution,
+                ..l
+            }),
+            ..inputs(t)
+        };
         let (e_direct, e_indirect) =
-            run(&gpu, &mut effect, &camera, &inputs(t)).unwrap_or_else(|e| panic!("{e}"));
+            run(&gpu, &mut effect, &camera, &given).unwrap_or_else(|e| panic!("{e}"));
 
         // Real signal, so two black images cannot agree by accident.
         assert!(mean_luminance(&direct) > 0.05, "{settings:?}");

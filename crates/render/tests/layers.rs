@@ -273,12 +273,10 @@ fn the_floor_under_a_thin_plank_keeps_its_occlusion() {
     );
 }
 
-#[test]
-fn a_sender_hidden_behind_an_occluder_still_lights_the_floor() {
-    // A red panel right behind a white pillar, hidden by it from the camera;
-    // the floor beside the pillar at the panel's depth is seen. Its bounce
-    // from the panel comes only through layer 2.
-    let gpu = gpu();
+/// A red panel right behind a white pillar, hidden by it from the camera;
+/// the floor beside the pillar at the panel's depth is seen. Its bounce
+/// from the panel comes only through layer 2. `more`: objects added.
+fn hidden_sender_scene(environment: Environment, more: Vec<ssdo_scene::Object>) -> Scene {
     let pillar = cuboid(
         Vec3::new(0.8 * R, 1.5 * R, 0.3 * R),
         Vec3::new(0.0, 0.75 * R, 0.3 * R),
@@ -289,33 +287,42 @@ fn a_sender_hidden_behind_an_occluder_still_lights_the_floor() {
         Vec3::new(0.0, 0.4 * R, -0.2 * R),
         Vec3::new(0.9, 0.05, 0.05),
     );
-    let s = scene(
-        vec![floor(Vec3::splat(0.8)), pillar, panel],
-        Environment::uniform(Vec3::ONE),
+    let mut objects = vec![floor(Vec3::splat(0.8)), pillar, panel];
+    objects.extend(more);
+    scene(
+        objects,
+        environment,
         camera(Vec3::new(0.0, 1.2, 4.0), Vec3::new(0.0, 0.3, 0.0)),
         vec![],
-    );
+    )
+}
+
+/// The hidden panel's tint of the floor beside the pillar: the mean
+/// `indirect` red − green there (only the red panel sends more red than
+/// green), and the red.
+fn red_excess(f: &Frame) -> (f32, f32) {
+    let albedo_red = f.albedo.iter().filter(|a| a.x > 0.5 && a.y < 0.2).count();
+    assert_eq!(albedo_red, 0, "the red panel is in view");
+    let px = f.pixels_where(|_, p| {
+        p.y.abs() < 1e-3 && (p.x.abs() - 0.5 * R).abs() < 0.1 * R && (p.z + 0.2 * R).abs() < 0.2 * R
+    });
+    assert!(px.len() > 10, "{} floor pixels beside the pillar", px.len());
+    let red = mean(px.iter().map(|&i| f.indirect[i].x));
+    let green = mean(px.iter().map(|&i| f.indirect[i].y));
+    (red - green, red)
+}
+
+#[test]
+fn a_sender_hidden_behind_an_occluder_still_lights_the_floor() {
+    let gpu = gpu();
+    let s = hidden_sender_scene(Environment::uniform(Vec3::ONE), vec![]);
     let st = |layers| Settings {
         indirect: true,
         indirect_resolution: Resolution::Full,
         ..settings(layers)
     };
-    let red_excess = |layers| {
-        let f = render(&gpu, &s, &st(layers), 256, 192, View::Indirect);
-        let albedo_red = f.albedo.iter().filter(|a| a.x > 0.5 && a.y < 0.2).count();
-        assert_eq!(albedo_red, 0, "the red panel is in view");
-        let px = f.pixels_where(|_, p| {
-            p.y.abs() < 1e-3
-                && (p.x.abs() - 0.5 * R).abs() < 0.1 * R
-                && (p.z + 0.2 * R).abs() < 0.2 * R
-        });
-        assert!(px.len() > 10, "{} floor pixels beside the pillar", px.len());
-        let red = mean(px.iter().map(|&i| f.indirect[i].x));
-        let green = mean(px.iter().map(|&i| f.indirect[i].y));
-        (red - green, red)
-    };
-    let (one, one_red) = red_excess(1);
-    let (two, two_red) = red_excess(2);
+    let (one, one_red) = red_excess(&render(&gpu, &s, &st(1), 256, 192, View::Indirect));
+    let (two, two_red) = red_excess(&render(&gpu, &s, &st(2), 256, 192, View::Indirect));
     eprintln!(
         "floor beside the pillar: indirect red - green {one:.4} with one layer, {two:.4} with two \
          (red {one_red:.4}, {two_red:.4})"
@@ -325,6 +332,66 @@ fn a_sender_hidden_behind_an_occluder_still_lights_the_floor() {
         "one layer already sees the red panel: {one}"
     );
     assert!(two > 1e-3, "two layers: red excess {two}");
+}
+
+#[test]
+fn a_hidden_senders_sky_is_shadowed_by_the_far_field() {
+    // The hidden-sender scene under a sky bright above 30° of elevation,
+    // with a roof 4 r above the floor and 8 r wide hiding most of that sky
+    // from everything under it (but not from the camera's view). The roof
+    // is beyond r of the panel, so only the far-field factor knows of it:
+    // with `env_shadows` on, the light the hidden panel sends (layer 2's,
+    // the environment its whole light here) must fall as layer 1's
+    // senders' does, and the tint it gives the floor with it. Without the
+    // factor on layer 2, both would stay as they are with it off (1).
+    let gpu = gpu();
+    let sin30 = 30f32.to_radians().sin();
+    let env = panorama("bright above 30°", |d| if d.y > sin30 { 4.0 } else { 0.1 });
+    let roof = cuboid(
+        Vec3::new(8.0 * R, 0.2 * R, 8.0 * R),
+        Vec3::new(0.0, 4.1 * R, 0.0),
+        Vec3::splat(0.7),
+    );
+    let s = hidden_sender_scene(env, vec![roof]);
+    let st = |env_shadows| Settings {
+        indirect: true,
+        env_shadows,
+        ..settings(2)
+    };
+    let off = render(&gpu, &s, &st(0), 256, 192, View::Indirect);
+    let on = render(&gpu, &s, &st(16), 256, 192, View::Indirect);
+    // Layer 2 on the red panel: where its sender is red.
+    let l_off = off.layers.as_ref().unwrap();
+    let l_on = on.layers.as_ref().unwrap();
+    let panel: Vec<usize> = (0..l_off.radiance2.len())
+        .filter(|&i| {
+            l_off.radiance2[i].x > 0.01 && l_off.radiance2[i].x > 4.0 * l_off.radiance2[i].y
+        })
+        .collect();
+    assert!(
+        panel.len() > 20,
+        "{} pixels with the panel as layer 2",
+        panel.len()
+    );
+    let sender_factor = mean(panel.iter().map(|&i| l_on.radiance2[i].x))
+        / mean(panel.iter().map(|&i| l_off.radiance2[i].x));
+    let (excess_off, _) = red_excess(&off);
+    let (excess_on, _) = red_excess(&on);
+    let bounce_factor = excess_on / excess_off;
+    eprintln!(
+        "hidden panel under a roof: its sender's light on/off {sender_factor:.4}, the floor's \
+         red excess {excess_off:.4} -> {excess_on:.4} ({bounce_factor:.4})"
+    );
+    assert!(
+        sender_factor < 0.5,
+        "the roof does not shade the hidden sender: {sender_factor}"
+    );
+    // The tint falls with it (the part of the panel that tints the floor,
+    // its foot, is not the whole panel's average: no closer match).
+    assert!(
+        bounce_factor < 0.6,
+        "the tint on/off {bounce_factor} against the sender's {sender_factor}"
+    );
 }
 
 #[test]

@@ -12,9 +12,10 @@
 @group(1) @binding(8) var indirect_tex: texture_2d<f32>;
 @group(1) @binding(9) var sky_tex: texture_2d<f32>;
 // The layers (layers/): layer-1, back-face and layer-2 depth values in
-// rgb, layer 2's normal and radiance packed (targets.rs SENDER2_FORMAT).
+// rgb; layer 2's surface as the layer-2 pass wrote it, x its normal's code
+// (at full resolution, unlike its sender; valid where layer 2 is).
 @group(1) @binding(10) var layer_depths_tex: texture_2d<f32>;
-@group(1) @binding(11) var sender2_tex: texture_2d<f32>;
+@group(1) @binding(11) var layer2_surface_tex: texture_2d<f32>;
 // The environment's sun's diffuse light (env/sun.rs): part of `direct`.
 @group(1) @binding(12) var env_sun_tex: texture_2d<f32>;
 
@@ -85,9 +86,9 @@ fn layer_view_value(p: vec2<i32>) -> vec3<f32> {
         case VIEW_DEPTH2: { return vec3<f32>(layer_distance(sc, textureLoad(layer_depths_tex, p, 0).b)); }
         case VIEW_DEPTH_BACK: { return vec3<f32>(layer_distance(sc, textureLoad(layer_depths_tex, p, 0).g)); }
         default: {
-            // VIEW_NORMAL2; targets.rs SENDER2_FORMAT: the normal's code in x
-            let sender2 = textureLoad(sender2_tex, p, 0);
-            return select(decode_normal(sender2.x), vec3<f32>(0.0), sender2.x == 0.0 && all(sender2.yzw == vec3<f32>(0.0)));
+            // VIEW_NORMAL2: the normal's code in x, where layer 2 is
+            let n = decode_normal(textureLoad(layer2_surface_tex, p, 0).x);
+            return select(vec3<f32>(0.0), n, has_geometry(sc, textureLoad(layer_depths_tex, p, 0).b));
         }
     }
 }

@@ -76,7 +76,7 @@ impl CompositePass {
                 &t.indirect.view,
                 &t.sky.view,
                 &t.layers.depths.view,
-                &t.layers.sender2.view,
+                &t.layers.scratch.view,
                 &t.env_sun.view,
             ],
         )

@@ -4,9 +4,11 @@
 //! its back faces alone for the back face closing each visible object (its
 //! measured thickness) and its front faces alone for layer 2, the nearest
 //! camera-facing surface at least `layer_separation` behind layer 1; then a
-//! full-screen pass lights layer 2 for the bounce, its lights shadowed by
-//! the shadow maps. layers.wgsl and layer2_light.wgsl say how; the occluder
-//! search (shaders/occlusion.wgsl) reads the result.
+//! full-screen pass lights layer 2 for the bounce at the bounce's
+//! resolution, its lights shadowed by the shadow maps and its environment
+//! light by the far-field maps (`env_shadows`). layers.wgsl and
+//! layer2_light.wgsl say how; the occluder search (shaders/occlusion.wgsl)
+//! reads the result.
 
 use crate::gbuffer::{self, GBUFFER_WGSL};
 use crate::recorder::Recorder;
@@ -14,6 +16,7 @@ use crate::scene_gpu::SceneGpu;
 use crate::shadows;
 use crate::targets::{GBuffer, LAYER_DEPTHS_FORMAT, LayerTargets, SENDER2_FORMAT};
 use crate::util;
+use crate::views::DisplayRect;
 
 pub struct LayerPasses {
     back_layout: wgpu::BindGroupLayout,
@@ -21,7 +24,20 @@ pub struct LayerPasses {
     light_layout: wgpu::BindGroupLayout,
     back: wgpu::RenderPipeline,
     layer2: wgpu::RenderPipeline,
-    light: wgpu::RenderPipeline,
+    /// `layer2-light` without and with the far-field factor.
+    light: [wgpu::RenderPipeline; 2],
+}
+
+/// How `layer2-light` runs this frame.
+pub struct Layer2Light<'a> {
+    /// The shadow maps' lookup group (group 2).
+    pub shadow_lookups: &'a wgpu::BindGroup,
+    /// The far-field maps (group 3), read where `far_field` is on.
+    pub far_field_maps: &'a wgpu::BindGroup,
+    pub far_field: bool,
+    /// Full-resolution pixels per texel (frame.sender2_stride): 2 lights
+    /// the top-left quarter of the target, a texel per 2 x 2 block.
+    pub stride: u32,
 }
 
 /// What each layer pass reads (group 2 of the raster passes, 1 of
@@ -38,6 +54,7 @@ impl LayerPasses {
         frame_layout: &wgpu::BindGroupLayout,
         material_layout: &wgpu::BindGroupLayout,
         shadow_layout: &wgpu::BindGroupLayout,
+        far_field_layout: &wgpu::BindGroupLayout,
     ) -> Self {
         let back_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("geometry-back"),
@@ -103,27 +120,35 @@ impl LayerPasses {
             &[
                 shadows::LOOKUP_WGSL,
                 crate::lighting::SENDER_LIGHT_WGSL,
+                shadows::far_field::FAR_FIELD_MAPS_WGSL,
                 include_str!("layer2_light.wgsl"),
             ],
         );
         let light_pipeline_layout =
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                 label: Some("layer2-light"),
-                bind_group_layouts: &[Some(frame_layout), Some(&light_layout), Some(shadow_layout)],
+                bind_group_layouts: &[
+                    Some(frame_layout),
+                    Some(&light_layout),
+                    Some(shadow_layout),
+                    Some(far_field_layout),
+                ],
                 ..Default::default()
             });
-        let light = util::fullscreen_variant_with(
-            device,
-            "layer2-light",
-            &light_module,
-            &util::Variant {
-                entry_point: "main",
-                // One filtered shadow-map tap per light.
-                constants: &[("SOFT_SHADOWS", 0.0)],
-            },
-            &light_pipeline_layout,
-            &[SENDER2_FORMAT],
-        );
+        let light = [0.0, 1.0].map(|far_field| {
+            util::fullscreen_variant_with(
+                device,
+                "layer2-light",
+                &light_module,
+                &util::Variant {
+                    entry_point: "main",
+                    // One filtered shadow-map tap per light.
+                    constants: &[("SOFT_SHADOWS", 0.0), ("FAR_FIELD", far_field)],
+                },
+                &light_pipeline_layout,
+                &[SENDER2_FORMAT],
+            )
+        });
         LayerPasses {
             back_layout,
             layer2_layout,
@@ -175,7 +200,7 @@ impl LayerPasses {
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
         binds: &LayerBinds,
-        shadow_lookups: &wgpu::BindGroup,
+        light: &Layer2Light,
         scene: &SceneGpu,
         layers: &LayerTargets,
     ) {
@@ -232,17 +257,25 @@ impl LayerPasses {
                 gbuffer::draw_objects(pass, scene);
             },
         );
-        rec.render(
+        let size = layers.sender2.texture.size();
+        let whole = DisplayRect::whole(size.width, size.height);
+        let texels = if light.stride == 2 {
+            whole.half()
+        } else {
+            whole
+        };
+        util::draw_fullscreen_groups(
+            rec,
             "layer2-light",
-            &[util::cleared_attachment(&layers.sender2.view)],
-            None,
-            |pass| {
-                pass.set_pipeline(&self.light);
-                pass.set_bind_group(0, frame, &[]);
-                pass.set_bind_group(1, &binds.light, &[]);
-                pass.set_bind_group(2, shadow_lookups, &[]);
-                pass.draw(0..3, 0..1);
-            },
+            &[&layers.sender2.view],
+            &self.light[light.far_field as usize],
+            &[
+                frame,
+                &binds.light,
+                light.shadow_lookups,
+                light.far_field_maps,
+            ],
+            Some(texels),
         );
     }
 }

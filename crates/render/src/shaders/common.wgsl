@@ -67,6 +67,9 @@ struct Frame {
     radiance: array<vec4<f32>, 10>,
     // least distance of layer 2 behind layer 1 (layers.wgsl)
     layer_separation: f32,
+    // full-resolution pixels per texel of layer 2's sender (1 or 2;
+    // layers/layer2_light.wgsl)
+    sender2_stride: u32,
     // the sun taken out of the environment (env/sun.rs): world direction
     // towards it, w the cosine of its angular radius
     env_sun_direction: vec4<f32>,
@@ -276,6 +279,14 @@ fn normal_code(n: vec3<f32>) -> f32 {
 fn decode_normal(code: f32) -> vec3<f32> {
     let u = floor(code / 2048.0);
     return oct_decode(vec2<f32>(u, code - u * 2048.0) / 2047.0);
+}
+
+// The texel of layer 2's sender (targets.rs SENDER2_FORMAT) standing for
+// pixel q: q itself, or at half resolution (frame.sender2_stride = 2) that
+// of q's 2 x 2 block (layers/layer2_light.wgsl). A shift: the stride is 1
+// or 2.
+fn sender2_texel(q: vec2<i32>) -> vec2<i32> {
+    return q >> vec2<u32>(frame.sender2_stride >> 1u);
 }
 
 // The environment as occluded SSDO samples read it, held in locals (see

@@ -35,7 +35,11 @@ pub const GRID_HEIGHT: u32 = 32;
 /// Rounds of k-means refining the drawn directions.
 const REFINE_ROUNDS: usize = 8;
 
-/// shadows/far_field.wgsl: the `env-shadows` pass.
+/// shadows/far_field_maps.wgsl: the maps' bindings (group 3) and the factor
+/// F at a point, for the passes that read them.
+pub const FAR_FIELD_MAPS_WGSL: &str = include_str!("far_field_maps.wgsl");
+/// shadows/far_field.wgsl: the `env-shadows` pass (after
+/// [`FAR_FIELD_MAPS_WGSL`]).
 pub const FAR_FIELD_WGSL: &str = include_str!("far_field.wgsl");
 /// shadows/far_field_apply.wgsl: `direct` × F in place.
 pub const FAR_FIELD_APPLY_WGSL: &str = include_str!("far_field_apply.wgsl");
@@ -308,10 +312,16 @@ impl FarFieldPass {
             label: Some("env-shadows"),
             entries: &[util::depth_texture(0), util::float_texture(1)],
         });
-        let module = util::shader_from(device, "env-shadows", &[FAR_FIELD_WGSL]);
+        let module = util::shader_from(
+            device,
+            "env-shadows",
+            &[FAR_FIELD_MAPS_WGSL, FAR_FIELD_WGSL],
+        );
+        // The maps are group 3 wherever they are read (group 2 is the
+        // shadow lookups' in the passes that read both).
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("env-shadows"),
-            bind_group_layouts: &[Some(frame_layout), Some(&layout), Some(maps_layout)],
+            bind_group_layouts: &[Some(frame_layout), Some(&layout), None, Some(maps_layout)],
             ..Default::default()
         });
         let pipeline = util::fullscreen_pipeline_with(
@@ -362,7 +372,7 @@ impl FarFieldPass {
                 pass.set_pipeline(&self.pipeline);
                 pass.set_bind_group(0, frame, &[]);
                 pass.set_bind_group(1, bind, &[]);
-                pass.set_bind_group(2, maps, &[]);
+                pass.set_bind_group(3, maps, &[]);
                 pass.draw(0..3, 0..1);
             },
         );
@@ -467,7 +477,7 @@ mod tests {
 
     #[test]
     fn the_gpu_structs_match_the_wgsl() {
-        let source = crate::util::shader_source(&[FAR_FIELD_WGSL]);
+        let source = crate::util::shader_source(&[FAR_FIELD_MAPS_WGSL]);
         let rust = fields!(FarFieldMapGpu: texel_from_world, texel_range, to_light, power);
         assert_same_layout(&source, "FarFieldMap", rust, size_of::<FarFieldMapGpu>());
         let rust = fields!(FarFieldGpu: count, maps);

@@ -32,7 +32,8 @@
 // from t, so the pattern repeats every 4 texels as at full resolution.
 // Senders are still read at full resolution. With `layers = 2` an occluder
 // the search found on layer 2 sends layer 2's own normal and radiance (a
-// wall hidden behind a pillar still lights the floor beside the pillar).
+// wall hidden behind a pillar still lights the floor beside the pillar),
+// lit at the bounce's resolution (common.wgsl sender2_texel).
 
 const BOUNCE_PATCH: u32 = 0u;
 const BOUNCE_GATHER: u32 = 1u;
@@ -72,7 +73,7 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         // texels, and a group of pixels with no layer-2 sender skips that
         // read.
         if LAYERS == 2u && occluder.layer2 {
-            let sender2 = textureLoad(sender2_tex, qi, 0);
+            let sender2 = textureLoad(sender2_tex, sender2_texel(qi), 0);
             n_s = decode_normal(sender2.x);
             l_s = sender2.yzw;
         } else {

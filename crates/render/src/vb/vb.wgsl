@@ -293,7 +293,7 @@ fn bounce(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
                 if LAYERS == 2u {
                     let new2 = st.bits2 & ~mask;
                     mask |= st.bits2;
-                    let sender2 = textureLoad(sender2_tex, st.pixel, 0);
+                    let sender2 = textureLoad(sender2_tex, sender2_texel(st.pixel), 0);
                     sum += vb_sender(vr, decode_normal(sender2.x), sender2.yzw, st.q2) * vb_bits_weight(s, new2);
                 }
             }

@@ -107,8 +107,13 @@ pub struct LayerFrame {
     pub depth2: Vec<f32>,
     /// Layer 1's normal code where a back face was found.
     pub normal_code: Vec<f32>,
+    /// Layer 2 as the bounce reads its sender at each pixel: the texel of
+    /// the pixel's 2 x 2 block where layer 2 is lit at half resolution.
     pub normal2: Vec<Vec3>,
     pub radiance2: Vec<Vec3>,
+    /// Layer 2's normal as the layer-2 pass wrote it, at every pixel
+    /// (meaningful where `depth2` holds a layer).
+    pub surface_normal2: Vec<Vec3>,
 }
 
 pub fn render(
@@ -139,8 +144,17 @@ pub fn render(
         let l = &t.layers;
         // r layer 1 (the depth again), g the back face, b layer 2.
         let depths = readback::read_float_texture(gpu, &l.depths.texture);
-        // targets.rs SENDER2_FORMAT: the normal's code, then the radiance.
-        let sender2 = readback::read_float_texture(gpu, &l.sender2.texture);
+        // targets.rs SENDER2_FORMAT: the normal's code, then the radiance,
+        // each pixel's from the texel the bounce reads for it.
+        let sender_texels = readback::read_float_texture(gpu, &l.sender2.texture);
+        let shift = settings.indirect_resolution.stride() / 2;
+        let sender2: Vec<[f32; 4]> = (0..rw * t.height)
+            .map(|i| {
+                let (x, y) = ((i % rw) >> shift, (i / rw) >> shift);
+                sender_texels[(y * rw + x) as usize]
+            })
+            .collect();
+        let surface = readback::read_float_texture(gpu, &l.scratch.texture);
         LayerFrame {
             depth1: depths.iter().map(|p| p[0]).collect(),
             back_depth: depths.iter().map(|p| p[1]).collect(),
@@ -153,6 +167,10 @@ pub fn render(
             radiance2: sender2
                 .iter()
                 .map(|s| Vec3::new(s[1], s[2], s[3]))
+                .collect(),
+            surface_normal2: surface
+                .iter()
+                .map(|s| ssdo_render::ssdo::cpu::decode_normal(s[0]))
                 .collect(),
         }
     });
@@ -219,6 +237,7 @@ pub fn render(
             normal_code: crop_f32(&l.normal_code),
             normal2: crop_v3(&l.normal2),
             radiance2: crop_v3(&l.radiance2),
+            surface_normal2: crop_v3(&l.surface_normal2),
         }),
         gbuffer,
     }
