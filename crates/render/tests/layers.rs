@@ -242,11 +242,6 @@ fn a_thin_plank_casts_no_halo_behind_it() {
 }
 
 #[test]
-#[ignore = "not met: a sample between the floor and the plank lies in free air; the straddle \
-            rule (docs/design.md section 9.2) finds the plank between consecutive points only \
-            where one of their two pixels sees it between them (measured with layers = 2 at \
-            steps = 4: 0.534 without the rule, 0.383 with it, against 0.182 with one layer and \
-            0.239 near reference)"]
 fn the_floor_under_a_thin_plank_keeps_its_occlusion() {
     let gpu = gpu();
     let s = plank_scene();
@@ -267,9 +262,14 @@ fn the_floor_under_a_thin_plank_keeps_its_occlusion() {
         "under the plank: {two:.3} with two layers, {one:.3} with one, near reference \
          {reference:.3}, open {RHO}"
     );
+    // Held to the near reference, not to one layer: one layer over-occludes
+    // here (its constant thickness takes the free air under the plank as
+    // solid, 0.182 against the reference's 0.239), so "as dark as one
+    // layer" would ask for the wrong answer. Without the plane-crossing
+    // test (the straddle test alone) two layers gave 0.383, 60 % above it.
     assert!(
-        two < 1.1 * one,
-        "two layers {two} lose the occlusion of one {one}"
+        (two / reference - 1.0).abs() < 0.15,
+        "two layers {two} vs the near reference {reference} (one layer {one})"
     );
 }
 
@@ -471,6 +471,58 @@ fn the_two_layer_shaders_agree_with_the_cpu_port() {
             "indirect: {share}, {mean_rel}"
         );
     }
+}
+
+#[test]
+fn the_plane_crossing_test_agrees_with_the_cpu_port() {
+    // Under the thin plank the ways between consecutive points cross it
+    // where neither point's pixel sees it between them: only the
+    // plane-crossing test (docs/design.md section 9.2) finds those.
+    let gpu = gpu();
+    let s = plank_scene();
+    let st = Settings {
+        lookup: Lookup::Map,
+        ..settings(2)
+    };
+    let f = render(&gpu, &s, &st, 320, 240, View::Direct);
+    let sets = samples::sample_sets(st.samples);
+    let size = ssdo_render::env::sample_map::MAP_SIZE;
+    let direct = cpu::direct_raw(&f.cpu_gbuffer(), &f.uniforms, &sets, |d| {
+        cpu::sample_map_radiance(&f.sample_map, size, d)
+    });
+    let (share, mean_rel) = relative_agreement(&f.direct_raw, &direct);
+    let under = f.pixels_where(|_, p| {
+        p.y.abs() < 1e-3 && p.x.abs() < 1.0 && (p.z - 0.75 * R).abs() < 0.05 * R
+    });
+    assert!(
+        under.len() > 10,
+        "{} floor pixels under the plank",
+        under.len()
+    );
+    // The raw estimate is before the albedo (RHO everywhere here).
+    let (gpu_under, cpu_under) = (
+        direct_over(&f, &under),
+        RHO * mean(under.iter().map(|&i| direct[i].x)),
+    );
+    let (share_under, _) = relative_agreement(
+        &under.iter().map(|&i| f.direct_raw[i]).collect::<Vec<_>>(),
+        &under.iter().map(|&i| direct[i]).collect::<Vec<_>>(),
+    );
+    eprintln!(
+        "plank, gpu vs cpu direct: {share} within 1e-3, mean rel {mean_rel:.2e}; under the \
+         plank {share_under} within 1e-3, cpu {cpu_under:.3}, gpu {gpu_under:.3}"
+    );
+    assert!(
+        share > 0.995 && mean_rel < 1e-3,
+        "direct: {share}, {mean_rel}"
+    );
+    assert!(share_under > 0.99, "under the plank: {share_under}");
+    // The rule fires there: the straddle test alone left 0.383 (open 0.6,
+    // near reference 0.239).
+    assert!(
+        cpu_under < 0.32,
+        "under the plank the port gives {cpu_under}"
+    );
 }
 
 #[test]

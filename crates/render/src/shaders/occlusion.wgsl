@@ -62,6 +62,10 @@ struct Occluder {
     // view 0's solid at S's pixel: layer 1's front and back view z (the
     // back NO_BACK where none closes it), for the next point's straddle test
     interval: vec2<f32>,
+    // the plane of layer 1's front face at S's pixel, where a back face
+    // closes it: its normal n and n · Q (all 0 where none, which no normal
+    // agrees with), the next point's witness for the plane-crossing test
+    plane: vec4<f32>,
 };
 
 // The back face's view z where none is known: nothing lies behind it.
@@ -176,7 +180,7 @@ fn combine_views(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, s: v
 // runs a branch's body for the whole group of pixels anyway, and merging the
 // occluder's pixel and point out of several branches costs the bounce more
 // than the read it would skip.
-fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir: vec3<f32>, reach: f32, prev_reach: f32, prev_interval: vec2<f32>) -> Occluder {
+fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir: vec3<f32>, reach: f32, prev_reach: f32, prev_interval: vec2<f32>, prev_plane: vec4<f32>) -> Occluder {
     let sc = v.screen;
     let s = p + dir * reach;
     let in_front = s.z < 0.0;
@@ -194,7 +198,7 @@ fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir:
         let w1 = select(0.0, occlusion_weight(o, p, n, s, q) * thickness_fade(o, q.z - s.z), seen);
         let behind0 = select(0.0, clamp((q.z - s.z - o.bias) * o.inv_bias, 0.0, 1.0), seen);
         let view0 = Vote(in_front && on_screen, behind0, w1);
-        return combine_views(v, o, p, n, s, view0, Occluder(w1, pixel, q, false, 0u, s, vec2<f32>(q.z, NO_BACK)));
+        return combine_views(v, o, p, n, s, view0, Occluder(w1, pixel, q, false, 0u, s, vec2<f32>(q.z, NO_BACK), vec4<f32>(0.0)));
     }
     let layers = textureLoad(layer_depths_tex, pixel, 0);
     let q = view_position(sc, pixel, layers.r);
@@ -207,7 +211,8 @@ fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir:
     // room's wall seen from inside), not an object that only hides S from
     // the camera.
     let back_z = view_z_from_depth(sc, layers.g);
-    let crosses = dot(decode_normal(layers.a), p - q) > o.bias;
+    let n_q = decode_normal(layers.a);
+    let crosses = dot(n_q, p - q) > o.bias;
     let measured = max(interval_fade(o, gap, q.z - back_z), select(0.0, thickness_fade(o, gap), crosses));
     let has_back = has_geometry(sc, layers.g);
     let fade1 = select(thickness_fade(o, gap), measured, has_back);
@@ -223,7 +228,21 @@ fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir:
         * (1.0 - clamp((gap - o.bias) * o.inv_bias, 0.0, 1.0));
     let there = clamp((prev_interval.y - prev_z - o.bias) * o.inv_bias, 0.0, 1.0)
         * clamp((s.z - prev_interval.x - o.bias) * o.inv_bias, 0.0, 1.0);
-    let crossing = max(here, there) * above;
+    // The plane-crossing test: S lies in front of the plane of Q's face and
+    // the previous point behind the plane of the back face on the same
+    // ray (Q · back_z / Q.z; the solid's thickness along n_Q), so the way
+    // between them crossed the slab between the planes; and the previous
+    // point's pixel saw the same plane (`prev_plane`: coplanar, normals
+    // agreeing), so the slab spans the screen line between the two pixels
+    // (a convex face seen at both ends is seen all along) and holds the
+    // crossing, not only its plane (no halo beyond a plank's far edge).
+    let prev = p + dir * prev_reach;
+    let slab = dot(n_q, q) * (1.0 - back_z / q.z);
+    let witness = select(0.0, 1.0 - clamp((abs(dot(prev_plane.xyz, q) - prev_plane.w) - o.bias) * o.inv_bias, 0.0, 1.0), dot(prev_plane.xyz, n_q) > 0.99);
+    let through = clamp((dot(n_q, s - q) - o.bias) * o.inv_bias, 0.0, 1.0)
+        * clamp((-dot(n_q, prev - q) - slab - o.bias) * o.inv_bias, 0.0, 1.0);
+    let plane_crossing = select(0.0, through * witness, has_back);
+    let crossing = max(max(here, there), plane_crossing) * above;
     let w1 = select(0.0, max(occlusion_weight(o, p, n, s, q) * fade1, crossing), seen);
     let q2 = view_position(sc, pixel, layers.b);
     let seen2 = in_front && on_screen && has_geometry(sc, layers.b);
@@ -236,7 +255,8 @@ fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir:
     let behind0 = select(0.0, max(clamp((gap - o.bias) * o.inv_bias, 0.0, 1.0), crossing), seen);
     let view0 = Vote(in_front && on_screen, behind0, w12);
     let interval = vec2<f32>(q.z, select(NO_BACK, back_z, has_back && seen));
-    return combine_views(v, o, p, n, s, view0, Occluder(w12, pixel, select(q, q2, on2), on2, 0u, s, interval));
+    let plane = select(vec4<f32>(0.0), vec4<f32>(n_q, dot(n_q, q)), has_back && seen);
+    return combine_views(v, o, p, n, s, view0, Occluder(w12, pixel, select(q, q2, on2), on2, 0u, s, interval, plane));
 }
 
 // The occlusion rule's constants, read once per pixel like Screen.
@@ -358,11 +378,11 @@ fn receiver_sample(r: Receiver, i: u32) -> SampleRay {
 fn search(r: Receiver, ray: SampleRay) -> Occluder {
     var prev = ray.reach * r.inv_steps;
     // P is the surface seen at its own pixel: nothing there hides it.
-    var found = find_occluder(r.view, r.rule, r.pos, r.n, ray.dir, prev, 0.0, vec2<f32>(r.pos.z, NO_BACK));
+    var found = find_occluder(r.view, r.rule, r.pos, r.n, ray.dir, prev, 0.0, vec2<f32>(r.pos.z, NO_BACK), vec4<f32>(0.0));
     for (var j = 1u; j < r.steps && !(found.weight > 0.0); j++) {
         let stratum = (ray.reach + f32(j) * r.radius) * r.inv_steps;
         let reach = select(stratum, r.radius, j + 1u == r.steps);
-        found = find_occluder(r.view, r.rule, r.pos, r.n, ray.dir, reach, prev, found.interval);
+        found = find_occluder(r.view, r.rule, r.pos, r.n, ray.dir, reach, prev, found.interval, found.plane);
         prev = reach;
     }
     return found;

@@ -150,6 +150,10 @@ struct Occluder {
     /// View 0's solid at S's pixel: layer 1's front and back view z
     /// (`NO_BACK` where none closes it), for the next point's straddle test.
     interval: (f32, f32),
+    /// The plane of layer 1's face at S's pixel where a back face closes
+    /// it, its normal n and n · Q (zero where none), the next point's
+    /// witness for the plane-crossing test.
+    plane: Vec4,
 }
 
 /// `NO_BACK` of occlusion.wgsl: nothing lies behind it.
@@ -235,10 +239,11 @@ impl Frame<'_> {
         reach: f32,
         prev_reach: f32,
         prev_interval: (f32, f32),
+        prev_plane: Vec4,
     ) -> Occluder {
         let s = p + dir * reach;
-        let prev_z = p.z + dir.z * prev_reach;
-        let (mut found, view0) = self.view0(p, n, s, prev_z, prev_interval);
+        let prev = p + dir * prev_reach;
+        let (mut found, view0) = self.view0(p, n, s, prev, prev_interval, prev_plane);
         let mut open = if view0.contains { view0.behind } else { 1.0 };
         let mut weight = if view0.contains { view0.weight } else { 0.0 };
         let mut votes = u32::from(view0.contains && view0.weight > 0.0);
@@ -262,17 +267,19 @@ impl Frame<'_> {
     /// View 0's test of sample `s` of the receiver at p (normal n) against
     /// the surfaces seen at its pixel: layer 1 and its constant thickness,
     /// or, with the layers, the solid intervals of layer 1 (to its back
-    /// face) and layer 2, and the straddle test of the previous point along
-    /// the direction (at view depth `prev_z`, its pixel's solid
-    /// `prev_interval`); and view 0's vote.
+    /// face) and layer 2, and the straddle and plane-crossing tests of the
+    /// previous point `prev` along the direction (its pixel's solid
+    /// `prev_interval` and plane `prev_plane`); and view 0's vote.
     fn view0(
         &self,
         p: Vec3,
         n: Vec3,
         s: Vec3,
-        prev_z: f32,
+        prev: Vec3,
         prev_interval: (f32, f32),
+        prev_plane: Vec4,
     ) -> (Occluder, Vote) {
+        let prev_z = prev.z;
         let none = Occluder {
             weight: 0.0,
             pixel: IVec2::splat(-1),
@@ -281,6 +288,7 @@ impl Frame<'_> {
             votes: 0,
             sample: s,
             interval: (0.0, NO_BACK),
+            plane: Vec4::ZERO,
         };
         let outside = Vote {
             contains: false,
@@ -300,13 +308,16 @@ impl Frame<'_> {
         let seen = self.has_geometry(depth);
         let mut straddle = 0.0;
         let mut interval = (point.z, NO_BACK);
+        let mut plane = Vec4::ZERO;
         let w1 = if seen {
             let fade = match &self.g.layers {
                 Some(l) if self.has_geometry(l.back_depth[i]) => {
                     let back_z = self.view_z(l.back_depth[i]);
                     interval.1 = back_z;
+                    let n_q = decode_normal(l.normal_code[i]);
+                    plane = n_q.extend(n_q.dot(point));
                     let inside = self.interval_fade(gap, point.z - back_z);
-                    let crosses = decode_normal(l.normal_code[i]).dot(p - point) > self.u.bias;
+                    let crosses = n_q.dot(p - point) > self.u.bias;
                     inside.max(if crosses {
                         self.thickness_fade(gap)
                     } else {
@@ -324,8 +335,25 @@ impl Frame<'_> {
                 };
                 let there =
                     self.behind(prev_interval.1 - prev_z) * self.behind(s.z - prev_interval.0);
+                // The plane-crossing test: S in front of the plane of Q's
+                // face, the previous point behind the back face's plane,
+                // and the previous point's pixel saw the same plane.
+                let plane_crossing = if interval.1 > NO_BACK {
+                    let n_q = plane.truncate();
+                    let slab = n_q.dot(point) * (1.0 - interval.1 / point.z);
+                    let witness = if prev_plane.truncate().dot(n_q) > 0.99 {
+                        1.0 - self.behind((prev_plane.truncate().dot(point) - prev_plane.w).abs())
+                    } else {
+                        0.0
+                    };
+                    self.behind(n_q.dot(s - point))
+                        * self.behind(-n_q.dot(prev - point) - slab)
+                        * witness
+                } else {
+                    0.0
+                };
                 let above = ((n.dot(point - p) - self.u.bias) * self.inv_bias()).clamp(0.0, 1.0);
-                straddle = here.max(there) * above;
+                straddle = here.max(there).max(plane_crossing) * above;
             }
             (self.occlusion_weight(p, n, s, point) * fade).max(straddle)
         } else {
@@ -336,6 +364,7 @@ impl Frame<'_> {
             pixel,
             point,
             interval,
+            plane,
             ..none
         };
         // S in front of layer 1 proves it open.
@@ -364,6 +393,7 @@ impl Frame<'_> {
                 point: q2,
                 layer2: true,
                 interval,
+                plane,
                 ..none
             };
             (on2, votes(w2))
@@ -408,7 +438,8 @@ impl Frame<'_> {
         let inv_steps = 1.0 / steps as f32;
         let mut prev = reach * inv_steps;
         // P is the surface seen at its own pixel: nothing there hides it.
-        let mut found = self.find_occluder(r.pos, r.n, dir, prev, 0.0, (r.pos.z, NO_BACK));
+        let mut found =
+            self.find_occluder(r.pos, r.n, dir, prev, 0.0, (r.pos.z, NO_BACK), Vec4::ZERO);
         let mut j = 1;
         while j < steps && found.weight <= 0.0 {
             let at = if j + 1 == steps {
@@ -416,7 +447,7 @@ impl Frame<'_> {
             } else {
                 (reach + j as f32 * self.u.radius) * inv_steps
             };
-            found = self.find_occluder(r.pos, r.n, dir, at, prev, found.interval);
+            found = self.find_occluder(r.pos, r.n, dir, at, prev, found.interval, found.plane);
             prev = at;
             j += 1;
         }
