@@ -169,8 +169,9 @@ fn combine_views(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, s: v
 // Q where no back face closes it). A thin solid whose surface separates the
 // receiver from S still occludes S behind it (the crossing test below),
 // and so does one that the previous point along the direction lies behind
-// while S lies in front of it (the straddle test: `prev_reach` is that
-// point's distance from p, 0 for the first).
+// while S lies in front of it (the straddle and plane-crossing tests:
+// `prev_reach` is that point's distance from p, 0 for the first;
+// `prev_interval` and `prev_plane` what its pixel showed).
 // Samples behind the camera, off screen or over empty pixels are
 // unoccluded (weight 0) in view 0; the extra views then have their say
 // (combine_views).
