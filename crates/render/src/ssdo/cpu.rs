@@ -159,6 +159,28 @@ struct Occluder {
 /// `NO_BACK` of occlusion.wgsl: nothing lies behind it.
 const NO_BACK: f32 = -3.0e38;
 
+/// The previous point along a direction, as the straddle and
+/// plane-crossing tests read it (`prev_reach`, `prev_interval` and
+/// `prev_plane` of occlusion.wgsl's `find_occluder`).
+struct Previous {
+    /// Its distance from P (0: P itself).
+    reach: f32,
+    /// What its pixel showed: layer 1's interval and plane.
+    interval: (f32, f32),
+    plane: Vec4,
+}
+
+impl Previous {
+    /// P itself, before the first point: nothing there hides it.
+    fn receiver(r: &Receiver) -> Self {
+        Previous {
+            reach: 0.0,
+            interval: (r.pos.z, NO_BACK),
+            plane: Vec4::ZERO,
+        }
+    }
+}
+
 impl Frame<'_> {
     fn has_geometry(&self, d: f32) -> bool {
         d != self.u.clear_depth
@@ -237,13 +259,11 @@ impl Frame<'_> {
         n: Vec3,
         dir: Vec3,
         reach: f32,
-        prev_reach: f32,
-        prev_interval: (f32, f32),
-        prev_plane: Vec4,
+        previous: &Previous,
     ) -> Occluder {
         let s = p + dir * reach;
-        let prev = p + dir * prev_reach;
-        let (mut found, view0) = self.view0(p, n, s, prev, prev_interval, prev_plane);
+        let prev = p + dir * previous.reach;
+        let (mut found, view0) = self.view0(p, n, s, prev, previous);
         let mut open = if view0.contains { view0.behind } else { 1.0 };
         let mut weight = if view0.contains { view0.weight } else { 0.0 };
         let mut votes = u32::from(view0.contains && view0.weight > 0.0);
@@ -268,18 +288,17 @@ impl Frame<'_> {
     /// the surfaces seen at its pixel: layer 1 and its constant thickness,
     /// or, with the layers, the solid intervals of layer 1 (to its back
     /// face) and layer 2, and the straddle and plane-crossing tests of the
-    /// previous point `prev` along the direction (its pixel's solid
-    /// `prev_interval` and plane `prev_plane`); and view 0's vote.
+    /// previous point `prev` along the direction (its pixel's solid and
+    /// plane in `previous`); and view 0's vote.
     fn view0(
         &self,
         p: Vec3,
         n: Vec3,
         s: Vec3,
         prev: Vec3,
-        prev_interval: (f32, f32),
-        prev_plane: Vec4,
+        previous: &Previous,
     ) -> (Occluder, Vote) {
-        let prev_z = prev.z;
+        let (prev_z, prev_interval, prev_plane) = (prev.z, previous.interval, previous.plane);
         let none = Occluder {
             weight: 0.0,
             pixel: IVec2::splat(-1),
@@ -438,8 +457,7 @@ impl Frame<'_> {
         let inv_steps = 1.0 / steps as f32;
         let mut prev = reach * inv_steps;
         // P is the surface seen at its own pixel: nothing there hides it.
-        let mut found =
-            self.find_occluder(r.pos, r.n, dir, prev, 0.0, (r.pos.z, NO_BACK), Vec4::ZERO);
+        let mut found = self.find_occluder(r.pos, r.n, dir, prev, &Previous::receiver(r));
         let mut j = 1;
         while j < steps && found.weight <= 0.0 {
             let at = if j + 1 == steps {
@@ -447,7 +465,12 @@ impl Frame<'_> {
             } else {
                 (reach + j as f32 * self.u.radius) * inv_steps
             };
-            found = self.find_occluder(r.pos, r.n, dir, at, prev, found.interval, found.plane);
+            let previous = Previous {
+                reach: prev,
+                interval: found.interval,
+                plane: found.plane,
+            };
+            found = self.find_occluder(r.pos, r.n, dir, at, &previous);
             prev = at;
             j += 1;
         }
