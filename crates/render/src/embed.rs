@@ -202,7 +202,10 @@ pub struct EffectInputs<'a> {
     /// application's point lights, albedo included (ρ/π · irradiance), linear
     /// rgb in the environment's radiance units, float-sampled (`Rgba16Float`
     /// in the renderer): what an occluder sends in the bounce besides its own
-    /// `direct` light. `None`: no point lights (black).
+    /// `direct` light. A sun the application takes out of its environment
+    /// (as the renderer's `sun = auto` does) belongs here too, shadowed:
+    /// the bounce's senders get the environment only through `direct`,
+    /// which then lacks it. `None`: no point lights (black).
     pub light_diffuse: Option<&'a wgpu::Texture>,
     /// The layers behind this G-buffer that `layers = 2` reads
     /// (docs/design.md section 9.2). `None`: the search reads one layer

@@ -17,6 +17,7 @@ use crate::recorder::{PassTime, Recorder, Timing};
 use crate::scene_gpu::{self, SceneGpu};
 use crate::settings::{Lookup, Method, Resolution, Settings, View};
 use crate::shadows::far_field::{FarFieldApplyPass, FarFieldDirection, FarFieldPass};
+use crate::shadows::sun_shadow::SunShadowPass;
 use crate::shadows::{ShadowMaps, ShadowPass, ShadowScene};
 use crate::shared::{self, FrameBindings};
 use crate::sky::SkyPass;
@@ -78,6 +79,7 @@ struct PassBindings {
     /// What the layer passes read.
     layers: LayerBinds,
     lighting: wgpu::BindGroup,
+    sun_shadow: wgpu::BindGroup,
     far_field: wgpu::BindGroup,
     /// What `direct` × F reads (the factor).
     far_field_apply: wgpu::BindGroup,
@@ -101,6 +103,8 @@ pub struct Renderer {
     shadow_pass: ShadowPass,
     shadow_maps: ShadowMaps,
     far_field_pass: FarFieldPass,
+    /// The environment sun's shadow at half resolution (`sun = auto`).
+    sun_shadow_pass: SunShadowPass,
     /// The far-field shadows' directions (`env_shadows` of them at most,
     /// drawn from the uploaded environment).
     far_field: Vec<FarFieldDirection>,
@@ -172,11 +176,12 @@ impl Renderer {
         );
         let far_field_pass =
             FarFieldPass::new(device, &frame_layout, &shadow_pass.far_field_layout);
+        let sun_shadow_pass = SunShadowPass::new(device, &frame_layout, &shadow_pass.lookup_layout);
         let lighting = LightingPass::new(
             device,
             &frame_layout,
             &shadow_pass.lookup_layout,
-            shadow_maps.variant(settings),
+            shadow_maps.variant(settings, env_sun.is_some()),
         );
         let ssdo = SsdoPasses::new(device, &frame_layout);
         let ssao_passes = SsaoPasses::new(device, &frame_layout);
@@ -205,6 +210,7 @@ impl Renderer {
             &extra_views,
             &layers,
             &lighting,
+            &sun_shadow_pass,
             &far_field_pass,
             &ssdo,
             &ssao_passes,
@@ -227,6 +233,7 @@ impl Renderer {
             shadow_pass,
             shadow_maps,
             far_field_pass,
+            sun_shadow_pass,
             far_field,
             env,
             sample_map,
@@ -302,8 +309,10 @@ impl Renderer {
         if shadows(settings) != shadows(&self.settings) || resplit.is_some() {
             self.rebuild_shadow_maps(gpu, settings);
         }
-        self.lighting
-            .select(&gpu.device, self.shadow_maps.variant(settings));
+        self.lighting.select(
+            &gpu.device,
+            self.shadow_maps.variant(settings, self.env_sun.is_some()),
+        );
         self.settings = *settings;
         if let Some(env) = resplit {
             self.env = env;
@@ -351,6 +360,7 @@ impl Renderer {
             &self.extra_views,
             &self.layers,
             &self.lighting,
+            &self.sun_shadow_pass,
             &self.far_field_pass,
             &self.ssdo,
             &self.ssao_passes,
@@ -389,8 +399,10 @@ impl Renderer {
             self.far_field = far_field;
             let settings = self.settings;
             self.rebuild_shadow_maps(gpu, &settings);
-            self.lighting
-                .select(&gpu.device, self.shadow_maps.variant(&settings));
+            self.lighting.select(
+                &gpu.device,
+                self.shadow_maps.variant(&settings, self.env_sun.is_some()),
+            );
         }
         self.env = env;
         self.rebuild_frame_bindings(gpu);
@@ -418,8 +430,11 @@ impl Renderer {
         self.env_sun = env_sun::split(&scene.environment, self.settings.sun).1;
         let settings = self.settings;
         self.rebuild_shadow_maps(gpu, &settings);
-        self.lighting
-            .select(&gpu.device, self.shadow_maps.variant(&self.settings));
+        self.lighting.select(
+            &gpu.device,
+            self.shadow_maps
+                .variant(&self.settings, self.env_sun.is_some()),
+        );
         self.set_environment(gpu, &scene.environment);
     }
 
@@ -444,8 +459,10 @@ impl Renderer {
         }
         let settings = self.settings;
         self.rebuild_shadow_maps(gpu, &settings);
-        self.lighting
-            .select(&gpu.device, self.shadow_maps.variant(&settings));
+        self.lighting.select(
+            &gpu.device,
+            self.shadow_maps.variant(&settings, self.env_sun.is_some()),
+        );
     }
 
     /// Whether the next frame draws the shadow maps again (`shadow-maps`):
@@ -675,8 +692,14 @@ impl Renderer {
                 area,
             );
         }
-        // 2 lighting: G-buffer, lights, shadow maps (and F in the band) →
-        // light
+        // 2a sun-shadow with the environment's sun: G-buffer, its shadow
+        // map → its visibility at half resolution
+        if self.env_sun.is_some() {
+            self.sun_shadow_pass
+                .record(rec, f, &b.sun_shadow, shadow_lookups, &t.sun_shadow.view);
+        }
+        // 2 lighting: G-buffer, lights, shadow maps, the sun's visibility
+        // (and F in the band) → light, the senders' light, the sun's light
         self.lighting.record(rec, f, &b.lighting, shadow_lookups, t);
         // 3-6 SSDO direct and indirect, each blurred (or their SSAO /
         // unoccluded replacement) → direct, indirect
@@ -768,6 +791,7 @@ fn bind_passes(
     extra_views: &ExtraViews,
     layers: &LayerPasses,
     lighting: &LightingPass,
+    sun_shadow: &SunShadowPass,
     far_field: &FarFieldPass,
     ssdo: &SsdoPasses,
     ssao: &SsaoPasses,
@@ -802,6 +826,7 @@ fn bind_passes(
     PassBindings {
         layers: layers.bind(device, g, &t.layers),
         lighting: lighting.bind(device, t),
+        sun_shadow: sun_shadow.bind(device, &g.depth.view, &g.normal.view),
         far_field: far_field.bind(device, &g.depth.view, &g.normal.view),
         far_field_apply: far_field.apply.bind(device, &t.far_field.view),
         estimators,

@@ -1,6 +1,7 @@
 //! The render targets of one frame size: the G-buffer and every pass's
 //! output, named as the views of docs/design.md section 4.3.
 
+use crate::shadows::sun_shadow::sun_shadow_target;
 use crate::util::HDR_FORMAT;
 use crate::views::{DisplayRect, FrameExtent};
 
@@ -138,10 +139,15 @@ pub struct FrameTargets {
     /// The displayed part of it.
     pub display: DisplayRect,
     pub gbuffer: GBuffer,
+    /// The senders' light the bounce reads: the lights' diffuse light and
+    /// that of the sun taken out of the environment (env/sun.rs).
     pub light_diffuse: Target,
-    pub light_specular: Target,
+    /// The `light` view: the lights' diffuse and specular light.
+    pub light: Target,
     /// The diffuse light of the sun taken out of the environment (env/sun.rs).
     pub env_sun: Target,
+    /// That sun's visibility at half resolution (shadows/sun_shadow.rs).
+    pub sun_shadow: Target,
     /// The far-field visibility factor of `direct` (shadows/far_field.rs).
     pub far_field: Target,
     pub direct_raw: Target,
@@ -179,8 +185,9 @@ impl FrameTargets {
                 albedo: t("albedo", ALBEDO_FORMAT, attach),
             },
             light_diffuse: t("light diffuse", HDR_FORMAT, intermediate),
-            light_specular: t("light specular", HDR_FORMAT, intermediate),
+            light: t("light", HDR_FORMAT, intermediate),
             env_sun: t("environment sun", HDR_FORMAT, intermediate),
+            sun_shadow: sun_shadow_target(device, width, height),
             far_field: t("far-field visibility", HDR_FORMAT, attach),
             direct_raw: t("direct-raw", HDR_FORMAT, intermediate),
             direct: t("direct", HDR_FORMAT, intermediate),
@@ -217,8 +224,9 @@ impl FrameTargets {
             &self.gbuffer.normal,
             &self.gbuffer.albedo,
             &self.light_diffuse,
-            &self.light_specular,
+            &self.light,
             &self.env_sun,
+            &self.sun_shadow,
             &self.far_field,
             &self.direct_raw,
             &self.direct,

@@ -121,7 +121,7 @@ fn the_other_views_still_show_their_targets() {
         let f = render(&gpu, &s, &settings, w, h, View::Light);
         assert_view(&f, "light", |i| {
             if f.has_geometry(i) {
-                f.light_diffuse[i] + f.light_specular[i]
+                f.light[i]
             } else {
                 Vec3::ZERO
             }

@@ -138,7 +138,7 @@ fn the_sun_casts_a_shadow_beyond_the_radius_into_direct_only() {
     }
     assert!(shadowed > 3, "{shadowed} pixels in the shadow");
     // `light` stays the scene's own lights (none here).
-    assert!(on.light_diffuse.iter().all(|c| *c == Vec3::ZERO));
+    assert!(on.light.iter().all(|c| *c == Vec3::ZERO));
 }
 
 #[test]
@@ -172,5 +172,122 @@ fn sun_off_changes_nothing_and_auto_leaves_light_and_the_sky_alone() {
     assert_eq!(
         view(&scene, &settings(SunMode::Auto), View::Light),
         view(&scene, &settings(SunMode::Off), View::Light)
+    );
+}
+
+#[test]
+fn a_sun_lit_red_wall_tints_the_floor_as_much_with_the_sun_out_of_the_sky() {
+    // The sun due +z (azimuth 180°), 25° up; a red wall facing it, the
+    // floor in front of it within the bounce's reach. The bounce's senders
+    // get the environment's light through `direct`; with the sun taken
+    // out, its light must reach them by the senders' light instead.
+    let environment = Environment::sky(SkyParams {
+        sun_elevation_deg: 25.0,
+        sun_azimuth_deg: 180.0,
+        sun_strength: 3.0,
+    });
+    let to_sun = environment.sky.unwrap().sun_direction();
+    assert!(to_sun.z > 0.9 && to_sun.x.abs() < 1e-4, "{to_sun}");
+    let red = Vec3::new(0.8, 0.05, 0.05);
+    let scene = scene(
+        vec![
+            floor(Vec3::splat(0.7)),
+            cuboid(Vec3::new(3.0, 1.5, 0.2), Vec3::new(0.0, 0.75, 0.0), red),
+        ],
+        environment,
+        camera(Vec3::new(0.0, 2.5, 4.0), Vec3::new(0.0, 0.3, 0.5)),
+        vec![],
+    );
+    let s = |sun| Settings {
+        indirect: true,
+        ..settings(sun)
+    };
+    let frame = |sun| render(&gpu(), &scene, &s(sun), SIZE.0, SIZE.1, View::Indirect);
+    let (on, off) = (frame(SunMode::Auto), frame(SunMode::Off));
+    // The floor from the wall's face (z = 0.1) to r = 0.5 in front of it,
+    // away from the wall's ends.
+    let (mut red_on, mut red_off, mut n) = (0.0, 0.0, 0);
+    for i in 0..on.view.len() {
+        let p = on.world_position(i);
+        if on.has_geometry(i) && p.y < 0.01 && p.z > 0.15 && p.z < 0.6 && p.x.abs() < 1.0 {
+            red_on += on.view[i].x;
+            red_off += off.view[i].x;
+            n += 1;
+        }
+    }
+    assert!(n > 20, "{n} floor pixels");
+    assert!(red_off > 0.0);
+    // The split conserves the light, so the tint must not change (measured
+    // 0.9998); without the sun among the senders' light it drops to 0.915.
+    let ratio = red_on / red_off;
+    assert!(
+        (ratio - 1.0).abs() < 0.03,
+        "the floor's red bounce with / without the sun out of the sky: {ratio} ({n} pixels)"
+    );
+}
+
+#[test]
+fn the_half_resolution_sun_shadow_leaves_a_lit_face_at_a_depth_edge_lit() {
+    // A box in the sun (due +z, 25° up) seen from above on the sun's side:
+    // the far edge of its top borders, in the image, the floor behind it,
+    // which lies in its shadow. Every point of the top sees the whole sun
+    // (the box is convex and alone), so the sun's light over albedo · n·l
+    // is the same there as on the open floor; a shadow upsampled across
+    // the depth edge halves it on the edge's pixels (measured 0.47 with
+    // plain bilinear weights).
+    let environment = Environment::sky(SkyParams {
+        sun_elevation_deg: 25.0,
+        sun_azimuth_deg: 180.0,
+        sun_strength: 3.0,
+    });
+    let to_sun = environment.sky.unwrap().sun_direction();
+    let scene = scene(
+        vec![
+            floor(Vec3::splat(0.7)),
+            cuboid(
+                Vec3::new(1.0, 0.8, 1.0),
+                Vec3::new(0.0, 0.4, 0.0),
+                Vec3::splat(0.5),
+            ),
+        ],
+        environment,
+        camera(Vec3::new(1.2, 5.0, 2.0), Vec3::new(0.0, 0.3, -0.6)),
+        vec![],
+    );
+    // The bias lowered as in the test above, so that the floor behind the
+    // box is in its shadow at this grazing angle; the top, as grazing,
+    // then loses up to 7 % to the lookup itself (at full resolution too).
+    let s = Settings {
+        shadow_bias: 0.5,
+        ..settings(SunMode::Auto)
+    };
+    let f = render(&gpu(), &scene, &s, 192, 128, View::Direct);
+    let per_cosine = |i: usize| {
+        let n_dot_l = f.world_normal(i).dot(to_sun);
+        f.env_sun[i].x / (f.albedo[i].x * n_dot_l)
+    };
+    // The open floor, well away from the box and its shadow.
+    let mut open: Vec<f32> = (0..f.view.len())
+        .filter(|&i| {
+            let p = f.world_position(i);
+            f.has_geometry(i) && p.y < 0.01 && (p.z > 1.2 || p.x.abs() > 1.5)
+        })
+        .map(per_cosine)
+        .collect();
+    assert!(open.len() > 100, "{} open floor pixels", open.len());
+    open.sort_by(f32::total_cmp);
+    let lit = open[open.len() / 2];
+    assert!(lit > 0.0);
+    let (mut top, mut worst) = (0, 1.0f32);
+    for i in 0..f.view.len() {
+        if f.has_geometry(i) && f.world_position(i).y > 0.79 && f.world_normal(i).y > 0.99 {
+            top += 1;
+            worst = worst.min(per_cosine(i) / lit);
+        }
+    }
+    assert!(top > 200, "{top} pixels of the top");
+    assert!(
+        worst > 0.9,
+        "darkest pixel of the top: {worst} of the open floor's"
     );
 }

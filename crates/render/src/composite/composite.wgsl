@@ -4,19 +4,19 @@
 @group(1) @binding(0) var depth_tex: texture_depth_2d;
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
 @group(1) @binding(2) var albedo_tex: texture_2d<f32>;
-@group(1) @binding(3) var light_diffuse_tex: texture_2d<f32>;
-@group(1) @binding(4) var light_specular_tex: texture_2d<f32>;
-@group(1) @binding(5) var direct_raw_tex: texture_2d<f32>;
-@group(1) @binding(6) var direct_tex: texture_2d<f32>;
-@group(1) @binding(7) var indirect_raw_tex: texture_2d<f32>;
-@group(1) @binding(8) var indirect_tex: texture_2d<f32>;
-@group(1) @binding(9) var sky_tex: texture_2d<f32>;
+// The lights' diffuse and specular light (lighting.wgsl).
+@group(1) @binding(3) var light_tex: texture_2d<f32>;
+@group(1) @binding(4) var direct_raw_tex: texture_2d<f32>;
+@group(1) @binding(5) var direct_tex: texture_2d<f32>;
+@group(1) @binding(6) var indirect_raw_tex: texture_2d<f32>;
+@group(1) @binding(7) var indirect_tex: texture_2d<f32>;
+@group(1) @binding(8) var sky_tex: texture_2d<f32>;
 // The layers (layers/): layer-1, back-face and layer-2 depth values in
 // rgb, layer 2's normal and radiance packed (targets.rs SENDER2_FORMAT).
-@group(1) @binding(10) var layer_depths_tex: texture_2d<f32>;
-@group(1) @binding(11) var sender2_tex: texture_2d<f32>;
+@group(1) @binding(9) var layer_depths_tex: texture_2d<f32>;
+@group(1) @binding(10) var sender2_tex: texture_2d<f32>;
 // The environment's sun's diffuse light (env/sun.rs): part of `direct`.
-@group(1) @binding(12) var env_sun_tex: texture_2d<f32>;
+@group(1) @binding(11) var env_sun_tex: texture_2d<f32>;
 
 // VIEW_* (the view indices) are generated from View::ALL (util.rs).
 
@@ -42,7 +42,7 @@ fn view_value(p: vec2<i32>) -> vec3<f32> {
         return vec3<f32>(0.0);
     }
     let albedo = textureLoad(albedo_tex, p, 0).rgb;
-    let light = textureLoad(light_diffuse_tex, p, 0).rgb + textureLoad(light_specular_tex, p, 0).rgb;
+    let light = textureLoad(light_tex, p, 0).rgb;
     // Already × the far-field factor with `env_shadows` (frame.rs, after
     // `direct`'s blur); the sun has its own shadow map.
     var direct = textureLoad(direct_tex, p, 0).rgb;

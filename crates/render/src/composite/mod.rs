@@ -28,7 +28,7 @@ impl CompositePass {
         display_format: wgpu::TextureFormat,
     ) -> Self {
         let mut entries = vec![util::depth_texture(0)];
-        entries.extend((1..13).map(util::float_texture));
+        entries.extend((1..12).map(util::float_texture));
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("composite"),
             entries: &entries,
@@ -68,8 +68,7 @@ impl CompositePass {
                 &g.depth.view,
                 &g.normal.view,
                 &g.albedo.view,
-                &t.light_diffuse.view,
-                &t.light_specular.view,
+                &t.light.view,
                 &t.direct_raw.view,
                 &t.direct.view,
                 &t.indirect_raw.view,

@@ -1,9 +1,12 @@
 // Pass 2, lighting: Blinn-Phong from every point and directional light,
 // each times the fraction of it the shadow maps say the pixel sees
 // (shadows/lookup.wgsl, prepended) and, for a shadowed light, the contact
-// shadow's march (shadows/contact.wgsl). Diffuse and specular go to separate
-// targets: the bounce pass needs the diffuse part alone as its sender
-// radiance, so the senders' light is shadowed too.
+// shadow's march (shadows/contact.wgsl). Three targets: `light` (diffuse
+// and specular, the view), the senders' light the bounce reads (the
+// diffuse part alone, shadowed, and the environment sun's diffuse light:
+// the sun lights senders as the rest of the environment does through
+// `direct`), and the environment sun's diffuse light alone, which
+// composite adds to `direct`.
 
 @group(1) @binding(0) var depth_tex: texture_depth_2d;
 @group(1) @binding(1) var normal_tex: texture_2d<f32>;
@@ -11,18 +14,58 @@
 // The far-field factor (shadows/far_field.wgsl), drawn before this pass:
 // the guard band's stand-in for `direct` is shadowed by it as `direct` is.
 @group(1) @binding(3) var far_field_tex: texture_2d<f32>;
+// The environment sun's visibility per 2 x 2 block and the depth it was
+// computed at (shadows/sun_shadow.rs), drawn before this pass.
+@group(1) @binding(4) var sun_shadow_tex: texture_2d<f32>;
 
-// Pipeline constant (mod.rs LightingVariant): the scene has directional
-// lights.
+// Pipeline constants (mod.rs LightingVariant): the scene has directional
+// lights (the environment's sun aside); the environment's sun was taken
+// out.
 override DIRECTIONAL_LIGHTS: bool = true;
+override ENV_SUN: bool = true;
 
 struct LightOut {
-    @location(0) diffuse: vec4<f32>,
-    @location(1) specular: vec4<f32>,
+    // The senders' light: the lights' diffuse light and the environment
+    // sun's.
+    @location(0) senders: vec4<f32>,
+    // The `light` view: the lights' diffuse and specular light.
+    @location(1) light: vec4<f32>,
     // The environment's sun (env/sun.rs), diffuse only: environment light,
     // which composite adds to `direct`.
     @location(2) env_sun: vec4<f32>,
 };
+
+// The environment sun's visibility at pixel p (view position pos, unit
+// normal n), upsampled from the `sun-shadow` target: the bilinear weights
+// of the four block texels around p, each kept only where the pixel the
+// texel was computed at lies on p's plane (within 1 % of p's depth), so the
+// shadow does not leak across depth edges. A pixel at a block's top-left
+// corner reads its own value.
+fn env_sun_seen(sc: Screen, p: vec2<i32>, pos: vec3<f32>, n: vec3<f32>) -> f32 {
+    let last = vec2<i32>(textureDimensions(sun_shadow_tex)) - 1;
+    let base = p / 2;
+    let f = vec2<f32>(p - base * 2) * 0.5;
+    let tolerance = 0.01 * abs(pos.z);
+    var sum = 0.0;
+    var total = 0.0;
+    for (var k = 0; k < 4; k++) {
+        let o = vec2<i32>(k & 1, k >> 1u);
+        let h = min(base + o, last);
+        let s = textureLoad(sun_shadow_tex, h, 0);
+        let w = select(1.0 - f.x, f.x, o.x == 1) * select(1.0 - f.y, f.y, o.y == 1);
+        let q = view_position(sc, 2 * h, s.y);
+        let on_plane = has_geometry(sc, s.y) && abs(dot(q - pos, n)) <= tolerance;
+        let kept = select(0.0, w, on_plane);
+        sum += kept * s.x;
+        total += kept;
+    }
+    if total <= 0.0 {
+        // No texel on p's plane (a sliver narrower than a block): the
+        // block's own.
+        return textureLoad(sun_shadow_tex, min(base, last), 0).x;
+    }
+    return sum / total;
+}
 
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
@@ -32,6 +75,8 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
     var diffuse = vec3<f32>(0.0);
     var specular = vec3<f32>(0.0);
     var env_sun = vec3<f32>(0.0);
+    // The guard band's stand-in for `direct`, the senders' alone.
+    var stand_in = vec3<f32>(0.0);
     if has_geometry(sc, depth) {
         let pos = view_position(sc, p, depth);
         let ns = textureLoad(normal_tex, p, 0);
@@ -69,29 +114,24 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
             diffuse += albedo.rgb / PI * irradiance;
             specular += spec_norm * pow(max(dot(n, h), 0.0), shininess) * irradiance;
         }
-        for (var j = 0u; DIRECTIONAL_LIGHTS && j < shadow_params.directional_count; j++) {
+        // The environment's sun (env/sun.rs) is the last directional light.
+        let has_env_sun = frame.env_sun_radiance.w > 0.5;
+        let suns = shadow_params.directional_count - u32(has_env_sun);
+        for (var j = 0u; DIRECTIONAL_LIGHTS && j < suns; j++) {
             let sl = shadow_lights[shadow_params.point_count + j];
             let l = normalize((frame.view_from_world * vec4<f32>(sl.geometry.xyz, 0.0)).xyz);
             let n_dot_l = dot(n, l);
             if n_dot_l <= 0.0 {
                 continue;
             }
-            // The environment's sun (env/sun.rs) is the last one: the sky's
-            // disc is 5.5° across, its contact shadow is mostly penumbra, so
-            // it skips the march.
-            let is_env_sun = frame.env_sun_radiance.w > 0.5 && j + 1u == shadow_params.directional_count;
             var seen = 1.0;
             if SHADOW_MAPS {
                 seen = shadow_visibility(sl, world_pos, world_n, sl.geometry.xyz);
-                if CONTACT_SHADOWS && seen > 0.0 && sl.first_tile != NO_TILE && !is_env_sun {
+                if CONTACT_SHADOWS && seen > 0.0 && sl.first_tile != NO_TILE {
                     seen *= contact_visibility(sc, pos, n, l, 1e30);
                 }
             }
             if seen <= 0.0 {
-                continue;
-            }
-            if is_env_sun {
-                env_sun = albedo.rgb / PI * sl.color.rgb * frame.environment_intensity * (seen * n_dot_l);
                 continue;
             }
             let irradiance = sl.color.rgb * frame.light_intensity * (seen * n_dot_l);
@@ -99,17 +139,30 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
             diffuse += albedo.rgb / PI * irradiance;
             specular += spec_norm * pow(max(dot(n, h), 0.0), shininess) * irradiance;
         }
+        // The sky's disc is 5.5° across: its shadow comes filtered from the
+        // `sun-shadow` pass, and its contact shadow, mostly penumbra, is
+        // left out.
+        if ENV_SUN && has_env_sun {
+            let sl = shadow_lights[shadow_params.point_count + suns];
+            let l = normalize((frame.view_from_world * vec4<f32>(sl.geometry.xyz, 0.0)).xyz);
+            let n_dot_l = max(dot(n, l), 0.0);
+            var seen = 1.0;
+            if SHADOW_MAPS && sl.first_tile != NO_TILE {
+                seen = env_sun_seen(sc, p, pos, n);
+            }
+            env_sun = albedo.rgb / PI * sl.color.rgb * frame.environment_intensity * (seen * n_dot_l);
+        }
         // In the guard band (views/mod.rs) no later pass computes `direct`,
         // which the bounce adds to a sender's light: the unoccluded
         // environment light stands in for it there, as for layer 2's
         // senders (only the bounce reads the band's light).
         if !is_displayed(load_display(), p) {
-            var stand_in = albedo.rgb * irradiance(n) * (frame.environment_intensity / PI);
+            stand_in = albedo.rgb * irradiance(n) * (frame.environment_intensity / PI);
             if frame.far_field.x != 0u {
                 stand_in *= textureLoad(far_field_tex, p, 0).rgb;
             }
-            diffuse += stand_in;
         }
     }
-    return LightOut(vec4<f32>(diffuse, 1.0), vec4<f32>(specular, 1.0), vec4<f32>(env_sun, 1.0));
+    let senders = diffuse + env_sun + stand_in;
+    return LightOut(vec4<f32>(senders, 1.0), vec4<f32>(diffuse + specular, 1.0), vec4<f32>(env_sun, 1.0));
 }

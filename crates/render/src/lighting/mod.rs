@@ -1,6 +1,8 @@
 //! Pass 2, lighting: Blinn-Phong from the point and directional lights into
-//! `light` (diffuse and specular kept apart), shadowed by the shadow maps
-//! ([`crate::shadows`], bind group 2).
+//! `light`, and their diffuse part with the environment sun's into the
+//! senders' light the bounce reads, shadowed by the shadow maps
+//! ([`crate::shadows`], bind group 2; the environment sun's shadow by the
+//! `sun-shadow` pass, [`crate::shadows::sun_shadow`]).
 
 use crate::recorder::Recorder;
 use crate::shadows;
@@ -22,18 +24,22 @@ pub struct LightingVariant {
     pub soft_shadows: bool,
     /// Contact shadows are on (and some light is shadowed).
     pub contact_shadows: bool,
-    /// The scene has directional lights.
+    /// The scene has directional lights (the environment's sun aside).
     pub directional_lights: bool,
+    /// The environment's sun was taken out (`sun = auto`): its light from
+    /// the `sun-shadow` target.
+    pub env_sun: bool,
 }
 
 impl LightingVariant {
-    fn constants(self) -> [(&'static str, f64); 4] {
+    fn constants(self) -> [(&'static str, f64); 5] {
         let flag = |on: bool| if on { 1.0 } else { 0.0 };
         [
             ("SHADOW_MAPS", flag(self.shadow_maps)),
             ("SOFT_SHADOWS", flag(self.soft_shadows)),
             ("CONTACT_SHADOWS", flag(self.contact_shadows)),
             ("DIRECTIONAL_LIGHTS", flag(self.directional_lights)),
+            ("ENV_SUN", flag(self.env_sun)),
         ]
     }
 }
@@ -61,6 +67,7 @@ impl LightingPass {
                 util::float_texture(1),
                 util::float_texture(2),
                 util::float_texture(3),
+                util::float_texture(4),
             ],
         });
         let module = util::shader_from(
@@ -121,11 +128,13 @@ impl LightingPass {
                 &g.normal.view,
                 &g.albedo.view,
                 &t.far_field.view,
+                &t.sun_shadow.view,
             ],
         )
     }
 
-    /// G-buffer → `light` (diffuse, specular) and the environment's sun.
+    /// G-buffer (and the `sun-shadow` target) → the senders' light,
+    /// `light` and the environment's sun.
     pub fn record(
         &self,
         rec: &mut Recorder,
@@ -138,7 +147,7 @@ impl LightingPass {
             "lighting",
             &[
                 util::cleared_attachment(&t.light_diffuse.view),
-                util::cleared_attachment(&t.light_specular.view),
+                util::cleared_attachment(&t.light.view),
                 util::cleared_attachment(&t.env_sun.view),
             ],
             None,

@@ -1,10 +1,11 @@
 // Irradiance over π at a sender's point `pos` (the main camera's view
-// space, unit normal n) from the point and directional lights, each times
-// the fraction of it the shadow maps say the point sees (one filtered tap:
-// the bounce it feeds is a smooth term), the environment's sun left out
-// (it joins `direct` only in the composite). Layer 2's senders
-// (layers/layer2_light.wgsl) and the extra views' (views/geometry.wgsl)
-// are lit by it; shadows/lookup.wgsl comes first.
+// space, unit normal n) from the point and directional lights and the
+// environment's sun (× `environment_intensity`: environment light, which
+// these senders would otherwise miss, their environment light being the
+// residual's), each times the fraction of it the shadow maps say the point
+// sees (the sun's by one hard tap: the bounce it feeds is a smooth term).
+// Layer 2's senders (layers/layer2_light.wgsl) and the extra views'
+// (views/geometry.wgsl) are lit by it; shadows/lookup.wgsl comes first.
 fn sender_light(pos: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     let world_pos = (frame.world_from_view * vec4<f32>(pos, 1.0)).xyz;
     let world_n = normalize((frame.world_from_view * vec4<f32>(n, 0.0)).xyz);
@@ -20,7 +21,8 @@ fn sender_light(pos: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
         let seen = shadow_visibility(sl, world_pos, world_n, normalize(sl.geometry.xyz - world_pos));
         e += lights[i].intensity.rgb * frame.light_intensity * (seen * n_dot_l / d2);
     }
-    let suns = shadow_params.directional_count - u32(frame.env_sun_radiance.w > 0.5);
+    let has_env_sun = frame.env_sun_radiance.w > 0.5;
+    let suns = shadow_params.directional_count - u32(has_env_sun);
     for (var j = 0u; j < suns; j++) {
         let sl = shadow_lights[shadow_params.point_count + j];
         let l = normalize((frame.view_from_world * vec4<f32>(sl.geometry.xyz, 0.0)).xyz);
@@ -30,6 +32,14 @@ fn sender_light(pos: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
         }
         let seen = shadow_visibility(sl, world_pos, world_n, sl.geometry.xyz);
         e += sl.color.rgb * frame.light_intensity * (seen * n_dot_l);
+    }
+    if has_env_sun {
+        var sun = shadow_lights[shadow_params.point_count + suns];
+        let n_dot_l = max(dot(n, normalize((frame.view_from_world * vec4<f32>(sun.geometry.xyz, 0.0)).xyz)), 0.0);
+        // No size: the single tap, not the search and filter.
+        sun.geometry.w = 0.0;
+        let seen = shadow_visibility(sun, world_pos, world_n, sun.geometry.xyz);
+        e += sun.color.rgb * frame.environment_intensity * (seen * n_dot_l);
     }
     return e / PI;
 }

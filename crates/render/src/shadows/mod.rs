@@ -10,6 +10,7 @@
 //! orthographic tile per environment direction to the same atlas.
 
 pub mod far_field;
+pub mod sun_shadow;
 
 use std::cell::Cell;
 
@@ -726,22 +727,35 @@ impl ShadowMaps {
         }
     }
 
-    /// The lighting shader's variant for these lights and `settings`.
-    pub fn variant(&self, settings: &Settings) -> LightingVariant {
+    /// The lighting shader's variant for these lights and `settings`;
+    /// `env_sun`: the last directional light is the environment's sun.
+    pub fn variant(&self, settings: &Settings, env_sun: bool) -> LightingVariant {
         // The far-field directions are the `env-shadows` pass's, not the
         // lighting pass's.
         let shadowed = |l: &&ShadowLightGpu| l.first_tile != NO_TILE && l.kind != 2;
         let shadow_maps = self.layout.lights.iter().any(|l| shadowed(&l));
+        // The environment's sun is filtered by the `sun-shadow` pass
+        // (sun_shadow.rs): the lighting pass only upsamples it.
+        let env_sun_index = env_sun
+            .then(|| self.layout.lights.iter().rposition(|l| l.kind == 1))
+            .flatten();
         LightingVariant {
             shadow_maps,
             soft_shadows: self
                 .layout
                 .lights
                 .iter()
-                .filter(shadowed)
-                .any(|l| l.geometry[3] > 0.0),
+                .enumerate()
+                .filter(|(i, l)| shadowed(l) && Some(*i) != env_sun_index)
+                .any(|(_, l)| l.geometry[3] > 0.0),
             contact_shadows: shadow_maps && settings.contact_shadows,
-            directional_lights: self.layout.lights.iter().any(|l| l.kind == 1),
+            directional_lights: self
+                .layout
+                .lights
+                .iter()
+                .enumerate()
+                .any(|(i, l)| l.kind == 1 && Some(i) != env_sun_index),
+            env_sun,
         }
     }
 

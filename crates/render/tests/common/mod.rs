@@ -77,8 +77,13 @@ pub struct Frame {
     pub depth: Vec<f32>,
     pub normal: Vec<Vec3>,
     pub albedo: Vec<Vec4>,
+    /// The senders' light (the lights' diffuse light and the environment
+    /// sun's).
     pub light_diffuse: Vec<Vec3>,
-    pub light_specular: Vec<Vec3>,
+    /// The `light` target: the lights' diffuse and specular light.
+    pub light: Vec<Vec3>,
+    /// The environment sun's shadowed diffuse light (env/sun.rs).
+    pub env_sun: Vec<Vec3>,
     pub direct_raw: Vec<Vec3>,
     pub direct: Vec<Vec3>,
     pub indirect_raw: Vec<Vec3>,
@@ -198,7 +203,8 @@ pub fn render(
         normal: crop_v3(&full_normal),
         albedo: shown.crop(&albedo, rw),
         light_diffuse: crop_v3(&full_light_diffuse),
-        light_specular: rgb(&t.light_specular.texture),
+        light: rgb(&t.light.texture),
+        env_sun: rgb(&t.env_sun.texture),
         direct_raw: rgb(&t.direct_raw.texture),
         direct: crop_v3(&full_direct),
         indirect_raw: raw_texels.crop(&full_rgb(&t.indirect_raw.texture), rw),
