@@ -393,7 +393,7 @@ mod tests {
     #[test]
     fn every_pass_shader_validates() {
         use wgpu::naga;
-        let passes: [(&str, &[&str]); 13] = [
+        let passes: [(&str, &[&str]); 14] = [
             ("geometry", &[include_str!("gbuffer/gbuffer.wgsl")]),
             (
                 "layers",
@@ -424,6 +424,13 @@ mod tests {
             ("temporal", &[include_str!("temporal/temporal.wgsl")]),
             ("sky", &[include_str!("sky/sky.wgsl")]),
             ("env-shadows", &[crate::shadows::far_field::FAR_FIELD_WGSL]),
+            (
+                "sun-shadow",
+                &[
+                    crate::shadows::LOOKUP_WGSL,
+                    crate::shadows::sun_shadow::SUN_SHADOW_WGSL,
+                ],
+            ),
             (
                 "far-field apply",
                 &[crate::shadows::far_field::FAR_FIELD_APPLY_WGSL],

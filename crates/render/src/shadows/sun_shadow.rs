@@ -12,7 +12,7 @@ use crate::targets::{Target, half_size};
 use crate::util;
 
 /// shadows/sun_shadow.wgsl.
-const SUN_SHADOW_WGSL: &str = include_str!("sun_shadow.wgsl");
+pub const SUN_SHADOW_WGSL: &str = include_str!("sun_shadow.wgsl");
 
 /// The target's format: the sun's visibility and the depth-buffer value of
 /// the pixel it was computed at (the upsampling's plane test), exactly.
