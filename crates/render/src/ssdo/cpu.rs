@@ -150,10 +150,36 @@ struct Occluder {
     /// View 0's solid at S's pixel: layer 1's front and back view z
     /// (`NO_BACK` where none closes it), for the next point's straddle test.
     interval: (f32, f32),
+    /// The plane of layer 1's face at S's pixel where a back face closes
+    /// it, its normal n and n · Q (zero where none), the next point's
+    /// witness for the plane-crossing test.
+    plane: Vec4,
 }
 
 /// `NO_BACK` of occlusion.wgsl: nothing lies behind it.
 const NO_BACK: f32 = -3.0e38;
+
+/// The previous point along a direction, as the straddle and
+/// plane-crossing tests read it (`prev_reach`, `prev_interval` and
+/// `prev_plane` of occlusion.wgsl's `find_occluder`).
+struct Previous {
+    /// Its distance from P (0: P itself).
+    reach: f32,
+    /// What its pixel showed: layer 1's interval and plane.
+    interval: (f32, f32),
+    plane: Vec4,
+}
+
+impl Previous {
+    /// P itself, before the first point: nothing there hides it.
+    fn receiver(r: &Receiver) -> Self {
+        Previous {
+            reach: 0.0,
+            interval: (r.pos.z, NO_BACK),
+            plane: Vec4::ZERO,
+        }
+    }
+}
 
 impl Frame<'_> {
     fn has_geometry(&self, d: f32) -> bool {
@@ -233,12 +259,11 @@ impl Frame<'_> {
         n: Vec3,
         dir: Vec3,
         reach: f32,
-        prev_reach: f32,
-        prev_interval: (f32, f32),
+        previous: &Previous,
     ) -> Occluder {
         let s = p + dir * reach;
-        let prev_z = p.z + dir.z * prev_reach;
-        let (mut found, view0) = self.view0(p, n, s, prev_z, prev_interval);
+        let prev = p + dir * previous.reach;
+        let (mut found, view0) = self.view0(p, n, s, prev, previous);
         let mut open = if view0.contains { view0.behind } else { 1.0 };
         let mut weight = if view0.contains { view0.weight } else { 0.0 };
         let mut votes = u32::from(view0.contains && view0.weight > 0.0);
@@ -262,17 +287,18 @@ impl Frame<'_> {
     /// View 0's test of sample `s` of the receiver at p (normal n) against
     /// the surfaces seen at its pixel: layer 1 and its constant thickness,
     /// or, with the layers, the solid intervals of layer 1 (to its back
-    /// face) and layer 2, and the straddle test of the previous point along
-    /// the direction (at view depth `prev_z`, its pixel's solid
-    /// `prev_interval`); and view 0's vote.
+    /// face) and layer 2, and the straddle and plane-crossing tests of the
+    /// previous point `prev` along the direction (its pixel's solid and
+    /// plane in `previous`); and view 0's vote.
     fn view0(
         &self,
         p: Vec3,
         n: Vec3,
         s: Vec3,
-        prev_z: f32,
-        prev_interval: (f32, f32),
+        prev: Vec3,
+        previous: &Previous,
     ) -> (Occluder, Vote) {
+        let (prev_z, prev_interval, prev_plane) = (prev.z, previous.interval, previous.plane);
         let none = Occluder {
             weight: 0.0,
             pixel: IVec2::splat(-1),
@@ -281,6 +307,7 @@ impl Frame<'_> {
             votes: 0,
             sample: s,
             interval: (0.0, NO_BACK),
+            plane: Vec4::ZERO,
         };
         let outside = Vote {
             contains: false,
@@ -300,13 +327,16 @@ impl Frame<'_> {
         let seen = self.has_geometry(depth);
         let mut straddle = 0.0;
         let mut interval = (point.z, NO_BACK);
+        let mut plane = Vec4::ZERO;
         let w1 = if seen {
             let fade = match &self.g.layers {
                 Some(l) if self.has_geometry(l.back_depth[i]) => {
                     let back_z = self.view_z(l.back_depth[i]);
                     interval.1 = back_z;
+                    let n_q = decode_normal(l.normal_code[i]);
+                    plane = n_q.extend(n_q.dot(point));
                     let inside = self.interval_fade(gap, point.z - back_z);
-                    let crosses = decode_normal(l.normal_code[i]).dot(p - point) > self.u.bias;
+                    let crosses = n_q.dot(p - point) > self.u.bias;
                     inside.max(if crosses {
                         self.thickness_fade(gap)
                     } else {
@@ -324,8 +354,25 @@ impl Frame<'_> {
                 };
                 let there =
                     self.behind(prev_interval.1 - prev_z) * self.behind(s.z - prev_interval.0);
+                // The plane-crossing test: S in front of the plane of Q's
+                // face, the previous point behind the back face's plane,
+                // and the previous point's pixel saw the same plane.
+                let plane_crossing = if interval.1 > NO_BACK {
+                    let n_q = plane.truncate();
+                    let slab = n_q.dot(point) * (1.0 - interval.1 / point.z);
+                    let witness = if prev_plane.truncate().dot(n_q) > 0.99 {
+                        1.0 - self.behind((prev_plane.truncate().dot(point) - prev_plane.w).abs())
+                    } else {
+                        0.0
+                    };
+                    self.behind(n_q.dot(s - point))
+                        * self.behind(-n_q.dot(prev - point) - slab)
+                        * witness
+                } else {
+                    0.0
+                };
                 let above = ((n.dot(point - p) - self.u.bias) * self.inv_bias()).clamp(0.0, 1.0);
-                straddle = here.max(there) * above;
+                straddle = here.max(there).max(plane_crossing) * above;
             }
             (self.occlusion_weight(p, n, s, point) * fade).max(straddle)
         } else {
@@ -336,6 +383,7 @@ impl Frame<'_> {
             pixel,
             point,
             interval,
+            plane,
             ..none
         };
         // S in front of layer 1 proves it open.
@@ -364,6 +412,7 @@ impl Frame<'_> {
                 point: q2,
                 layer2: true,
                 interval,
+                plane,
                 ..none
             };
             (on2, votes(w2))
@@ -408,7 +457,7 @@ impl Frame<'_> {
         let inv_steps = 1.0 / steps as f32;
         let mut prev = reach * inv_steps;
         // P is the surface seen at its own pixel: nothing there hides it.
-        let mut found = self.find_occluder(r.pos, r.n, dir, prev, 0.0, (r.pos.z, NO_BACK));
+        let mut found = self.find_occluder(r.pos, r.n, dir, prev, &Previous::receiver(r));
         let mut j = 1;
         while j < steps && found.weight <= 0.0 {
             let at = if j + 1 == steps {
@@ -416,7 +465,12 @@ impl Frame<'_> {
             } else {
                 (reach + j as f32 * self.u.radius) * inv_steps
             };
-            found = self.find_occluder(r.pos, r.n, dir, at, prev, found.interval);
+            let previous = Previous {
+                reach: prev,
+                interval: found.interval,
+                plane: found.plane,
+            };
+            found = self.find_occluder(r.pos, r.n, dir, at, &previous);
             prev = at;
             j += 1;
         }
