@@ -393,7 +393,7 @@ mod tests {
     #[test]
     fn every_pass_shader_validates() {
         use wgpu::naga;
-        let passes: [(&str, &[&str]); 13] = [
+        let passes: [(&str, &[&str]); 14] = [
             ("geometry", &[include_str!("gbuffer/gbuffer.wgsl")]),
             (
                 "layers",
@@ -428,6 +428,13 @@ mod tests {
                 &[
                     crate::shadows::far_field::FAR_FIELD_MAPS_WGSL,
                     crate::shadows::far_field::FAR_FIELD_WGSL,
+                ],
+            ),
+            (
+                "sun-shadow",
+                &[
+                    crate::shadows::LOOKUP_WGSL,
+                    crate::shadows::sun_shadow::SUN_SHADOW_WGSL,
                 ],
             ),
             (
