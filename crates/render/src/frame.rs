@@ -310,11 +310,8 @@ impl Renderer {
         if shadows(settings) != shadows(&self.settings) || resplit.is_some() {
             self.rebuild_shadow_maps(gpu, settings);
         }
-        self.lighting.select(
-            &gpu.device,
-            self.shadow_maps.variant(settings, self.env_sun.is_some()),
-        );
         self.settings = *settings;
+        self.select_lighting(gpu);
         if let Some(env) = resplit {
             self.env = env;
             self.rebuild_frame_bindings(gpu);
@@ -400,10 +397,7 @@ impl Renderer {
             self.far_field = far_field;
             let settings = self.settings;
             self.rebuild_shadow_maps(gpu, &settings);
-            self.lighting.select(
-                &gpu.device,
-                self.shadow_maps.variant(&settings, self.env_sun.is_some()),
-            );
+            self.select_lighting(gpu);
         }
         self.env = env;
         self.rebuild_frame_bindings(gpu);
@@ -431,11 +425,7 @@ impl Renderer {
         self.env_sun = env_sun::split(&scene.environment, self.settings.sun).1;
         let settings = self.settings;
         self.rebuild_shadow_maps(gpu, &settings);
-        self.lighting.select(
-            &gpu.device,
-            self.shadow_maps
-                .variant(&self.settings, self.env_sun.is_some()),
-        );
+        self.select_lighting(gpu);
         self.set_environment(gpu, &scene.environment);
     }
 
@@ -460,10 +450,7 @@ impl Renderer {
         }
         let settings = self.settings;
         self.rebuild_shadow_maps(gpu, &settings);
-        self.lighting.select(
-            &gpu.device,
-            self.shadow_maps.variant(&settings, self.env_sun.is_some()),
-        );
+        self.select_lighting(gpu);
     }
 
     /// Whether the next frame draws the shadow maps again (`shadow-maps`):
@@ -626,6 +613,15 @@ impl Renderer {
         u.far_field[0] = self.far_field_on() as u32;
         u.sender2_stride = self.sender2_stride();
         u
+    }
+
+    /// The lighting pass's variant for the current settings, shadow maps
+    /// and environment sun (compiled once per variant).
+    fn select_lighting(&mut self, gpu: &Gpu) {
+        let variant = self
+            .shadow_maps
+            .variant(&self.settings, self.env_sun.is_some());
+        self.lighting.select(&gpu.device, variant);
     }
 
     /// Full-resolution pixels per texel of layer 2's sender: layer 2 is

@@ -80,17 +80,13 @@ impl SunShadowPass {
         lookups: &wgpu::BindGroup,
         target: &wgpu::TextureView,
     ) {
-        rec.render(
+        util::draw_fullscreen_groups(
+            rec,
             "sun-shadow",
-            &[util::cleared_attachment(target)],
+            &[target],
+            &self.pipeline,
+            &[frame, bind, lookups],
             None,
-            |pass| {
-                pass.set_pipeline(&self.pipeline);
-                pass.set_bind_group(0, frame, &[]);
-                pass.set_bind_group(1, bind, &[]);
-                pass.set_bind_group(2, lookups, &[]);
-                pass.draw(0..3, 0..1);
-            },
         );
     }
 }
