@@ -7,8 +7,8 @@
 // lights, each times the fraction of it the shadow maps say the point sees
 // (shadows/lookup.wgsl, prepended, with SOFT_SHADOWS off: one filtered tap
 // per light, no blocker search; the bounce it feeds is a smooth term). The
-// environment's sun, where one is split off, is left out as it is from
-// layer 1's senders (it joins `direct` only in the composite).
+// environment's sun, where one is split off, is among those lights
+// (sender_light.wgsl), as it is among layer 1's senders' light.
 //
 // At half resolution (frame.sender2_stride = 2, the bounce's
 // `indirect_resolution = half`) texel t stands for the 2 x 2 block of
