@@ -86,6 +86,22 @@ pub fn float_texture(binding: u32) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
+/// The layout most passes read their inputs through: a depth texture at
+/// binding 0, then `floats` float textures at bindings 1 to `floats`
+/// (each read with `textureLoad`); [`texture_bind_group`] fills it.
+pub fn depth_and_float_textures_layout(
+    device: &wgpu::Device,
+    label: &str,
+    floats: u32,
+) -> wgpu::BindGroupLayout {
+    let mut entries = vec![depth_texture(0)];
+    entries.extend((1..=floats).map(float_texture));
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries: &entries,
+    })
+}
+
 /// A bind group whose entries are texture views in binding order.
 pub fn texture_bind_group(
     device: &wgpu::Device,

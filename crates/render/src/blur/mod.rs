@@ -47,15 +47,7 @@ pub struct BlurGeometry<'a> {
 
 impl BlurPass {
     pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout) -> Self {
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("blur"),
-            entries: &[
-                util::depth_texture(0),
-                util::float_texture(1),
-                util::float_texture(2),
-                util::float_texture(3),
-            ],
-        });
+        let layout = util::depth_and_float_textures_layout(device, "blur", 3);
         let module = util::shader(device, "blur", include_str!("blur.wgsl"));
         let pipeline = |entry_point, constants: &[(&str, f64)]| {
             util::fullscreen_variant(

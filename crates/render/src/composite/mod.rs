@@ -27,12 +27,7 @@ impl CompositePass {
         frame_layout: &wgpu::BindGroupLayout,
         display_format: wgpu::TextureFormat,
     ) -> Self {
-        let mut entries = vec![util::depth_texture(0)];
-        entries.extend((1..12).map(util::float_texture));
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("composite"),
-            entries: &entries,
-        });
+        let layout = util::depth_and_float_textures_layout(device, "composite", 11);
         let module = util::shader(device, "composite", include_str!("composite.wgsl"));
         let pipeline = |entry: &str, targets: &[wgpu::TextureFormat]| {
             util::fullscreen_pipeline(

@@ -60,16 +60,7 @@ impl LightingPass {
         shadow_layout: &wgpu::BindGroupLayout,
         variant: LightingVariant,
     ) -> Self {
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("lighting"),
-            entries: &[
-                util::depth_texture(0),
-                util::float_texture(1),
-                util::float_texture(2),
-                util::float_texture(3),
-                util::float_texture(4),
-            ],
-        });
+        let layout = util::depth_and_float_textures_layout(device, "lighting", 4);
         let module = util::shader_from(
             device,
             "lighting",

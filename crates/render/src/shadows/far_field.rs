@@ -308,10 +308,7 @@ impl FarFieldPass {
         frame_layout: &wgpu::BindGroupLayout,
         maps_layout: &wgpu::BindGroupLayout,
     ) -> FarFieldPass {
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("env-shadows"),
-            entries: &[util::depth_texture(0), util::float_texture(1)],
-        });
+        let layout = util::depth_and_float_textures_layout(device, "env-shadows", 1);
         let module = util::shader_from(
             device,
             "env-shadows",

@@ -38,10 +38,7 @@ impl SunShadowPass {
         frame_layout: &wgpu::BindGroupLayout,
         lookup_layout: &wgpu::BindGroupLayout,
     ) -> SunShadowPass {
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("sun-shadow"),
-            entries: &[util::depth_texture(0), util::float_texture(1)],
-        });
+        let layout = util::depth_and_float_textures_layout(device, "sun-shadow", 1);
         let module =
             util::shader_from(device, "sun-shadow", &[super::LOOKUP_WGSL, SUN_SHADOW_WGSL]);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {

@@ -11,10 +11,7 @@ pub struct SkyPass {
 
 impl SkyPass {
     pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout) -> Self {
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("sky"),
-            entries: &[util::depth_texture(0)],
-        });
+        let layout = util::depth_and_float_textures_layout(device, "sky", 0);
         let module = util::shader(device, "sky", include_str!("sky.wgsl"));
         let pipeline = util::fullscreen_pipeline(
             device,

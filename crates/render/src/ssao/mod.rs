@@ -24,14 +24,7 @@ pub struct SsaoPasses {
 
 impl SsaoPasses {
     pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout) -> Self {
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("ssao"),
-            entries: &[
-                util::depth_texture(0),
-                util::float_texture(1),
-                util::float_texture(2),
-            ],
-        });
+        let layout = util::depth_and_float_textures_layout(device, "ssao", 2);
         let module = util::shader_from(
             device,
             "ssao",

@@ -41,17 +41,7 @@ pub struct SsdoInputs<'a> {
 /// (depth, normal, layer depths, light, direct, layer 2's sender): group 1
 /// of the passes that search and bounce (SSDO's indirect, vb's).
 pub(crate) fn inputs_layout(device: &wgpu::Device, label: &str) -> wgpu::BindGroupLayout {
-    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some(label),
-        entries: &[
-            util::depth_texture(0),
-            util::float_texture(1),
-            util::float_texture(2),
-            util::float_texture(3),
-            util::float_texture(4),
-            util::float_texture(5),
-        ],
-    })
+    util::depth_and_float_textures_layout(device, label, 5)
 }
 
 /// The bind group of [`inputs_layout`] over `i`.
@@ -101,14 +91,7 @@ pub struct SsdoBindings {
 
 impl SsdoPasses {
     pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout) -> Self {
-        let direct_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("ssdo direct"),
-            entries: &[
-                util::depth_texture(0),
-                util::float_texture(1),
-                util::float_texture(2),
-            ],
-        });
+        let direct_layout = util::depth_and_float_textures_layout(device, "ssdo direct", 2);
         let indirect_layout = inputs_layout(device, "ssdo indirect");
         let views_layout = crate::views::extra::search_layout(device);
         let direct_module = util::shader_from(
