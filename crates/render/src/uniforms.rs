@@ -106,7 +106,9 @@ pub struct FrameUniforms {
     /// The bounce strength (`bounce`) itself, for estimators that scale
     /// their sum otherwise (`vb`).
     pub bounce_strength: f32,
-    pub _pad_estimators: u32,
+    /// How far the bounce searches along each direction, world units
+    /// (`bounce_reach` × r; at r itself it stops there).
+    pub bounce_reach: f32,
     /// The displayed part of the rendered frame (views/mod.rs): its first
     /// and last pixel, inclusive. The whole frame without a guard band.
     pub display_min: [i32; 2],
@@ -216,7 +218,7 @@ impl FrameUniforms {
                 BounceEstimator::Gather => 1,
             },
             bounce_strength: s.bounce,
-            _pad_estimators: 0,
+            bounce_reach: s.bounce_reach * r,
             display_min: f.display.min_max().0,
             display_max: f.display.min_max().1,
         }
@@ -319,7 +321,7 @@ mod tests {
             max_depth, samples, light_count, shown_view, bounce_stride, indirect,
             encode_srgb, sh, radiance, layer_separation, sender2_stride, env_sun_direction, env_sun_radiance,
             far_field,
-            steps, bounce_estimator, bounce_strength,
+            steps, bounce_estimator, bounce_strength, bounce_reach,
             display_min, display_max,
         );
         let source = crate::util::shader_source(&[]);

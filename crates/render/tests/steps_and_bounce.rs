@@ -174,9 +174,11 @@ fn bounce_wall_scene(wall_albedo: Vec3) -> Scene {
 fn the_default_bounce_beside_a_wall_is_within_ten_percent_of_the_near_reference() {
     let gpu = gpu();
     let s = bounce_wall_scene(Vec3::new(0.9, 0.5, 0.2));
+    // The near reference has no senders beyond r: the bounce stops there.
     let st = Settings {
         samples: 64,
         radius: R,
+        bounce_reach: 1.0,
         ..Settings::default()
     };
     let f = render(&gpu, &s, &st, 256, 256, View::Indirect);
@@ -199,12 +201,107 @@ fn the_default_bounce_beside_a_wall_is_within_ten_percent_of_the_near_reference(
     }
 }
 
+#[test]
+fn the_bounce_beyond_r_matches_the_near_reference_of_its_reach() {
+    // The floor 1.5 r and 2.5 r in front of a wall 2 r high and 3 r wide:
+    // every sender lies beyond r, so the bounce within r is dark there.
+    // Searching on to 4 r (`bounce_reach`) it must match the near reference
+    // of radius 4 r, which counts the senders within 4 r. The wall's face is
+    // lit by a light travelling along -Z (the floor gets none), under a
+    // black sky, so the senders' radiance is the same in both however far
+    // they see; and the whole wall is in the frame, which is all screen
+    // space can see.
+    let gpu = gpu();
+    let mut s = scene(
+        vec![
+            floor(Vec3::splat(0.8)),
+            cuboid(
+                Vec3::new(3.0 * R, 2.0 * R, R),
+                Vec3::new(0.0, R, -0.5 * R),
+                Vec3::splat(0.9),
+            ),
+        ],
+        Environment::uniform(Vec3::ZERO),
+        camera(
+            Vec3::new(0.0, 2.5 * R, 6.0 * R),
+            Vec3::new(0.0, 0.5 * R, 1.0 * R),
+        ),
+        vec![],
+    );
+    s.directional_lights = vec![ssdo_scene::DirectionalLight::new(
+        Vec3::new(0.0, 0.0, -1.0),
+        Vec3::ONE,
+        3.0,
+    )];
+    let reach = 4.0;
+    let estimate = |bounce_reach: f32, steps: u32| {
+        let st = Settings {
+            samples: 64,
+            radius: R,
+            steps,
+            bounce_reach,
+            ..Settings::default()
+        };
+        render(&gpu, &s, &st, 256, 256, View::Indirect)
+    };
+    let within_r = estimate(1.0, 4);
+    let (beyond, beyond8) = (estimate(reach, 4), estimate(reach, 8));
+    let tracer = Tracer::new(&s);
+    let rs = ReferenceSettings {
+        width: beyond.width,
+        height: beyond.height,
+        spp: 2048,
+        visibility: Visibility::Near,
+        radius: reach * R,
+        environment_intensity: s.environment.intensity,
+        ..ReferenceSettings::default()
+    };
+    for d in [1.5, 2.5] {
+        let px = beyond.pixels_where(|_, p| {
+            p.y.abs() < 1e-3 && p.x.abs() < 0.25 * R && (p.z - d * R).abs() < 0.02 * R
+        });
+        assert!(px.len() > 10, "{} floor pixels at {d} r", px.len());
+        let at = |f: &Frame| mean(px.iter().map(|&i| f.indirect[i].x));
+        let (dark, got, got8) = (at(&within_r), at(&beyond), at(&beyond8));
+        let step = px.len().div_ceil(8).max(1);
+        let reference = mean(px.iter().step_by(step).map(|&i| {
+            let (x, y) = (i as u32 % beyond.width, i as u32 / beyond.width);
+            ssdo_reference::shade_pixel(&tracer, &s, &rs, x, y)
+                .unwrap()
+                .indirect
+                .x
+        }));
+        eprintln!(
+            "{d} r from the foot: bounce within r {dark:.4}; to {reach} r {got:.4} with 4 steps \
+             ({:.3} of the reference), {got8:.4} with 8 ({:.3}); near reference of radius \
+             {reach} r {reference:.4}",
+            got / reference,
+            got8 / reference
+        );
+        assert!(reference > 0.02, "the reference has a bounce: {reference}");
+        assert!(
+            dark < 0.05 * reference,
+            "within r: {dark} against {reference}"
+        );
+        assert!(
+            (got / reference - 1.0).abs() < 0.3,
+            "{d} r from the foot: {got} vs the near reference {reference}"
+        );
+        // Four points over 3 r lie 0.75 r apart and step over the wall's
+        // top edge (docs/quality.md); twice as many step over less.
+        assert!(
+            (got8 / reference - 1.0).abs() < (got / reference - 1.0).abs(),
+            "8 steps {got8} no nearer the reference {reference} than 4 ({got})"
+        );
+    }
+}
+
 /// The estimators under test: every bounce estimator with one and several
-/// steps.
-fn variants() -> Vec<(BounceEstimator, u32)> {
+/// steps, and with several steps searching on to 3 r (`bounce_reach`).
+fn variants() -> Vec<(BounceEstimator, u32, f32)> {
     BounceEstimator::ALL
         .iter()
-        .flat_map(|&e| [(e, 1), (e, 3)])
+        .flat_map(|&e| [(e, 1, 1.0), (e, 3, 1.0), (e, 3, 3.0)])
         .collect()
 }
 
@@ -221,12 +318,13 @@ fn no_bounce_exceeds_its_brightest_sender_times_its_occluded_fraction() {
         bounce_wall_scene(Vec3::new(0.9, 0.5, 0.2)),
     ];
     for s in &scenes {
-        for (estimator, steps) in variants() {
+        for (estimator, steps, reach) in variants() {
             let st = Settings {
                 samples: 16,
                 radius: 0.5,
                 steps,
                 bounce_estimator: estimator,
+                bounce_reach: reach,
                 indirect_resolution: Resolution::Full,
                 lookup: Lookup::Map,
                 ..Settings::default()
@@ -239,7 +337,7 @@ fn no_bounce_exceeds_its_brightest_sender_times_its_occluded_fraction() {
                 for (value, what) in [(f.indirect_raw[i], "gpu"), (b.bounce, "cpu")] {
                     assert!(
                         value.cmple(bound * 1.001 + 1e-5).all(),
-                        "{} {estimator} steps = {steps}, {what}: bounce {value} above {bound} \
+                        "{} {estimator} steps = {steps} reach {reach}, {what}: bounce {value} above {bound} \
                          (brightest sender {}, occluded {})",
                         s.name,
                         b.brightest,
@@ -252,7 +350,7 @@ fn no_bounce_exceeds_its_brightest_sender_times_its_occluded_fraction() {
                 }
             }
             eprintln!(
-                "{} {estimator} steps = {steps}: {bounced} texels bounce, the largest at {worst:.3} \
+                "{} {estimator} steps = {steps} reach {reach}: {bounced} texels bounce, the largest at {worst:.3} \
                  of its bound",
                 s.name
             );
@@ -265,13 +363,14 @@ fn no_bounce_exceeds_its_brightest_sender_times_its_occluded_fraction() {
 fn steps_and_both_estimators_agree_with_the_cpu_port() {
     let gpu = gpu();
     let s = ssdo_scene::builtin::default_scene();
-    for (estimator, steps) in variants() {
+    for (estimator, steps, reach) in variants() {
         for resolution in [Resolution::Full, Resolution::Half] {
             let st = Settings {
                 samples: 16,
                 radius: 0.5,
                 steps,
                 bounce_estimator: estimator,
+                bounce_reach: reach,
                 indirect_resolution: resolution,
                 lookup: Lookup::Map,
                 ..Settings::default()
@@ -287,7 +386,7 @@ fn steps_and_both_estimators_agree_with_the_cpu_port() {
             });
             let (share, rel) = relative_agreement(&f.direct_raw, &direct);
             eprintln!(
-                "{estimator} steps = {steps} {resolution}: direct {share} within 1e-3, {rel:.2e}"
+                "{estimator} steps = {steps} reach {reach} {resolution}: direct {share} within 1e-3, {rel:.2e}"
             );
             assert!(share > 0.995 && rel < 1e-3, "direct: {share} {rel}");
             let stride = resolution.stride();
@@ -296,7 +395,7 @@ fn steps_and_both_estimators_agree_with_the_cpu_port() {
             let gpu_indirect = sampled_area(&f.indirect_raw, w, h, stride);
             let (share, rel) = relative_agreement(&gpu_indirect, &cpu_indirect);
             eprintln!(
-                "{estimator} steps = {steps} {resolution}: indirect {share} within 1e-3, {rel:.2e}"
+                "{estimator} steps = {steps} reach {reach} {resolution}: indirect {share} within 1e-3, {rel:.2e}"
             );
             assert!(share > 0.995 && rel < 1e-3, "indirect: {share} {rel}");
             assert!(cpu_indirect.iter().any(|c| c.max_element() > 1e-3));
@@ -318,6 +417,7 @@ fn measure_the_bounce_beside_a_wall_factor_by_factor() {
         radius: R,
         steps: 1,
         bounce_estimator: BounceEstimator::Patch,
+        bounce_reach: 1.0,
         ..Settings::default()
     };
     let distances = [0.1f32, 0.3, 0.6];

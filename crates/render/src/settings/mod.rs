@@ -460,6 +460,22 @@ declare_settings! {
             meaning: "the bounce's estimator: `patch`, the paper's sender patches of area πr²/N with their form factor; `gather`, each occluded direction's sender radiance with the cosine-distributed directions' own weight ρ/N",
             unit: "",
         },
+        /// How far SSDO's bounce searches along a direction, × radius (docs/
+        /// design.md section 9.5): a direction open within r goes on over
+        /// (r, bounce_reach · r] with `steps` more points placed as within
+        /// r, and the nearest occluding one sends its light by the gather
+        /// weight ρ/N (whatever `bounce_estimator`). 1 stops at r. `direct`
+        /// never reads these points: the environment light they block is
+        /// removed by `env_shadows` (section 9.1). 4 by measurement against
+        /// the full-visibility reference (docs/quality.md, "The bounce
+        /// beyond r"); comparisons with near visibility, whose reference has
+        /// no senders beyond r, set 1.
+        pub bounce_reach: f32 = 4.0 => {
+            meaning: "how far SSDO's bounce searches along each direction: a direction open within r goes on to this distance with `steps` more points, and the first surface found there sends its light (gather weight); 1 stops at r",
+            unit: "× r",
+            range: closed(1.0, 16.0),
+            slider: linear("bounce reach (× r)", 1.0, 8.0),
+        },
         /// The guard band (docs/design.md section 9.3): the geometry and
         /// lighting passes render this fraction of the frame's width and
         /// height beyond each edge (rounded up to 8 pixels) through the

@@ -85,6 +85,9 @@ struct Frame {
     bounce_estimator: u32,
     // the bounce strength (`bounce`) itself (vb.wgsl)
     bounce_strength: f32,
+    // how far the bounce searches along each direction (world units; at
+    // `radius` it stops there: occlusion.wgsl search_beyond)
+    bounce_reach: f32,
     // the displayed part of the rendered frame (views/mod.rs): its first
     // and last pixel; the rest is the guard band, which only the geometry
     // and lighting passes shade and the search reads

@@ -388,3 +388,36 @@ fn search(r: Receiver, ray: SampleRay) -> Occluder {
     }
     return found;
 }
+
+// The bounce's search beyond r (`bounce_reach`, docs/design.md section
+// 9.5): a direction that `search` found open (or partly occluded, its
+// result `near`) goes on over (r, far] with `steps` points placed there as
+// `search` places them within r: point j < k − 1 at r + (far − r)(λ_i / r +
+// j) / k, the last at far itself. The nearest occluding one sends the light
+// of a surface beyond r, which the points within r cannot reach (the floor
+// seen from the far side of a box, a room's far wall). The straddle and
+// plane-crossing tests carry on from the last point within r. These
+// points lie farther apart than the constant thickness would let a surface
+// be crossed unseen: seen at a grazing angle, a floor the way dips under
+// lies many thicknesses in front of the next point at its pixel. So each
+// point takes the thickness plus the view depth the way spans from the
+// previous point, and a surface that depth in front still occludes (the
+// way passed behind it since the previous point).
+fn search_beyond(r: Receiver, ray: SampleRay, far: f32, near: Occluder) -> Occluder {
+    let span = (far - r.radius) * r.inv_steps;
+    let jitter = ray.reach / r.radius;
+    // With one step the last point within r is λ_i itself.
+    var prev = select(ray.reach, r.radius, r.steps > 1u);
+    var found = near;
+    var rule = r.rule;
+    for (var j = 0u; j < r.steps; j++) {
+        let reach = select(r.radius + (jitter + f32(j)) * span, far, j + 1u == r.steps);
+        rule.inv_thickness = 1.0 / (frame.thickness + abs(ray.dir.z) * (reach - prev));
+        found = find_occluder(r.view, rule, r.pos, r.n, ray.dir, reach, prev, found.interval, found.plane);
+        if found.weight > 0.0 {
+            break;
+        }
+        prev = reach;
+    }
+    return found;
+}

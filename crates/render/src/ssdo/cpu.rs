@@ -476,6 +476,53 @@ impl Frame<'_> {
         }
         found
     }
+    /// `search_beyond` of occlusion.wgsl: a direction `search` left open
+    /// (or partly so, `near`) goes on over (r, far] with `steps` points,
+    /// point j < k − 1 at r + (far − r)(λ_i / r + j) / k and the last at
+    /// far, each with the thickness plus the view depth the way spans
+    /// since the previous point; the nearest occluding one.
+    fn search_beyond(
+        &self,
+        r: &Receiver,
+        dir: Vec3,
+        reach: f32,
+        far: f32,
+        near: Occluder,
+    ) -> Occluder {
+        let steps = self.u.steps;
+        let radius = self.u.radius;
+        let span = (far - radius) / steps as f32;
+        let jitter = reach / radius;
+        let mut prev = if steps > 1 { radius } else { reach };
+        let mut found = near;
+        for j in 0..steps {
+            let at = if j + 1 == steps {
+                far
+            } else {
+                radius + (jitter + j as f32) * span
+            };
+            let previous = Previous {
+                reach: prev,
+                interval: found.interval,
+                plane: found.plane,
+            };
+            // The thickness plus the view depth the way spans since the
+            // previous point.
+            let mut u = *self.u;
+            u.thickness = self.u.thickness + dir.z.abs() * (at - prev);
+            let wide = Frame {
+                u: &u,
+                g: self.g,
+                samples: self.samples,
+            };
+            found = wide.find_occluder(r.pos, r.n, dir, at, &previous);
+            if found.weight > 0.0 {
+                break;
+            }
+            prev = at;
+        }
+        found
+    }
 }
 
 /// A receiver of the sample loop (`Receiver` in occlusion.wgsl).
@@ -644,26 +691,43 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
             let mut sum = Vec3::ZERO;
             let mut occluded = 0.0;
             let mut brightest = Vec3::ZERO;
-            for (dir, reach) in f.sample_rays(&r) {
+            let far = u.bounce_reach;
+            let mut sum_beyond = Vec3::ZERO;
+            let (mut occluded_beyond, mut brightest_beyond) = (0.0, Vec3::ZERO);
+            for (i, (dir, reach)) in f.sample_rays(&r).enumerate() {
                 let occluder = f.search(&r, dir, reach);
-                if occluder.weight <= 0.0 {
-                    continue;
+                let near_weight = occluder.weight;
+                if occluder.weight > 0.0 {
+                    let (n_s, l_s, q) = sender(g, &r, &occluder);
+                    let to_receiver = r.pos - q;
+                    let dist = to_receiver.length();
+                    let w = to_receiver / dist.max(1e-20);
+                    let cos_s = n_s.dot(w).max(0.0);
+                    let cos_r = r.n.dot(-w).max(0.0);
+                    let d = dist.max(u.distance_clamp);
+                    let weight = if gather {
+                        if cos_s > 0.0 { 1.0 } else { 0.0 }
+                    } else {
+                        cos_s * cos_r / (d * d)
+                    };
+                    sum += l_s * (occluder.weight * weight);
+                    occluded += occluder.weight;
+                    brightest = brightest.max(l_s);
                 }
-                let (n_s, l_s, q) = sender(g, &r, &occluder);
-                let to_receiver = r.pos - q;
-                let dist = to_receiver.length();
-                let w = to_receiver / dist.max(1e-20);
-                let cos_s = n_s.dot(w).max(0.0);
-                let cos_r = r.n.dot(-w).max(0.0);
-                let d = dist.max(u.distance_clamp);
-                let weight = if gather {
-                    if cos_s > 0.0 { 1.0 } else { 0.0 }
-                } else {
-                    cos_s * cos_r / (d * d)
-                };
-                sum += l_s * (occluder.weight * weight);
-                occluded += occluder.weight;
-                brightest = brightest.max(l_s);
+                // The rest of the direction's weight goes on beyond r, for
+                // every other direction at twice the gather weight.
+                if far > u.radius && i % 2 == 0 && near_weight < 1.0 {
+                    let beyond = f.search_beyond(&r, dir, reach, far, occluder);
+                    let share = 2.0 * (1.0 - near_weight) * beyond.weight;
+                    if share > 0.0 {
+                        let (n_s, l_s, q) = sender(g, &r, &beyond);
+                        if n_s.dot(r.pos - q) > 0.0 {
+                            sum_beyond += l_s * share;
+                        }
+                        occluded_beyond += share;
+                        brightest_beyond = brightest_beyond.max(l_s);
+                    }
+                }
             }
             let cap_scale = if gather {
                 1.0
@@ -671,10 +735,11 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
                 1.0 / (u.radius * u.radius)
             };
             let sum = sum.min(brightest * (occluded * cap_scale));
+            let n = f.n() as f32;
             BounceReads {
-                bounce: sum * u.bounce_area,
-                brightest,
-                occluded: occluded / f.n() as f32,
+                bounce: sum * u.bounce_area + sum_beyond * (u.bounce_strength / n),
+                brightest: brightest.max(brightest_beyond),
+                occluded: (occluded + occluded_beyond) / n,
             }
         })
         .collect()

@@ -24,6 +24,11 @@
 // sky; a sender facing away from P is not the surface the direction hits,
 // so it adds nothing here either.
 //
+// With `bounce_reach` > 1 every other direction, where open within r,
+// searches on beyond r (occlusion.wgsl search_beyond) and the surface it
+// finds there sends by twice the gather weight, 2ρ/N · bounce · L_s,
+// whatever the estimator.
+//
 // Written without the receiver's albedo ρ (the blur multiplies it in).
 //
 // At half resolution (`indirect_resolution = half`) the pass is drawn into
@@ -46,6 +51,56 @@ const BOUNCE_GATHER: u32 = 1u;
 @group(1) @binding(4) var direct_tex: texture_2d<f32>;
 @group(1) @binding(5) var sender2_tex: texture_2d<f32>;
 
+// The surface an occluded direction hits, as the bounce sees it: its
+// normal, outgoing diffuse radiance and view-space point.
+struct Sender {
+    n: vec3<f32>,
+    l: vec3<f32>,
+    q: vec3<f32>,
+};
+
+fn sender_of(r: Receiver, occluder: Occluder) -> Sender {
+    let qi = occluder.pixel;
+    var n_s: vec3<f32>;
+    var l_s: vec3<f32>;
+    var q = occluder.point;
+    // Layer 2 is the rare sender: each lane reads only its own sender's
+    // texels, and a group of pixels with no layer-2 sender skips that
+    // read.
+    if LAYERS == 2u && occluder.layer2 {
+        let sender2 = textureLoad(sender2_tex, sender2_texel(qi), 0);
+        n_s = decode_normal(sender2.x);
+        l_s = sender2.yzw;
+    } else {
+        n_s = textureLoad(normal_tex, qi, 0).xyz;
+        l_s = textureLoad(light_diffuse_tex, qi, 0).rgb + textureLoad(direct_tex, qi, 0).rgb;
+    }
+    // A sender hidden from view 0 (S outside it, or its surface there
+    // faces away from P: another surface hides the one the direction
+    // hits) is read from the first extra view that found S occluded and
+    // sees a surface facing P there; where none does, the first that
+    // found S occluded (its sender then adds nothing).
+    var chosen = (occluder.votes & 1u) != 0u;
+    var facing = chosen && dot(n_s, r.pos - q) > 0.0;
+    for (var k = 0u; k < r.view.extra && !facing; k++) {
+        if ((occluder.votes >> (k + 1u)) & 1u) == 0u {
+            continue;
+        }
+        let vs = extra_surface(k, occluder.sample);
+        let qk = (extra_views[k].main_from_view * vec4<f32>(vs.q, 1.0)).xyz;
+        let nk = textureLoad(view_normal_tex, vs.pixel, i32(k), 0).xyz;
+        let faces = dot(nk, r.pos - qk) > 0.0;
+        if !chosen || faces {
+            n_s = nk;
+            l_s = textureLoad(view_radiance_tex, vs.pixel, i32(k), 0).rgb;
+            q = qk;
+            chosen = true;
+            facing = faces;
+        }
+    }
+    return Sender(n_s, l_s, q);
+}
+
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let t = vec2<i32>(frag.xy);
@@ -56,70 +111,53 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let n_samples = frame.samples;
     let min_distance = frame.distance_clamp;
     let gather = frame.bounce_estimator == BOUNCE_GATHER;
+    let far = frame.bounce_reach;
+    let beyond = far > r.radius;
     var occluded = 0.0;
     var brightest = vec3<f32>(0.0);
 
+    // `sum` in the estimator's units; `sum_beyond`, the senders beyond r,
+    // in gather's whatever the estimator (patches of area πr²/N stand for
+    // senders within r only).
     var sum = vec3<f32>(0.0);
+    var sum_beyond = vec3<f32>(0.0);
     for (var i = 0u; i < n_samples; i++) {
-        let occluder = search(r, receiver_sample(r, i));
-        if occluder.weight <= 0.0 {
-            continue;
+        let ray = receiver_sample(r, i);
+        let occluder = search(r, ray);
+        if occluder.weight > 0.0 {
+            let s = sender_of(r, occluder);
+            let to_receiver = r.pos - s.q;
+            let dist = length(to_receiver);
+            let w = to_receiver / max(dist, 1e-20);
+            let cos_s = max(dot(s.n, w), 0.0);
+            let cos_r = max(dot(r.n, -w), 0.0);
+            let d = max(dist, min_distance);
+            let weight = select(cos_s * cos_r / (d * d), select(0.0, 1.0, cos_s > 0.0), gather);
+            sum += s.l * (occluder.weight * weight);
+            occluded += occluder.weight;
+            brightest = max(brightest, s.l);
         }
-        let qi = occluder.pixel;
-        var n_s: vec3<f32>;
-        var l_s: vec3<f32>;
-        var q = occluder.point;
-        // Layer 2 is the rare sender: each lane reads only its own sender's
-        // texels, and a group of pixels with no layer-2 sender skips that
-        // read.
-        if LAYERS == 2u && occluder.layer2 {
-            let sender2 = textureLoad(sender2_tex, sender2_texel(qi), 0);
-            n_s = decode_normal(sender2.x);
-            l_s = sender2.yzw;
-        } else {
-            n_s = textureLoad(normal_tex, qi, 0).xyz;
-            l_s = textureLoad(light_diffuse_tex, qi, 0).rgb + textureLoad(direct_tex, qi, 0).rgb;
-        }
-        // A sender hidden from view 0 (S outside it, or its surface there
-        // faces away from P: another surface hides the one the direction
-        // hits) is read from the first extra view that found S occluded and
-        // sees a surface facing P there; where none does, the first that
-        // found S occluded (its sender then adds nothing).
-        var chosen = (occluder.votes & 1u) != 0u;
-        var facing = chosen && dot(n_s, r.pos - q) > 0.0;
-        for (var k = 0u; k < r.view.extra && !facing; k++) {
-            if ((occluder.votes >> (k + 1u)) & 1u) == 0u {
-                continue;
-            }
-            let vs = extra_surface(k, occluder.sample);
-            let qk = (extra_views[k].main_from_view * vec4<f32>(vs.q, 1.0)).xyz;
-            let nk = textureLoad(view_normal_tex, vs.pixel, i32(k), 0).xyz;
-            let faces = dot(nk, r.pos - qk) > 0.0;
-            if !chosen || faces {
-                n_s = nk;
-                l_s = textureLoad(view_radiance_tex, vs.pixel, i32(k), 0).rgb;
-                q = qk;
-                chosen = true;
-                facing = faces;
+        // The rest of the direction's weight goes on beyond r, for every
+        // other direction (docs/design.md 9.5: the far bounce is smooth
+        // enough for N/2 directions at twice the weight, and the search
+        // beyond r costs as many reads as the one within).
+        if beyond && (i & 1u) == 0u && occluder.weight < 1.0 {
+            let far_occluder = search_beyond(r, ray, far, occluder);
+            let share = (1.0 - occluder.weight) * far_occluder.weight;
+            if share > 0.0 {
+                let s = sender_of(r, far_occluder);
+                let facing = dot(s.n, r.pos - s.q) > 0.0;
+                sum_beyond += s.l * select(0.0, share, facing);
             }
         }
-        let to_receiver = r.pos - q;
-        let dist = length(to_receiver);
-        let w = to_receiver / max(dist, 1e-20);
-        let cos_s = max(dot(n_s, w), 0.0);
-        let cos_r = max(dot(r.n, -w), 0.0);
-        let d = max(dist, min_distance);
-        let weight = select(cos_s * cos_r / (d * d), select(0.0, 1.0, cos_s > 0.0), gather);
-        sum += l_s * (occluder.weight * weight);
-        occluded += occluder.weight;
-        brightest = max(brightest, l_s);
     }
     // The cap, in the units of the sum (patch: A_s / π = r² bounce / N is
-    // applied below, so the cap is divided by r²; gather never reaches it).
+    // applied below, so the cap is divided by r²; gather never reaches it),
+    // over the senders within r (gather's weights bound those beyond).
     let cap = brightest * (occluded * select(1.0 / (r.radius * r.radius), 1.0, gather));
     sum = min(sum, cap);
     // patch: ρ/π · A_s with A_s = π r² bounce / N, the π cancels; gather:
-    // bounce / N. ρ comes in the blur.
-    let l_ind = sum * frame.bounce_area;
+    // bounce / N; beyond r, bounce / (N / 2). ρ comes in the blur.
+    let l_ind = sum * frame.bounce_area + sum_beyond * (2.0 * frame.bounce_strength / f32(n_samples));
     return vec4<f32>(l_ind, 1.0);
 }
