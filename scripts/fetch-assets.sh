@@ -12,8 +12,8 @@
 #                   Technologies. npm package `jp.keijiro.test-assets` 1.0.1.
 #   clear-sky.exr   the "sky" panorama of npm package `@pmndrs/assets` 1.7.0
 #                   (hdri/sky.exr.js; a Poly Haven HDRI, CC0), 512 x 256: a
-#                   clear sky whose sun, about 48 degrees up, carries two
-#                   thirds of the light. The package stores it as a base64
+#                   clear sky whose sun, about 48 degrees up, carries over
+#                   half of the light. The package stores it as a base64
 #                   data URL of a DWAB-compressed EXR, which the exr crate
 #                   does not decode, so it is re-encoded with ZIP compression
 #                   (the same half floats) by the OpenEXR Python package,
