@@ -10,7 +10,7 @@ use anyhow::{Context, Result};
 use clap::Args;
 use image::RgbaImage;
 use serde::Serialize;
-use ssdo_reference::{ReferenceImage, TermErrors};
+use ssdo_reference::{ReferenceImage, TermErrors, Visibility};
 use ssdo_render::{Gpu, Headless, Method, Settings, View};
 use ssdo_scene::{EnvironmentSource, Scene};
 
@@ -168,6 +168,13 @@ pub fn run(a: CompareArgs) -> Result<()> {
         .require_objects("compare")
         .map_err(anyhow::Error::msg)?;
     let settings = args::resolve_settings(&scene, &a.params)?;
+    if visibility == Visibility::Near && settings.bounce_reach > 1.0 {
+        eprintln!(
+            "note: the near reference has no senders beyond r, while bounce_reach = {} searches \
+             to {} r; --set bounce_reach=1 compares the screen-space bounce alone",
+            settings.bounce_reach, settings.bounce_reach
+        );
+    }
     let out_dir = a
         .out_dir
         .clone()

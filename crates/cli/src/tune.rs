@@ -315,6 +315,9 @@ struct Case {
     frame: Headless,
     gpu_geometry: Vec<bool>,
     reference: Option<ReferenceImage>,
+    /// The reference has near visibility: no sender lies beyond r, so the
+    /// bounce stops at r (`bounce_reach = 1`), whatever is tuned.
+    near: bool,
     mask: Vec<bool>,
     ambient: Vec<[f32; 3]>,
 }
@@ -329,6 +332,7 @@ impl Case {
             frame,
             gpu_geometry,
             reference: None,
+            near: false,
             mask: vec![],
             ambient: vec![],
         })
@@ -341,7 +345,10 @@ impl Case {
     }
 
     fn score(&mut self, gpu: &Gpu, p: &Params) -> Result<SceneScore> {
-        let s = p.apply(&self.base)?;
+        let mut s = p.apply(&self.base)?;
+        if self.near {
+            s.bounce_reach = 1.0;
+        }
         self.frame.renderer.set_settings(gpu, &s);
         let cam = self.scene.camera;
         let mut term = |view| measure::render_rgb(&mut self.frame, gpu, &cam, view);
@@ -471,6 +478,7 @@ impl Search<'_> {
             let rs = reference::reference_settings(&s, a.width, a.height, a.spp, visibility, seed);
             let r = compare::cached_reference(&c.scene, &rs, cache_dir)?;
             c.set_reference(r);
+            c.near = visibility == Visibility::Near;
         }
         Ok(())
     }
