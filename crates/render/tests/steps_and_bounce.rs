@@ -399,6 +399,20 @@ fn steps_and_both_estimators_agree_with_the_cpu_port() {
             );
             assert!(share > 0.995 && rel < 1e-3, "indirect: {share} {rel}");
             assert!(cpu_indirect.iter().any(|c| c.max_element() > 1e-3));
+            if reach > 1.0 {
+                // The agreement covers the senders beyond r: without them
+                // the port's bounce is clearly darker.
+                let mut within_r = f.uniforms;
+                within_r.bounce_reach = within_r.radius;
+                let near_only = cpu::indirect_raw(&g, &within_r, &sets);
+                let total = |v: &[Vec3]| v.iter().map(|c| c.x + c.y + c.z).sum::<f32>();
+                let (all, near) = (
+                    total(&cpu::indirect_raw(&g, &f.uniforms, &sets)),
+                    total(&near_only),
+                );
+                eprintln!("reach {reach}: the port's bounce {all:.1}, within r alone {near:.1}");
+                assert!(all > 1.1 * near, "beyond r adds {all} against {near}");
+            }
         }
     }
 }
