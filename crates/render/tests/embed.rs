@@ -12,6 +12,7 @@ use common::*;
 use glam::camera::rh::{proj::directx, view::look_at_mat4};
 use glam::{Mat4, Vec3};
 use host::HostGBuffer;
+use ssdo_render::settings::SunMode;
 use ssdo_render::{
     CameraMatrices, DepthConvention, DisplayRect, EffectError, EffectInputs, FrameExtent,
     FrameTargets, Gpu, Headless, LayerInputs, Lookup, Method, Resolution, Settings, SsdoEffect,
@@ -85,10 +86,15 @@ fn renderer_matrices(h: &Headless, camera: &ssdo_scene::Camera) -> CameraMatrice
     )
 }
 
-/// An effect of the size of `h`'s rendered frame (its guard band included).
+/// An effect of the size of `h`'s rendered frame (its guard band included),
+/// lit by the environment the renderer uploads for `s`: with `sun = auto`
+/// its residual, as an application that takes the sun out itself hands
+/// the effect (the sun's light is then in the renderer's `light_diffuse`,
+/// which the tests pass on).
 fn effect_for(gpu: &Gpu, h: &Headless, env: &ssdo_scene::Environment, s: &Settings) -> SsdoEffect {
     let t = h.renderer.targets();
-    SsdoEffect::new(&gpu.device, &gpu.queue, env, s, t.width, t.height).unwrap()
+    let (uploaded, _) = ssdo_render::env::sun::split(env, s.sun);
+    SsdoEffect::new(&gpu.device, &gpu.queue, &uploaded, s, t.width, t.height).unwrap()
 }
 
 /// The largest difference beyond float tolerance (relative 1e-3 of the
@@ -281,9 +287,11 @@ fn without_point_lights_the_bounce_sends_direct_light_only() {
     let mut scene = ssdo_scene::builtin::default_scene();
     scene.lights.clear();
     // Without a guard band, whose senders' light holds their environment
-    // light (docs/design.md section 9.3).
+    // light (docs/design.md section 9.3), and with the sky's sun left in
+    // the environment (`sun = auto` makes it a light of the senders).
     let settings = Settings {
         guard_band: 0.0,
+        sun: SunMode::Off,
         ..Settings::for_scene(&scene).unwrap()
     };
     let mut h = Headless::new(&gpu, &scene, &settings, W, H).unwrap();

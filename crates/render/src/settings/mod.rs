@@ -418,7 +418,10 @@ declare_settings! {
         /// panorama's compact bright region out of the environment as a
         /// shadowed directional light whose diffuse light joins `direct`
         /// after the blur; overrides the scene's `[environment] sun`.
-        pub sun: SunMode = SunMode::Off => {
+        /// `auto` by measurement: it lowers `final`'s error on every scene
+        /// with a sun and leaves the others bit for bit (docs/quality.md,
+        /// "Should `sun = auto` be the default?").
+        pub sun: SunMode = SunMode::Auto => {
             meaning: "the environment's sun (the sky's disc, a panorama's compact bright region) as a shadowed directional light in `direct` (`auto`), or left in the environment (`off`); overrides `[environment] sun`",
             unit: "",
         },
