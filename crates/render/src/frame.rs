@@ -984,8 +984,15 @@ impl EstimatorRows<'_> {
                 // at half resolution into the texels standing for the
                 // displayed pixels (texel t for pixel 2t)
                 let texels = self.bounce_texels(s, out);
-                self.ssdo
-                    .record_indirect(rec, f, &b.ssdo, layers, out.indirect_raw, texels);
+                self.ssdo.record_indirect(
+                    rec,
+                    f,
+                    &b.ssdo,
+                    layers,
+                    s.bounce_reach,
+                    out.indirect_raw,
+                    texels,
+                );
                 // 6 blur indirect: indirect-raw, G-buffer → indirect
                 self.blur_bounce(rec, "blur-indirect", f, b, s, out.area);
                 true

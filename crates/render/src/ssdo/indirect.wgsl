@@ -43,6 +43,11 @@
 const BOUNCE_PATCH: u32 = 0u;
 const BOUNCE_GATHER: u32 = 1u;
 
+// Whether the search goes on beyond r (`bounce_reach` > 1), a pipeline
+// constant: with it off the pipeline is the bounce within r alone, without
+// the registers and code the search beyond r costs a CPU rasteriser.
+override BEYOND: bool = false;
+
 // Group 1: bindings 0 to 2, the depth, normals and layer depths, are
 // occlusion.wgsl's (group 2 too, the extra views); then the senders' point light and their blurred direct
 // light, and layer 2's normal and outgoing radiance packed in one texel
@@ -112,7 +117,7 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let min_distance = frame.distance_clamp;
     let gather = frame.bounce_estimator == BOUNCE_GATHER;
     let far = frame.bounce_reach;
-    let beyond = far > r.radius;
+    let beyond = BEYOND && far > r.radius;
     var occluded = 0.0;
     var brightest = vec3<f32>(0.0);
 

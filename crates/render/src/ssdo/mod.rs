@@ -72,6 +72,12 @@ pub(crate) fn layer_variant(layers: u32) -> usize {
     if layers >= 2 { 1 } else { 0 }
 }
 
+/// The `BEYOND` pipeline constant of ssdo/indirect.wgsl as an index: 1
+/// where `bounce_reach` searches beyond r.
+pub(crate) fn beyond_variant(bounce_reach: f32) -> usize {
+    usize::from(bounce_reach > 1.0)
+}
+
 pub struct SsdoPasses {
     direct_layout: wgpu::BindGroupLayout,
     indirect_layout: wgpu::BindGroupLayout,
@@ -79,8 +85,9 @@ pub struct SsdoPasses {
     /// ([`Lookup::shader_index`]): the pipeline constants `LAYERS` and
     /// `LOOKUP` compile only that search and lookup in.
     direct: [Vec<wgpu::RenderPipeline>; 2],
-    /// Pass 5 for each layer count.
-    indirect: [wgpu::RenderPipeline; 2],
+    /// Pass 5 for each layer count, without and with the search beyond r
+    /// (the pipeline constant `BEYOND`, [`beyond_variant`]).
+    indirect: [[wgpu::RenderPipeline; 2]; 2],
 }
 
 pub struct SsdoBindings {
@@ -123,17 +130,19 @@ impl SsdoPasses {
                 .collect()
         });
         let indirect = std::array::from_fn(|variant| {
-            util::fullscreen_variant_groups(
-                device,
-                "ssdo indirect",
-                &indirect_module,
-                &util::Variant {
-                    entry_point: "main",
-                    constants: &[("LAYERS", layers(variant))],
-                },
-                &[frame_layout, &indirect_layout, &views_layout],
-                &[HDR_FORMAT],
-            )
+            std::array::from_fn(|beyond| {
+                util::fullscreen_variant_groups(
+                    device,
+                    "ssdo indirect",
+                    &indirect_module,
+                    &util::Variant {
+                        entry_point: "main",
+                        constants: &[("LAYERS", layers(variant)), ("BEYOND", beyond as f64)],
+                    },
+                    &[frame_layout, &indirect_layout, &views_layout],
+                    &[HDR_FORMAT],
+                )
+            })
         });
         SsdoPasses {
             direct,
@@ -181,13 +190,15 @@ impl SsdoPasses {
 
     /// Pass 5: G-buffer, light + direct → `indirect_raw`, over the texels
     /// `area` (the displayed pixels, or at half resolution the texels that
-    /// stand for them, [`DisplayRect::half`]).
+    /// stand for them, [`DisplayRect::half`]); `bounce_reach` the setting.
+    #[allow(clippy::too_many_arguments)]
     pub fn record_indirect(
         &self,
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
         b: &SsdoBindings,
         layers: u32,
+        bounce_reach: f32,
         indirect_raw: &wgpu::TextureView,
         area: DisplayRect,
     ) {
@@ -195,7 +206,7 @@ impl SsdoPasses {
             rec,
             "ssdo-indirect",
             &[indirect_raw],
-            &self.indirect[layer_variant(layers)],
+            &self.indirect[layer_variant(layers)][beyond_variant(bounce_reach)],
             &[frame, &b.indirect, &b.views],
             Some(area),
         );
