@@ -4,13 +4,16 @@
 //! is spread over a wide patch of sky, keeps all of its light.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use ssdo_scene::Vec3;
 use ssdo_scene::environment::sun::{texel_direction, texel_solid_angle};
 use ssdo_scene::environment::{Environment, EnvironmentSource, HdrImage};
 use ssdo_scene::loaders::load_environment;
 
-fn fetched(name: &str) -> Option<Environment> {
+/// The fetched panorama `name` as an environment and its image, or `None`
+/// (with a message) where it has not been fetched.
+fn fetched(name: &str) -> Option<(Environment, Arc<HdrImage>)> {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../../assets/downloaded")
         .join(name);
@@ -21,12 +24,18 @@ fn fetched(name: &str) -> Option<Environment> {
         );
         return None;
     }
-    Some(Environment {
-        source: load_environment(&path).unwrap(),
+    let source = load_environment(&path).unwrap();
+    let EnvironmentSource::Equirect(img) = &source else {
+        panic!("{name} is a panorama")
+    };
+    let img = img.clone();
+    let env = Environment {
+        source,
         sky: None,
         intensity: 1.0,
         description: name.into(),
-    })
+    };
+    Some((env, img))
 }
 
 fn luminance(c: Vec3) -> f32 {
@@ -57,13 +66,10 @@ fn peak_and_power(img: &HdrImage, radius_deg: f32) -> (Vec3, f32, f32) {
 
 #[test]
 fn the_clear_sky_gives_up_its_sun() {
-    let Some(env) = fetched("clear-sky.exr") else {
+    let Some((env, img)) = fetched("clear-sky.exr") else {
         return;
     };
-    let EnvironmentSource::Equirect(img) = &env.source else {
-        panic!("a panorama")
-    };
-    let (peak, total, near) = peak_and_power(img, 8.0);
+    let (peak, total, near) = peak_and_power(&img, 8.0);
     let split = env.split_sun().expect("the clear sky has a sun");
     let towards = -split.light.direction;
     let off_deg = towards.dot(peak).clamp(-1.0, 1.0).acos().to_degrees();
@@ -95,13 +101,10 @@ fn the_clear_sky_gives_up_its_sun() {
 
 #[test]
 fn muir_wood_keeps_its_light() {
-    let Some(env) = fetched("muir-wood.exr") else {
+    let Some((env, img)) = fetched("muir-wood.exr") else {
         return;
     };
-    let EnvironmentSource::Equirect(img) = &env.source else {
-        panic!("a panorama")
-    };
-    let (_, total, near) = peak_and_power(img, 8.0);
+    let (_, total, near) = peak_and_power(&img, 8.0);
     eprintln!(
         "Muir Wood: {:.3} of the power within 8 deg of its brightest texel",
         near / total

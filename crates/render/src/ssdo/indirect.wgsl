@@ -117,7 +117,6 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let min_distance = frame.distance_clamp;
     let gather = frame.bounce_estimator == BOUNCE_GATHER;
     let far = frame.bounce_reach;
-    let beyond = BEYOND && far > r.radius;
     var occluded = 0.0;
     var brightest = vec3<f32>(0.0);
 
@@ -146,7 +145,7 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         // other direction (docs/design.md 9.5: the far bounce is smooth
         // enough for N/2 directions at twice the weight, and the search
         // beyond r costs as many reads as the one within).
-        if beyond && (i & 1u) == 0u && occluder.weight < 1.0 {
+        if BEYOND && (i & 1u) == 0u && occluder.weight < 1.0 {
             let far_occluder = search_beyond(r, ray, far, occluder);
             let share = (1.0 - occluder.weight) * far_occluder.weight;
             if share > 0.0 {
