@@ -4,6 +4,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Vec3};
 use ssdo_scene::{IrradianceSh, PointLight};
 
+use crate::samples;
 use crate::settings::{BounceEstimator, Settings, View};
 use crate::views::DisplayRect;
 
@@ -45,7 +46,8 @@ pub struct FrameUniforms {
     /// The scale of the bounce's sum: with `patch` the patch-area term
     /// r² · bounce / N (A_s / π), with `gather` bounce / N.
     pub bounce_area: f32,
-    /// Cube level whose texel solid angle is one sample's 2π/N.
+    /// Cube level whose texel solid angle is one direction's share 2π/(16 N)
+    /// of the 16 interleaved sets together (see [`environment_lod`]).
     pub environment_lod: f32,
     /// Blur depth tolerance, as a fraction of the view depth.
     pub blur_depth: f32,
@@ -274,11 +276,18 @@ pub fn radiance_polynomial(irradiance: &IrradianceSh, world_from_view: Mat4) -> 
     out
 }
 
-/// The cube level whose texel solid angle is about one sample's 2π/N.
-/// A level-0 texel of an s x s face spans about 4π / (6 s²); each level
-/// quadruples it, so lod = log2(s) + ½ log2(3 / N).
+/// The cube level an occluded direction reads at N samples per pixel: the
+/// one whose texel solid angle is about 2π/(16 N), one direction's share of
+/// the 16 interleaved sets together, since the blur's 4 x 4 footprint (and
+/// temporal accumulation) averages those 16 N directions. Prefiltering to
+/// one pixel's 2π/N instead blurs the environment by the 4 x 4 pattern's
+/// worth: a sun's glow is smeared over tens of degrees, and occluders
+/// towards it take too little of its light. A level-0 texel of an s x s
+/// face spans about 4π / (6 s²) and each level quadruples it, so
+/// lod = log2(s) + ½ log2(3 / (16 N)).
 pub fn environment_lod(face_size: u32, mip_levels: u32, samples: u32) -> f32 {
-    let lod = (face_size as f32).log2() + 0.5 * (3.0 / samples as f32).log2();
+    let directions = (samples * samples::SETS) as f32;
+    let lod = (face_size as f32).log2() + 0.5 * (3.0 / directions).log2();
     lod.clamp(0.0, (mip_levels.max(1) - 1) as f32)
 }
 

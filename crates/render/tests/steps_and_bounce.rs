@@ -1,13 +1,15 @@
 //! The estimators of docs/design.md section 9.5: points along each sample
 //! direction (`steps`) and the bounce's two estimators (`bounce_estimator`),
 //! against the near-visibility reference, against the energy bound of a
-//! bounce, and against the CPU port.
+//! bounce, and against the CPU port; and the prefilter of the environment
+//! the occluded directions read (section 2.1), against the same reference.
 
 mod common;
 
 use common::*;
 use glam::Vec3;
 use ssdo_reference::{PixelEstimate, ReferenceSettings, Tracer, Visibility};
+use ssdo_render::settings::SunMode;
 use ssdo_render::ssdo::cpu;
 use ssdo_render::{BounceEstimator, Lookup, Method, Resolution, Settings, View, samples};
 use ssdo_scene::{Environment, Scene};
@@ -146,6 +148,82 @@ fn more_steps_halve_the_error_beside_a_thin_wall() {
     let (ssao1, ssao4) = (estimate(1, Method::Ssao), estimate(4, Method::Ssao));
     eprintln!("ssao: steps = 1 {ssao1:?}, steps = 4 {ssao4:?}");
     assert!(ssao4[0] < ssao1[0] - 0.01 && ssao4[1] < ssao1[1] - 0.01);
+}
+
+#[test]
+fn a_wall_hiding_a_glow_takes_its_light_at_the_default_samples() {
+    // A wall 2 r high and r thick hides, within r, everything towards +X
+    // from the floor 0.2 r from its -X face. Two skies: 0.1 with a glow
+    // 5 (d · s)^24 about s, 25 degrees up towards +X (13.6 degrees to half
+    // its peak, like the procedural sky's; about 60 % of the open floor's
+    // light), and 1 towards +X, 0.1 towards -X. At the default N = 16 the
+    // hidden floor gets what the near reference gets only if
+    // - the occluded directions read the environment no wider than the
+    //   16 N directions of the interleaved sets resolve: prefiltered to one
+    //   pixel's 2π/N (about 40 degrees) the glow and the sky's edge spread
+    //   into directions no sample reads, and the shadow keeps their light;
+    // - a pixel's raw estimate may go below 0: one direction towards the
+    //   glow takes more than a pixel's E(n)/π, and clamping each pixel
+    //   before the blur averages the sets cuts that direction short.
+    // Six frames (6 x 256 directions) average out the quadrature of the
+    // glow (±25 % between single frames).
+    let gpu = gpu();
+    let rho = 0.6;
+    let s_dir = Vec3::new(25f32.to_radians().cos(), 25f32.to_radians().sin(), 0.0);
+    let glow = panorama("a glow 25 degrees up towards +X", move |d| {
+        0.1 + 5.0 * d.dot(s_dir).max(0.0).powi(24)
+    });
+    let hidden = |f: &Frame| {
+        f.pixels_where(|_, p| {
+            p.y.abs() < 1e-3 && p.z.abs() < 0.3 * R && (p.x + 0.7 * R).abs() < 0.02 * R
+        })
+    };
+    for (name, sky) in [("glow", glow), ("half-bright sky", half_bright(1.0, 0.1))] {
+        let s = scene(
+            vec![
+                floor(Vec3::splat(rho)),
+                cuboid(
+                    Vec3::new(R, 2.0 * R, 40.0),
+                    Vec3::new(0.0, R, 0.0),
+                    Vec3::splat(rho),
+                ),
+            ],
+            sky,
+            camera(
+                Vec3::new(-2.5 * R, 2.0 * R, 1.5 * R),
+                Vec3::new(-0.8 * R, 0.0, 0.0),
+            ),
+            vec![],
+        );
+        let first = render(&gpu, &s, &Settings::default(), 192, 144, View::Direct);
+        let px = hidden(&first);
+        assert!(px.len() > 10, "{} floor pixels", px.len());
+        let reference = near_reference(&s, &first, &px, 4096, 8).direct.x;
+        for lookup in [Lookup::Cube, Lookup::Map, Lookup::Sh] {
+            let value = mean((0..6).map(|frame| {
+                let st = Settings {
+                    radius: R,
+                    indirect: false,
+                    lookup,
+                    frame,
+                    // The glow would be taken out as a sun, shadowed by a map.
+                    sun: SunMode::Off,
+                    ..Settings::default()
+                };
+                let f = render(&gpu, &s, &st, 192, 144, View::Direct);
+                mean(hidden(&f).iter().map(|&i| f.direct[i].x))
+            }));
+            eprintln!("{name}, {lookup:?}: hidden floor {value:.4}, near reference {reference:.4}");
+            if lookup == Lookup::Sh {
+                // Order-2 SH holds neither: measured, not held.
+                continue;
+            }
+            assert!(
+                (value / reference - 1.0).abs() < 0.15,
+                "{name}, {lookup:?}: hidden floor {value} against {reference}"
+            );
+        }
+    }
 }
 
 /// A floor (albedo 0.8) beside a long wall (albedo ρ_w, 2 r high and r

@@ -4,7 +4,9 @@
 // flat regions, horizontally then vertically. Each tap's weight drops to
 // zero when its surface leaves the centre's tangent plane (depth) or turns
 // away from its normal, so nothing bleeds across edges. The vertical pass
-// multiplies by the albedo the estimators left out.
+// multiplies by the albedo the estimators left out, and clamps at 0 first:
+// a pixel's raw `direct` may be negative (ssdo/direct.wgsl), the average of
+// the interleaved sets is not meant to be.
 //
 // A half-resolution bounce is blurred the same way over its own texels
 // (texel t weighed by the G-buffer at pixel 2t), then brought back to every
@@ -83,7 +85,7 @@ fn blur(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let axis = select(vec2<i32>(1, 0), vec2<i32>(0, 1), BLUR_VERTICAL);
     let v = blur_along(t, axis, BLUR_STRIDE);
     if BLUR_MODULATE {
-        return vec4<f32>(v.rgb * textureLoad(albedo_tex, t, 0).rgb, v.a);
+        return vec4<f32>(max(v.rgb, vec3<f32>(0.0)) * textureLoad(albedo_tex, t, 0).rgb, v.a);
     }
     return v;
 }
@@ -94,7 +96,7 @@ fn modulate(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(frag.xy);
     let albedo = textureLoad(albedo_tex, p, 0).rgb;
     let v = textureLoad(input_tex, p, 0);
-    return vec4<f32>(v.rgb * albedo, v.a);
+    return vec4<f32>(max(v.rgb, vec3<f32>(0.0)) * albedo, v.a);
 }
 
 // Half resolution back to every pixel, times the albedo. Pixel p lies at

@@ -1,9 +1,11 @@
 //! The environment as occluded SSDO samples read it: the cube's level for
-//! N samples (texel solid angle 2π/N), resampled each frame into a small
-//! octahedral map over view-space directions. A lookup is then one texel
-//! read, with no rotation to world space, instead of a filtered cube-map
-//! read; the map's texels (under 3 degrees) are far finer than the prefilter
-//! (tens of degrees), so the nearest texel is exact enough.
+//! 16 N directions (texel solid angle 2π/(16 N), what the 16 interleaved
+//! sets hold together: `uniforms::environment_lod`), resampled each frame
+//! into a small octahedral map over view-space directions. A lookup is then
+//! one texel read, with no rotation to world space, instead of a filtered
+//! cube-map read; the map's texels (under 1.6 degrees at 128 x 128) are
+//! finer than the prefilter (about 10 degrees across at N = 16, 5 at
+//! N = 64), so the nearest texel is exact enough.
 
 use bytemuck::{Pod, Zeroable};
 
@@ -13,7 +15,7 @@ use crate::uniforms::environment_lod;
 use crate::util;
 
 /// Texels along each side of the map.
-pub const MAP_SIZE: u32 = 64;
+pub const MAP_SIZE: u32 = 128;
 pub const MAP_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
 #[repr(C)]

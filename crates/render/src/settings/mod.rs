@@ -34,13 +34,14 @@ named_enum! {
 named_enum! {
     /// How SSDO reads the environment radiance of an occluded direction.
     pub enum Lookup ("lookup") {
-        /// `cube` on GPUs, `sh` on CPU rasterisers (lavapipe), where every
-        /// per-sample texture read costs about as much as a whole SSAO sample.
+        /// `cube` on GPUs, `map` on CPU rasterisers (lavapipe), where its one
+        /// plain texel read costs less than the filtered cube read.
         Auto = "auto",
-        /// The prefiltered cube-map level whose texel solid angle is 2π/N,
-        /// filtered (trilinear, seamless) at each lookup.
+        /// The prefiltered cube-map level whose texel solid angle is 2π/(16 N),
+        /// one direction's share of the 16 interleaved sets the blur
+        /// combines, filtered (trilinear, seamless) at each lookup.
         Cube = "cube",
-        /// The same level resampled into a 64 x 64 octahedral map over view-space
+        /// The same level resampled into a 128 x 128 octahedral map over view-space
         /// directions (rebuilt each frame), read at the nearest texel: one plain texel read.
         Map = "map",
         /// The environment's order-2 spherical-harmonic radiance, the same
@@ -48,7 +49,7 @@ named_enum! {
         /// polynomial in the direction, so the occluded sum needs only the
         /// occlusion-weighted moments of the sample directions, evaluated once
         /// per pixel: no texture read per sample. Smoother than the cube level
-        /// (lobes of about 90 degrees instead of the 2π/N cone).
+        /// (lobes of about 90 degrees instead of the 2π/(16 N) cone).
         Sh = "sh",
     }
 }
@@ -65,7 +66,7 @@ impl Lookup {
     /// CPU rasteriser: never `Auto`.
     pub fn resolve(self, cpu_adapter: bool) -> Lookup {
         match self {
-            Lookup::Auto if cpu_adapter => Lookup::Sh,
+            Lookup::Auto if cpu_adapter => Lookup::Map,
             Lookup::Auto => Lookup::Cube,
             other => other,
         }
@@ -284,7 +285,7 @@ declare_settings! {
         },
         /// How occluded directions read the environment.
         pub lookup: Lookup = Lookup::Auto => {
-            meaning: "how `direct` reads the environment of an occluded direction: the prefiltered cube map, a 64 × 64 octahedral map of the same level in view space, or the environment's order-2 spherical harmonics; `auto` takes `sh` on CPU rasterisers (lavapipe), `cube` on GPUs",
+            meaning: "how `direct` reads the environment of an occluded direction: the prefiltered cube map, a 128 × 128 octahedral map of the same level in view space, or the environment's order-2 spherical harmonics; `auto` takes `map` on CPU rasterisers (lavapipe), `cube` on GPUs",
             unit: "",
         },
         /// Run the geometry-aware blur (passes 4 and 6).

@@ -35,7 +35,7 @@ struct Frame {
     // the scale of the bounce's sum: r² · bounce / N (patch, A_s / π) or
     // bounce / N (gather)
     bounce_area: f32,
-    // cube level whose texel solid angle is one sample's 2π/N
+    // cube level whose texel solid angle is 2π/(16 N) (uniforms::environment_lod)
     environment_lod: f32,
     // blur depth tolerance (fraction of the view depth) and normal cosine
     // threshold

@@ -614,8 +614,9 @@ pub fn sh_radiance(u: &FrameUniforms, d: Vec3) -> Vec3 {
         })
 }
 
-/// `direct-raw` (before albedo): max(E(n)/π − max((1/N) Σ L_in(ω_i) (1 − V_i), 0), 0)
-/// · intensity, where `environment` gives the unscaled radiance towards a
+/// `direct-raw` (before albedo): (E(n)/π − max((1/N) Σ L_in(ω_i) (1 − V_i), 0))
+/// · intensity, below 0 where occluded directions take more than E(n)/π (the
+/// blur clamps after filtering), where `environment` gives the unscaled radiance towards a
 /// view-space direction; over the displayed pixels, row-major (the search
 /// reads the guard band too).
 pub fn direct_raw(
@@ -638,7 +639,7 @@ pub fn direct_raw(
                 }
             }
             let taken = taken.max(Vec3::ZERO);
-            (irradiance(u, r.n) / std::f32::consts::PI - taken / f.n() as f32).max(Vec3::ZERO)
+            (irradiance(u, r.n) / std::f32::consts::PI - taken / f.n() as f32)
                 * u.environment_intensity
         })
         .collect()

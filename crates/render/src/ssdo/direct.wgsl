@@ -5,13 +5,14 @@
 // Sample S_i = P + λ_i ω_i is projected to the screen; it is occluded when it
 // lies behind the surface seen there, which rises above P's tangent plane
 // (find_occluder in occlusion.wgsl). L_in comes from the prefiltered cube
-// level whose texel solid angle matches one sample's 2π/N (sample_radiance).
+// level whose texel solid angle is 2π/(16 N), one direction's share of the 16
+// interleaved sets the blur combines (sample_radiance).
 //
 // The sum is evaluated as the unoccluded light minus what the occluders
 // take away, with the unoccluded part exact (the SH irradiance E(n)/π, the
 // expectation of (1/N) Σ L_in(ω_i) for cosine-distributed ω_i):
 //
-//   L_dir(P) = ρ · max(E(n)/π − (1/N) Σ_i L_in(ω_i) (1 − V_i), 0)
+//   L_dir(P) = ρ · (E(n)/π − (1/N) Σ_i L_in(ω_i) (1 − V_i))
 //
 // a control variate: the same expectation, no noise on open surfaces, and
 // the environment is read only for occluded samples, so directional
@@ -19,9 +20,13 @@
 // `lookup = sh` not even that: L_in is the SH radiance, quadratic in ω, so
 // the loop only adds up occlusion-weighted moments of ω_i and the sum is
 // evaluated once (sh_radiance_sum). The occluded sum is clamped at 0, which
-// SH ringing could undercut, so L_dir stays within [0, E(n)/π]. Written
-// without the receiver's albedo ρ: the blur multiplies it in after
-// filtering, so texture detail is not blurred.
+// SH ringing could undercut, so L_dir never exceeds E(n)/π. It is not
+// clamped below here: one occluded direction towards a bright region (a
+// sun's glow) can take more than a pixel's E(n)/π, and only the blur's
+// average over the 16 interleaved sets is the estimate, so the blur clamps
+// at 0 after filtering (blur.wgsl). Written without the receiver's albedo
+// ρ: the blur multiplies it in after filtering, so texture detail is not
+// blurred.
 
 // Group 1: bindings 0 to 2, the depth, normals and layer depths, are
 // occlusion.wgsl's.
@@ -54,6 +59,6 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         taken = sh_radiance_sum(moments);
     }
     taken = max(taken, vec3<f32>(0.0));
-    let l_dir = max(irradiance(r.n) / PI - taken / f32(n_samples), vec3<f32>(0.0)) * frame.environment_intensity;
+    let l_dir = (irradiance(r.n) / PI - taken / f32(n_samples)) * frame.environment_intensity;
     return vec4<f32>(l_dir, 1.0);
 }

@@ -229,8 +229,9 @@ impl Frame<'_> {
     }
 }
 
-/// `direct-raw` of `vb` (before albedo): max(E(n)/π − Σ L_in(ω_k) w_k / Σ W,
-/// 0) · intensity over the occluded sectors, `environment` giving the
+/// `direct-raw` of `vb` (before albedo): (E(n)/π − Σ L_in(ω_k) w_k / Σ W)
+/// · intensity over the occluded sectors (below 0 where they take more than
+/// E(n)/π; the blur clamps after filtering), `environment` giving the
 /// unscaled radiance towards a view-space direction.
 pub fn direct_raw(
     g: &CpuGBuffer,
@@ -259,8 +260,7 @@ pub fn direct_raw(
                 }
             });
             let taken = taken.max(Vec3::ZERO);
-            (irradiance(u, r.n) / PI - taken / total.max(1e-20)).max(Vec3::ZERO)
-                * u.environment_intensity
+            (irradiance(u, r.n) / PI - taken / total.max(1e-20)) * u.environment_intensity
         })
         .collect()
 }

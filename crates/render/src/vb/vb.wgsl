@@ -25,13 +25,14 @@
 // direct (entry point `main`): the unoccluded part exactly (E(n)/π, as
 // SSDO's control variate) minus the occluded sectors' environment radiance,
 //
-//   L_dir = max(E(n)/π − Σ_slices Σ_occluded L_in(ω_k) w_k / Σ_slices W, 0),
+//   L_dir = E(n)/π − Σ_slices Σ_occluded L_in(ω_k) w_k / Σ_slices W,
 //
 // W a slice's hemisphere weight: the ratio of the sums, so an open surface
 // under a uniform sky gets exactly E(n)/π (white furnace). L_in is read as
 // SSDO reads it (`lookup`): with `sh` the occluded sectors' directions only
 // add up moments (common.wgsl), with the others one read per occluded
-// sector.
+// sector. Like SSDO's it may fall below 0 at a pixel; the blur clamps after
+// filtering (ssdo/direct.wgsl says why).
 //
 // indirect (entry point `bounce`): a step's sender lights only the sectors
 // it occludes that nearer steps left open (bits & ~mask), with its radiance
@@ -256,8 +257,7 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         taken = sh_radiance_sum(moments);
     }
     taken = max(taken, vec3<f32>(0.0));
-    let l_dir = max(irradiance(vr.r.n) / PI - taken / max(total, 1e-20), vec3<f32>(0.0))
-        * frame.environment_intensity;
+    let l_dir = (irradiance(vr.r.n) / PI - taken / max(total, 1e-20)) * frame.environment_intensity;
     return vec4<f32>(l_dir, 1.0);
 }
 
