@@ -115,6 +115,10 @@ pub struct FrameUniforms {
     /// and last pixel, inclusive. The whole frame without a guard band.
     pub display_min: [i32; 2],
     pub display_max: [i32; 2],
+    /// Halvings of the stretch in which the bounce found each occluder
+    /// (`bounce_refine`, occlusion.wgsl refine_sender).
+    pub bounce_refine: u32,
+    pub _pad_refine: [u32; 3],
 }
 
 #[repr(C)]
@@ -223,6 +227,8 @@ impl FrameUniforms {
             bounce_reach: s.bounce_reach * r,
             display_min: f.display.min_max().0,
             display_max: f.display.min_max().1,
+            bounce_refine: s.bounce_refine,
+            _pad_refine: [0; 3],
         }
     }
 }
@@ -331,7 +337,7 @@ mod tests {
             encode_srgb, sh, radiance, layer_separation, sender2_stride, env_sun_direction, env_sun_radiance,
             far_field,
             steps, bounce_estimator, bounce_strength, bounce_reach,
-            display_min, display_max,
+            display_min, display_max, bounce_refine,
         );
         let source = crate::util::shader_source(&[]);
         assert_same_layout(&source, "Frame", rust, size_of::<FrameUniforms>());

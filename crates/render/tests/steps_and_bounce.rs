@@ -280,6 +280,79 @@ fn the_default_bounce_beside_a_wall_is_within_ten_percent_of_the_near_reference(
 }
 
 #[test]
+fn the_bounce_sends_from_where_the_way_enters_the_wall() {
+    // The wall of the test above, dark (albedo 0.05) up to 0.25 r and
+    // bright (0.9) above. A direction from the floor that enters the dark
+    // band is found occluded up to r / steps inside the wall, and the
+    // camera, above and in front, sees the face at that point's pixel
+    // higher up, on the bright part: without the refinement the bounce
+    // takes the bright part's light for the dark band's.
+    let gpu = gpu();
+    let band = 0.25 * R;
+    let s = scene(
+        vec![
+            floor(Vec3::splat(0.8)),
+            cuboid(
+                Vec3::new(40.0, band, R),
+                Vec3::new(0.0, 0.5 * band, -0.5 * R),
+                Vec3::splat(0.05),
+            ),
+            cuboid(
+                Vec3::new(40.0, 2.0 * R - band, R),
+                Vec3::new(0.0, R + 0.5 * band, -0.5 * R),
+                Vec3::splat(0.9),
+            ),
+        ],
+        Environment::uniform(Vec3::ONE),
+        camera(
+            Vec3::new(0.0, 1.6 * R, 3.2 * R),
+            Vec3::new(0.0, 0.0, 0.8 * R),
+        ),
+        vec![],
+    );
+    let estimate = |bounce_refine: u32| {
+        let st = Settings {
+            samples: 64,
+            radius: R,
+            bounce_reach: 1.0,
+            bounce_refine,
+            ..Settings::default()
+        };
+        render(&gpu, &s, &st, 256, 256, View::Indirect)
+    };
+    let (unrefined, refined) = (estimate(0), estimate(Settings::default().bounce_refine));
+    for d in [0.1, 0.3, 0.6] {
+        let px = refined.pixels_where(|_, p| {
+            p.y.abs() < 1e-3 && p.x.abs() < 0.5 && (p.z - d * R).abs() < 0.02 * R
+        });
+        assert!(px.len() > 10, "{} floor pixels at {d} r", px.len());
+        let at = |f: &Frame| mean(px.iter().map(|&i| f.indirect[i].x));
+        let (before, got) = (at(&unrefined), at(&refined));
+        let reference = near_reference(&s, &refined, &px, 4096, 8).indirect.x;
+        eprintln!(
+            "{d} r from the foot: bounce {got:.4} ({:.3} of the near reference {reference:.4}), \
+             unrefined {before:.4} ({:.3})",
+            got / reference,
+            before / reference
+        );
+        let (error, unrefined_error) = (
+            (got / reference - 1.0).abs(),
+            (before / reference - 1.0).abs(),
+        );
+        assert!(
+            error < 0.10,
+            "{d} r from the foot: {got} vs the near reference {reference}"
+        );
+        // The test tells the two apart: without the refinement the error
+        // is more than twice as large.
+        assert!(
+            unrefined_error > 2.0 * error,
+            "{d} r from the foot: unrefined {before}, refined {got}, reference {reference}"
+        );
+    }
+}
+
+#[test]
 fn the_bounce_beyond_r_matches_the_near_reference_of_its_reach() {
     // The floor 1.5 r and 2.5 r in front of a wall 2 r high and 3 r wide:
     // every sender lies beyond r, so the bounce within r is dark there.
@@ -491,6 +564,19 @@ fn steps_and_both_estimators_agree_with_the_cpu_port() {
                 eprintln!("reach {reach}: the port's bounce {all:.1}, within r alone {near:.1}");
                 assert!(all > 1.1 * near, "beyond r adds {all} against {near}");
             }
+            // The agreement covers the refinement of the senders: without
+            // it the port's bounce is clearly another.
+            let mut unrefined = f.uniforms;
+            unrefined.bounce_refine = 0;
+            let without = sampled_area(&cpu::indirect_raw(&g, &unrefined, &sets), w, h, stride);
+            let (share, rel) = relative_agreement(&gpu_indirect, &without);
+            eprintln!(
+                "{estimator} steps = {steps} reach {reach} {resolution}: unrefined port {share} within 1e-3, {rel:.2e}"
+            );
+            assert!(
+                rel > 1e-2,
+                "without the refinement: {share} within 1e-3, {rel}"
+            );
         }
     }
 }

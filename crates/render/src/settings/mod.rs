@@ -480,6 +480,22 @@ declare_settings! {
             range: closed(1.0, 16.0),
             slider: linear("bounce reach (× r)", 1.0, 8.0),
         },
+        /// Halvings of the stretch along a direction in which the bounce's
+        /// search found the occluder (docs/design.md section 9.5): each
+        /// tests the stretch's midpoint, and where that point is occluded
+        /// too it becomes the sender, so the surface that sends lies near
+        /// where the way enters the solid, not at the far end of a point
+        /// spacing of r / steps (on a ceiling or a wall seen at a grazing
+        /// angle, a surface far from that entry). The direction's weight
+        /// stays the search's, so `direct` and the bounce still agree on
+        /// what is occluded. At most one depth read per halving and
+        /// occluded direction. 2 by measurement (docs/quality.md).
+        pub bounce_refine: u32 = 2 => {
+            meaning: "halvings of the stretch along a direction in which the bounce's search found the occluder: each tests its midpoint, and an occluded midpoint becomes the sender (the direction's weight stays the search's); 0 sends the surface at the point found",
+            unit: "",
+            range: closed(0.0, 4.0),
+            slider: linear("bounce refinement (halvings)", 0.0, 4.0),
+        },
         /// The guard band (docs/design.md section 9.3): the geometry and
         /// lighting passes render this fraction of the frame's width and
         /// height beyond each edge (rounded up to 8 pixels) through the

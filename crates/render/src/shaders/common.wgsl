@@ -93,6 +93,9 @@ struct Frame {
     // and lighting passes shade and the search reads
     display_min: vec2<i32>,
     display_max: vec2<i32>,
+    // halvings of the stretch in which the bounce found each occluder
+    // (occlusion.wgsl refine_sender)
+    bounce_refine: u32,
 };
 
 struct PointLight {

@@ -59,6 +59,9 @@ struct Occluder {
     // the sample point S (main view space), where the bounce looks for a
     // sender in the extra views
     sample: vec3<f32>,
+    // the previous point's distance from P (0: P itself): S was found in
+    // the stretch between it and S, which refine_sender halves
+    prev_reach: f32,
     // view 0's solid at S's pixel: layer 1's front and back view z (the
     // back NO_BACK where none closes it), for the next point's straddle test
     interval: vec2<f32>,
@@ -199,7 +202,7 @@ fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir:
         let w1 = select(0.0, occlusion_weight(o, p, n, s, q) * thickness_fade(o, q.z - s.z), seen);
         let behind0 = select(0.0, clamp((q.z - s.z - o.bias) * o.inv_bias, 0.0, 1.0), seen);
         let view0 = Vote(in_front && on_screen, behind0, w1);
-        return combine_views(v, o, p, n, s, view0, Occluder(w1, pixel, q, false, 0u, s, vec2<f32>(q.z, NO_BACK), vec4<f32>(0.0)));
+        return combine_views(v, o, p, n, s, view0, Occluder(w1, pixel, q, false, 0u, s, prev_reach, vec2<f32>(q.z, NO_BACK), vec4<f32>(0.0)));
     }
     let layers = textureLoad(layer_depths_tex, pixel, 0);
     let q = view_position(sc, pixel, layers.r);
@@ -257,7 +260,7 @@ fn find_occluder(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, dir:
     let view0 = Vote(in_front && on_screen, behind0, w12);
     let interval = vec2<f32>(q.z, select(NO_BACK, back_z, has_back && seen));
     let plane = select(vec4<f32>(0.0), vec4<f32>(n_q, dot(n_q, q)), has_back && seen);
-    return combine_views(v, o, p, n, s, view0, Occluder(w12, pixel, select(q, q2, on2), on2, 0u, s, interval, plane));
+    return combine_views(v, o, p, n, s, view0, Occluder(w12, pixel, select(q, q2, on2), on2, 0u, s, prev_reach, interval, plane));
 }
 
 // The occlusion rule's constants, read once per pixel like Screen.
@@ -420,4 +423,39 @@ fn search_beyond(r: Receiver, ray: SampleRay, far: f32, near: Occluder) -> Occlu
         prev = reach;
     }
     return found;
+}
+
+// Where along its stretch the way enters the occluder that `search` or
+// `search_beyond` found (`bounce_refine` halvings, docs/design.md section
+// 9.5): the midpoint of the stretch between the previous point and S is
+// tested, and where it is occluded too it is the nearer witness, so the
+// stretch shrinks towards the way's entry into the solid; else towards S.
+// The found occluder's weight is kept (the bounce and `direct` agree on
+// what is occluded); only the sender moves. Without it the sender is the
+// surface seen at S's pixel, up to r / steps past the entry: on a ceiling
+// or wall seen at a grazing angle, a surface far from it (docs/quality.md).
+// A midpoint is tested as a first point (no straddle witness before it),
+// with the constant thickness within r and, beyond r, the thickness
+// widened over the half stretch as search_beyond widens it (`beyond`: S
+// was found there).
+fn refine_sender(r: Receiver, ray: SampleRay, found: Occluder, beyond: bool) -> Occluder {
+    var lo = found.prev_reach;
+    var hi = length(found.sample - r.pos);
+    var sender = found;
+    var rule = r.rule;
+    for (var b = 0u; b < frame.bounce_refine; b++) {
+        let mid = 0.5 * (lo + hi);
+        if beyond {
+            rule.inv_thickness = 1.0 / (frame.thickness + abs(ray.dir.z) * (mid - lo));
+        }
+        let m = find_occluder(r.view, rule, r.pos, r.n, ray.dir, mid, lo, vec2<f32>(r.pos.z, NO_BACK), vec4<f32>(0.0));
+        if m.weight > 0.0 {
+            hi = mid;
+            sender = m;
+        } else {
+            lo = mid;
+        }
+    }
+    sender.weight = found.weight;
+    return sender;
 }

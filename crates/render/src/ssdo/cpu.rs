@@ -134,6 +134,7 @@ struct Frame<'a> {
 }
 
 /// What `find_occluder` in occlusion.wgsl finds along one sample direction.
+#[derive(Clone, Copy)]
 struct Occluder {
     weight: f32,
     /// The occluding pixel of view 0 (where `weight` > 0).
@@ -147,6 +148,9 @@ struct Occluder {
     votes: u32,
     /// The sample point S, main view space.
     sample: Vec3,
+    /// The previous point's distance from P (0: P itself): S was found in
+    /// the stretch between it and S.
+    prev_reach: f32,
     /// View 0's solid at S's pixel: layer 1's front and back view z
     /// (`NO_BACK` where none closes it), for the next point's straddle test.
     interval: (f32, f32),
@@ -282,6 +286,7 @@ impl Frame<'_> {
         found.weight = if seen { open * weight } else { view0.weight };
         found.votes = votes;
         found.sample = s;
+        found.prev_reach = previous.reach;
         found
     }
     /// View 0's test of sample `s` of the receiver at p (normal n) against
@@ -306,6 +311,7 @@ impl Frame<'_> {
             layer2: false,
             votes: 0,
             sample: s,
+            prev_reach: 0.0,
             interval: (0.0, NO_BACK),
             plane: Vec4::ZERO,
         };
@@ -523,6 +529,42 @@ impl Frame<'_> {
         }
         found
     }
+    /// `refine_sender` of occlusion.wgsl: `bounce_refine` halvings of
+    /// the stretch in which `found` was found, each midpoint tested as a
+    /// first point, the occluded ones moving the sender towards the way's
+    /// entry into the solid; the weight stays `found`'s. Beyond r
+    /// (`beyond`) each midpoint takes the thickness widened over the half
+    /// stretch, as in `search_beyond`.
+    fn refine_sender(&self, r: &Receiver, dir: Vec3, found: Occluder, beyond: bool) -> Occluder {
+        let (mut lo, mut hi) = (found.prev_reach, (found.sample - r.pos).length());
+        let weight = found.weight;
+        let mut sender = found;
+        for _ in 0..self.u.bounce_refine {
+            let mid = 0.5 * (lo + hi);
+            let mut u = *self.u;
+            if beyond {
+                u.thickness = self.u.thickness + dir.z.abs() * (mid - lo);
+            }
+            let wide = Frame {
+                u: &u,
+                g: self.g,
+                samples: self.samples,
+            };
+            let previous = Previous {
+                reach: lo,
+                ..Previous::receiver(r)
+            };
+            let m = wide.find_occluder(r.pos, r.n, dir, mid, &previous);
+            if m.weight > 0.0 {
+                hi = mid;
+                sender = m;
+            } else {
+                lo = mid;
+            }
+        }
+        sender.weight = weight;
+        sender
+    }
 }
 
 /// A receiver of the sample loop (`Receiver` in occlusion.wgsl).
@@ -699,7 +741,8 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
                 let occluder = f.search(&r, dir, reach);
                 let near_weight = occluder.weight;
                 if occluder.weight > 0.0 {
-                    let (n_s, l_s, q) = sender(g, &r, &occluder);
+                    let hit = f.refine_sender(&r, dir, occluder, false);
+                    let (n_s, l_s, q) = sender(g, &r, &hit);
                     let to_receiver = r.pos - q;
                     let dist = to_receiver.length();
                     let w = to_receiver / dist.max(1e-20);
@@ -721,7 +764,8 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
                     let beyond = f.search_beyond(&r, dir, reach, far, occluder);
                     let share = 2.0 * (1.0 - near_weight) * beyond.weight;
                     if share > 0.0 {
-                        let (n_s, l_s, q) = sender(g, &r, &beyond);
+                        let hit = f.refine_sender(&r, dir, beyond, true);
+                        let (n_s, l_s, q) = sender(g, &r, &hit);
                         if n_s.dot(r.pos - q) > 0.0 {
                             sum_beyond += l_s * share;
                         }

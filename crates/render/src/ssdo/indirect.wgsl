@@ -29,6 +29,10 @@
 // finds there sends by twice the gather weight, 2ρ/N · bounce · L_s,
 // whatever the estimator.
 //
+// Each sender is the surface where the way enters the occluder, found by
+// `bounce_refine` halvings of the stretch the search found it in
+// (occlusion.wgsl refine_sender).
+//
 // Written without the receiver's albedo ρ (the blur multiplies it in).
 //
 // At half resolution (`indirect_resolution = half`) the pass is drawn into
@@ -129,7 +133,7 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         let ray = receiver_sample(r, i);
         let occluder = search(r, ray);
         if occluder.weight > 0.0 {
-            let s = sender_of(r, occluder);
+            let s = sender_of(r, refine_sender(r, ray, occluder, false));
             let to_receiver = r.pos - s.q;
             let dist = length(to_receiver);
             let w = to_receiver / max(dist, 1e-20);
@@ -149,7 +153,7 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
             let far_occluder = search_beyond(r, ray, far, occluder);
             let share = (1.0 - occluder.weight) * far_occluder.weight;
             if share > 0.0 {
-                let s = sender_of(r, far_occluder);
+                let s = sender_of(r, refine_sender(r, ray, far_occluder, true));
                 let facing = dot(s.n, r.pos - s.q) > 0.0;
                 sum_beyond += s.l * select(0.0, share, facing);
             }
