@@ -392,6 +392,15 @@ fn search(r: Receiver, ray: SampleRay) -> Occluder {
     return found;
 }
 
+// The occlusion rule for a point `step` along the way from the previous
+// one, beyond r: the thickness plus the view depth the way spans over that
+// step (search_beyond says why).
+fn widened_rule(r: Receiver, ray: SampleRay, step: f32) -> Occlusion {
+    var rule = r.rule;
+    rule.inv_thickness = 1.0 / (frame.thickness + abs(ray.dir.z) * step);
+    return rule;
+}
+
 // The bounce's search beyond r (`bounce_reach`, docs/design.md section
 // 9.5): a direction that `search` found open (or partly occluded, its
 // result `near`) goes on over (r, far] with `steps` points placed there as
@@ -412,10 +421,9 @@ fn search_beyond(r: Receiver, ray: SampleRay, far: f32, near: Occluder) -> Occlu
     // With one step the last point within r is λ_i itself.
     var prev = select(ray.reach, r.radius, r.steps > 1u);
     var found = near;
-    var rule = r.rule;
     for (var j = 0u; j < r.steps; j++) {
         let reach = select(r.radius + (jitter + f32(j)) * span, far, j + 1u == r.steps);
-        rule.inv_thickness = 1.0 / (frame.thickness + abs(ray.dir.z) * (reach - prev));
+        let rule = widened_rule(r, ray, reach - prev);
         found = find_occluder(r.view, rule, r.pos, r.n, ray.dir, reach, prev, found.interval, found.plane);
         if found.weight > 0.0 {
             break;
@@ -442,11 +450,11 @@ fn refine_sender(r: Receiver, ray: SampleRay, found: Occluder, beyond: bool) -> 
     var lo = found.prev_reach;
     var hi = length(found.sample - r.pos);
     var sender = found;
-    var rule = r.rule;
     for (var b = 0u; b < frame.bounce_refine; b++) {
         let mid = 0.5 * (lo + hi);
+        var rule = r.rule;
         if beyond {
-            rule.inv_thickness = 1.0 / (frame.thickness + abs(ray.dir.z) * (mid - lo));
+            rule = widened_rule(r, ray, mid - lo);
         }
         let m = find_occluder(r.view, rule, r.pos, r.n, ray.dir, mid, lo, vec2<f32>(r.pos.z, NO_BACK), vec4<f32>(0.0));
         if m.weight > 0.0 {

@@ -512,22 +512,31 @@ impl Frame<'_> {
                 interval: found.interval,
                 plane: found.plane,
             };
-            // The thickness plus the view depth the way spans since the
-            // previous point.
-            let mut u = *self.u;
-            u.thickness = self.u.thickness + dir.z.abs() * (at - prev);
-            let wide = Frame {
-                u: &u,
-                g: self.g,
-                samples: self.samples,
-            };
-            found = wide.find_occluder(r.pos, r.n, dir, at, &previous);
+            found = self.find_occluder_widened(r, dir, at, &previous);
             if found.weight > 0.0 {
                 break;
             }
             prev = at;
         }
         found
+    }
+    /// `find_occluder` with `widened_rule` of occlusion.wgsl, beyond r: the
+    /// thickness plus the view depth the way spans since the previous point.
+    fn find_occluder_widened(
+        &self,
+        r: &Receiver,
+        dir: Vec3,
+        reach: f32,
+        previous: &Previous,
+    ) -> Occluder {
+        let mut u = *self.u;
+        u.thickness = self.u.thickness + dir.z.abs() * (reach - previous.reach);
+        let wide = Frame {
+            u: &u,
+            g: self.g,
+            samples: self.samples,
+        };
+        wide.find_occluder(r.pos, r.n, dir, reach, previous)
     }
     /// `refine_sender` of occlusion.wgsl: `bounce_refine` halvings of
     /// the stretch in which `found` was found, each midpoint tested as a
@@ -541,20 +550,15 @@ impl Frame<'_> {
         let mut sender = found;
         for _ in 0..self.u.bounce_refine {
             let mid = 0.5 * (lo + hi);
-            let mut u = *self.u;
-            if beyond {
-                u.thickness = self.u.thickness + dir.z.abs() * (mid - lo);
-            }
-            let wide = Frame {
-                u: &u,
-                g: self.g,
-                samples: self.samples,
-            };
             let previous = Previous {
                 reach: lo,
                 ..Previous::receiver(r)
             };
-            let m = wide.find_occluder(r.pos, r.n, dir, mid, &previous);
+            let m = if beyond {
+                self.find_occluder_widened(r, dir, mid, &previous)
+            } else {
+                self.find_occluder(r.pos, r.n, dir, mid, &previous)
+            };
             if m.weight > 0.0 {
                 hi = mid;
                 sender = m;
