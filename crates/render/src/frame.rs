@@ -15,7 +15,7 @@ use crate::layers::{Layer2Light, LayerBinds, LayerPasses};
 use crate::lighting::LightingPass;
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::scene_gpu::{self, SceneGpu};
-use crate::settings::{Lookup, Method, Resolution, Settings, View};
+use crate::settings::{Lookup, Method, Resolution, Settings, View, ViewPasses};
 use crate::shadows::far_field::{FarFieldApplyPass, FarFieldDirection, FarFieldPass};
 use crate::shadows::sun_shadow::SunShadowPass;
 use crate::shadows::{ShadowMaps, ShadowPass, ShadowScene};
@@ -963,14 +963,25 @@ impl EstimatorRows<'_> {
         layers: u32,
         out: &EstimatorOutputs,
     ) -> bool {
+        // Which searches consult the extra views (`extra_view_passes`).
+        let bounce_views = s.extra_views > 0;
+        let direct_views = bounce_views && s.extra_view_passes == ViewPasses::All;
         match s.method {
             Method::Ssdo => {
                 // 3 SSDO direct: G-buffer, environment → direct-raw
                 if lookup == Lookup::Map {
                     self.sample_map.record(rec, "ssdo-direct");
                 }
-                self.ssdo
-                    .record_direct(rec, f, &b.ssdo, lookup, layers, out.direct_raw, out.area);
+                self.ssdo.record_direct(
+                    rec,
+                    f,
+                    &b.ssdo,
+                    lookup,
+                    layers,
+                    direct_views,
+                    out.direct_raw,
+                    out.area,
+                );
                 // 4 blur direct: direct-raw, G-buffer → direct
                 self.blur
                     .record(rec, "blur-direct", f, &b.blur_direct, s.blur, out.area);
@@ -989,6 +1000,7 @@ impl EstimatorRows<'_> {
                     f,
                     &b.ssdo,
                     layers,
+                    bounce_views,
                     s.bounce_reach,
                     out.indirect_raw,
                     texels,
@@ -1021,8 +1033,15 @@ impl EstimatorRows<'_> {
             }
             Method::Ssao => {
                 // 3-6 replaced: SSAO × irradiance → direct-raw, blurred → direct
-                self.ssao
-                    .record_ssao(rec, f, &b.ssao, layers, out.direct_raw, out.area);
+                self.ssao.record_ssao(
+                    rec,
+                    f,
+                    &b.ssao,
+                    layers,
+                    direct_views,
+                    out.direct_raw,
+                    out.area,
+                );
                 self.blur
                     .record(rec, "blur-ssao", f, &b.blur_direct, s.blur, out.area);
                 self.apply_far_field(rec, f, out.area);

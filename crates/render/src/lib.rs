@@ -60,7 +60,7 @@ pub use embed::{
 pub use frame::{FrameError, Renderer, check_size};
 pub use headless::Headless;
 pub use recorder::{PassTime, Timing};
-pub use settings::{BounceEstimator, Lookup, Method, Resolution, Settings, View};
+pub use settings::{BounceEstimator, Lookup, Method, Resolution, Settings, View, ViewPasses};
 pub use targets::{FrameTargets, GBuffer, LayerTargets, Target};
 pub use uniforms::CLEAR_DEPTH;
 pub use views::{DisplayRect, FrameExtent};

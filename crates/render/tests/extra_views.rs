@@ -10,7 +10,7 @@ use common::frame_edge::*;
 use common::*;
 use glam::Vec3;
 use ssdo_render::ssdo::cpu;
-use ssdo_render::{Lookup, Resolution, Settings, View, samples};
+use ssdo_render::{Lookup, Resolution, Settings, View, ViewPasses, samples};
 use ssdo_scene::{Camera, Environment, Scene};
 
 fn settings(guard_band: f32, extra_views: u32, samples: u32) -> Settings {
@@ -19,6 +19,8 @@ fn settings(guard_band: f32, extra_views: u32, samples: u32) -> Settings {
         radius: 1.0,
         guard_band,
         extra_views,
+        // These tests hold `direct` to the views as well as the bounce.
+        extra_view_passes: ViewPasses::All,
         // One still frame: the history plays no part.
         temporal: false,
         ..Settings::default()
@@ -225,11 +227,16 @@ fn the_search_over_the_views_agrees_with_the_cpu_port() {
         },
         (panel_scene(), "slab"),
     ] {
-        for resolution in [Resolution::Full, Resolution::Half] {
+        for (resolution, passes) in [
+            (Resolution::Full, ViewPasses::All),
+            (Resolution::Half, ViewPasses::All),
+            (Resolution::Half, ViewPasses::Bounce),
+        ] {
             let st = Settings {
                 lookup: Lookup::Map,
                 indirect_resolution: resolution,
                 blur: false,
+                extra_view_passes: passes,
                 ..settings(0.0, 2, 16)
             };
             let f = render(&gpu, &s, &st, W, H, View::Final);
@@ -237,18 +244,9 @@ fn the_search_over_the_views_agrees_with_the_cpu_port() {
             let sets = samples::sample_sets(st.samples);
             let size = ssdo_render::env::sample_map::MAP_SIZE;
             let g = f.cpu_gbuffer();
-            let direct = cpu::direct_raw(&g, &f.uniforms, &sets, |d| {
+            let with_views = cpu::direct_raw(&g, &f.uniforms, &sets, |d| {
                 cpu::sample_map_radiance(&f.sample_map, size, d)
             });
-            let (share, mean_rel) = relative_agreement(&f.direct_raw, &direct);
-            eprintln!(
-                "{name}, views, gpu vs cpu direct: {share} within 1e-3, mean rel {mean_rel:.2e}"
-            );
-            assert!(
-                share > 0.995 && mean_rel < 1e-3,
-                "direct: {share}, {mean_rel}"
-            );
-            // The port without the views differs: the views were read.
             let alone = cpu::direct_raw(
                 &cpu::CpuGBuffer {
                     views: Vec::new(),
@@ -258,10 +256,25 @@ fn the_search_over_the_views_agrees_with_the_cpu_port() {
                 &sets,
                 |d| cpu::sample_map_radiance(&f.sample_map, size, d),
             );
-            let (share_alone, _) = relative_agreement(&f.direct_raw, &alone);
+            // `direct` searches the views with `all` and the camera's view
+            // alone with `bounce`; the other port clearly differs (the
+            // views were read, or not).
+            let (direct, other) = match passes {
+                ViewPasses::All => (&with_views, &alone),
+                ViewPasses::Bounce => (&alone, &with_views),
+            };
+            let (share, mean_rel) = relative_agreement(&f.direct_raw, direct);
+            eprintln!(
+                "{name}, views ({passes}), gpu vs cpu direct: {share} within 1e-3, mean rel {mean_rel:.2e}"
+            );
             assert!(
-                share_alone < 0.99,
-                "the views changed nothing: {share_alone}"
+                share > 0.995 && mean_rel < 1e-3,
+                "direct: {share}, {mean_rel}"
+            );
+            let (share_other, _) = relative_agreement(&f.direct_raw, other);
+            assert!(
+                share_other < 0.99,
+                "{passes}: the other port agrees too: {share_other}"
             );
             let stride = resolution.stride();
             let indirect = sampled_area(&cpu::indirect_raw(&g, &f.uniforms, &sets), W, H, stride);

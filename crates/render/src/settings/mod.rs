@@ -201,6 +201,18 @@ named_enum! {
     }
 }
 
+named_enum! {
+    /// Which passes' searches consult the extra views.
+    pub enum ViewPasses ("extra view passes") {
+        /// The bounce alone (pass 5): its senders hidden from the camera or
+        /// beyond r are what the views add most, at a quarter of the pixels
+        /// at half resolution.
+        Bounce = "bounce",
+        /// `direct` (pass 3) and the SSAO baseline's search too.
+        All = "all",
+    }
+}
+
 /// Largest supported sample count.
 pub const MAX_SAMPLES: u32 = 256;
 
@@ -550,6 +562,16 @@ declare_settings! {
             unit: "× frame",
             range: closed(0.125, 1.0),
             slider: linear("extra view scale (× frame)", 0.125, 1.0),
+        },
+        /// Which searches consult the extra views (docs/design.md section
+        /// 9.3): the bounce's alone, or `direct`'s and the SSAO baseline's
+        /// too. On lavapipe each view consulted costs `direct` more than
+        /// the whole bounce pass (docs/performance.md, "The views compiled
+        /// out"), for a smaller share of the error they remove
+        /// (docs/quality.md, "The views in the bounce alone").
+        pub extra_view_passes: ViewPasses = ViewPasses::Bounce => {
+            meaning: "which searches consult the extra views: the bounce's alone (`bounce`), or `direct`'s and the SSAO baseline's too (`all`)",
+            unit: "",
         },
     }
 }

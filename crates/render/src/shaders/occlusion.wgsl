@@ -30,6 +30,12 @@ override LAYERS: u32 = 1u;
 @group(2) @binding(2) var view_normal_tex: texture_2d_array<f32>;
 @group(2) @binding(3) var view_radiance_tex: texture_2d_array<f32>;
 
+// Whether the search consults the extra views, a pipeline constant: a
+// pass recorded without views compiles none of their code, which a CPU
+// rasteriser otherwise runs in every search even with no views bound
+// (docs/performance.md, "The views compiled out").
+override VIEWS: bool = false;
+
 // The views the search looks through: view 0, the camera's (`depth_tex`),
 // and `extra` extra views (0 with `extra_views = 0`, and for callers that
 // do not bind group 2).
@@ -347,10 +353,12 @@ fn load_receiver(p: vec2<i32>, set_pixel: vec2<i32>) -> Receiver {
 }
 
 // `load_receiver` for the passes that bind the extra views (group 2): the
-// search consults them too.
+// search consults them too where the pipeline has VIEWS.
 fn load_searching_receiver(p: vec2<i32>, set_pixel: vec2<i32>) -> Receiver {
     var r = load_receiver(p, set_pixel);
-    r.view.extra = extra_views[0].count;
+    if VIEWS {
+        r.view.extra = extra_views[0].count;
+    }
     return r;
 }
 

@@ -17,8 +17,9 @@ pub struct SsaoBindings {
 
 pub struct SsaoPasses {
     layout: wgpu::BindGroupLayout,
-    /// By layer count ([`crate::ssdo::layer_variant`]).
-    ssao: [wgpu::RenderPipeline; 2],
+    /// By layer count ([`crate::ssdo::layer_variant`]), without and with
+    /// the extra views ([`crate::ssdo::views_variant`]).
+    ssao: [[wgpu::RenderPipeline; 2]; 2],
     unoccluded: wgpu::RenderPipeline,
 }
 
@@ -31,7 +32,7 @@ impl SsaoPasses {
             &[util::OCCLUSION_WGSL, include_str!("ssao.wgsl")],
         );
         let views_layout = crate::views::extra::search_layout(device);
-        let pipeline = |entry_point, layers: usize, searches: bool| {
+        let pipeline = |entry_point, layers: usize, views: bool, searches: bool| {
             let with_views = [frame_layout, &layout, &views_layout];
             util::fullscreen_variant_groups(
                 device,
@@ -39,15 +40,20 @@ impl SsaoPasses {
                 &module,
                 &util::Variant {
                     entry_point,
-                    constants: &[("LAYERS", layers as f64)],
+                    constants: &[
+                        ("LAYERS", layers as f64),
+                        ("VIEWS", f64::from(u8::from(views))),
+                    ],
                 },
                 &with_views[..if searches { 3 } else { 2 }],
                 &[HDR_FORMAT],
             )
         };
         SsaoPasses {
-            ssao: [pipeline("main", 1, true), pipeline("main", 2, true)],
-            unoccluded: pipeline("unoccluded", 1, false),
+            ssao: std::array::from_fn(|variant| {
+                std::array::from_fn(|views| pipeline("main", variant + 1, views == 1, true))
+            }),
+            unoccluded: pipeline("unoccluded", 1, false, false),
             layout,
         }
     }
@@ -74,17 +80,21 @@ impl SsaoPasses {
     }
 
     /// SSAO × irradiance → `output` (the raw ambient term), over the
-    /// displayed pixels `area`.
+    /// displayed pixels `area`; `views`: the search consults the extra
+    /// views.
+    #[allow(clippy::too_many_arguments)]
     pub fn record_ssao(
         &self,
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
         bind: &SsaoBindings,
         layers: u32,
+        views: bool,
         output: &wgpu::TextureView,
         area: DisplayRect,
     ) {
-        let pipeline = &self.ssao[crate::ssdo::layer_variant(layers)];
+        let pipeline =
+            &self.ssao[crate::ssdo::layer_variant(layers)][crate::ssdo::views_variant(views)];
         let groups = [frame, &bind.textures, &bind.views];
         util::draw_fullscreen_groups(rec, "ssao", &[output], pipeline, &groups, Some(area));
     }

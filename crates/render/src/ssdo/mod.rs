@@ -78,16 +78,24 @@ pub(crate) fn beyond_variant(bounce_reach: f32) -> usize {
     usize::from(bounce_reach > 1.0)
 }
 
+/// The `VIEWS` pipeline constant of occlusion.wgsl as an index: 1 where
+/// the pass's search consults the extra views.
+pub(crate) fn views_variant(views: bool) -> usize {
+    usize::from(views)
+}
+
 pub struct SsdoPasses {
     direct_layout: wgpu::BindGroupLayout,
     indirect_layout: wgpu::BindGroupLayout,
-    /// Pass 3 for each layer count ([`layer_variant`]) and resolved lookup
-    /// ([`Lookup::shader_index`]): the pipeline constants `LAYERS` and
-    /// `LOOKUP` compile only that search and lookup in.
-    direct: [Vec<wgpu::RenderPipeline>; 2],
-    /// Pass 5 for each layer count, without and with the search beyond r
-    /// (the pipeline constant `BEYOND`, [`beyond_variant`]).
-    indirect: [[wgpu::RenderPipeline; 2]; 2],
+    /// Pass 3 for each layer count ([`layer_variant`]), without and with
+    /// the extra views ([`views_variant`]) and for each resolved lookup
+    /// ([`Lookup::shader_index`]): the pipeline constants `LAYERS`, `VIEWS`
+    /// and `LOOKUP` compile only that search and lookup in.
+    direct: [[Vec<wgpu::RenderPipeline>; 2]; 2],
+    /// Pass 5 for each layer count, without and with the extra views, and
+    /// without and with the search beyond r (the pipeline constant
+    /// `BEYOND`, [`beyond_variant`]).
+    indirect: [[[wgpu::RenderPipeline; 2]; 2]; 2],
 }
 
 pub struct SsdoBindings {
@@ -113,35 +121,47 @@ impl SsdoPasses {
         );
         let layers = |variant: usize| (variant + 1) as f64;
         let direct = std::array::from_fn(|variant| {
-            (0..=Lookup::Sh.shader_index())
-                .map(|index| {
+            std::array::from_fn(|views| {
+                (0..=Lookup::Sh.shader_index())
+                    .map(|index| {
+                        util::fullscreen_variant_groups(
+                            device,
+                            "ssdo direct",
+                            &direct_module,
+                            &util::Variant {
+                                entry_point: "main",
+                                constants: &[
+                                    ("LOOKUP", index as f64),
+                                    ("LAYERS", layers(variant)),
+                                    ("VIEWS", views as f64),
+                                ],
+                            },
+                            &[frame_layout, &direct_layout, &views_layout],
+                            &[HDR_FORMAT],
+                        )
+                    })
+                    .collect()
+            })
+        });
+        let indirect = std::array::from_fn(|variant| {
+            std::array::from_fn(|views| {
+                std::array::from_fn(|beyond| {
                     util::fullscreen_variant_groups(
                         device,
-                        "ssdo direct",
-                        &direct_module,
+                        "ssdo indirect",
+                        &indirect_module,
                         &util::Variant {
                             entry_point: "main",
-                            constants: &[("LOOKUP", index as f64), ("LAYERS", layers(variant))],
+                            constants: &[
+                                ("LAYERS", layers(variant)),
+                                ("VIEWS", views as f64),
+                                ("BEYOND", beyond as f64),
+                            ],
                         },
-                        &[frame_layout, &direct_layout, &views_layout],
+                        &[frame_layout, &indirect_layout, &views_layout],
                         &[HDR_FORMAT],
                     )
                 })
-                .collect()
-        });
-        let indirect = std::array::from_fn(|variant| {
-            std::array::from_fn(|beyond| {
-                util::fullscreen_variant_groups(
-                    device,
-                    "ssdo indirect",
-                    &indirect_module,
-                    &util::Variant {
-                        entry_point: "main",
-                        constants: &[("LAYERS", layers(variant)), ("BEYOND", beyond as f64)],
-                    },
-                    &[frame_layout, &indirect_layout, &views_layout],
-                    &[HDR_FORMAT],
-                )
             })
         });
         SsdoPasses {
@@ -166,7 +186,7 @@ impl SsdoPasses {
     }
 
     /// Pass 3: G-buffer, environment → `direct_raw`, over the displayed
-    /// pixels `area`.
+    /// pixels `area`; `views`: the search consults the extra views.
     #[allow(clippy::too_many_arguments)]
     pub fn record_direct(
         &self,
@@ -175,14 +195,16 @@ impl SsdoPasses {
         b: &SsdoBindings,
         lookup: Lookup,
         layers: u32,
+        views: bool,
         direct_raw: &wgpu::TextureView,
         area: DisplayRect,
     ) {
+        let pipelines = &self.direct[layer_variant(layers)][views_variant(views)];
         util::draw_fullscreen_groups(
             rec,
             "ssdo-direct",
             &[direct_raw],
-            &self.direct[layer_variant(layers)][lookup.shader_index() as usize],
+            &pipelines[lookup.shader_index() as usize],
             &[frame, &b.direct, &b.views],
             Some(area),
         );
@@ -190,7 +212,8 @@ impl SsdoPasses {
 
     /// Pass 5: G-buffer, light + direct → `indirect_raw`, over the texels
     /// `area` (the displayed pixels, or at half resolution the texels that
-    /// stand for them, [`DisplayRect::half`]); `bounce_reach` the setting.
+    /// stand for them, [`DisplayRect::half`]); `views`: the search consults
+    /// the extra views; `bounce_reach` the setting.
     #[allow(clippy::too_many_arguments)]
     pub fn record_indirect(
         &self,
@@ -198,6 +221,7 @@ impl SsdoPasses {
         frame: &wgpu::BindGroup,
         b: &SsdoBindings,
         layers: u32,
+        views: bool,
         bounce_reach: f32,
         indirect_raw: &wgpu::TextureView,
         area: DisplayRect,
@@ -206,7 +230,8 @@ impl SsdoPasses {
             rec,
             "ssdo-indirect",
             &[indirect_raw],
-            &self.indirect[layer_variant(layers)][beyond_variant(bounce_reach)],
+            &self.indirect[layer_variant(layers)][views_variant(views)]
+                [beyond_variant(bounce_reach)],
             &[frame, &b.indirect, &b.views],
             Some(area),
         );
