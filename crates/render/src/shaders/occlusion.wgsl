@@ -144,14 +144,19 @@ fn extra_vote(k: u32, o: Occlusion, p: vec3<f32>, n: vec3<f32>, s_main: vec3<f32
 // largest weight: a view that sees S far behind its surface cannot tell
 // a solid from a separate object in front (the thickness rule's guess),
 // and one that sees S just behind a surface can. Where no extra view
-// contains S, view 0's own test (as without extra views).
+// contains S, view 0's own test (as without extra views). Where view 0
+// sees S in front of its surface (contained, `behind` and weight 0) S is
+// open whatever the others say, so they are not asked: in an open scene
+// most points, which would otherwise pay a projection and a depth read
+// per view.
 fn combine_views(v: OccluderView, o: Occlusion, p: vec3<f32>, n: vec3<f32>, s: vec3<f32>, view0: Vote, found: Occluder) -> Occluder {
     var out = found;
     var open = select(1.0, view0.behind, view0.contains);
     var weight = select(0.0, view0.weight, view0.contains);
     var votes = select(0u, 1u, view0.contains && view0.weight > 0.0);
     var seen = false;
-    for (var k = 0u; k < v.extra; k++) {
+    let proven_open = view0.contains && !(view0.behind > 0.0) && !(view0.weight > 0.0);
+    for (var k = 0u; k < v.extra && !proven_open; k++) {
         let e = extra_vote(k, o, p, n, s);
         if e.contains {
             open = min(open, e.behind);
