@@ -1,6 +1,6 @@
 //! `ssdo tune` (hidden): the search that chose the defaults of `bias`,
 //! `thickness`, `bounce`, `distance_clamp` and `radius`, and checks those
-//! of the estimator's form, `steps` and `bounce_estimator`; repeatable
+//! of the estimator's form, `steps`, `bounce_estimator` and `bounce_refine`; repeatable
 //! (docs/quality.md records its runs).
 //!
 //! The objective is the mean over the scenes of the FLIP error of SSDO's
@@ -16,7 +16,7 @@
 //! the lowest objective wins; with none, the held value stays.
 //! 1. `near`: against the reference with near visibility at the starting
 //!    radius (only hits within r: what screen space can see; the defaults
-//!    unless `--set radius=...`), steps, bounce estimator, bias,
+//!    unless `--set radius=...`), steps, bounce estimator, bounce refine, bias,
 //!    thickness, bounce and distance clamp, for `--rounds` rounds or until
 //!    a round changes nothing. This isolates the screen-space approximation.
 //! 2. `full`: against the reference with full visibility (any hit, what a
@@ -104,9 +104,9 @@ fn tuned_method(name: &str) -> Result<Method> {
 }
 
 /// The parameters stages 1 and 3 move, with their candidates: the
-/// estimator's form first (`steps`, `bounce_estimator`), then the lengths
+/// estimator's form first (`steps`, `bounce_estimator`, `bounce_refine`), then the lengths
 /// and the strength it is used with.
-const CANDIDATES: [(&str, &[Value]); 6] = [
+const CANDIDATES: [(&str, &[Value]); 7] = [
     (
         "steps",
         &[
@@ -119,6 +119,16 @@ const CANDIDATES: [(&str, &[Value]); 6] = [
     (
         "bounce_estimator",
         &[Value::Name("patch"), Value::Name("gather")],
+    ),
+    (
+        "bounce_refine",
+        &[
+            Value::Whole(0),
+            Value::Whole(1),
+            Value::Whole(2),
+            Value::Whole(3),
+            Value::Whole(4),
+        ],
     ),
     ("bias", &floats::<6>([0.0, 0.0025, 0.005, 0.01, 0.02, 0.04])),
     ("thickness", &floats::<6>([0.25, 0.5, 1.0, 2.0, 4.0, 8.0])),
@@ -149,7 +159,7 @@ const fn floats<const N: usize>(v: [f32; N]) -> [Value; N] {
 
 /// The settings the search moves, by their keys in the parameter table
 /// (`ssdo_render::settings`).
-const TUNED: [&str; 7] = [
+const TUNED: [&str; 8] = [
     "bias",
     "thickness",
     "bounce",
@@ -157,6 +167,7 @@ const TUNED: [&str; 7] = [
     "radius",
     "steps",
     "bounce_estimator",
+    "bounce_refine",
 ];
 
 /// Values of the [`TUNED`] settings, in that order.
@@ -705,6 +716,7 @@ mod tests {
                 "bias": d.bias, "thickness": 2.0, "bounce": d.bounce,
                 "distance_clamp": d.distance_clamp, "radius": 0.25,
                 "steps": 2, "bounce_estimator": "patch",
+                "bounce_refine": d.bounce_refine,
             })
         );
     }
