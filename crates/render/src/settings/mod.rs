@@ -544,10 +544,11 @@ declare_settings! {
         /// is occluded only where every view that sees it finds it behind
         /// a surface, and a sender hidden from the main camera is read from
         /// a view that sees it. Rendered every frame (they follow the
-        /// camera). 0 by measurement: two views in the bounce lower the
-        /// full-visibility error of every scene measured once the far
-        /// field is on (docs/quality.md, "The views in the bounce alone")
-        /// but cost 1.8 times the SSDO frame on lavapipe
+        /// camera). 0 by measurement: with the far field on, two views in
+        /// the bounce lower the full-visibility `final` error of six of
+        /// eight scenes measured (not the Cornell box's or the wall's;
+        /// docs/quality.md, "The views in the bounce alone") but cost 1.8
+        /// times the SSDO frame on lavapipe
         /// (docs/performance.md, "The views compiled out").
         pub extra_views: u32 = 0 => {
             meaning: "extra views: cameras around the main camera's focus whose low-resolution depth, normal and radiance the occluder search and the bounce consult beside the main view (0: the main view alone)",
