@@ -548,7 +548,7 @@ declare_settings! {
         /// the bounce lower the full-visibility `final` error of six of
         /// eight scenes measured (not the Cornell box's or the wall's;
         /// docs/quality.md, "The views in the bounce alone") but cost 1.8
-        /// times the SSDO frame on lavapipe
+        /// times the SSDO frame on lavapipe, 2.4 times in every search
         /// (docs/performance.md, "The views compiled out").
         pub extra_views: u32 = 0 => {
             meaning: "extra views: cameras around the main camera's focus whose low-resolution depth, normal and radiance the occluder search and the bounce consult beside the main view (0: the main view alone)",
@@ -566,13 +566,15 @@ declare_settings! {
             slider: linear("extra view scale (× frame)", 0.125, 1.0),
         },
         /// Which searches consult the extra views (docs/design.md section
-        /// 9.3): the bounce's alone, or `direct`'s and the SSAO baseline's
-        /// too. On lavapipe each view consulted costs `direct` more than
-        /// the whole bounce pass (docs/performance.md, "The views compiled
-        /// out"), for a smaller share of the error they remove
-        /// (docs/quality.md, "The views in the bounce alone").
-        pub extra_view_passes: ViewPasses = ViewPasses::Bounce => {
-            meaning: "which searches consult the extra views: the bounce's alone (`bounce`), or `direct`'s and the SSAO baseline's too (`all`)",
+        /// 9.3): all of them, or the bounce's alone. `all`, as the views
+        /// were built: `direct` keeps the darkening of occluders the
+        /// camera does not see, and it has the lower error; `bounce` is the
+        /// cheaper choice, since on lavapipe each view consulted costs
+        /// `direct` more than the whole bounce pass (docs/performance.md,
+        /// "The views compiled out"; docs/quality.md, "The views in the
+        /// bounce alone").
+        pub extra_view_passes: ViewPasses = ViewPasses::All => {
+            meaning: "which searches consult the extra views: `direct`'s, the SSAO baseline's and the bounce's (`all`), or the bounce's alone (`bounce`)",
             unit: "",
         },
     }
