@@ -900,6 +900,7 @@ pub(crate) fn bind_estimators(
         direct: v.direct,
         layer_depths: v.layer_depths,
         sender2: v.sender2,
+        albedo: v.albedo,
         views: v.views,
     };
     EstimatorBindings {
@@ -1002,6 +1003,7 @@ impl EstimatorRows<'_> {
                     layers,
                     bounce_views,
                     s.bounce_reach,
+                    s.hidden_senders,
                     out.indirect_raw,
                     texels,
                 );

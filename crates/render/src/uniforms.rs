@@ -118,7 +118,10 @@ pub struct FrameUniforms {
     /// Halvings of the stretch in which the bounce found each occluder
     /// (`bounce_refine`, occlusion.wgsl refine_sender).
     pub bounce_refine: u32,
-    pub _pad_refine: [u32; 3],
+    /// 1: a sender the camera does not see is given an estimate of its
+    /// radiance (`hidden_senders`, ssdo/indirect.wgsl), 0: it sends nothing.
+    pub hidden_senders: u32,
+    pub _pad_refine: [u32; 2],
 }
 
 #[repr(C)]
@@ -228,7 +231,8 @@ impl FrameUniforms {
             display_min: f.display.min_max().0,
             display_max: f.display.min_max().1,
             bounce_refine: s.bounce_refine,
-            _pad_refine: [0; 3],
+            hidden_senders: u32::from(s.hidden_senders),
+            _pad_refine: [0; 2],
         }
     }
 }
@@ -337,7 +341,7 @@ mod tests {
             encode_srgb, sh, radiance, layer_separation, sender2_stride, env_sun_direction, env_sun_radiance,
             far_field,
             steps, bounce_estimator, bounce_strength, bounce_reach,
-            display_min, display_max, bounce_refine,
+            display_min, display_max, bounce_refine, hidden_senders,
         );
         let source = crate::util::shader_source(&[]);
         assert_same_layout(&source, "Frame", rust, size_of::<FrameUniforms>());

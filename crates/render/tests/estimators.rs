@@ -238,29 +238,68 @@ fn a_red_wall_bleeds_red_onto_a_white_floor() {
 }
 
 #[test]
-fn senders_facing_away_from_the_receiver_give_nothing() {
+fn a_sender_the_camera_does_not_see_is_estimated_or_with_hidden_senders_off_gives_nothing() {
     // Seen from behind the wall, the wall's visible face turns away from the
-    // floor in front of it: those floor pixels receive no bounce from it.
+    // floor in front of it; the face that lights that floor is hidden. With
+    // `hidden_senders` off those floor pixels get no bounce from it. With it
+    // on each occluded direction sends the estimate of the hidden face: the
+    // wall's albedo ρ_w times the sky's irradiance π, times the share
+    // (1 + w · n) / 2 of the face's hemisphere above the floor (w from the
+    // face to the floor point), over π: ρ_w (1 + w · n) / 2 under a uniform
+    // sky of radiance 1, at most ρ_w / 2 since the face lies above the
+    // floor point. `direct-raw` under that sky is 1 − the occluded share of
+    // the same directions (the same search), so per pixel the raw bounce
+    // lies between 0 and (1 − direct-raw) ρ_w / 2, and it is red.
     let gpu = gpu();
-    let s = bounce_scene(Vec3::new(0.8, 0.05, 0.05), Vec3::new(0.3, 6.0, -2.0));
-    let f = render(
-        &gpu,
-        &s,
-        &settings(Method::Ssdo, 16),
-        128,
-        96,
-        View::Indirect,
-    );
-    let front_floor = floor_near_wall(&f, true);
+    let red = Vec3::new(0.8, 0.05, 0.05);
+    let behind = bounce_scene(red, Vec3::new(0.3, 6.0, -2.0));
+    let render_with = |hidden_senders: bool| {
+        // The point light off: the estimate leaves the lights out.
+        let st = Settings {
+            light_intensity: 0.0,
+            hidden_senders,
+            indirect_resolution: Resolution::Full,
+            ..settings(Method::Ssdo, 16)
+        };
+        render(&gpu, &behind, &st, 128, 96, View::Indirect)
+    };
+    let off = render_with(false);
+    let front_floor = floor_near_wall(&off, true);
     assert!(
         front_floor.len() > 50,
         "the camera sees the floor over the wall"
     );
-    let max = front_floor
+    let dropped = front_floor
         .iter()
-        .map(|&i| f.indirect[i].max_element())
+        .map(|&i| off.indirect[i].max_element())
         .fold(0.0, f32::max);
-    assert!(max < 1e-6, "bounce {max} from a back-facing sender");
+    assert!(dropped < 1e-6, "bounce {dropped} from a back-facing sender");
+
+    let on = render_with(true);
+    let front_floor = floor_near_wall(&on, true);
+    let (mut bounce, mut bound) = (Vec3::ZERO, 0.0);
+    for &i in &front_floor {
+        let most = (1.0 - on.direct_raw[i].x).max(0.0) * red * 0.5;
+        let b = on.indirect_raw[i];
+        assert!(
+            b.cmple(most * 1.01 + Vec3::splat(1e-4)).all(),
+            "pixel {i}: bounce {b} above (1 - direct-raw) rho_w / 2 = {most}"
+        );
+        bounce += b;
+        bound += most.x;
+    }
+    eprintln!(
+        "floor in front of the wall, seen from behind: bounce {bounce}, (1 - direct-raw) rho_w / 2 {bound}"
+    );
+    assert!(
+        bounce.x > 4.0 * bounce.y && bounce.x > 4.0 * bounce.z,
+        "not the wall's red: {bounce}"
+    );
+    assert!(
+        bounce.x > 0.1 * bound,
+        "the hidden face sends almost nothing: {} of at most {bound}",
+        bounce.x
+    );
 }
 
 #[test]
@@ -427,17 +466,21 @@ fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
     // Under the default sky with sample-map lookups, the CPU port reads the
     // same texels from the read-back map. The bounce at both resolutions,
     // and at half resolution on an odd size too (the last row and column of
-    // sampled pixels cover one pixel, not two).
+    // sampled pixels cover one pixel, not two). And the bounce without the
+    // estimate of the senders the camera does not see, a pipeline of its
+    // own.
     let gpu = gpu();
     let s = ssdo_scene::builtin::default_scene();
-    for (resolution, (w, h)) in [
-        (Resolution::Full, (128, 80)),
-        (Resolution::Half, (128, 80)),
-        (Resolution::Half, (97, 61)),
+    for (resolution, (w, h), hidden_senders) in [
+        (Resolution::Full, (128, 80), true),
+        (Resolution::Half, (128, 80), true),
+        (Resolution::Half, (97, 61), true),
+        (Resolution::Full, (128, 80), false),
     ] {
         let st = Settings {
             lookup: ssdo_render::Lookup::Map,
             indirect_resolution: resolution,
+            hidden_senders,
             ..settings(Method::Ssdo, 16)
         };
         let f = render(&gpu, &s, &st, w, h, View::Final);
@@ -460,7 +503,7 @@ fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
         let gpu_indirect = sampled_area(&f.indirect_raw, w, h, stride);
         let (share, mean_rel) = relative_agreement(&gpu_indirect, &indirect);
         eprintln!(
-            "gpu vs cpu indirect at {resolution} resolution: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
+            "gpu vs cpu indirect at {resolution} resolution, hidden_senders {hidden_senders}: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
         );
         assert!(
             share > 0.995 && mean_rel < 1e-3,

@@ -172,8 +172,11 @@ fn a_sender_facing_away_from_the_camera_tints_its_neighbour_with_the_views() {
     // The floor 0.7 behind the slab's hidden face, seen over the slab.
     let p = Vec3::new(0.0, 0.0, -1.0);
     let red = |views: u32| {
+        // Without the estimate of senders the camera does not see, which
+        // would stand in for the view here.
         let st = Settings {
             blur: true,
+            hidden_senders: false,
             ..settings(0.1, views, 32)
         };
         let f = render(&gpu, &s, &st, W, H, View::Indirect);

@@ -508,6 +508,21 @@ declare_settings! {
             range: closed(0.0, 4.0),
             slider: linear("bounce refinement (halvings)", 0.0, 4.0),
         },
+        /// Senders the camera does not see (docs/design.md section 9.5):
+        /// where the surface seen at an occluded direction's point faces
+        /// away from P, or the way does not visibly enter its face (the
+        /// crossing of the face's plane lies in front of the surface seen
+        /// there: the way passed behind a silhouette), the direction hit a
+        /// surface hidden from the camera. `true` sends an estimate of that
+        /// surface's light: the albedo seen there times the environment's
+        /// irradiance towards P, over π, times the share of that surface's
+        /// hemisphere above P's tangent plane; `false` sends nothing there
+        /// (and takes every visible face as entered). `true` by measurement
+        /// (docs/quality.md, "Senders the camera does not see").
+        pub hidden_senders: bool = true => {
+            meaning: "SSDO's bounce: where the surface a direction finds faces away from P, or the way does not visibly enter its face, send an estimate of the hidden surface's light (albedo × the environment's irradiance towards P) instead of nothing",
+            unit: "",
+        },
         /// The guard band (docs/design.md section 9.3): the geometry and
         /// lighting passes render this fraction of the frame's width and
         /// height beyond each edge (rounded up to 8 pixels) through the

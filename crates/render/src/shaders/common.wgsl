@@ -96,6 +96,10 @@ struct Frame {
     // halvings of the stretch in which the bounce found each occluder
     // (occlusion.wgsl refine_sender)
     bounce_refine: u32,
+    // 1: a sender the camera does not see gets an estimate of its radiance
+    // (`hidden_senders`; the CPU port reads it, ssdo/indirect.wgsl has the
+    // pipeline constant HIDDEN)
+    hidden_senders: u32,
 };
 
 struct PointLight {

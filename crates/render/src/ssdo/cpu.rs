@@ -29,6 +29,8 @@ pub struct CpuGBuffer {
     pub light_diffuse: Vec<Vec3>,
     /// Blurred direct light with albedo (for the bounce).
     pub direct: Vec<Vec3>,
+    /// Linear albedo (the bounce's senders the camera does not see).
+    pub albedo: Vec<Vec3>,
     /// The layers behind layer 1: with them the search is the `layers = 2`
     /// one.
     pub layers: Option<CpuLayers>,
@@ -746,7 +748,7 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
                 let near_weight = occluder.weight;
                 if occluder.weight > 0.0 {
                     let hit = f.refine_sender(&r, dir, occluder, false);
-                    let (n_s, l_s, q) = sender(g, &r, &hit);
+                    let (n_s, l_s, q) = f.sender(&r, &hit);
                     let to_receiver = r.pos - q;
                     let dist = to_receiver.length();
                     let w = to_receiver / dist.max(1e-20);
@@ -769,7 +771,7 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
                     let share = 2.0 * (1.0 - near_weight) * beyond.weight;
                     if share > 0.0 {
                         let hit = f.refine_sender(&r, dir, beyond, true);
-                        let (n_s, l_s, q) = sender(g, &r, &hit);
+                        let (n_s, l_s, q) = f.sender(&r, &hit);
                         if n_s.dot(r.pos - q) > 0.0 {
                             sum_beyond += l_s * share;
                         }
@@ -794,42 +796,100 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
         .collect()
 }
 
-/// The sender of an occluded direction (indirect.wgsl): view 0's surface
-/// at the occluder's pixel (layer 2's where the search found it there);
-/// where view 0 did not find S occluded or its surface faces away from P,
-/// the first extra view that found S occluded and sees a surface facing
-/// P, or else the first that found S occluded. Its normal, radiance and
-/// point.
-fn sender(g: &CpuGBuffer, r: &Receiver, o: &Occluder) -> (Vec3, Vec3, Vec3) {
-    let (mut n_s, mut l_s, mut q) = if o.pixel.x >= 0 {
-        let i = index(g, o.pixel);
-        match &g.layers {
-            Some(l) if o.layer2 => (l.normal2[i], l.radiance2[i], o.point),
-            _ => (g.normal[i], g.light_diffuse[i] + g.direct[i], o.point),
+impl Frame<'_> {
+    /// The sender of an occluded direction (`sender_of` in indirect.wgsl):
+    /// view 0's surface at the occluder's pixel (layer 2's where the search
+    /// found it there); where view 0 did not find S occluded, its surface
+    /// faces away from P or (with `hidden_senders`) the way does not
+    /// visibly enter its face, the first extra view that found S occluded
+    /// and sees a surface facing P, or else the first that found S
+    /// occluded; with `hidden_senders`, where none faces P,
+    /// [`Self::hidden_sender`]. Its normal, radiance and point.
+    fn sender(&self, r: &Receiver, o: &Occluder) -> (Vec3, Vec3, Vec3) {
+        let g = self.g;
+        let (mut n_s, mut l_s, mut q) = if o.pixel.x >= 0 {
+            let i = index(g, o.pixel);
+            match &g.layers {
+                Some(l) if o.layer2 => (l.normal2[i], l.radiance2[i], o.point),
+                _ => (g.normal[i], g.light_diffuse[i] + g.direct[i], o.point),
+            }
+        } else {
+            (Vec3::ZERO, Vec3::ZERO, o.point)
+        };
+        let hidden = self.u.hidden_senders != 0;
+        let mut chosen = o.votes & 1 != 0;
+        let mut facing = chosen && n_s.dot(r.pos - q) > 0.0;
+        if hidden && facing && !(g.layers.is_some() && o.layer2) {
+            facing = self.entry_seen(r, o, n_s);
         }
-    } else {
-        (Vec3::ZERO, Vec3::ZERO, o.point)
-    };
-    let mut chosen = o.votes & 1 != 0;
-    let mut facing = chosen && n_s.dot(r.pos - q) > 0.0;
-    for (k, v) in g.views.iter().enumerate() {
-        if facing {
-            break;
+        for (k, v) in g.views.iter().enumerate() {
+            if facing {
+                break;
+            }
+            if (o.votes >> (k + 1)) & 1 == 0 {
+                continue;
+            }
+            let vs = v.surface(o.sample);
+            let qk = v.to_main(vs.q);
+            let nk = v.normal[vs.index];
+            let faces = nk.dot(r.pos - qk) > 0.0;
+            if !chosen || faces {
+                (n_s, l_s, q) = (nk, v.radiance[vs.index], qk);
+                chosen = true;
+                facing = faces;
+            }
         }
-        if (o.votes >> (k + 1)) & 1 == 0 {
-            continue;
+        if hidden && !facing {
+            return self.hidden_sender(r, o.sample);
         }
-        let vs = v.surface(o.sample);
-        let qk = v.to_main(vs.q);
-        let nk = v.normal[vs.index];
-        let faces = nk.dot(r.pos - qk) > 0.0;
-        if !chosen || faces {
-            (n_s, l_s, q) = (nk, v.radiance[vs.index], qk);
-            chosen = true;
-            facing = faces;
-        }
+        (n_s, l_s, q)
     }
-    (n_s, l_s, q)
+
+    /// `entry_seen` of indirect.wgsl: whether the way from P enters the
+    /// face of view 0's sender (normal `n_s`) where the camera sees it: its
+    /// crossing of the face's plane, between the last open point and S,
+    /// lies no more than 1.5 bias + half its distance from Q in front of
+    /// the surface seen at its pixel.
+    fn entry_seen(&self, r: &Receiver, o: &Occluder, n_s: Vec3) -> bool {
+        let (q, b) = (o.point, o.sample);
+        let a = r.pos + (b - r.pos) * (o.prev_reach / (b - r.pos).length().max(1e-20));
+        let (above_a, above_b) = (n_s.dot(a - q), n_s.dot(b - q));
+        if above_a.is_nan() || above_a <= 0.0 || above_b >= 0.0 {
+            return true;
+        }
+        let x = a + (b - a) * (above_a / (above_a - above_b));
+        if x.z.is_nan() || x.z >= 0.0 {
+            return true;
+        }
+        let Some(pixel) = self.project_to_pixel(x) else {
+            return true;
+        };
+        let i = index(self.g, pixel);
+        let depth = self.g.depth[i];
+        if !self.has_geometry(depth) {
+            return false;
+        }
+        let seen = self.view_position(pixel, depth);
+        let in_front = self.g.normal[i].dot(x - seen);
+        in_front <= 1.5 * self.u.bias + 0.5 * (x - q).length()
+    }
+
+    /// `hidden_sender` of indirect.wgsl: a surface the camera does not see,
+    /// hit by the way at `s`, facing back along it (normal w from s towards
+    /// P), of the albedo at `pixel`, lit by the environment's unoccluded
+    /// irradiance around w times the share (1 + w · n) / 2 of its
+    /// hemisphere above P's tangent plane, over π; nothing where s lies
+    /// outside the frame.
+    fn hidden_sender(&self, r: &Receiver, s: Vec3) -> (Vec3, Vec3, Vec3) {
+        let w = (r.pos - s) / (r.pos - s).length().max(1e-20);
+        let above = 0.5 * (1.0 + w.dot(r.n));
+        let pixel = (s.z < 0.0).then(|| self.project_to_pixel(s)).flatten();
+        let albedo = pixel.map_or(Vec3::ZERO, |p| self.g.albedo[index(self.g, p)]);
+        let l = albedo
+            * irradiance(self.u, w)
+            * (above * self.u.environment_intensity / std::f32::consts::PI);
+        (w, l, s)
+    }
 }
 
 /// `BOUNCE_GATHER` of indirect.wgsl: the uniforms' `bounce_estimator` of

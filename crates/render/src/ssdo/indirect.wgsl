@@ -33,6 +33,11 @@
 // `bounce_refine` halvings of the stretch the search found it in
 // (occlusion.wgsl refine_sender).
 //
+// With `hidden_senders`, a direction whose surface faces away from P, or
+// whose way does not visibly enter that surface's face (entry_seen), hit a
+// surface the camera does not see, and sends hidden_sender's estimate of
+// its light instead of nothing.
+//
 // Written without the receiver's albedo ρ (the blur multiplies it in).
 //
 // At half resolution (`indirect_resolution = half`) the pass is drawn into
@@ -59,6 +64,14 @@ override BEYOND: bool = false;
 @group(1) @binding(3) var light_diffuse_tex: texture_2d<f32>;
 @group(1) @binding(4) var direct_tex: texture_2d<f32>;
 @group(1) @binding(5) var sender2_tex: texture_2d<f32>;
+// The albedo, for the senders the camera does not see.
+@group(1) @binding(6) var albedo_tex: texture_2d<f32>;
+
+// Whether senders the camera does not see get an estimate of their light
+// (`hidden_senders`), a pipeline constant: without it the pass is the
+// bounce of the seen faces alone, without the reads the tests cost (a CPU
+// rasteriser pays for a uniform branch's both sides).
+override HIDDEN: bool = false;
 
 // The surface an occluded direction hits, as the bounce sees it: its
 // normal, outgoing diffuse radiance and view-space point.
@@ -68,29 +81,97 @@ struct Sender {
     q: vec3<f32>,
 };
 
+// Whether the way from P enters the face of view 0's sender (normal n_s
+// at Q) where the camera sees that face: 1 where it does, 0 where the
+// way's crossing of the face's plane, between the last open point and S,
+// lies clearly in front of the surface seen at the crossing's pixel. Then
+// the way passed behind a silhouette (into the gap behind a box, which
+// the box's top hides from the camera) and hit a surface the camera does
+// not see, not the face. The margin, the middle of the occlusion tests'
+// bias ramp (1.5 bias) plus half the crossing's distance d from Q, admits
+// surfaces curved no tighter than d (a sphere of radius R leaves its
+// tangent plane by d²/2R at d). Where the
+// last open point already lies behind the plane, a surface curving away
+// below its tangent plane looks the same, and off screen nothing is seen:
+// there the face counts as entered.
+fn entry_seen(r: Receiver, found: Occluder, n_s: vec3<f32>) -> bool {
+    let q = found.point;
+    let b = found.sample;
+    let a = r.pos + (b - r.pos) * (found.prev_reach / max(length(b - r.pos), 1e-20));
+    let above_a = dot(n_s, a - q);
+    let above_b = dot(n_s, b - q);
+    if !(above_a > 0.0) || above_b >= 0.0 {
+        return true;
+    }
+    let x = a + (b - a) * (above_a / (above_a - above_b));
+    let sc = r.view.screen;
+    if !(x.z < 0.0) {
+        return true;
+    }
+    let pixel = project_to_pixel(sc, x);
+    if pixel.x < 0 {
+        return true;
+    }
+    let depth = textureLoad(depth_tex, pixel, 0);
+    if !has_geometry(sc, depth) {
+        return false;
+    }
+    let seen = view_position(sc, pixel, depth);
+    let in_front = dot(textureLoad(normal_tex, pixel, 0).xyz, x - seen);
+    return in_front <= 1.5 * r.rule.bias + 0.5 * length(x - q);
+}
+
+// The light of a surface the camera does not see, which the way hit at
+// its point `s` (where the search found it occluded): facing back along
+// the way (normal w, from s towards P), of the albedo seen at s's pixel
+// (most often the same object), lit by the environment's unoccluded
+// irradiance around w, of which the share (1 + w · n) / 2 of its
+// cosine-weighted hemisphere lies above P's tangent plane; the rest sees
+// the ground P stands on, whose light would be a second bounce. The
+// lights' share of it is left out (their shadows there are unknown). Where
+// s lies outside the frame no albedo is seen, and nothing is sent.
+fn hidden_sender(r: Receiver, s: vec3<f32>) -> Sender {
+    let to_p = r.pos - s;
+    let w = to_p / max(length(to_p), 1e-20);
+    let above = 0.5 * (1.0 + dot(w, r.n));
+    var albedo = vec3<f32>(0.0);
+    let pixel = project_to_pixel(r.view.screen, s);
+    if s.z < 0.0 && pixel.x >= 0 {
+        albedo = textureLoad(albedo_tex, pixel, 0).rgb;
+    }
+    return Sender(w, albedo * irradiance(w) * (above * frame.environment_intensity / PI), s);
+}
+
 fn sender_of(r: Receiver, occluder: Occluder) -> Sender {
     let qi = occluder.pixel;
     var n_s: vec3<f32>;
-    var l_s: vec3<f32>;
+    var l_s = vec3<f32>(0.0);
     var q = occluder.point;
+    let on_layer2 = LAYERS == 2u && occluder.layer2;
     // Layer 2 is the rare sender: each lane reads only its own sender's
     // texels, and a group of pixels with no layer-2 sender skips that
     // read.
-    if LAYERS == 2u && occluder.layer2 {
+    if on_layer2 {
         let sender2 = textureLoad(sender2_tex, sender2_texel(qi), 0);
         n_s = decode_normal(sender2.x);
         l_s = sender2.yzw;
     } else {
         n_s = textureLoad(normal_tex, qi, 0).xyz;
-        l_s = textureLoad(light_diffuse_tex, qi, 0).rgb + textureLoad(direct_tex, qi, 0).rgb;
     }
     // A sender hidden from view 0 (S outside it, or its surface there
     // faces away from P: another surface hides the one the direction
     // hits) is read from the first extra view that found S occluded and
     // sees a surface facing P there; where none does, the first that
-    // found S occluded (its sender then adds nothing).
+    // found S occluded (its sender then adds nothing, or with
+    // `hidden_senders` hidden_sender's estimate). View 0's face counts as
+    // facing P only where the way visibly enters it (entry_seen); layer 2
+    // is measured where the camera does not see, so has no entry to test.
     var chosen = (occluder.votes & 1u) != 0u;
     var facing = chosen && dot(n_s, r.pos - q) > 0.0;
+    if HIDDEN && facing && !on_layer2 {
+        facing = entry_seen(r, occluder, n_s);
+    }
+    var from_view = false;
     for (var k = 0u; k < r.view.extra && !facing; k++) {
         if ((occluder.votes >> (k + 1u)) & 1u) == 0u {
             continue;
@@ -105,7 +186,16 @@ fn sender_of(r: Receiver, occluder: Occluder) -> Sender {
             q = qk;
             chosen = true;
             facing = faces;
+            from_view = true;
         }
+    }
+    if HIDDEN && !facing {
+        return hidden_sender(r, occluder.sample);
+    }
+    // View 0's radiance, read once the sender is known to be its surface
+    // (the energy cap reads it even from a sender that faces away).
+    if !from_view && !on_layer2 {
+        l_s = textureLoad(light_diffuse_tex, qi, 0).rgb + textureLoad(direct_tex, qi, 0).rgb;
     }
     return Sender(n_s, l_s, q);
 }

@@ -31,17 +31,20 @@ pub struct SsdoInputs<'a> {
     /// Read only by the `layers = 2` pipelines.
     pub layer_depths: &'a wgpu::TextureView,
     pub sender2: &'a wgpu::TextureView,
+    /// Linear diffuse albedo in rgb: a sender hidden behind the surface
+    /// the camera sees is given that surface's albedo.
+    pub albedo: &'a wgpu::TextureView,
     /// The extra views the search consults (group 2,
     /// [`crate::views::extra::ExtraViews::search_group`]; one with no
     /// views where there are none).
     pub views: &'a wgpu::BindGroup,
 }
 
-/// The layout of the six textures of [`SsdoInputs`] in binding order
-/// (depth, normal, layer depths, light, direct, layer 2's sender): group 1
+/// The layout of the seven textures of [`SsdoInputs`] in binding order
+/// (depth, normal, layer depths, light, direct, layer 2's sender, albedo): group 1
 /// of the passes that search and bounce (SSDO's indirect, vb's).
 pub(crate) fn inputs_layout(device: &wgpu::Device, label: &str) -> wgpu::BindGroupLayout {
-    util::depth_and_float_textures_layout(device, label, 5)
+    util::depth_and_float_textures_layout(device, label, 6)
 }
 
 /// The bind group of [`inputs_layout`] over `i`.
@@ -62,6 +65,7 @@ pub(crate) fn bind_inputs(
             i.light_diffuse,
             i.direct,
             i.sender2,
+            i.albedo,
         ],
     )
 }
@@ -78,6 +82,12 @@ pub(crate) fn beyond_variant(bounce_reach: f32) -> usize {
     usize::from(bounce_reach > 1.0)
 }
 
+/// The `HIDDEN` pipeline constant of ssdo/indirect.wgsl as an index: 1
+/// where `hidden_senders` estimates the senders the camera does not see.
+pub(crate) fn hidden_variant(hidden_senders: bool) -> usize {
+    usize::from(hidden_senders)
+}
+
 /// The `VIEWS` pipeline constant of occlusion.wgsl as an index: 1 where
 /// the pass's search consults the extra views.
 pub(crate) fn views_variant(views: bool) -> usize {
@@ -92,10 +102,11 @@ pub struct SsdoPasses {
     /// ([`Lookup::shader_index`]): the pipeline constants `LAYERS`, `VIEWS`
     /// and `LOOKUP` compile only that search and lookup in.
     direct: [[Vec<wgpu::RenderPipeline>; 2]; 2],
-    /// Pass 5 for each layer count, without and with the extra views, and
+    /// Pass 5 for each layer count, without and with the extra views,
     /// without and with the search beyond r (the pipeline constant
-    /// `BEYOND`, [`beyond_variant`]).
-    indirect: [[[wgpu::RenderPipeline; 2]; 2]; 2],
+    /// `BEYOND`, [`beyond_variant`]) and without and with the estimate of
+    /// the senders the camera does not see (`HIDDEN`, [`hidden_variant`]).
+    indirect: [[[[wgpu::RenderPipeline; 2]; 2]; 2]; 2],
 }
 
 pub struct SsdoBindings {
@@ -146,21 +157,24 @@ impl SsdoPasses {
         let indirect = std::array::from_fn(|variant| {
             std::array::from_fn(|views| {
                 std::array::from_fn(|beyond| {
-                    util::fullscreen_variant_groups(
-                        device,
-                        "ssdo indirect",
-                        &indirect_module,
-                        &util::Variant {
-                            entry_point: "main",
-                            constants: &[
-                                ("LAYERS", layers(variant)),
-                                ("VIEWS", views as f64),
-                                ("BEYOND", beyond as f64),
-                            ],
-                        },
-                        &[frame_layout, &indirect_layout, &views_layout],
-                        &[HDR_FORMAT],
-                    )
+                    std::array::from_fn(|hidden| {
+                        util::fullscreen_variant_groups(
+                            device,
+                            "ssdo indirect",
+                            &indirect_module,
+                            &util::Variant {
+                                entry_point: "main",
+                                constants: &[
+                                    ("LAYERS", layers(variant)),
+                                    ("VIEWS", views as f64),
+                                    ("BEYOND", beyond as f64),
+                                    ("HIDDEN", hidden as f64),
+                                ],
+                            },
+                            &[frame_layout, &indirect_layout, &views_layout],
+                            &[HDR_FORMAT],
+                        )
+                    })
                 })
             })
         });
@@ -213,7 +227,7 @@ impl SsdoPasses {
     /// Pass 5: G-buffer, light + direct → `indirect_raw`, over the texels
     /// `area` (the displayed pixels, or at half resolution the texels that
     /// stand for them, [`DisplayRect::half`]); `views`: the search consults
-    /// the extra views; `bounce_reach` the setting.
+    /// the extra views; `bounce_reach` and `hidden_senders` the settings.
     #[allow(clippy::too_many_arguments)]
     pub fn record_indirect(
         &self,
@@ -223,6 +237,7 @@ impl SsdoPasses {
         layers: u32,
         views: bool,
         bounce_reach: f32,
+        hidden_senders: bool,
         indirect_raw: &wgpu::TextureView,
         area: DisplayRect,
     ) {
@@ -231,7 +246,7 @@ impl SsdoPasses {
             "ssdo-indirect",
             &[indirect_raw],
             &self.indirect[layer_variant(layers)][views_variant(views)]
-                [beyond_variant(bounce_reach)],
+                [beyond_variant(bounce_reach)][hidden_variant(hidden_senders)],
             &[frame, &b.indirect, &b.views],
             Some(area),
         );

@@ -202,6 +202,7 @@ pub fn render(
         normal: full_normal.clone(),
         light_diffuse: full_light_diffuse.clone(),
         direct: full_direct.clone(),
+        albedo: albedo.iter().map(|a| a.truncate()).collect(),
         layers: full_layers.as_ref().map(|l| CpuLayers {
             back_depth: l.back_depth.clone(),
             depth2: l.depth2.clone(),
