@@ -876,7 +876,7 @@ impl Frame<'_> {
 
     /// `hidden_sender` of indirect.wgsl: a surface the camera does not see,
     /// hit by the way at `s`, facing back along it (normal w from s towards
-    /// P), of the albedo at `pixel`, lit by the environment's unoccluded
+    /// P), of the albedo seen at s's pixel, lit by the environment's unoccluded
     /// irradiance around w times the share (1 + w · n) / 2 of its
     /// hemisphere above P's tangent plane, over π; nothing where s lies
     /// outside the frame.

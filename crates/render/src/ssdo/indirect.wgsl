@@ -82,18 +82,17 @@ struct Sender {
 };
 
 // Whether the way from P enters the face of view 0's sender (normal n_s
-// at Q) where the camera sees that face: 1 where it does, 0 where the
-// way's crossing of the face's plane, between the last open point and S,
-// lies clearly in front of the surface seen at the crossing's pixel. Then
-// the way passed behind a silhouette (into the gap behind a box, which
-// the box's top hides from the camera) and hit a surface the camera does
-// not see, not the face. The margin, the middle of the occlusion tests'
-// bias ramp (1.5 bias) plus half the crossing's distance d from Q, admits
-// surfaces curved no tighter than d (a sphere of radius R leaves its
-// tangent plane by d²/2R at d). Where the
-// last open point already lies behind the plane, a surface curving away
-// below its tangent plane looks the same, and off screen nothing is seen:
-// there the face counts as entered.
+// at Q) where the camera sees that face: false where the way's crossing
+// of the face's plane, between the last open point and S, lies clearly in
+// front of the surface seen at the crossing's pixel. Then the way passed
+// behind a silhouette (into the gap behind a box, which the box's top
+// hides from the camera) and hit a surface the camera does not see, not
+// the face. The margin, the middle of the occlusion tests' bias ramp
+// (1.5 bias) plus half the crossing's distance d from Q, admits surfaces
+// curved no tighter than d (a sphere of radius R leaves its tangent plane
+// by d²/2R at d). Where the last open point already lies behind the
+// plane, a surface curving away below its tangent plane looks the same,
+// and off screen nothing is seen: there the face counts as entered.
 fn entry_seen(r: Receiver, found: Occluder, n_s: vec3<f32>) -> bool {
     let q = found.point;
     let b = found.sample;
