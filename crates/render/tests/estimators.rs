@@ -303,6 +303,89 @@ fn a_sender_the_camera_does_not_see_is_estimated_or_with_hidden_senders_off_give
 }
 
 #[test]
+fn a_box_top_does_not_light_the_wall_through_the_gap_behind_the_box() {
+    // A box stands a little in front of a wall, its top lit by a light
+    // shining straight down, under a black sky, on a black floor: the top
+    // is the only surface that sends light. The camera looks down over the
+    // box, so the gap between box and wall is hidden. From the wall just
+    // above the top's height, ways that cross the top's plane over the gap
+    // go on into the gap and meet the box's unlit back face or the floor;
+    // their later points land behind the top as the camera sees it, but
+    // the way crossed the top's plane where the camera sees the wall, or
+    // was below the plane before it got there, and cannot have entered the
+    // top from above. The top is flat, so no curvature excuses either.
+    // Only the ways that cross the plane over the top itself bring its
+    // light, and the near reference, which traces them, is what the band
+    // on the wall should get (the rule before the curvature gave 2.8 times
+    // it; the curvature for the last open point alone, with a crossing
+    // still allowed half its distance from Q in front, 1.5).
+    let gpu = gpu();
+    let r = 0.5;
+    let mut s = scene(
+        vec![
+            floor(Vec3::ZERO),
+            cuboid(
+                Vec3::new(6.0, 3.0, 1.0),
+                Vec3::new(0.0, 1.5, -0.5),
+                Vec3::splat(0.8),
+            ),
+            cuboid(
+                Vec3::new(1.0, 0.6, 0.5),
+                Vec3::new(0.0, 0.3, 0.15 + 0.25),
+                Vec3::splat(0.8),
+            ),
+        ],
+        Environment::uniform(Vec3::ZERO),
+        camera(Vec3::new(0.0, 1.6, 3.0), Vec3::new(0.0, 0.5, 0.3)),
+        vec![],
+    );
+    s.directional_lights = vec![ssdo_scene::DirectionalLight::new(
+        Vec3::new(0.0, -1.0, 0.0),
+        Vec3::ONE,
+        3.0,
+    )];
+    let st = Settings {
+        samples: 64,
+        radius: r,
+        bounce_reach: 1.0,
+        indirect_resolution: Resolution::Full,
+        ..Settings::default()
+    };
+    let f = render(&gpu, &s, &st, 256, 256, View::Indirect);
+    let band =
+        f.pixels_where(|_, p| p.z.abs() < 1e-3 && p.x.abs() < 0.4 && p.y > 0.6 && p.y < 0.75);
+    assert!(band.len() > 100, "{} wall pixels above the box", band.len());
+    let got = mean(band.iter().map(|&i| f.indirect[i].x));
+    let tracer = ssdo_reference::Tracer::new(&s);
+    let rs = ssdo_reference::ReferenceSettings {
+        width: f.width,
+        height: f.height,
+        spp: 1024,
+        visibility: ssdo_reference::Visibility::Near,
+        radius: r,
+        environment_intensity: s.environment.intensity,
+        ..ssdo_reference::ReferenceSettings::default()
+    };
+    let step = band.len().div_ceil(24).max(1);
+    let reference = mean(band.iter().step_by(step).map(|&i| {
+        let (x, y) = (i as u32 % f.width, i as u32 / f.width);
+        ssdo_reference::shade_pixel(&tracer, &s, &rs, x, y)
+            .unwrap()
+            .indirect
+            .x
+    }));
+    eprintln!(
+        "wall above the box: bounce {got:.4}, near reference {reference:.4} ({:.3} of it)",
+        got / reference
+    );
+    assert!(reference > 0.01, "the top lights the wall: {reference}");
+    assert!(
+        (got / reference - 1.0).abs() < 0.2,
+        "the wall above the box gets {got} against the near reference {reference}"
+    );
+}
+
+#[test]
 fn directional_occlusion_sees_which_side_the_light_comes_from_and_ssao_does_not() {
     // A box on the floor. Beside its -X face the box hides the bright +X
     // sky; beside its +X face it only hides the dim -X sky. Each side is

@@ -845,16 +845,50 @@ impl Frame<'_> {
         (n_s, l_s, q)
     }
 
+    /// `surface_curvature` of indirect.wgsl: the curvature at pixel `qi`
+    /// (depth q.z, normal `n`), estimated as the normal's change
+    /// to the neighbouring pixel over a pixel's width at that depth, on
+    /// each axis from its smoother side, the larger of the two axes.
+    fn surface_curvature(&self, qi: IVec2, q: Vec3, n: Vec3) -> f32 {
+        let max_pixel = IVec2::new(self.g.width as i32 - 1, self.g.height as i32 - 1);
+        let mut turn = 0.0f32;
+        for axis in [IVec2::X, IVec2::Y] {
+            let mut smoothest = 2.0f32;
+            for side in [-1, 1] {
+                let p = (qi + axis * side).clamp(IVec2::ZERO, max_pixel);
+                if p == qi {
+                    continue;
+                }
+                smoothest = smoothest.min((self.g.normal[index(self.g, p)] - n).length());
+            }
+            turn = turn.max(smoothest);
+        }
+        let pixel = -q.z * 2.0 / (self.u.proj_scale[1] * self.u.size[1]);
+        turn / pixel.max(1e-20)
+    }
+
     /// `entry_seen` of indirect.wgsl: whether the way from P enters the
     /// face of view 0's sender (normal `n_s`) where the camera sees it: its
-    /// crossing of the face's plane, between the last open point and S,
-    /// lies no more than 1.5 bias + half its distance from Q in front of
-    /// the surface seen at its pixel.
+    /// crossing X of the face's plane, between the last open point and S,
+    /// lies no more than 1.5 bias + min(κ |X − Q|²/2, |X − Q|/2) in front of
+    /// the surface seen at its pixel (κ the curvature at Q's pixel,
+    /// `surface_curvature`);
+    /// a last open point already behind the plane lies there by no more
+    /// than 1.5 bias + κ l²/2, l its distance from Q along the plane.
     fn entry_seen(&self, r: &Receiver, o: &Occluder, n_s: Vec3) -> bool {
         let (q, b) = (o.point, o.sample);
         let a = r.pos + (b - r.pos) * (o.prev_reach / (b - r.pos).length().max(1e-20));
         let (above_a, above_b) = (n_s.dot(a - q), n_s.dot(b - q));
-        if above_a.is_nan() || above_a <= 0.0 || above_b >= 0.0 {
+        if at_most(above_a, 0.0) {
+            let behind = -above_a - 1.5 * self.u.bias;
+            if at_most(behind, 0.0) {
+                return true;
+            }
+            let along = a - q - n_s * above_a;
+            let kappa = self.surface_curvature(o.pixel, q, n_s);
+            return at_most(behind, 0.5 * kappa * along.dot(along));
+        }
+        if above_b >= 0.0 {
             return true;
         }
         let x = a + (b - a) * (above_a / (above_a - above_b));
@@ -870,8 +904,16 @@ impl Frame<'_> {
             return false;
         }
         let seen = self.view_position(pixel, depth);
-        let in_front = self.g.normal[i].dot(x - seen);
-        in_front <= 1.5 * self.u.bias + 0.5 * (x - q).length()
+        let in_front = self.g.normal[i].dot(x - seen) - 1.5 * self.u.bias;
+        if at_most(in_front, 0.0) {
+            return true;
+        }
+        let d = (x - q).length();
+        if in_front > 0.5 * d {
+            return false;
+        }
+        let kappa = self.surface_curvature(o.pixel, q, n_s);
+        at_most(in_front, 0.5 * kappa * d * d)
     }
 
     /// `hidden_sender` of indirect.wgsl: a surface the camera does not see,
@@ -890,6 +932,11 @@ impl Frame<'_> {
             * (above * self.u.environment_intensity / std::f32::consts::PI);
         (w, l, s)
     }
+}
+
+/// WGSL's `!(x > limit)`: x is at most `limit`, or either is NaN.
+fn at_most(x: f32, limit: f32) -> bool {
+    x.partial_cmp(&limit) != Some(std::cmp::Ordering::Greater)
 }
 
 /// `BOUNCE_GATHER` of indirect.wgsl: the uniforms' `bounce_estimator` of

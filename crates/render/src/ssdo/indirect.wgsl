@@ -81,25 +81,67 @@ struct Sender {
     q: vec3<f32>,
 };
 
+// The curvature of the surface seen at pixel `qi` (view depth q.z, unit
+// normal n), in 1/length: the normal's change to the neighbouring pixel
+// over the width a pixel spans at that depth, on each screen axis from the
+// side where it changes least (a neighbour across an edge or a
+// silhouette, or an empty one, belongs to another surface), the larger of
+// the two axes. Where the surface is tilted from the camera the two points
+// lie farther apart than a pixel's width and the estimate is too high,
+// which only widens entry_seen's allowance. Normals alone: the depth reads
+// that would measure the distance cost a CPU rasteriser a fifth of the
+// bounce.
+fn surface_curvature(sc: Screen, qi: vec2<i32>, q: vec3<f32>, n: vec3<f32>) -> f32 {
+    var turn = 0.0;
+    for (var axis = 0; axis < 2; axis++) {
+        var smoothest = 2.0;
+        for (var side = -1; side <= 1; side += 2) {
+            var offset = vec2<i32>(0);
+            offset[axis] = side;
+            let p = clamp(qi + offset, vec2<i32>(0), sc.max_pixel);
+            if all(p == qi) {
+                continue;
+            }
+            smoothest = min(smoothest, length(textureLoad(normal_tex, p, 0).xyz - n));
+        }
+        turn = max(turn, smoothest);
+    }
+    let pixel = -q.z * 2.0 / (sc.proj_scale.y * sc.size.y);
+    return turn / max(pixel, 1e-20);
+}
+
 // Whether the way from P enters the face of view 0's sender (normal n_s
-// at Q) where the camera sees that face: false where the way's crossing
-// of the face's plane, between the last open point and S, lies clearly in
-// front of the surface seen at the crossing's pixel. Then the way passed
-// behind a silhouette (into the gap behind a box, which the box's top
-// hides from the camera) and hit a surface the camera does not see, not
-// the face. The margin, the middle of the occlusion tests' bias ramp
-// (1.5 bias) plus half the crossing's distance d from Q, admits surfaces
-// curved no tighter than d (a sphere of radius R leaves its tangent plane
-// by d²/2R at d). Where the last open point already lies behind the
-// plane, a surface curving away below its tangent plane looks the same,
-// and off screen nothing is seen: there the face counts as entered.
+// at Q) where the camera sees that face. It cannot have where
+// - the way's crossing X of the face's plane, between the last open point
+//   and S, lies in front of the surface seen at X's pixel: the way passed
+//   behind a silhouette (into the gap behind a box, which the box's top
+//   hides from the camera) and hit a surface the camera does not see;
+// - the last open point already lies behind the plane: the way was below
+//   the face before it reached S and cannot enter it from the front.
+// Both are exact for a plane. A curved surface leaves its tangent plane
+// at Q by κ d²/2 at a distance d from Q (κ: surface_curvature), so each
+// offset may exceed the middle of the occlusion tests' bias ramp (1.5
+// bias) by that much; the curvature is read only where the offset does.
+// X's allowance is at most d/2 (surfaces curved no tighter than d, the
+// rule before the curvature was measured), so a crossing far in front is
+// rejected without the reads. Off screen nothing is seen: there the face
+// counts as entered.
 fn entry_seen(r: Receiver, found: Occluder, n_s: vec3<f32>) -> bool {
     let q = found.point;
     let b = found.sample;
     let a = r.pos + (b - r.pos) * (found.prev_reach / max(length(b - r.pos), 1e-20));
     let above_a = dot(n_s, a - q);
     let above_b = dot(n_s, b - q);
-    if !(above_a > 0.0) || above_b >= 0.0 {
+    if !(above_a > 0.0) {
+        let behind = -above_a - 1.5 * r.rule.bias;
+        if !(behind > 0.0) {
+            return true;
+        }
+        let along = a - q - n_s * above_a;
+        let kappa = surface_curvature(r.view.screen, found.pixel, q, n_s);
+        return !(behind > 0.5 * kappa * dot(along, along));
+    }
+    if above_b >= 0.0 {
         return true;
     }
     let x = a + (b - a) * (above_a / (above_a - above_b));
@@ -116,8 +158,16 @@ fn entry_seen(r: Receiver, found: Occluder, n_s: vec3<f32>) -> bool {
         return false;
     }
     let seen = view_position(sc, pixel, depth);
-    let in_front = dot(textureLoad(normal_tex, pixel, 0).xyz, x - seen);
-    return in_front <= 1.5 * r.rule.bias + 0.5 * length(x - q);
+    let in_front = dot(textureLoad(normal_tex, pixel, 0).xyz, x - seen) - 1.5 * r.rule.bias;
+    if !(in_front > 0.0) {
+        return true;
+    }
+    let d = length(x - q);
+    if in_front > 0.5 * d {
+        return false;
+    }
+    let kappa = surface_curvature(sc, found.pixel, q, n_s);
+    return !(in_front > 0.5 * kappa * d * d);
 }
 
 // The light of a surface the camera does not see, which the way hit at
