@@ -366,14 +366,7 @@ fn a_box_top_does_not_light_the_wall_through_the_gap_behind_the_box() {
         environment_intensity: s.environment.intensity,
         ..ssdo_reference::ReferenceSettings::default()
     };
-    let step = band.len().div_ceil(24).max(1);
-    let reference = mean(band.iter().step_by(step).map(|&i| {
-        let (x, y) = (i as u32 % f.width, i as u32 / f.width);
-        ssdo_reference::shade_pixel(&tracer, &s, &rs, x, y)
-            .unwrap()
-            .indirect
-            .x
-    }));
+    let reference = reference_indirect_mean(&tracer, &s, &rs, f.width, &band, 24);
     eprintln!(
         "wall above the box: bounce {got:.4}, near reference {reference:.4} ({:.3} of it)",
         got / reference

@@ -414,14 +414,7 @@ fn the_bounce_beyond_r_matches_the_near_reference_of_its_reach() {
         assert!(px.len() > 10, "{} floor pixels at {d} r", px.len());
         let at = |f: &Frame| mean(px.iter().map(|&i| f.indirect[i].x));
         let (dark, got, got8) = (at(&within_r), at(&beyond), at(&beyond8));
-        let step = px.len().div_ceil(8).max(1);
-        let reference = mean(px.iter().step_by(step).map(|&i| {
-            let (x, y) = (i as u32 % beyond.width, i as u32 / beyond.width);
-            ssdo_reference::shade_pixel(&tracer, &s, &rs, x, y)
-                .unwrap()
-                .indirect
-                .x
-        }));
+        let reference = reference_indirect_mean(&tracer, &s, &rs, beyond.width, &px, 8);
         eprintln!(
             "{d} r from the foot: bounce within r {dark:.4}; to {reach} r {got:.4} with 4 steps \
              ({:.3} of the reference), {got8:.4} with 8 ({:.3}); near reference of radius \

@@ -318,6 +318,27 @@ impl Frame {
     }
 }
 
+/// The mean red `indirect` of the reference over about `count` of
+/// `pixels` (indices into a frame `width` pixels wide), spread evenly over
+/// them: a few hundred reference pixels cost what a whole frame does.
+pub fn reference_indirect_mean(
+    tracer: &ssdo_reference::Tracer,
+    s: &Scene,
+    rs: &ssdo_reference::ReferenceSettings,
+    width: u32,
+    pixels: &[usize],
+    count: usize,
+) -> f32 {
+    let step = pixels.len().div_ceil(count).max(1);
+    mean(pixels.iter().step_by(step).map(|&i| {
+        let (x, y) = (i as u32 % width, i as u32 / width);
+        ssdo_reference::shade_pixel(tracer, s, rs, x, y)
+            .unwrap()
+            .indirect
+            .x
+    }))
+}
+
 pub fn mean(values: impl IntoIterator<Item = f32>) -> f32 {
     let (mut s, mut n) = (0.0f64, 0usize);
     for v in values {
