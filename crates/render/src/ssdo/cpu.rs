@@ -880,13 +880,9 @@ impl Frame<'_> {
         let a = r.pos + (b - r.pos) * (o.prev_reach / (b - r.pos).length().max(1e-20));
         let (above_a, above_b) = (n_s.dot(a - q), n_s.dot(b - q));
         if at_most(above_a, 0.0) {
-            let behind = -above_a - 1.5 * self.u.bias;
-            if at_most(behind, 0.0) {
-                return true;
-            }
             let along = a - q - n_s * above_a;
-            let kappa = self.surface_curvature(o.pixel, q, n_s);
-            return at_most(behind, 0.5 * kappa * along.dot(along));
+            let behind = -above_a - 1.5 * self.u.bias;
+            return self.curvature_explains(o, n_s, behind, along.dot(along));
         }
         if above_b >= 0.0 {
             return true;
@@ -905,15 +901,24 @@ impl Frame<'_> {
         }
         let seen = self.view_position(pixel, depth);
         let in_front = self.g.normal[i].dot(x - seen) - 1.5 * self.u.bias;
-        if at_most(in_front, 0.0) {
-            return true;
-        }
         let d = (x - q).length();
         if in_front > 0.5 * d {
             return false;
         }
-        let kappa = self.surface_curvature(o.pixel, q, n_s);
-        at_most(in_front, 0.5 * kappa * d * d)
+        self.curvature_explains(o, n_s, in_front, d * d)
+    }
+
+    /// `curvature_explains` of indirect.wgsl: an offset `excess` beyond the
+    /// bias off the sender face's tangent plane, at squared distance `d2`
+    /// from Q, is at most κ d2 / 2 (κ read only where `excess` > 0).
+    fn curvature_explains(&self, o: &Occluder, n_s: Vec3, excess: f32, d2: f32) -> bool {
+        if at_most(excess, 0.0) {
+            return true;
+        }
+        at_most(
+            excess,
+            0.5 * self.surface_curvature(o.pixel, o.point, n_s) * d2,
+        )
     }
 
     /// `hidden_sender` of indirect.wgsl: a surface the camera does not see,

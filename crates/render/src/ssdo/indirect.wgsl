@@ -110,6 +110,18 @@ fn surface_curvature(sc: Screen, qi: vec2<i32>, q: vec3<f32>, n: vec3<f32>) -> f
     return turn / max(pixel, 1e-20);
 }
 
+// Whether an offset `excess` beyond the bias off the tangent plane of the
+// sender's face (normal n_s at found.point), at a squared distance `d2`
+// from it, is no more than a surface of the curvature measured there
+// departs from its tangent plane (κ d2 / 2); the curvature is read only
+// where the offset is positive.
+fn curvature_explains(sc: Screen, found: Occluder, n_s: vec3<f32>, excess: f32, d2: f32) -> bool {
+    if !(excess > 0.0) {
+        return true;
+    }
+    return !(excess > 0.5 * surface_curvature(sc, found.pixel, found.point, n_s) * d2);
+}
+
 // Whether the way from P enters the face of view 0's sender (normal n_s
 // at Q) where the camera sees that face. It cannot have where
 // - the way's crossing X of the face's plane, between the last open point
@@ -133,13 +145,9 @@ fn entry_seen(r: Receiver, found: Occluder, n_s: vec3<f32>) -> bool {
     let above_a = dot(n_s, a - q);
     let above_b = dot(n_s, b - q);
     if !(above_a > 0.0) {
-        let behind = -above_a - 1.5 * r.rule.bias;
-        if !(behind > 0.0) {
-            return true;
-        }
         let along = a - q - n_s * above_a;
-        let kappa = surface_curvature(r.view.screen, found.pixel, q, n_s);
-        return !(behind > 0.5 * kappa * dot(along, along));
+        let behind = -above_a - 1.5 * r.rule.bias;
+        return curvature_explains(r.view.screen, found, n_s, behind, dot(along, along));
     }
     if above_b >= 0.0 {
         return true;
@@ -159,15 +167,11 @@ fn entry_seen(r: Receiver, found: Occluder, n_s: vec3<f32>) -> bool {
     }
     let seen = view_position(sc, pixel, depth);
     let in_front = dot(textureLoad(normal_tex, pixel, 0).xyz, x - seen) - 1.5 * r.rule.bias;
-    if !(in_front > 0.0) {
-        return true;
-    }
     let d = length(x - q);
     if in_front > 0.5 * d {
         return false;
     }
-    let kappa = surface_curvature(sc, found.pixel, q, n_s);
-    return !(in_front > 0.5 * kappa * d * d);
+    return curvature_explains(sc, found, n_s, in_front, d * d);
 }
 
 // The light of a surface the camera does not see, which the way hit at
