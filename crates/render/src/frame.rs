@@ -81,6 +81,9 @@ struct PassBindings {
     lighting: wgpu::BindGroup,
     sun_shadow: wgpu::BindGroup,
     far_field: wgpu::BindGroup,
+    /// The factor's blur over the tile of sets, in place through the blur's
+    /// scratch target.
+    far_field_blur: BlurBindings,
     /// What `direct` × F reads (the factor).
     far_field_apply: wgpu::BindGroup,
     estimators: EstimatorBindings,
@@ -163,7 +166,7 @@ impl Renderer {
         let targets = FrameTargets::new(device, &extent, settings.layers >= 2);
         let shadow_pass = ShadowPass::new(device);
         let suns = with_env_sun(&scene.directional_lights, env_sun);
-        let far_field = env.far_field.directions(settings.env_shadows);
+        let far_field = env.far_field.directions(settings.far_field_maps());
         let shadow_maps = ShadowMaps::new(
             device,
             &shadow_pass,
@@ -290,6 +293,7 @@ impl Renderer {
                 s.contact_shadows,
                 s.contact_length * s.radius,
                 s.env_shadows,
+                s.env_shadow_sets,
                 s.env_shadow_resolution,
             )
         };
@@ -303,9 +307,9 @@ impl Renderer {
             _ => None,
         };
         if let Some(env) = &resplit {
-            self.far_field = env.far_field.directions(settings.env_shadows);
-        } else if settings.env_shadows != self.settings.env_shadows {
-            self.far_field = self.env.far_field.directions(settings.env_shadows);
+            self.far_field = env.far_field.directions(settings.far_field_maps());
+        } else if settings.far_field_maps() != self.settings.far_field_maps() {
+            self.far_field = self.env.far_field.directions(settings.far_field_maps());
         }
         if shadows(settings) != shadows(&self.settings) || resplit.is_some() {
             self.rebuild_shadow_maps(gpu, settings);
@@ -392,7 +396,7 @@ impl Renderer {
     /// Uploads `env` and redraws the shadow maps when the sun or the
     /// far-field directions it brings differ from the current ones.
     fn replace_environment_gpu(&mut self, gpu: &Gpu, env: EnvironmentGpu) {
-        let far_field = env.far_field.directions(self.settings.env_shadows);
+        let far_field = env.far_field.directions(self.settings.far_field_maps());
         if far_field != self.far_field || self.env_sun != self.maps_env_sun {
             self.far_field = far_field;
             let settings = self.settings;
@@ -691,7 +695,8 @@ impl Renderer {
         // far-field factor F, which multiplies `direct` after its blur and
         // the guard band's stand-in for it in pass 2. The band's F is read
         // only by the bounce's senders there, so without a bounce the pass
-        // shades the displayed pixels alone.
+        // shades the displayed pixels alone. Each pixel reads its own set
+        // of directions; with more than one set a blur averages them.
         if self.far_field_on() {
             let area = (!self.bounce_runs()).then_some(t.display);
             self.far_field_pass.record(
@@ -702,6 +707,10 @@ impl Renderer {
                 &t.far_field.view,
                 area,
             );
+            if s.env_shadow_sets.count() > 1 {
+                self.blur
+                    .record_unmodulated(rec, "env-shadows", f, &b.far_field_blur, t.display);
+            }
         }
         // 2a sun-shadow with the environment's sun: G-buffer, its shadow
         // map → its visibility at half resolution
@@ -839,6 +848,17 @@ fn bind_passes(
         lighting: lighting.bind(device, t),
         sun_shadow: sun_shadow.bind(device, &g.depth.view, &g.normal.view),
         far_field: far_field.bind(device, &g.depth.view, &g.normal.view),
+        far_field_blur: blur.bind(
+            device,
+            &BlurGeometry {
+                depth: &g.depth.view,
+                normal: &g.normal.view,
+                albedo: &g.albedo.view,
+            },
+            &t.far_field.view,
+            &t.blur_scratch.view,
+            &t.far_field.view,
+        ),
         far_field_apply: far_field.apply.bind(device, &t.far_field.view),
         estimators,
         sky: sky.bind(device, &g.depth.view),

@@ -322,7 +322,41 @@ pub fn draw_fullscreen_groups(
         .iter()
         .map(|view| cleared_attachment(view))
         .collect();
-    rec.render(name, &attachments, None, |pass| {
+    draw_fullscreen_into(rec, name, &attachments, pipeline, groups, area);
+}
+
+/// [`draw_fullscreen_in`] into one target that keeps what lies outside
+/// `area`: the far-field factor's blur leaves the guard band's unblurred
+/// factor to the senders there.
+pub fn draw_fullscreen_keeping(
+    rec: &mut Recorder,
+    name: &'static str,
+    target: &wgpu::TextureView,
+    pipeline: &wgpu::RenderPipeline,
+    groups: &[&wgpu::BindGroup],
+    area: DisplayRect,
+) {
+    let attachment = Some(wgpu::RenderPassColorAttachment {
+        view: target,
+        depth_slice: None,
+        resolve_target: None,
+        ops: wgpu::Operations {
+            load: wgpu::LoadOp::Load,
+            store: wgpu::StoreOp::Store,
+        },
+    });
+    draw_fullscreen_into(rec, name, &[attachment], pipeline, groups, Some(area));
+}
+
+fn draw_fullscreen_into(
+    rec: &mut Recorder,
+    name: &'static str,
+    attachments: &[Option<wgpu::RenderPassColorAttachment<'_>>],
+    pipeline: &wgpu::RenderPipeline,
+    groups: &[&wgpu::BindGroup],
+    area: Option<DisplayRect>,
+) {
+    rec.render(name, attachments, None, |pass| {
         if let Some(r) = area {
             let (x, y, w, h) = (r.x as f32, r.y as f32, r.width as f32, r.height as f32);
             pass.set_viewport(x, y, w, h, 0.0, 1.0);

@@ -11,7 +11,8 @@ use std::sync::Arc;
 use common::{camera, cuboid, floor, gpu, mean, render, scene};
 use glam::Vec3;
 use ssdo_reference::{ReferenceSettings, Tracer, Visibility};
-use ssdo_render::shadows::far_field::far_field_factor;
+use ssdo_render::settings::FarFieldSets;
+use ssdo_render::shadows::far_field::{FarFieldDirection, far_field_factor, far_field_set_factor};
 use ssdo_render::shadows::{ShadowLayout, ShadowScene};
 use ssdo_render::{Headless, Settings, Timing, View, readback};
 use ssdo_scene::environment::sun::texel_direction;
@@ -172,9 +173,79 @@ fn a_wall_beyond_r_darkens_direct_towards_the_full_reference() {
     );
 }
 
-#[test]
-fn the_factor_matches_a_cpu_port_traced_with_rays() {
-    let env = bright_side(4.0, 0.5);
+/// One frame's far-field factor as the frame applies it, per displayed
+/// pixel, with what the CPU port needs to redo it: each pixel's surface
+/// point and geometric normal (traced; `None` for the sky), the directions,
+/// and each map's texel (for the lookup's lift along the normal).
+struct FactorFrame {
+    factor: Vec<Vec3>,
+    surfaces: Vec<Option<(Vec3, Vec3)>>,
+    directions: Vec<FarFieldDirection>,
+    texels: Vec<f32>,
+}
+
+fn factor_frame(s: &Scene, settings: &Settings) -> FactorFrame {
+    let gpu = gpu();
+    let mut h = Headless::new(&gpu, s, settings, SIZE.0, SIZE.1).unwrap();
+    h.render(&gpu, &s.camera, View::Direct, Timing::Off);
+    let directions = h.renderer.far_field_directions().to_vec();
+    let layout = ShadowLayout::new(
+        &ShadowScene {
+            env: &directions,
+            ..ShadowScene::of(s)
+        },
+        settings,
+        8192,
+    );
+    let texels: Vec<f32> = layout.tiles.iter().map(|t| t.depth[3]).collect();
+    assert_eq!(texels.len(), directions.len());
+    // The displayed pixels (the targets hold the guard band around them).
+    let t = h.renderer.targets();
+    let factor = readback::read_float_region(&gpu, &t.far_field.texture, t.display)
+        .iter()
+        .map(|p| Vec3::new(p[0], p[1], p[2]))
+        .collect();
+    let tracer = Tracer::new(s);
+    let surfaces = (0..SIZE.0 * SIZE.1)
+        .map(|i| {
+            let (o, d, t_min) =
+                ssdo_reference::primary_ray(&s.camera, i % SIZE.0, i / SIZE.0, SIZE.0, SIZE.1);
+            let hit = tracer.intersect(o, d, t_min, f32::INFINITY)?;
+            let surface = tracer.surface(&hit, d);
+            Some((surface.position, surface.geometric_normal))
+        })
+        .collect();
+    FactorFrame {
+        factor,
+        surfaces,
+        directions,
+        texels,
+    }
+}
+
+impl FactorFrame {
+    /// Each direction's visibility from surface point p (normal n), traced
+    /// as far_field.wgsl far_field_seen looks it up: from P + r·ω, 1.5
+    /// texels up n.
+    fn seen(&self, tracer: &Tracer, p: Vec3, n: Vec3) -> Vec<f32> {
+        self.directions
+            .iter()
+            .zip(&self.texels)
+            .map(|(dir, texel)| {
+                let from = p + dir.to_light * RADIUS + n * (1.5 * texel);
+                if tracer.occluded(from, dir.to_light, f32::INFINITY) {
+                    0.0
+                } else {
+                    1.0
+                }
+            })
+            .collect()
+    }
+}
+
+/// A floor by a wall and behind a cube, under a sky bright on the wall's
+/// side: shadows beyond r both ways.
+fn wall_and_cube_scene() -> Scene {
     let objects = vec![
         cuboid(
             Vec3::new(0.2, 2.0, 3.0),
@@ -187,63 +258,29 @@ fn the_factor_matches_a_cpu_port_traced_with_rays() {
             Vec3::splat(0.7),
         ),
     ];
-    let s = floor_scene(objects, env);
+    floor_scene(objects, bright_side(4.0, 0.5))
+}
+
+#[test]
+fn the_factor_matches_a_cpu_port_traced_with_rays() {
+    // One set: every pixel's factor is its own, unblurred.
+    let s = wall_and_cube_scene();
     let settings = Settings {
         env_shadow_resolution: 1024,
+        env_shadow_sets: FarFieldSets::One,
         ..settings(16)
     };
-    let gpu = gpu();
-    let mut h = Headless::new(&gpu, &s, &settings, SIZE.0, SIZE.1).unwrap();
-    h.render(&gpu, &s.camera, View::Direct, Timing::Off);
-    let directions = h.renderer.far_field_directions().to_vec();
-    assert!(directions.len() >= 8, "{} directions", directions.len());
-    // Each map's texel, for the lookup's lift along the normal.
-    let layout = ShadowLayout::new(
-        &ShadowScene {
-            env: &directions,
-            ..ShadowScene::of(&s)
-        },
-        &settings,
-        8192,
-    );
-    let texels: Vec<f32> = layout.tiles.iter().map(|t| t.depth[3]).collect();
-    assert_eq!(texels.len(), directions.len());
-    // The displayed pixels (the targets hold the guard band around them).
-    let t = h.renderer.targets();
-    let factor: Vec<Vec3> = readback::read_float_region(&gpu, &t.far_field.texture, t.display)
-        .iter()
-        .map(|p| Vec3::new(p[0], p[1], p[2]))
-        .collect();
+    let f = factor_frame(&s, &settings);
+    assert!(f.directions.len() >= 8, "{} directions", f.directions.len());
     let tracer = Tracer::new(&s);
     let (mut diff, mut count, mut shadowed) = (0.0f64, 0usize, 0usize);
-    for y in 0..SIZE.1 {
-        for x in 0..SIZE.0 {
-            let (o, d, t_min) = ssdo_reference::primary_ray(&s.camera, x, y, SIZE.0, SIZE.1);
-            let Some(hit) = tracer.intersect(o, d, t_min, f32::INFINITY) else {
-                continue;
-            };
-            let surface = tracer.surface(&hit, d);
-            let (p, n) = (surface.position, surface.geometric_normal);
-            let seen: Vec<f32> = directions
-                .iter()
-                .zip(&texels)
-                .map(|(dir, texel)| {
-                    // far_field.wgsl far_field_seen: P + r·ω, 1.5 texels up n.
-                    let from = p + dir.to_light * RADIUS + n * (1.5 * texel);
-                    if tracer.occluded(from, dir.to_light, f32::INFINITY) {
-                        0.0
-                    } else {
-                        1.0
-                    }
-                })
-                .collect();
-            let cpu = far_field_factor(&directions, n, &seen);
-            let g = factor[(y * SIZE.0 + x) as usize];
-            diff += (g - cpu).abs().x as f64;
-            count += 1;
-            if cpu.x < 0.9 {
-                shadowed += 1;
-            }
+    for (i, surface) in f.surfaces.iter().enumerate() {
+        let Some((p, n)) = *surface else { continue };
+        let cpu = far_field_factor(&f.directions, n, &f.seen(&tracer, p, n));
+        diff += (f.factor[i] - cpu).abs().x as f64;
+        count += 1;
+        if cpu.x < 0.9 {
+            shadowed += 1;
         }
     }
     let mae = diff / count as f64;
@@ -252,8 +289,129 @@ fn the_factor_matches_a_cpu_port_traced_with_rays() {
     // Hard one-tap lookups differ from the rays only along shadow edges.
     assert!(mae < 0.02, "{mae}");
     // The powers sum to the environment's: 4π × the mean radiance.
-    let total: f32 = directions.iter().map(|d| d.power.x).sum();
+    let total: f32 = f.directions.iter().map(|d| d.power.x).sum();
     assert!(total > 0.5 * 4.0 * PI && total < 4.0 * 4.0 * PI, "{total}");
+}
+
+#[test]
+fn in_sets_the_blurred_factor_is_the_mean_of_the_sets_factors() {
+    // 4 sets of 16: each pixel of a 2 x 2 tile reads its own 16 maps, and
+    // the blur that follows averages the tile, so the factor the frame
+    // applies is, away from edges, the CPU port's mean over the 4 sets.
+    let s = wall_and_cube_scene();
+    let settings = Settings {
+        env_shadow_resolution: 1024,
+        env_shadow_sets: FarFieldSets::Four,
+        ..settings(16)
+    };
+    let f = factor_frame(&s, &settings);
+    assert_eq!(f.directions.len(), 64);
+    let tracer = Tracer::new(&s);
+    let (mut diff, mut spread, mut count) = (0.0f64, 0.0f64, 0usize);
+    for (i, surface) in f.surfaces.iter().enumerate() {
+        let Some((p, n)) = *surface else { continue };
+        let seen = f.seen(&tracer, p, n);
+        let sets: Vec<Vec3> = (0..4)
+            .map(|set| far_field_set_factor(&f.directions, n, &seen, 4, set))
+            .collect();
+        let mean_of_sets = sets.iter().sum::<Vec3>() / 4.0;
+        diff += (f.factor[i] - mean_of_sets).abs().x as f64;
+        spread += sets
+            .iter()
+            .map(|v| (*v - mean_of_sets).abs().x)
+            .sum::<f32>() as f64
+            / 4.0;
+        count += 1;
+    }
+    let (mae, spread) = (diff / count as f64, spread / count as f64);
+    eprintln!("sets: mean |GPU - mean of sets| {mae:.4}, sets' own spread {spread:.4}");
+    // The sets do differ (a pixel reading one alone would be this far off) ...
+    assert!(spread > 0.02, "{spread}");
+    // ... and the frame's factor is their mean, up to the blur's reach
+    // across shadow edges.
+    assert!(
+        mae < 0.5 * spread,
+        "{mae} against the sets' spread {spread}"
+    );
+}
+
+/// The fraction of the cosine-weighted sky of a receiver at p facing +Y
+/// that the planar polygon `corners` hides: Lambert's contour integral,
+/// Σ over its edges of the angle they subtend × the +Y component of the
+/// unit normal of the plane through p and the edge, over 2π.
+fn hidden_fraction(p: Vec3, corners: &[Vec3]) -> f32 {
+    let mut sum = 0.0;
+    for (i, c) in corners.iter().enumerate() {
+        let a = (*c - p).normalize();
+        let b = (corners[(i + 1) % corners.len()] - p).normalize();
+        if let Some(plane) = a.cross(b).try_normalize() {
+            sum += a.dot(b).clamp(-1.0, 1.0).acos() * plane.y;
+        }
+    }
+    (sum / (2.0 * PI)).abs()
+}
+
+#[test]
+fn sets_of_directions_bring_a_far_walls_sky_shadow_closer_to_its_closed_form() {
+    // The contour integral: a roof over everything hides all the sky, a
+    // wall rising straight up beside p the half on its side.
+    let roof = [-1e4, 1e4].map(|x| [-1e4, 1e4].map(|z| Vec3::new(x, 1.0, z)));
+    let roof = [roof[0][0], roof[0][1], roof[1][1], roof[1][0]];
+    assert!((hidden_fraction(Vec3::ZERO, &roof) - 1.0).abs() < 1e-3);
+    let beside =
+        [(0.0, -1e4), (0.0, 1e4), (1e4, 1e4), (1e4, -1e4)].map(|(y, z)| Vec3::new(1e-3, y, z));
+    assert!((hidden_fraction(Vec3::ZERO, &beside) - 0.5).abs() < 1e-3);
+
+    // A uniform sky over a 12 x 12 floor and a wall 3 high and 8 long
+    // whose face is 0.7 to 3 from the floor points measured, all beyond r:
+    // F = 1 - the face's hidden fraction, a smooth rise away from the
+    // wall. 16 directions in one set draw it as a few hard steps; 16 a
+    // pixel from 4 sets, blurred, come nearer, as near as 64 in one set.
+    let floor = common::object(
+        ssdo_scene::primitives::plane(12.0, 12.0),
+        glam::Mat4::IDENTITY,
+        Vec3::splat(0.7),
+    );
+    let wall = cuboid(
+        Vec3::new(0.2, 3.0, 8.0),
+        Vec3::new(1.6, 1.5, 0.0),
+        Vec3::splat(0.7),
+    );
+    let face =
+        [(0.0, -4.0), (0.0, 4.0), (3.0, 4.0), (3.0, -4.0)].map(|(y, z)| Vec3::new(1.5, y, z));
+    let s = scene(
+        vec![floor, wall],
+        Environment::uniform(Vec3::ONE),
+        camera(Vec3::new(-2.5, 2.5, 0.0), Vec3::new(0.0, 0.0, 0.0)),
+        vec![],
+    );
+    let error = |env_shadows: u32, sets: FarFieldSets| {
+        let settings = Settings {
+            env_shadow_resolution: 512,
+            env_shadow_sets: sets,
+            ..settings(env_shadows)
+        };
+        let f = factor_frame(&s, &settings);
+        let (mut diff, mut count) = (0.0f64, 0usize);
+        for (i, surface) in f.surfaces.iter().enumerate() {
+            let Some((p, _)) = *surface else { continue };
+            if p.y.abs() < 1e-3 && (-1.5..0.8).contains(&p.x) && p.z.abs() < 1.5 {
+                diff += (f.factor[i].x - (1.0 - hidden_fraction(p, &face))).abs() as f64;
+                count += 1;
+            }
+        }
+        assert!(count > 200, "{count} floor pixels");
+        diff / count as f64
+    };
+    let one = error(16, FarFieldSets::One);
+    let four = error(16, FarFieldSets::Four);
+    let many = error(64, FarFieldSets::One);
+    eprintln!("mean |F - closed form|: 16 x 1 {one:.4}, 16 x 4 {four:.4}, 64 x 1 {many:.4}");
+    assert!(four < 0.7 * one, "4 sets {four} against one {one}");
+    assert!(
+        four < 1.3 * many,
+        "4 sets {four} against 64 directions {many}"
+    );
 }
 
 #[test]
@@ -262,9 +420,16 @@ fn the_bounces_senders_are_shadowed_by_the_far_field_too() {
     // from everything under it, and a 0.3 cube on the floor sends the
     // bounce to the floor beside it. The roof is beyond r of every sender,
     // so only the far-field factor knows of it: the senders' `direct`, and
-    // with it the bounce they send, must fall by that factor.
+    // with it the bounce they send, must fall by that factor. Black below
+    // the horizon, so that the face's factor is the same at every height
+    // (the floor, within r of the face's foot, would hide light from below
+    // there from SSDO and not from the maps, which skip the first r).
     let sin30 = 30f32.to_radians().sin();
-    let env = common::panorama("bright above 30°", |d| if d.y > sin30 { 4.0 } else { 0.1 });
+    let env = common::panorama("bright above 30°", |d| match d.y {
+        y if y > sin30 => 4.0,
+        y if y > 0.0 => 1.0,
+        _ => 0.0,
+    });
     let roof = cuboid(
         Vec3::new(10.0, 0.2, 10.0),
         Vec3::new(0.0, 4.0 * RADIUS + 0.1, 0.0),
@@ -317,7 +482,7 @@ fn the_bounces_senders_are_shadowed_by_the_far_field_too() {
     // ... and the bounce they send falls with it (unshadowed senders
     // would leave it at 1).
     assert!(
-        (bounce_factor / senders_factor - 1.0).abs() < 0.15,
+        (bounce_factor / senders_factor - 1.0).abs() < 0.1,
         "bounce on/off {bounce_factor} against the senders' {senders_factor}"
     );
 }

@@ -1,5 +1,6 @@
 //! Passes 4 and 6: the geometry-aware separable blur, which also multiplies
-//! in the albedo that the estimators leave out.
+//! in the albedo that the estimators leave out (and, without it, the
+//! far-field factor's sets in pass 2b).
 
 use crate::recorder::Recorder;
 use crate::util::{self, HDR_FORMAT};
@@ -11,6 +12,8 @@ pub struct BlurPass {
     horizontal: wgpu::RenderPipeline,
     /// Full resolution, along y, times the albedo.
     vertical_modulate: wgpu::RenderPipeline,
+    /// Full resolution, along y, as it is (a factor, not a radiance).
+    vertical: wgpu::RenderPipeline,
     /// Only the albedo (blur off).
     modulate: wgpu::RenderPipeline,
     /// Half resolution, along x.
@@ -77,6 +80,7 @@ impl BlurPass {
         BlurPass {
             horizontal: blur(false, 1, false),
             vertical_modulate: blur(true, 1, true),
+            vertical: blur(true, 1, false),
             modulate: pipeline("modulate", &[]),
             horizontal_half: blur(false, 2, false),
             vertical_half: blur(true, 2, false),
@@ -178,6 +182,48 @@ impl BlurPass {
         );
     }
 
+    /// The full-resolution horizontal pass: input → scratch.
+    fn record_horizontal(
+        &self,
+        rec: &mut Recorder,
+        name: &'static str,
+        frame: &wgpu::BindGroup,
+        b: &BlurBindings,
+        area: Option<DisplayRect>,
+    ) {
+        util::draw_fullscreen_in(
+            rec,
+            name,
+            &[&b.scratch],
+            &self.horizontal,
+            frame,
+            &b.horizontal,
+            area,
+        );
+    }
+
+    /// Blurs the displayed pixels `area` of a signal that has no albedo to
+    /// multiply in (the far-field factor), as the pass named `name`; the
+    /// output keeps its pixels outside `area`.
+    pub fn record_unmodulated(
+        &self,
+        rec: &mut Recorder,
+        name: &'static str,
+        frame: &wgpu::BindGroup,
+        b: &BlurBindings,
+        area: DisplayRect,
+    ) {
+        self.record_horizontal(rec, name, frame, b, Some(area));
+        util::draw_fullscreen_keeping(
+            rec,
+            name,
+            &b.output,
+            &self.vertical,
+            &[frame, &b.vertical],
+            area,
+        );
+    }
+
     /// Blurs (or, with `blur` off, only modulates) the displayed pixels
     /// `area` as the pass named `name`.
     #[allow(clippy::too_many_arguments)]
@@ -192,15 +238,7 @@ impl BlurPass {
     ) {
         let area = Some(area);
         if blur {
-            util::draw_fullscreen_in(
-                rec,
-                name,
-                &[&b.scratch],
-                &self.horizontal,
-                frame,
-                &b.horizontal,
-                area,
-            );
+            self.record_horizontal(rec, name, frame, b, area);
             util::draw_fullscreen_in(
                 rec,
                 name,

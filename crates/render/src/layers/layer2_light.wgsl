@@ -52,7 +52,9 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     if FAR_FIELD {
         let world_pos = (frame.world_from_view * vec4<f32>(pos, 1.0)).xyz;
         let world_n = normalize((frame.world_from_view * vec4<f32>(n, 0.0)).xyz);
-        sky *= far_field_factor(world_pos, world_n);
+        // By the texel's own place (pixel 2t would give one set at stride
+        // 2): the bounce's reads mix the texels' sets.
+        sky *= far_field_factor(world_pos, world_n, far_field_set(vec2<i32>(frag.xy)));
     }
     return vec4<f32>(surface.x, surface.yzw * (sky + sender_light(pos, n)));
 }

@@ -213,6 +213,33 @@ named_enum! {
     }
 }
 
+named_enum! {
+    /// How many sets the far-field directions come in (docs/design.md
+    /// section 9.1): each pixel of a 1 x 1, 2 x 2 or 4 x 4 tile reads one
+    /// set of `env_shadows` directions, and a geometry-aware blur of the
+    /// factor averages the tile, so the frame sees `env_shadows` × sets
+    /// directions for the lookups of `env_shadows`.
+    pub enum FarFieldSets ("environment shadow sets") {
+        /// One set: every pixel reads every direction, no blur.
+        One = "1",
+        /// A 2 x 2 tile of sets.
+        Four = "4",
+        /// A 4 x 4 tile of sets.
+        Sixteen = "16",
+    }
+}
+
+impl FarFieldSets {
+    /// The number of sets.
+    pub fn count(self) -> u32 {
+        match self {
+            FarFieldSets::One => 1,
+            FarFieldSets::Four => 4,
+            FarFieldSets::Sixteen => 16,
+        }
+    }
+}
+
 /// Largest supported sample count.
 pub const MAX_SAMPLES: u32 = 256;
 
@@ -449,6 +476,14 @@ declare_settings! {
             range: closed(0.0, 64.0),
             slider: linear("environment shadow directions", 0.0, 32.0),
         },
+        /// Sets of far-field directions, one per pixel of a tile whose
+        /// factor the blur averages: `env_shadows` lookups a pixel, with
+        /// `env_shadows` × sets maps (at most 256) drawn once. 4 by
+        /// measurement (docs/quality.md, "Far-field directions in sets").
+        pub env_shadow_sets: FarFieldSets = FarFieldSets::Four => {
+            meaning: "sets of far-field directions: each pixel of a 2 x 2 (4) or 4 x 4 (16) tile reads its own set of `env_shadows` directions and a geometry-aware blur averages the factor over the tile, so `env_shadows` × sets maps (at most 256) stand for the environment at the cost of `env_shadows` lookups; 1: every pixel reads the same directions, unblurred",
+            unit: "",
+        },
         /// Texels along each side of a far-field direction's shadow map.
         pub env_shadow_resolution: u32 = 256 => {
             meaning: "texels along each side of a far-field environment direction's shadow map",
@@ -604,6 +639,14 @@ pub fn param(key: &str) -> Result<&'static Param, String> {
 }
 
 impl Settings {
+    /// How many far-field directions have maps: `env_shadows` per set,
+    /// at most [`crate::shadows::far_field::MAX_MAPS`] in all (then each
+    /// set has fewer).
+    pub fn far_field_maps(&self) -> u32 {
+        (self.env_shadows * self.env_shadow_sets.count())
+            .min(crate::shadows::far_field::MAX_MAPS as u32)
+    }
+
     /// Sets one parameter from text, checking its type and range.
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), String> {
         let p = param(key)?;

@@ -44,9 +44,10 @@ pub const FAR_FIELD_WGSL: &str = include_str!("far_field.wgsl");
 /// shadows/far_field_apply.wgsl: `direct` × F in place.
 pub const FAR_FIELD_APPLY_WGSL: &str = include_str!("far_field_apply.wgsl");
 
-/// Most directions (`env_shadows`' upper bound): the size of the pass's
-/// uniform array.
-pub const MAX_DIRECTIONS: usize = 64;
+/// Most directions with maps (`env_shadows` × `env_shadow_sets`): the size
+/// of the pass's uniform array (96 bytes each, well inside the 64 KiB a
+/// uniform binding may hold everywhere).
+pub const MAX_MAPS: usize = 256;
 
 /// `FarFieldMap` of far_field.wgsl: one direction and its tile, reduced to
 /// what the pass reads (an orthographic tile is affine: three rows give the
@@ -69,9 +70,14 @@ pub struct FarFieldMapGpu {
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub struct FarFieldGpu {
+    /// Directions with maps, in all.
     pub count: u32,
-    pub _pad: [u32; 3],
-    pub maps: [FarFieldMapGpu; MAX_DIRECTIONS],
+    /// Sets they come in: direction k belongs to set k mod `sets`.
+    pub sets: u32,
+    /// Pixels along a side of the tile of sets (1, 2 or 4).
+    pub tile: u32,
+    pub _pad: u32,
+    pub maps: [FarFieldMapGpu; MAX_MAPS],
 }
 
 impl FarFieldMapGpu {
@@ -293,6 +299,31 @@ pub fn far_field_factor(directions: &[FarFieldDirection], n: Vec3, seen: &[f32])
     Vec3::select(den.cmpgt(Vec3::ZERO), num / den, Vec3::ONE)
 }
 
+/// far_field_maps.wgsl `far_field_set` on the CPU: the set of `sets` (1, 4
+/// or 16) that pixel (x, y) reads, its place in the square tile of sets.
+pub fn far_field_set(x: i32, y: i32, sets: u32) -> u32 {
+    let tile = (sets as f32).sqrt().round() as i32;
+    (x.rem_euclid(tile) + tile * y.rem_euclid(tile)) as u32
+}
+
+/// [`far_field_factor`] over set `set` of `sets`: the directions every
+/// `sets`-th from the `set`-th, as far_field_maps.wgsl walks them.
+pub fn far_field_set_factor(
+    directions: &[FarFieldDirection],
+    n: Vec3,
+    seen: &[f32],
+    sets: u32,
+    set: u32,
+) -> Vec3 {
+    let in_set = |i: &usize| *i as u32 % sets == set;
+    let dirs: Vec<FarFieldDirection> = (0..directions.len())
+        .filter(in_set)
+        .map(|i| directions[i])
+        .collect();
+    let seen: Vec<f32> = (0..seen.len()).filter(in_set).map(|i| seen[i]).collect();
+    far_field_factor(&dirs, n, &seen)
+}
+
 /// The `env-shadows` pass: depth and normal → the far-field visibility
 /// factor per pixel (rgb); and its application ([`FarFieldApplyPass`]).
 pub struct FarFieldPass {
@@ -477,7 +508,7 @@ mod tests {
         let source = crate::util::shader_source(&[FAR_FIELD_MAPS_WGSL]);
         let rust = fields!(FarFieldMapGpu: texel_from_world, texel_range, to_light, power);
         assert_same_layout(&source, "FarFieldMap", rust, size_of::<FarFieldMapGpu>());
-        let rust = fields!(FarFieldGpu: count, maps);
+        let rust = fields!(FarFieldGpu: count, sets, tile, maps);
         assert_same_layout(&source, "FarField", rust, size_of::<FarFieldGpu>());
     }
 
@@ -545,6 +576,71 @@ mod tests {
         for d in &dirs {
             assert!((d.power.x / total.x - 0.125).abs() < 0.05, "{d:?}");
         }
+    }
+
+    #[test]
+    fn every_set_of_a_uniform_environment_gives_its_share_of_the_irradiance() {
+        // Uniform radiance 1: E(n) = π for every n. Each of 4 sets of 16
+        // directions must stand for the whole sphere with a quarter of the
+        // power, so its irradiance around any n is near π / 4; sets taken
+        // as runs of neighbouring directions instead would each light one
+        // part of the sky.
+        let grid = FarFieldGrid::new(&Environment::uniform(Vec3::ONE));
+        let dirs = grid.directions(64);
+        assert_eq!(dirs.len(), 64);
+        let normals = [
+            Vec3::Y,
+            -Vec3::Y,
+            Vec3::X,
+            -Vec3::Z,
+            Vec3::new(1.0, 1.0, 1.0).normalize(),
+            Vec3::new(-0.3, -0.8, 0.5).normalize(),
+        ];
+        for set in 0..4 {
+            for n in normals {
+                let e: f32 = (0..dirs.len())
+                    .filter(|i| i % 4 == set)
+                    .map(|i| dirs[i].power.x * n.dot(dirs[i].to_light).max(0.0))
+                    .sum();
+                // 16 directions a set: within a quarter (runs of 16
+                // neighbours give 0 to 3 times it).
+                assert!((e / (PI / 4.0) - 1.0).abs() < 0.25, "set {set}, n {n}: {e}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_tile_of_sets_gives_each_pixel_of_it_its_own_set() {
+        // 2 x 2: the four places, row by row; the pattern repeats, also to
+        // the left of and above the origin (the guard band's pixels).
+        let places: Vec<u32> = [(0, 0), (1, 0), (0, 1), (1, 1), (2, 2), (-1, -1), (-2, 3)]
+            .iter()
+            .map(|(x, y)| far_field_set(*x, *y, 4))
+            .collect();
+        assert_eq!(places, [0, 1, 2, 3, 0, 3, 2]);
+        let mut seen = [false; 16];
+        for y in 4..8 {
+            for x in -4..0 {
+                seen[far_field_set(x, y, 16) as usize] = true;
+            }
+        }
+        assert!(seen.iter().all(|s| *s));
+        assert_eq!(far_field_set(5, -7, 1), 0);
+        // A set's factor is the factor of its directions alone.
+        let dirs = [(Vec3::Y, 1.0), (Vec3::X, 1.0)].map(|(to_light, p)| FarFieldDirection {
+            to_light,
+            power: Vec3::splat(p),
+        });
+        let n = Vec3::new(1.0, 1.0, 0.0).normalize();
+        assert_eq!(
+            far_field_set_factor(&dirs, n, &[0.5, 0.0], 2, 0),
+            Vec3::splat(0.5)
+        );
+        assert_eq!(
+            far_field_set_factor(&dirs, n, &[0.5, 0.0], 2, 1),
+            Vec3::ZERO
+        );
+        assert!((far_field_set_factor(&dirs, n, &[0.5, 0.0], 1, 0).x - 0.25).abs() < 1e-6);
     }
 
     #[test]

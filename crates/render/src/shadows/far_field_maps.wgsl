@@ -17,8 +17,13 @@ struct FarFieldMap {
 
 // shadows/far_field.rs FarFieldGpu, field for field.
 struct FarField {
+    // directions with maps, in all
     count: u32,
-    maps: array<FarFieldMap, 64>,
+    // the sets they come in: direction k belongs to set k mod sets
+    sets: u32,
+    // pixels along a side of the tile of sets (1, 2 or 4)
+    tile: u32,
+    maps: array<FarFieldMap, 256>,
 };
 
 @group(3) @binding(0) var far_atlas: texture_depth_2d;
@@ -42,12 +47,23 @@ fn far_field_seen(m: FarFieldMap, p: vec3<f32>, n: vec3<f32>) -> f32 {
     return select(0.0, 1.0, dot(m.texel_from_world[2], q) <= textureLoad(far_atlas, texel, 0));
 }
 
-// F at world point p (unit normal n): Σ_k V_k E_k / Σ_k E_k per channel,
-// E_k = P_k max(0, n·ω_k); 1 where no direction lights the point.
-fn far_field_factor(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+// The set of directions pixel `pixel` reads: its place in the tile of
+// sets. The blur's [½ 1 1 1 ½] weights give every place in a 2 x 2 or
+// 4 x 4 tile the same total, so the blurred factor averages the sets.
+fn far_field_set(pixel: vec2<i32>) -> u32 {
+    let t = i32(far_field.tile);
+    let q = ((pixel % t) + t) % t;
+    return u32(q.x + t * q.y);
+}
+
+// F at world point p (unit normal n) from the directions of set `first`
+// (its first direction; every `sets`-th after it is in it too):
+// Σ_k V_k E_k / Σ_k E_k per channel, E_k = P_k max(0, n·ω_k); 1 where no
+// direction lights the point.
+fn far_field_factor(p: vec3<f32>, n: vec3<f32>, first: u32) -> vec3<f32> {
     var seen = vec3<f32>(0.0);
     var total = vec3<f32>(0.0);
-    for (var k = 0u; k < far_field.count; k++) {
+    for (var k = first; k < far_field.count; k += far_field.sets) {
         let m = far_field.maps[k];
         let w = dot(n, m.to_light.xyz);
         if w <= 0.0 {

@@ -23,7 +23,7 @@ use crate::lighting::LightingVariant;
 use crate::recorder::Recorder;
 use crate::scene_gpu::{SceneGpu, Vertex};
 use crate::settings::Settings;
-use far_field::{FarFieldDirection, FarFieldGpu, FarFieldMapGpu, MAX_DIRECTIONS};
+use far_field::{FarFieldDirection, FarFieldGpu, FarFieldMapGpu, MAX_MAPS};
 
 /// shadows/lookup.wgsl: prepended to the lighting pass.
 pub const LOOKUP_WGSL: &str = include_str!("lookup.wgsl");
@@ -124,6 +124,8 @@ pub struct ShadowLayout {
     /// The atlas's size in texels.
     pub width: u32,
     pub height: u32,
+    /// The sets the far-field directions come in (`env_shadow_sets`).
+    pub env_sets: u32,
 }
 
 impl ShadowLayout {
@@ -251,7 +253,7 @@ impl ShadowLayout {
         for d in scene
             .env
             .iter()
-            .take(env_count.min(MAX_DIRECTIONS as u32) as usize)
+            .take(env_count.min(MAX_MAPS as u32) as usize)
         {
             let (clip_from_world, depth) = fitted_box(-d.to_light, &bounds, env_size);
             tiles.push(ShadowTileGpu {
@@ -276,6 +278,7 @@ impl ShadowLayout {
             pixel_rects,
             width,
             height,
+            env_sets: settings.env_shadow_sets.count(),
         }
     }
 
@@ -288,6 +291,8 @@ impl ShadowLayout {
     /// reads them.
     pub fn far_field(&self) -> FarFieldGpu {
         let mut out = FarFieldGpu::zeroed();
+        out.sets = self.env_sets;
+        out.tile = (self.env_sets as f32).sqrt().round() as u32;
         let atlas = self.atlas_size();
         let env = self.lights.iter().filter(|l| l.kind == 2);
         for (slot, l) in out.maps.iter_mut().zip(env) {
