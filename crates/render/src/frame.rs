@@ -108,8 +108,8 @@ pub struct Renderer {
     far_field_pass: FarFieldPass,
     /// The environment sun's shadow at half resolution (`sun = auto`).
     sun_shadow_pass: SunShadowPass,
-    /// The far-field shadows' directions (`env_shadows` of them at most,
-    /// drawn from the uploaded environment).
+    /// The far-field shadows' directions (`env_shadows` × `env_shadow_sets`
+    /// of them at most, drawn from the uploaded environment).
     far_field: Vec<FarFieldDirection>,
     scene: SceneGpu,
     env: EnvironmentGpu,
@@ -640,7 +640,8 @@ impl Renderer {
         self.shadow_maps.env_count() > 0
     }
 
-    /// The far-field shadows' directions in use (`env_shadows`).
+    /// The far-field shadows' directions in use, every set's (set k mod
+    /// `env_shadow_sets` for direction k).
     pub fn far_field_directions(&self) -> &[FarFieldDirection] {
         &self.far_field
     }
