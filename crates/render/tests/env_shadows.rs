@@ -261,18 +261,24 @@ fn wall_and_cube_scene() -> Scene {
     floor_scene(objects, bright_side(4.0, 0.5))
 }
 
-#[test]
-fn the_factor_matches_a_cpu_port_traced_with_rays() {
-    // One set: every pixel's factor is its own, unblurred.
+/// [`wall_and_cube_scene`]'s factor with 16 directions a set in `sets`
+/// sets (maps of 1024 texels, so that only shadow edges differ from rays),
+/// and a tracer of the scene for the CPU port.
+fn wall_and_cube_factor(sets: FarFieldSets) -> (FactorFrame, Tracer) {
     let s = wall_and_cube_scene();
     let settings = Settings {
         env_shadow_resolution: 1024,
-        env_shadow_sets: FarFieldSets::One,
+        env_shadow_sets: sets,
         ..settings(16)
     };
-    let f = factor_frame(&s, &settings);
+    (factor_frame(&s, &settings), Tracer::new(&s))
+}
+
+#[test]
+fn the_factor_matches_a_cpu_port_traced_with_rays() {
+    // One set: every pixel's factor is its own, unblurred.
+    let (f, tracer) = wall_and_cube_factor(FarFieldSets::One);
     assert!(f.directions.len() >= 8, "{} directions", f.directions.len());
-    let tracer = Tracer::new(&s);
     let (mut diff, mut count, mut shadowed) = (0.0f64, 0usize, 0usize);
     for (i, surface) in f.surfaces.iter().enumerate() {
         let Some((p, n)) = *surface else { continue };
@@ -298,15 +304,8 @@ fn in_sets_the_blurred_factor_is_the_mean_of_the_sets_factors() {
     // 4 sets of 16: each pixel of a 2 x 2 tile reads its own 16 maps, and
     // the blur that follows averages the tile, so the factor the frame
     // applies is, away from edges, the CPU port's mean over the 4 sets.
-    let s = wall_and_cube_scene();
-    let settings = Settings {
-        env_shadow_resolution: 1024,
-        env_shadow_sets: FarFieldSets::Four,
-        ..settings(16)
-    };
-    let f = factor_frame(&s, &settings);
+    let (f, tracer) = wall_and_cube_factor(FarFieldSets::Four);
     assert_eq!(f.directions.len(), 64);
-    let tracer = Tracer::new(&s);
     let (mut diff, mut spread, mut count) = (0.0f64, 0.0f64, 0usize);
     for (i, surface) in f.surfaces.iter().enumerate() {
         let Some((p, n)) = *surface else { continue };

@@ -299,10 +299,15 @@ pub fn far_field_factor(directions: &[FarFieldDirection], n: Vec3, seen: &[f32])
     Vec3::select(den.cmpgt(Vec3::ZERO), num / den, Vec3::ONE)
 }
 
+/// Pixels along a side of the square tile of `sets` (1, 4 or 16) sets.
+pub fn tile_side(sets: u32) -> u32 {
+    (sets as f32).sqrt().round() as u32
+}
+
 /// far_field_maps.wgsl `far_field_set` on the CPU: the set of `sets` (1, 4
 /// or 16) that pixel (x, y) reads, its place in the square tile of sets.
 pub fn far_field_set(x: i32, y: i32, sets: u32) -> u32 {
-    let tile = (sets as f32).sqrt().round() as i32;
+    let tile = tile_side(sets) as i32;
     (x.rem_euclid(tile) + tile * y.rem_euclid(tile)) as u32
 }
 

@@ -292,7 +292,7 @@ impl ShadowLayout {
     pub fn far_field(&self) -> FarFieldGpu {
         let mut out = FarFieldGpu::zeroed();
         out.sets = self.env_sets;
-        out.tile = (self.env_sets as f32).sqrt().round() as u32;
+        out.tile = far_field::tile_side(self.env_sets);
         let atlas = self.atlas_size();
         let env = self.lights.iter().filter(|l| l.kind == 2);
         for (slot, l) in out.maps.iter_mut().zip(env) {
