@@ -614,7 +614,7 @@ impl Renderer {
             manual_srgb: !self.composite.display_format.is_srgb(),
         });
         env_sun::write_uniforms(&mut u, self.env_sun.as_ref());
-        u.far_field[0] = self.far_field_on() as u32;
+        u.set_far_field(self.far_field_on(), &self.settings);
         u.sender2_stride = self.sender2_stride();
         u
     }

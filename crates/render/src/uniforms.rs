@@ -121,7 +121,11 @@ pub struct FrameUniforms {
     /// 1: a sender the camera does not see is given an estimate of its
     /// radiance (`hidden_senders`, ssdo/indirect.wgsl), 0: it sends nothing.
     pub hidden_senders: u32,
-    pub _pad_refine: [u32; 2],
+    /// The occluder thickness of the ambient term's search (SSDO's
+    /// `direct`, `ssao`, `vb`), world units: `thickness`, or `env_shadow_thickness` while
+    /// the far-field factor applies ([`FrameUniforms::set_far_field`]).
+    pub direct_thickness: f32,
+    pub _pad_refine: [u32; 1],
 }
 
 #[repr(C)]
@@ -232,8 +236,22 @@ impl FrameUniforms {
             display_max: f.display.min_max().1,
             bounce_refine: s.bounce_refine,
             hidden_senders: u32::from(s.hidden_senders),
-            _pad_refine: [0; 2],
+            direct_thickness: s.thickness * r,
+            _pad_refine: [0; 1],
         }
+    }
+
+    /// Whether composite multiplies `direct` by the far-field factor, and
+    /// with it the slab of the ambient term's search: `env_shadow_thickness`
+    /// where the maps stand for the occluders beyond r, else `thickness`.
+    pub fn set_far_field(&mut self, on: bool, s: &Settings) {
+        self.far_field[0] = u32::from(on);
+        let thickness = if on {
+            s.env_shadow_thickness
+        } else {
+            s.thickness
+        };
+        self.direct_thickness = thickness * self.radius;
     }
 }
 
@@ -342,6 +360,7 @@ mod tests {
             far_field,
             steps, bounce_estimator, bounce_strength, bounce_reach,
             display_min, display_max, bounce_refine, hidden_senders,
+            direct_thickness,
         );
         let source = crate::util::shader_source(&[]);
         assert_same_layout(&source, "Frame", rust, size_of::<FrameUniforms>());

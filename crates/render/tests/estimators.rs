@@ -8,6 +8,7 @@ use std::sync::Arc;
 use common::*;
 use glam::{Mat4, Vec2, Vec3};
 use ssdo_render::ssdo::cpu;
+use ssdo_render::uniforms::FrameUniforms;
 use ssdo_render::{Method, Resolution, Settings, View, samples};
 use ssdo_scene::environment::equirect_to_dir;
 use ssdo_scene::{Environment, EnvironmentSource, HdrImage, PointLight, primitives};
@@ -544,19 +545,23 @@ fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
     // and at half resolution on an odd size too (the last row and column of
     // sampled pixels cover one pixel, not two). And the bounce without the
     // estimate of the senders the camera does not see, a pipeline of its
-    // own.
+    // own. And with the far-field maps on, where `direct`'s search takes
+    // `env_shadow_thickness` (here 0.3 r) and the bounce's keeps `thickness`.
     let gpu = gpu();
     let s = ssdo_scene::builtin::default_scene();
-    for (resolution, (w, h), hidden_senders) in [
-        (Resolution::Full, (128, 80), true),
-        (Resolution::Half, (128, 80), true),
-        (Resolution::Half, (97, 61), true),
-        (Resolution::Full, (128, 80), false),
+    for (resolution, (w, h), hidden_senders, env_shadows) in [
+        (Resolution::Full, (128, 80), true, 0),
+        (Resolution::Half, (128, 80), true, 0),
+        (Resolution::Half, (97, 61), true, 0),
+        (Resolution::Full, (128, 80), false, 0),
+        (Resolution::Full, (128, 80), true, 16),
     ] {
         let st = Settings {
             lookup: ssdo_render::Lookup::Map,
             indirect_resolution: resolution,
             hidden_senders,
+            env_shadows,
+            env_shadow_thickness: 0.3,
             ..settings(Method::Ssdo, 16)
         };
         let f = render(&gpu, &s, &st, w, h, View::Final);
@@ -574,12 +579,26 @@ fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
             share > 0.995 && mean_rel < 1e-3,
             "direct: {share} of pixels within 1e-3, mean relative error {mean_rel}"
         );
+        if env_shadows > 0 {
+            // The slab does change `direct` here: with `thickness` in its
+            // place the port is clearly another.
+            assert_eq!(u.far_field[0], 1, "the far field is on");
+            let deep = FrameUniforms {
+                direct_thickness: u.thickness,
+                ..u
+            };
+            let other =
+                cpu::direct_raw(&g, &deep, &sets, |d| cpu::sample_map_radiance(map, size, d));
+            let (share, _) = relative_agreement(&f.direct_raw, &other);
+            eprintln!("gpu vs cpu direct with the slab of `thickness`: {share} within 1e-3");
+            assert!(share < 0.95, "{share} of pixels agree with the deeper slab");
+        }
         let stride = resolution.stride();
         let indirect = sampled_area(&cpu::indirect_raw(&g, &f.uniforms, &sets), w, h, stride);
         let gpu_indirect = sampled_area(&f.indirect_raw, w, h, stride);
         let (share, mean_rel) = relative_agreement(&gpu_indirect, &indirect);
         eprintln!(
-            "gpu vs cpu indirect at {resolution} resolution, hidden_senders {hidden_senders}: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
+            "gpu vs cpu indirect at {resolution} resolution, hidden_senders {hidden_senders}, env_shadows {env_shadows}: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
         );
         assert!(
             share > 0.995 && mean_rel < 1e-3,

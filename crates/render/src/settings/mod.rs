@@ -484,6 +484,20 @@ declare_settings! {
             meaning: "sets of far-field directions: each pixel of a 2 x 2 (4) or 4 x 4 (16) tile reads its own set of `env_shadows` directions and a geometry-aware blur averages the factor over the tile, so `env_shadows` × sets maps (at most 256) stand for the environment at the cost of `env_shadows` lookups; 1: every pixel reads the same directions, unblurred",
             unit: "",
         },
+        /// Occluder thickness of the ambient term's search (SSDO's `direct`,
+        /// `ssao`'s, and `vb`'s one march) while `env_shadows` is on,
+        /// × radius; it replaces `thickness` there. Without the far field a deep slab behind each
+        /// visible surface also stands in for the occluders beyond r that
+        /// screen space cannot see; with the maps supplying those, the slab
+        /// need only guess the visible objects' own depth. SSDO's bounce
+        /// keeps `thickness`: a deeper slab finds its senders. 0.5 by measurement
+        /// (docs/quality.md, "The slab with the far field").
+        pub env_shadow_thickness: f32 = 0.5 => {
+            meaning: "occluder thickness of the ambient search (SSDO's `direct`, `ssao`, `vb`) while `env_shadows` is on, in place of `thickness`: the far-field maps supply the occluders beyond r that a deep slab otherwise stands in for (SSDO's bounce keeps `thickness`)",
+            unit: "× r",
+            range: open_closed(0.0, 100.0),
+            slider: log("thickness with environment shadows (× r)", 0.01, 100.0),
+        },
         /// Texels along each side of a far-field direction's shadow map.
         pub env_shadow_resolution: u32 = 256 => {
             meaning: "texels along each side of a far-field environment direction's shadow map",

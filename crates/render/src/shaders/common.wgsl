@@ -100,6 +100,10 @@ struct Frame {
     // (`hidden_senders`; the CPU port reads it, ssdo/indirect.wgsl has the
     // pipeline constant HIDDEN)
     hidden_senders: u32,
+    // the occluder thickness of the ambient term's search (ssdo's direct,
+    // ssao, vb):
+    // `thickness`, or `env_shadow_thickness` while far_field.x is 1
+    direct_thickness: f32,
 };
 
 struct PointLight {

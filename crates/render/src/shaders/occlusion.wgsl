@@ -367,6 +367,15 @@ fn load_searching_receiver(p: vec2<i32>, set_pixel: vec2<i32>) -> Receiver {
     return r;
 }
 
+// `load_searching_receiver` for the ambient term (`direct`, `ssao`), whose
+// slab is `direct_thickness`: thinner while the far-field maps stand for the
+// occluders beyond r that a deep slab otherwise has to stand in for.
+fn load_ambient_receiver(p: vec2<i32>) -> Receiver {
+    var r = load_searching_receiver(p, p);
+    r.rule.inv_thickness = 1.0 / frame.direct_thickness;
+    return r;
+}
+
 // One sample direction of a receiver: the view-space direction ω_i and how
 // far along it the sample point lies (λ_i, world units).
 struct SampleRay {

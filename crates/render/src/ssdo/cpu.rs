@@ -666,13 +666,18 @@ pub fn sh_radiance(u: &FrameUniforms, d: Vec3) -> Vec3 {
 /// · intensity, below 0 where occluded directions take more than E(n)/π (the
 /// blur clamps after filtering), where `environment` gives the unscaled radiance towards a
 /// view-space direction; over the displayed pixels, row-major (the search
-/// reads the guard band too).
+/// reads the guard band too). Its slab is `direct_thickness`
+/// (`load_ambient_receiver`).
 pub fn direct_raw(
     g: &CpuGBuffer,
     u: &FrameUniforms,
     samples: &[Vec4],
     environment: impl Fn(Vec3) -> Vec3,
 ) -> Vec<Vec3> {
+    let u = &FrameUniforms {
+        thickness: u.direct_thickness,
+        ..*u
+    };
     let f = Frame { u, g, samples };
     pixels(g.display)
         .map(|p| {

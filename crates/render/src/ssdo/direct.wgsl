@@ -37,7 +37,7 @@
 @fragment
 fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(frag.xy);
-    let r = load_searching_receiver(p, p);
+    let r = load_ambient_receiver(p);
     if !r.valid {
         return vec4<f32>(0.0);
     }

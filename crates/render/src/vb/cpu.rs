@@ -192,7 +192,7 @@ impl Frame<'_> {
         }
         let i = index(self.g, pixel);
         let depth = self.g.depth[i];
-        let thickness = self.u.thickness;
+        let thickness = self.u.direct_thickness;
         let q = self.view_position(pixel, depth);
         let mut back = q + q.normalize() * thickness;
         let mut st = Step { pixel, q, ..none };

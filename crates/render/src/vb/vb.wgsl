@@ -18,7 +18,8 @@
 // (2 S K = N depth reads: vb_slice_count). The surface Q seen at a step,
 // within r of P and above its tangent plane, occludes the sectors between
 // the directions to its front face and to its back (Q plus the constant
-// `thickness` along the view ray, or with `layers = 2` the measured back
+// thickness along the view ray, `direct_thickness` as for the ambient
+// search of the other methods, or with `layers = 2` the measured back
 // face; layer 2 adds an interval of its own): one bit per sector, ORed
 // into the slice's mask.
 //
@@ -196,7 +197,7 @@ fn vb_step(s: VbSlice, vr: VbReceiver, offset_px: vec2<f32>) -> VbStep {
 // The receiver at `pixel` with the interleaved set of `set_pixel`.
 fn vb_receiver(pixel: vec2<i32>, set_pixel: vec2<i32>) -> VbReceiver {
     let r = load_receiver(pixel, set_pixel);
-    return VbReceiver(r, pixel, normalize(-r.pos), frame.thickness);
+    return VbReceiver(r, pixel, normalize(-r.pos), frame.direct_thickness);
 }
 
 // Slice j's angle: the slices split [0, π) evenly, all turned by the set's
