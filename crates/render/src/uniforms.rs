@@ -122,8 +122,9 @@ pub struct FrameUniforms {
     /// radiance (`hidden_senders`, ssdo/indirect.wgsl), 0: it sends nothing.
     pub hidden_senders: u32,
     /// The occluder thickness of the ambient term's search (SSDO's
-    /// `direct`, `ssao`, `vb`), world units: `thickness`, or `env_shadow_thickness` while
-    /// the far-field factor applies ([`FrameUniforms::set_far_field`]).
+    /// `direct`, `ssao`, `vb`), world units: `thickness`, or
+    /// `env_shadow_thickness` while the far-field factor applies
+    /// ([`FrameUniforms::set_far_field`]).
     pub direct_thickness: f32,
     pub _pad_refine: [u32; 1],
 }

@@ -486,12 +486,13 @@ declare_settings! {
         },
         /// Occluder thickness of the ambient term's search (SSDO's `direct`,
         /// `ssao`'s, and `vb`'s one march) while `env_shadows` is on,
-        /// × radius; it replaces `thickness` there. Without the far field a deep slab behind each
-        /// visible surface also stands in for the occluders beyond r that
-        /// screen space cannot see; with the maps supplying those, the slab
-        /// need only guess the visible objects' own depth. SSDO's bounce
-        /// keeps `thickness`: a deeper slab finds its senders. 0.5 by measurement
-        /// (docs/quality.md, "The slab with the far field").
+        /// × radius; it replaces `thickness` there. Without the far field
+        /// a deep slab behind each visible surface also stands in for the
+        /// occluders beyond r that screen space cannot see; with the maps
+        /// supplying those, the slab need only guess the visible objects'
+        /// own depth. SSDO's bounce keeps `thickness`: a deeper slab finds
+        /// its senders. 0.5 by measurement (docs/quality.md, "The slab with
+        /// the far field").
         pub env_shadow_thickness: f32 = 0.5 => {
             meaning: "occluder thickness of the ambient search (SSDO's `direct`, `ssao`, `vb`) while `env_shadows` is on, in place of `thickness`: the far-field maps supply the occluders beyond r that a deep slab otherwise stands in for (SSDO's bounce keeps `thickness`)",
             unit: "× r",

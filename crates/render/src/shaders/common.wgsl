@@ -101,8 +101,8 @@ struct Frame {
     // pipeline constant HIDDEN)
     hidden_senders: u32,
     // the occluder thickness of the ambient term's search (ssdo's direct,
-    // ssao, vb):
-    // `thickness`, or `env_shadow_thickness` while far_field.x is 1
+    // ssao, vb): `thickness`, or `env_shadow_thickness` while far_field.x
+    // is 1 (uniforms.rs set_far_field)
     direct_thickness: f32,
 };
 
