@@ -229,7 +229,9 @@ pub struct EffectInputs<'a> {
     /// 9.1, does it from P + r·ω so occluders within r, SSDO's, are not
     /// counted twice). The effect multiplies `direct` by it right after the
     /// blur, before the bounce reads `direct` as the senders' light, as
-    /// the renderer does. `None`: no far-field shadows (F = 1).
+    /// the renderer does, and the ambient search takes the slab of
+    /// `Settings::env_shadow_thickness` in place of `thickness`, as the
+    /// renderer's does with its maps. `None`: no far-field shadows (F = 1).
     /// `Settings::env_shadows` is the renderer's and is not read here; the
     /// effect draws no shadow maps (it has no scene geometry), so the
     /// application's lights and suns are its own too: shadowed in
@@ -880,6 +882,9 @@ impl SsdoEffect {
         });
         if let Some(b) = &self.bound {
             u.sender2_stride = b.sender_resolution.stride();
+            // A factor handed in stands for what lies beyond r, as the
+            // renderer's maps do: the same slab for the ambient search.
+            u.set_far_field(b.far_field.is_some(), &self.settings);
         }
         u
     }
