@@ -290,6 +290,20 @@ pub fn cleared_attachment(view: &wgpu::TextureView) -> Option<wgpu::RenderPassCo
     })
 }
 
+/// A colour attachment that keeps what `view` holds where the pass does
+/// not draw.
+pub fn kept_attachment(view: &wgpu::TextureView) -> Option<wgpu::RenderPassColorAttachment<'_>> {
+    Some(wgpu::RenderPassColorAttachment {
+        view,
+        depth_slice: None,
+        resolve_target: None,
+        ops: wgpu::Operations {
+            load: wgpu::LoadOp::Load,
+            store: wgpu::StoreOp::Store,
+        },
+    })
+}
+
 /// Records a full-screen pass named `name` drawing `pipeline` into
 /// `targets` (cleared first) with the frame group and the pass's group,
 /// shading only the pixels of `area` when given: how the passes after
@@ -327,7 +341,7 @@ pub fn draw_fullscreen_groups(
 
 /// [`draw_fullscreen_in`] into one target that keeps what lies outside
 /// `area`: the far-field factor's blur leaves the guard band's unblurred
-/// factor to the senders there.
+/// factor to the senders there, and `direct` × F writes in place.
 pub fn draw_fullscreen_keeping(
     rec: &mut Recorder,
     name: &'static str,
@@ -336,16 +350,8 @@ pub fn draw_fullscreen_keeping(
     groups: &[&wgpu::BindGroup],
     area: DisplayRect,
 ) {
-    let attachment = Some(wgpu::RenderPassColorAttachment {
-        view: target,
-        depth_slice: None,
-        resolve_target: None,
-        ops: wgpu::Operations {
-            load: wgpu::LoadOp::Load,
-            store: wgpu::StoreOp::Store,
-        },
-    });
-    draw_fullscreen_into(rec, name, &[attachment], pipeline, groups, Some(area));
+    let attachments = [kept_attachment(target)];
+    draw_fullscreen_into(rec, name, &attachments, pipeline, groups, Some(area));
 }
 
 fn draw_fullscreen_into(

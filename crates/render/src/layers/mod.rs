@@ -207,17 +207,7 @@ impl LayerPasses {
         // The geometry pass wrote layer 1's depth into the layer-depth
         // target and cleared the rest to the empty depth: each raster pass
         // here fills its own channel.
-        let keep = || {
-            Some(wgpu::RenderPassColorAttachment {
-                view: &layers.depths.view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Store,
-                },
-            })
-        };
+        let keep = || util::kept_attachment(&layers.depths.view);
         let texture = &layers.depths.texture;
         rec.encoder().copy_texture_to_texture(
             texture.as_image_copy(),
@@ -237,15 +227,7 @@ impl LayerPasses {
         );
         // Layer 2's surface overwrites the copy, which only the back faces
         // read. Not cleared: `layer2-light` reads it only where layer 2 is.
-        let surface = Some(wgpu::RenderPassColorAttachment {
-            view: &layers.scratch.view,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Load,
-                store: wgpu::StoreOp::Store,
-            },
-        });
+        let surface = util::kept_attachment(&layers.scratch.view);
         rec.render(
             "geometry-layer2",
             &[keep(), surface],

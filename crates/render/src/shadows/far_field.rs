@@ -477,28 +477,14 @@ impl FarFieldApplyPass {
         direct: &wgpu::TextureView,
         area: DisplayRect,
     ) {
-        let attachment = Some(wgpu::RenderPassColorAttachment {
-            view: direct,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Load,
-                store: wgpu::StoreOp::Store,
-            },
-        });
-        rec.render("far-field-apply", &[attachment], None, |pass| {
-            let (x, y, w, h) = (
-                area.x as f32,
-                area.y as f32,
-                area.width as f32,
-                area.height as f32,
-            );
-            pass.set_viewport(x, y, w, h, 0.0, 1.0);
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, frame, &[]);
-            pass.set_bind_group(1, bind, &[]);
-            pass.draw(0..3, 0..1);
-        });
+        util::draw_fullscreen_keeping(
+            rec,
+            "far-field-apply",
+            direct,
+            &self.pipeline,
+            &[frame, bind],
+            area,
+        );
     }
 }
 
