@@ -1,5 +1,6 @@
 //! Bind group 0, seen by every pass: the frame uniforms, the interleaved
-//! sample sets, the point lights, the environment cube and its sample map.
+//! sample sets, the point lights, the environment cube, its sample map and
+//! its irradiance map.
 
 use wgpu::util::DeviceExt;
 
@@ -58,6 +59,16 @@ pub fn frame_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
             },
             wgpu::BindGroupLayoutEntry {
                 binding: 5,
+                visibility: all,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 6,
                 visibility: all,
                 ty: wgpu::BindingType::Texture {
                     sample_type: wgpu::TextureSampleType::Float { filterable: false },
@@ -141,6 +152,10 @@ impl FrameBindings {
                 wgpu::BindGroupEntry {
                     binding: 5,
                     resource: wgpu::BindingResource::TextureView(&sample_map.view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 6,
+                    resource: wgpu::BindingResource::TextureView(&env.irradiance_view),
                 },
             ],
         });

@@ -75,8 +75,6 @@ pub struct FrameUniforms {
     /// sRGB format), else 0.
     pub encode_srgb: u32,
     pub _pad: [u32; 3],
-    /// Order-2 SH irradiance of the environment (unscaled), rgb in xyz.
-    pub sh: [[f32; 4]; 9],
     /// The environment's order-2 SH radiance as a quadratic polynomial in
     /// the view-space direction ([`radiance_polynomial`]), rgb in xyz.
     pub radiance: [[f32; 4]; 10],
@@ -181,10 +179,6 @@ impl FrameUniforms {
         let proj = f.clip_from_view;
         let r = s.radius;
         let n = s.samples as f32;
-        let mut sh = [[0.0; 4]; 9];
-        for (o, c) in sh.iter_mut().zip(f.irradiance.coefficients) {
-            *o = c.extend(0.0).to_array();
-        }
         FrameUniforms {
             view_from_world: view.to_cols_array_2d(),
             clip_from_view: proj.to_cols_array_2d(),
@@ -218,7 +212,6 @@ impl FrameUniforms {
             indirect: (s.method.has_bounce() && s.indirect) as u32,
             encode_srgb: f.manual_srgb as u32,
             _pad: [0; 3],
-            sh,
             radiance: radiance_polynomial(f.irradiance, view.inverse()),
             layer_separation: s.layer_separation * r,
             sender2_stride: 1,
@@ -357,7 +350,7 @@ mod tests {
             thickness, distance_clamp, bounce_area, environment_lod, blur_depth,
             blur_normal, environment_intensity, light_intensity, exposure_scale,
             max_depth, samples, light_count, shown_view, bounce_stride, indirect,
-            encode_srgb, sh, radiance, layer_separation, sender2_stride, env_sun_direction, env_sun_radiance,
+            encode_srgb, radiance, layer_separation, sender2_stride, env_sun_direction, env_sun_radiance,
             far_field,
             steps, bounce_estimator, bounce_strength, bounce_reach,
             display_min, display_max, bounce_refine, hidden_senders,

@@ -692,7 +692,7 @@ fn sh_lookups_agree_with_the_cpu_port_per_sample() {
     let open: Vec<Vec3> = f
         .normal
         .iter()
-        .map(|n| cpu::irradiance(&u, *n) / std::f32::consts::PI)
+        .map(|n| cpu::irradiance(&u, &f.gbuffer.irradiance_map, *n) / std::f32::consts::PI)
         .collect();
     assert!(
         direct

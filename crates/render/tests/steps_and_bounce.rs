@@ -178,7 +178,17 @@ fn a_wall_hiding_a_glow_takes_its_light_at_the_default_samples() {
             p.y.abs() < 1e-3 && p.z.abs() < 0.3 * R && (p.x + 0.7 * R).abs() < 0.02 * R
         })
     };
-    for (name, sky) in [("glow", glow), ("half-bright sky", half_bright(1.0, 0.1))] {
+    // The glow's tolerance: its prefiltered light blurs over the floor's
+    // horizon, where no sample reads it, so the shadow keeps 1.25 times the
+    // reference's light at the default prefilter now that the open part,
+    // E(n), is exact (1.12 with order-2 SH, whose E(n) was 2 % low and hid
+    // half of it). Prefiltering 4 and 16 times narrower gives 1.13 and
+    // 1.09, but costs the real scenes more in noise (docs/quality.md, "The
+    // irradiance map"); 2π/N gave 1.9 with SH.
+    for (name, sky, tolerance) in [
+        ("glow", glow, 0.3),
+        ("half-bright sky", half_bright(1.0, 0.1), 0.15),
+    ] {
         let s = scene(
             vec![
                 floor(Vec3::splat(rho)),
@@ -219,7 +229,7 @@ fn a_wall_hiding_a_glow_takes_its_light_at_the_default_samples() {
                 continue;
             }
             assert!(
-                (value / reference - 1.0).abs() < 0.15,
+                (value / reference - 1.0).abs() < tolerance,
                 "{name}, {lookup:?}: hidden floor {value} against {reference}"
             );
         }

@@ -227,7 +227,9 @@ fn direct_agrees_with_the_cpu_port() {
             let open: Vec<Vec3> = f
                 .normal
                 .iter()
-                .map(|n| ssdo_cpu::irradiance(&u, *n) / std::f32::consts::PI)
+                .map(|n| {
+                    ssdo_cpu::irradiance(&u, &f.gbuffer.irradiance_map, *n) / std::f32::consts::PI
+                })
                 .collect();
             let occluded = want
                 .iter()

@@ -1,13 +1,16 @@
 //! The environment on the GPU: a cube map with a prefiltered mip chain (the
-//! SSDO direct pass reads the level matching one sample's solid angle) and
-//! its order-2 SH irradiance (SSAO and `none`).
+//! SSDO direct pass reads the level matching one sample's solid angle), its
+//! irradiance map (the unoccluded light of every ambient term) and its
+//! order-2 SH (the `sh` lookup's radiance polynomial).
 
+pub mod irradiance;
 pub mod sample_map;
 pub mod sun;
 pub mod texels;
 
 pub use texels::f32_to_f16;
 
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use bytemuck::{Pod, Zeroable};
@@ -15,6 +18,7 @@ use ssdo_scene::{Environment, EnvironmentSource, IrradianceSh};
 use texels::Prepared;
 
 use crate::shadows::far_field::FarFieldGrid;
+use irradiance::IrradianceMap;
 use wgpu::util::DeviceExt;
 
 pub const CUBE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
@@ -42,7 +46,12 @@ pub struct EnvironmentGpu {
     pub view: wgpu::TextureView,
     pub face_size: u32,
     pub mip_levels: u32,
+    /// Order-2 SH of the radiance, for the `sh` lookup's polynomial.
     pub irradiance: IrradianceSh,
+    /// E(n) around every normal (env/irradiance.rs), and its texture
+    /// (group 0, binding 6).
+    pub irradiance_map: Arc<IrradianceMap>,
+    pub irradiance_view: wgpu::TextureView,
     /// Its power on a latitude-longitude grid, from which the far-field
     /// shadows draw their directions (shadows/far_field.rs).
     pub far_field: FarFieldGrid,
@@ -54,8 +63,9 @@ pub struct EnvironmentGpu {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct EnvironmentTimings {
     /// Box-filtering the source to the size uploaded, converting it to half
-    /// floats and projecting it onto the SH: one pass over the texels; and
-    /// binning its power for the far-field shadows: another.
+    /// floats and projecting it onto the SH: one pass over the texels;
+    /// binning its power for the far-field shadows: another; and the
+    /// irradiance map from those bins.
     pub prepare: Duration,
     /// Handing the half floats to the GPU and waiting for the copy.
     pub upload: Duration,
@@ -110,6 +120,7 @@ impl EnvironmentGpu {
         };
         let Prepared { texels, irradiance } = prepared;
         let far_field = FarFieldGrid::new(env);
+        let irradiance_map = Arc::new(IrradianceMap::new(&far_field));
         timings.prepare = start.elapsed();
 
         let start = Instant::now();
@@ -156,6 +167,26 @@ impl EnvironmentGpu {
             }
         };
         drop(texels);
+        let irradiance_texture = device.create_texture_with_data(
+            queue,
+            &wgpu::TextureDescriptor {
+                label: Some("environment irradiance"),
+                size: wgpu::Extent3d {
+                    width: irradiance::WIDTH,
+                    height: irradiance::HEIGHT,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: irradiance::FORMAT,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::LayerMajor,
+            bytemuck::cast_slice(&irradiance_map.rgba()),
+        );
+        let irradiance_view = irradiance_texture.create_view(&Default::default());
         // The copy runs at the next submission: wait for it here, so its
         // time is counted as upload.
         queue.submit([]);
@@ -304,6 +335,8 @@ impl EnvironmentGpu {
             face_size,
             mip_levels,
             irradiance,
+            irradiance_map,
+            irradiance_view,
             far_field,
             timings,
         }

@@ -60,8 +60,6 @@ struct Frame {
     indirect: u32,
     // the display target is not sRGB: composite encodes it
     encode_srgb: u32,
-    // order-2 SH irradiance of the environment (unscaled), rgb in xyz
-    sh: array<vec4<f32>, 9>,
     // the environment's order-2 SH radiance as a quadratic polynomial in the
     // view-space direction (uniforms.rs radiance_polynomial), rgb in xyz
     radiance: array<vec4<f32>, 10>,
@@ -149,6 +147,9 @@ struct ExtraView {
 // The cube level for N samples as an octahedral map over view-space
 // directions (env/sample_map.rs).
 @group(0) @binding(5) var env_sample_map: texture_2d<f32>;
+// E(n) (unscaled) at the texel centres of a latitude-longitude map over
+// world-space normals (env/irradiance.rs).
+@group(0) @binding(6) var env_irradiance: texture_2d<f32>;
 
 const PI: f32 = 3.14159265358979;
 
@@ -360,17 +361,27 @@ fn sh_radiance_sum(m: DirectionMoments) -> vec3<f32> {
         + c[7].xyz * m.products.x + c[8].xyz * m.products.y + c[9].xyz * m.products.z;
 }
 
-// Irradiance E(n) (unscaled) around view-space normal `n`, from SH.
+// Irradiance E(n) (unscaled) around view-space normal `n`: the irradiance
+// map's bilinear weights around the world normal, wrapping in longitude;
+// its first and last rows are the poles (IrradianceMap::lookup, the same
+// arithmetic). Normalised first: a normal a few 1e-4 short of unit length
+// reads as tilted by degrees near a pole.
 fn irradiance(n_view: vec3<f32>) -> vec3<f32> {
-    let n = (frame.world_from_view * vec4<f32>(n_view, 0.0)).xyz;
-    var e = frame.sh[0].xyz * 0.282095;
-    e += frame.sh[1].xyz * (0.488603 * n.y);
-    e += frame.sh[2].xyz * (0.488603 * n.z);
-    e += frame.sh[3].xyz * (0.488603 * n.x);
-    e += frame.sh[4].xyz * (1.092548 * n.x * n.y);
-    e += frame.sh[5].xyz * (1.092548 * n.y * n.z);
-    e += frame.sh[6].xyz * (0.315392 * (3.0 * n.z * n.z - 1.0));
-    e += frame.sh[7].xyz * (1.092548 * n.x * n.z);
-    e += frame.sh[8].xyz * (0.546274 * (n.x * n.x - n.y * n.y));
-    return max(e, vec3<f32>(0.0));
+    let m = (frame.world_from_view * vec4<f32>(n_view, 0.0)).xyz;
+    let n = m * inverseSqrt(max(dot(m, m), 1e-20));
+    let size = vec2<i32>(textureDimensions(env_irradiance));
+    // u = ½ + atan2(x, −z) / 2π, v = acos(y) / π (env/to_cube.wgsl).
+    let uv = vec2<f32>(0.5 + atan2(n.x, -n.z) / (2.0 * PI), acos(clamp(n.y, -1.0, 1.0)) / PI);
+    let p = vec2<f32>(uv.x * f32(size.x) - 0.5, uv.y * f32(size.y - 1));
+    let corner = vec2<f32>(floor(p.x), clamp(floor(p.y), 0.0, f32(size.y - 2)));
+    let f = p - corner;
+    let x0 = i32(corner.x);
+    let xa = ((x0 % size.x) + size.x) % size.x;
+    let xb = ((x0 + 1) % size.x + size.x) % size.x;
+    let ya = i32(corner.y);
+    let top = mix(textureLoad(env_irradiance, vec2<i32>(xa, ya), 0).xyz,
+        textureLoad(env_irradiance, vec2<i32>(xb, ya), 0).xyz, f.x);
+    let bottom = mix(textureLoad(env_irradiance, vec2<i32>(xa, ya + 1), 0).xyz,
+        textureLoad(env_irradiance, vec2<i32>(xb, ya + 1), 0).xyz, f.x);
+    return max(mix(top, bottom, f.y), vec3<f32>(0.0));
 }

@@ -7,8 +7,11 @@
 //! ([`CpuView`]) the combination of every view's verdict. The tests hold the shaders to it;
 //! it is also the readable reference for embedding the method elsewhere.
 
+use std::sync::Arc;
+
 use glam::{IVec2, Mat3, Vec2, Vec3, Vec4};
 
+use crate::env::irradiance::IrradianceMap;
 use crate::uniforms::FrameUniforms;
 use crate::views::DisplayRect;
 use crate::views::extra::ExtraViewGpu;
@@ -36,6 +39,8 @@ pub struct CpuGBuffer {
     pub layers: Option<CpuLayers>,
     /// The extra views the search consults (none: view 0 alone).
     pub views: Vec<CpuView>,
+    /// The environment's irradiance map (E(n) of the unoccluded light).
+    pub irradiance_map: Arc<IrradianceMap>,
 }
 
 /// One extra view read back (views/extra.rs): its uniforms and its layer of
@@ -608,14 +613,10 @@ pub fn tangent_frame(n: Vec3) -> Mat3 {
 }
 
 /// Irradiance E(n) (unscaled) around view-space normal `n` from the
-/// uniforms' SH coefficients, as `irradiance` in common.wgsl.
-pub fn irradiance(u: &FrameUniforms, n_view: Vec3) -> Vec3 {
+/// environment's irradiance map, as `irradiance` in common.wgsl.
+pub fn irradiance(u: &FrameUniforms, map: &IrradianceMap, n_view: Vec3) -> Vec3 {
     let w = glam::Mat4::from_cols_array_2d(&u.world_from_view).transform_vector3(n_view);
-    let basis = ssdo_scene::environment::sh9_basis(w);
-    let e = u.sh.iter().zip(basis).fold(Vec3::ZERO, |acc, (c, b)| {
-        acc + Vec3::new(c[0], c[1], c[2]) * b
-    });
-    e.max(Vec3::ZERO)
+    map.lookup(w).max(Vec3::ZERO)
 }
 
 /// The nearest-texel lookup of `sample_radiance` in common.wgsl (sample-map
@@ -692,7 +693,7 @@ pub fn direct_raw(
                 }
             }
             let taken = taken.max(Vec3::ZERO);
-            (irradiance(u, r.n) / std::f32::consts::PI - taken / f.n() as f32)
+            (irradiance(u, &g.irradiance_map, r.n) / std::f32::consts::PI - taken / f.n() as f32)
                 * u.environment_intensity
         })
         .collect()
@@ -938,7 +939,7 @@ impl Frame<'_> {
         let pixel = (s.z < 0.0).then(|| self.project_to_pixel(s)).flatten();
         let albedo = pixel.map_or(Vec3::ZERO, |p| self.g.albedo[index(self.g, p)]);
         let l = albedo
-            * irradiance(self.u, w)
+            * irradiance(self.u, &self.g.irradiance_map, w)
             * (above * self.u.environment_intensity / std::f32::consts::PI);
         (w, l, s)
     }

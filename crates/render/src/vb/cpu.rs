@@ -260,7 +260,8 @@ pub fn direct_raw(
                 }
             });
             let taken = taken.max(Vec3::ZERO);
-            (irradiance(u, r.n) / PI - taken / total.max(1e-20)) * u.environment_intensity
+            (irradiance(u, &g.irradiance_map, r.n) / PI - taken / total.max(1e-20))
+                * u.environment_intensity
         })
         .collect()
 }

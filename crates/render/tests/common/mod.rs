@@ -211,6 +211,7 @@ pub fn render(
             radiance2: l.radiance2.clone(),
         }),
         views: read_extra_views(gpu, &h.renderer, &scene.camera),
+        irradiance_map: h.renderer.environment().irradiance_map.clone(),
     };
     let crop_f32 = |v: &[f32]| shown.crop(v, rw);
     let crop_v3 = |v: &[Vec3]| shown.crop(v, rw);

@@ -4,9 +4,9 @@
 //! size; what is left (the residual) lights the scene as before.
 //!
 //! - The procedural sky: its disc (radius 2.5°, fading out by 3°) becomes
-//!   the light; its wide cos^24 glow stays in the residual, where the SH and
-//!   the prefiltered lookups already represent it well (it spans tens of
-//!   degrees, no sharp shadow comes from it).
+//!   the light; its wide cos^24 glow stays in the residual, where the
+//!   renderer's irradiance map and prefiltered lookups represent it (it
+//!   spans tens of degrees, no sharp shadow comes from it).
 //! - A panorama: its brightest texel, grown into the connected region of
 //!   texels brighter than the geometric mean of that peak and the
 //!   panorama's mean, is the sun when that region is compact (within
