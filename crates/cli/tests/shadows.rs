@@ -178,6 +178,67 @@ fn a_boxs_shadow_polygon_matches_its_projection_within_a_pixel() {
 }
 
 #[test]
+fn a_low_wide_suns_shadow_reaches_the_foot_of_a_thin_wall() {
+    // A thin wall (0.5 high, 0.05 thick) on the 12 x 12 floor under a sun
+    // 20° high behind it with a 5.5° disc (the procedural sky's), at the
+    // default shadow resolution. Behind the wall, from 0.05 to 1.0 away,
+    // every direction of the disc is blocked (the shadow of its lowest
+    // edge reaches 0.5 / tan 22.75° ≈ 1.19): the umbra. From 2.0 to 3.0 the
+    // whole disc is seen.
+    let gpu = Gpu::headless().expect("a GPU adapter (lavapipe: WGPU_BACKEND=vulkan)");
+    let (w, h) = (160, 160);
+    let wall = object(
+        primitives::cuboid(Vec3::new(2.0, 0.5, 0.05)),
+        Mat4::from_translation(Vec3::new(0.0, 0.25, 0.0)),
+        Vec3::splat(0.5),
+    );
+    let mut s = scene(
+        vec![floor(), wall],
+        top_down(Vec3::new(0.0, 0.0, -1.5), 5.0),
+    );
+    let e = 20.0f32.to_radians();
+    let mut sun = DirectionalLight::new(Vec3::new(0.0, -e.sin(), -e.cos()), Vec3::ONE, 3.0);
+    sun.angle_deg = 5.5;
+    s.directional_lights = vec![sun];
+    let light = raster_light(&gpu, &s, &Settings::default(), w, h);
+    let off = Settings {
+        shadows: ssdo_render::settings::Shadows::Off,
+        ..Settings::default()
+    };
+    let unshadowed = raster_light(&gpu, &s, &off, w, h);
+    let points = floor_points(&s, w, h);
+    let (mut umbra, mut open) = (0, 0);
+    let mut brightest_umbra = 0.0f32;
+    for (i, p) in points.iter().enumerate() {
+        let Some(p) = p else { continue };
+        if p.x.abs() > 0.8 {
+            continue;
+        }
+        let behind = -0.025 - p.z;
+        let ratio = light[i].x / unshadowed[i].x;
+        if (0.05..1.0).contains(&behind) {
+            umbra += 1;
+            brightest_umbra = brightest_umbra.max(ratio);
+        } else if (2.0..3.0).contains(&behind) {
+            open += 1;
+            assert!(
+                ratio > 0.98,
+                "floor {behind} behind the wall: {ratio} of its light"
+            );
+        }
+    }
+    eprintln!("umbra: {umbra} pixels, at most {brightest_umbra:.4} of the unshadowed light");
+    assert!(
+        umbra > 300 && open > 300,
+        "{umbra} umbra and {open} open pixels"
+    );
+    assert!(
+        brightest_umbra < 0.05,
+        "the umbra keeps {brightest_umbra} of the light"
+    );
+}
+
+#[test]
 fn a_spheres_shadow_disc_has_the_analytic_radius() {
     let gpu = Gpu::headless().expect("a GPU adapter (lavapipe: WGPU_BACKEND=vulkan)");
     let (w, h) = (256, 256);
@@ -255,8 +316,8 @@ fn a_plane_lit_at_80_degrees_has_no_acne() {
         5.0,
     )];
     // Wide lights: their penumbra search and filter span more texels of the
-    // tilted plane, so the bias has to grow with the kernel (not only with
-    // the slope) for the plane to stay unshadowed.
+    // tilted plane, so each tap's allowance has to grow with its offset
+    // (not only with the slope) for the plane to stay unshadowed.
     let mut wide_sun_scene = sun_scene.clone();
     wide_sun_scene.directional_lights[0].angle_deg = 30.0;
     let mut wide_lamp_scene = lamp_scene.clone();
@@ -427,11 +488,14 @@ fn contact_shadows_bring_a_thin_posts_shadow_back_to_its_foot() {
     assert!(2.0 * half_width / pixel >= 3.0, "the post spans 3 px");
     let lit = 0.8 / PI * 2.0 * theta.cos();
     // Where the shadow starts: the distance from the foot of the first
-    // centre-line pixel below half the lit value.
+    // centre-line pixel below half the lit value. A coarse map and a bias
+    // of 10 texels (a rough or curved receiver's), which hide the foot:
+    // at the default bias the maps alone bring this shadow within a pixel
+    // of the foot since each tap compares against the receiver's plane.
     let start = |contact: bool| -> f32 {
         let settings = Settings {
             shadow_resolution: 256,
-            shadow_bias: 4.0,
+            shadow_bias: 10.0,
             contact_shadows: contact,
             contact_length: 0.3,
             ..Settings::default()

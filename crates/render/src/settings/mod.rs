@@ -426,14 +426,17 @@ declare_settings! {
             slider: log("shadow map resolution", 16.0, 4096.0),
         },
         /// Shadow bias, in shadow-map texels at the receiver: a plane tilted
-        /// by θ from the light changes depth by (filter reach + 1) × texel ×
-        /// tan θ across the filter, and the lookup moves this many times
-        /// that, three quarters towards the light (slope-scaled depth bias)
-        /// and a quarter along the normal (normal offset). 1.5 left a
-        /// pixel of acne near the default scene's sphere's terminator at
-        /// 64 × 48; 2 does not, and keeps a box's shadow within a pixel.
+        /// by θ from the light changes depth by texel × tan θ per texel
+        /// across the map. The lookup's centre moves this many times that
+        /// (the bilinear tap's reach of one texel), three quarters towards
+        /// the light (slope-scaled depth bias) and a quarter along the normal
+        /// (normal offset). Each tap of the blocker search and of the filter
+        /// compares against the receiver's plane at its own offset, moved
+        /// as far. 1.5 left a pixel of acne near the default scene's sphere's
+        /// terminator at 64 × 48; 2 does not, and keeps a box's shadow
+        /// within a pixel.
         pub shadow_bias: f32 = 2.0 => {
-            meaning: "shadow bias: the lookup moves this many times the depth a plane tilted by θ from the light spans across the filter ((reach + 1) texels × tan θ), ¾ towards the light (slope-scaled) and ¼ along the normal (normal offset)",
+            meaning: "shadow bias: the lookup's centre moves this many times the depth a plane tilted by θ from the light spans across a texel (texel × tan θ), ¾ towards the light (slope-scaled) and ¼ along the normal (normal offset); each tap of the blocker search and the filter compares against the receiver's plane at its offset, moved as far",
             unit: "texels",
             range: closed(0.0, 50.0),
             slider: linear("shadow bias (texels)", 0.0, 10.0),

@@ -87,6 +87,17 @@ fn tile_distance(t: ShadowTile, depth: f32) -> f32 {
     return near * far / (far - depth * (far - near));
 }
 
+// The depth value of a distance along the tile's axis (tile_distance's
+// inverse).
+fn tile_depth(t: ShadowTile, distance: f32) -> f32 {
+    let near = t.depth.x;
+    let far = t.depth.y;
+    if t.depth.z > 0.5 {
+        return (distance - near) / (far - near);
+    }
+    return far * (distance - near) / (max(distance, 1e-6) * (far - near));
+}
+
 // A uv kept inside the tile, half a texel from its border.
 fn clamp_to_tile(t: ShadowTile, uv: vec2<f32>) -> vec2<f32> {
     let half = 0.5 * shadow_params.inv_atlas_size;
@@ -112,19 +123,46 @@ fn light_tile(light: ShadowLight, p: vec3<f32>) -> ShadowTile {
     return shadow_tiles[index];
 }
 
-// The point a lookup is made from. Across a filter of `kernel` texels (plus
-// the bilinear tap's reach of one) a plane tilted by θ from the light
-// changes depth by up to (kernel + 1) · texel · tan θ: the lookup moves
-// `bias` times that, three quarters of it towards the light (slope-scaled
-// depth bias, which keeps shadow edges in place) and a quarter along the
-// normal (normal offset, each unit of which is worth 1/cos θ of depth but
-// shifts edges sideways).
-fn biased(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, texel: f32, kernel: f32) -> vec3<f32> {
+// The point a lookup is centred on. Across the bilinear tap's reach of one
+// texel a plane tilted by θ from the light changes depth by up to
+// texel · tan θ: the point moves `bias` times that, three quarters of it
+// towards the light (slope-scaled depth bias, which keeps shadow edges in
+// place) and a quarter along the normal (normal offset, each unit of which
+// is worth 1/cos θ of depth but shifts edges sideways).
+fn biased(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, texel: f32) -> vec3<f32> {
     let cos_t = clamp(dot(n, l), 1e-3, 1.0);
     let sin_t = sqrt(max(1.0 - cos_t * cos_t, 0.0));
     let tan_t = clamp(sin_t / cos_t, 0.5, 10.0);
-    let b = shadow_params.bias * texel * (1.0 + kernel);
+    let b = shadow_params.bias * texel;
     return p + l * (0.75 * b * tan_t) + n * (0.25 * b * sin_t);
+}
+
+// How the receiver's plane (through p, normal n) moves along the tile's
+// axis per atlas texel of offset: (d distance / du, d distance / dv), from
+// the projections of two tangent steps of a texel each, at most 10 texels
+// of distance per texel (the bias's grazing limit). The taps of the blocker
+// search and of the filter compare against that plane, moved towards the
+// light by the centre's bias, instead of against the centre's own depth.
+fn plane_gradient(t: ShadowTile, p: vec3<f32>, n: vec3<f32>, texel: f32) -> vec2<f32> {
+    let helper = select(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), abs(n.x) > 0.9);
+    let t1 = normalize(cross(n, helper)) * texel;
+    let t2 = cross(n, t1);
+    let c = tile_project(t, p);
+    let a = tile_project(t, p + t1);
+    let b = tile_project(t, p + t2);
+    let dc = tile_distance(t, c.z);
+    let du1 = (a.xy - c.xy) * shadow_params.atlas_size;
+    let du2 = (b.xy - c.xy) * shadow_params.atlas_size;
+    let dd1 = tile_distance(t, a.z) - dc;
+    let dd2 = tile_distance(t, b.z) - dc;
+    let det = du1.x * du2.y - du1.y * du2.x;
+    let limit = 10.0 * texel;
+    if abs(det) < 1e-6 {
+        return vec2<f32>(0.0);
+    }
+    let g = vec2<f32>(dd1 * du2.y - du1.y * dd2, du1.x * dd2 - dd1 * du2.x) / det;
+    let m = length(g);
+    return select(g, g * (limit / m), m > limit);
 }
 
 // Fraction of `light` that world point p (unit normal n, unit direction
@@ -152,17 +190,26 @@ fn shadow_visibility(light: ShadowLight, p: vec3<f32>, n: vec3<f32>, l: vec3<f32
         }
         search = min(search, MAX_KERNEL);
     }
+    // Each tap, o texels from the centre, compares against the receiver's
+    // plane there (moved towards the light by the centre's bias), not
+    // against the centre's own depth: a bias that grew with the kernel
+    // instead moved the lookup (kernel + 1) times as far, past every
+    // blocker that close to the receiver, and under a low sun the floor
+    // lost the shadow of a body standing on it.
+    let q = tile_project(t, biased(p, n, l, texel));
+    let d_centre = tile_distance(t, q.z);
+    let slope = plane_gradient(t, p, n, texel);
     var kernel = search;
     if search >= 0.5 {
-        let q = tile_project(t, biased(p, n, l, texel, search));
         var sum = 0.0;
         var count = 0.0;
         for (var i = 0u; i < SEARCH_TAPS; i++) {
-            let uv = clamp_to_tile(t, q.xy + disc_tap(i, SEARCH_TAPS) * search * shadow_params.inv_atlas_size);
+            let offset = disc_tap(i, SEARCH_TAPS) * search;
+            let uv = clamp_to_tile(t, q.xy + offset * shadow_params.inv_atlas_size);
             let texel_at = vec2<i32>(uv * shadow_params.atlas_size);
-            let d = textureLoad(shadow_atlas, texel_at, 0);
-            if d < q.z {
-                sum += tile_distance(t, d);
+            let d = tile_distance(t, textureLoad(shadow_atlas, texel_at, 0));
+            if d < d_centre + dot(slope, offset) {
+                sum += d;
                 count += 1.0;
             }
         }
@@ -178,14 +225,15 @@ fn shadow_visibility(light: ShadowLight, p: vec3<f32>, n: vec3<f32>, l: vec3<f32
         }
         kernel = min(penumbra / texel, MAX_KERNEL);
     }
-    let q = tile_project(t, biased(p, n, l, texel, kernel));
     if !SOFT_SHADOWS || kernel < 0.5 {
         return textureSampleCompareLevel(shadow_atlas, shadow_sampler, clamp_to_tile(t, q.xy), q.z);
     }
     var lit = 0.0;
     for (var i = 0u; i < FILTER_TAPS; i++) {
-        let uv = clamp_to_tile(t, q.xy + disc_tap(i, FILTER_TAPS) * kernel * shadow_params.inv_atlas_size);
-        lit += textureSampleCompareLevel(shadow_atlas, shadow_sampler, uv, q.z);
+        let offset = disc_tap(i, FILTER_TAPS) * kernel;
+        let uv = clamp_to_tile(t, q.xy + offset * shadow_params.inv_atlas_size);
+        let z = tile_depth(t, d_centre + dot(slope, offset));
+        lit += textureSampleCompareLevel(shadow_atlas, shadow_sampler, uv, z);
     }
     return lit / f32(FILTER_TAPS);
 }
