@@ -198,9 +198,11 @@ fn shadow_visibility(light: ShadowLight, p: vec3<f32>, n: vec3<f32>, l: vec3<f32
     // lost the shadow of a body standing on it.
     let q = tile_project(t, biased(p, n, l, texel));
     let d_centre = tile_distance(t, q.z);
-    let slope = plane_gradient(t, p, n, texel);
+    // Only wide lights search and filter (a filter needs a search first).
+    var slope = vec2<f32>(0.0);
     var kernel = search;
     if search >= 0.5 {
+        slope = plane_gradient(t, p, n, texel);
         var sum = 0.0;
         var count = 0.0;
         for (var i = 0u; i < SEARCH_TAPS; i++) {
