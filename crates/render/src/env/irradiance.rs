@@ -4,8 +4,8 @@
 //!
 //! Order-2 SH cannot hold a compact bright region: the procedural sky's
 //! cos²⁴ glow, which stays in the residual when its disc becomes the sun,
-//! came out 16 % too bright on surfaces facing away from it and 17 % too dark
-//! on the ground below it. So E(n) is integrated on the CPU, once per
+//! came out 16 % too bright on surfaces facing away from it and 12 % too dark
+//! on ones facing the ground. So E(n) is integrated on the CPU, once per
 //! environment, from the power grid the far-field shadows already bin
 //! ([`FarFieldGrid`]: ∫ L dω per bin and its power-weighted mean
 //! direction), into a latitude-longitude map the shaders read with bilinear
