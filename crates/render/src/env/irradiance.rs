@@ -165,6 +165,14 @@ mod tests {
             .collect()
     }
 
+    /// An environment of a `w` x `h` panorama.
+    fn panorama(w: u32, h: u32, pixels: Vec<[f32; 3]>) -> Environment {
+        Environment {
+            source: EnvironmentSource::Equirect(Arc::new(HdrImage::new(w, h, pixels))),
+            ..Environment::uniform(Vec3::ZERO)
+        }
+    }
+
     fn map_of(env: &Environment) -> IrradianceMap {
         IrradianceMap::new(&FarFieldGrid::new(env))
     }
@@ -194,10 +202,7 @@ mod tests {
                 [0.05 + 2.0 * d.x.max(0.0).powi(2); 3]
             })
             .collect();
-        let env = Environment {
-            source: EnvironmentSource::Equirect(Arc::new(HdrImage::new(w, h, pixels))),
-            ..Environment::uniform(Vec3::ZERO)
-        };
+        let env = panorama(w, h, pixels);
         let map = map_of(&env);
         for pole in [1.0f32, -1.0] {
             let at = |x: f32, z: f32| map.lookup(Vec3::new(x, pole, z).normalize()).x;
@@ -238,10 +243,7 @@ mod tests {
             }
         }
         let towards = towards.normalize();
-        let env = Environment {
-            source: EnvironmentSource::Equirect(Arc::new(HdrImage::new(w, h, pixels))),
-            ..Environment::uniform(Vec3::ZERO)
-        };
+        let env = panorama(w, h, pixels);
         let map = map_of(&env);
         let mut worst = 0.0f32;
         for n in normals() {

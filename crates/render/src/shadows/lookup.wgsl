@@ -137,24 +137,23 @@ fn biased(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, texel: f32) -> vec3<f32> {
     return p + l * (0.75 * b * tan_t) + n * (0.25 * b * sin_t);
 }
 
-// How the receiver's plane (through p, normal n) moves along the tile's
-// axis per atlas texel of offset: (d distance / du, d distance / dv), from
-// the projections of two tangent steps of a texel each, at most 10 texels
+// How the receiver's plane (through p, normal n; `at` its projection, `d`
+// its distance) moves along the tile's axis per atlas texel of offset:
+// (d distance / du, d distance / dv), from the projections of two tangent
+// steps of a texel each, at most 10 texels
 // of distance per texel (the bias's grazing limit). The taps of the blocker
 // search and of the filter compare against that plane, moved towards the
 // light by the centre's bias, instead of against the centre's own depth.
-fn plane_gradient(t: ShadowTile, p: vec3<f32>, n: vec3<f32>, texel: f32) -> vec2<f32> {
+fn plane_gradient(t: ShadowTile, p: vec3<f32>, at: vec3<f32>, d: f32, n: vec3<f32>, texel: f32) -> vec2<f32> {
     let helper = select(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), abs(n.x) > 0.9);
     let t1 = normalize(cross(n, helper)) * texel;
     let t2 = cross(n, t1);
-    let c = tile_project(t, p);
     let a = tile_project(t, p + t1);
     let b = tile_project(t, p + t2);
-    let dc = tile_distance(t, c.z);
-    let du1 = (a.xy - c.xy) * shadow_params.atlas_size;
-    let du2 = (b.xy - c.xy) * shadow_params.atlas_size;
-    let dd1 = tile_distance(t, a.z) - dc;
-    let dd2 = tile_distance(t, b.z) - dc;
+    let du1 = (a.xy - at.xy) * shadow_params.atlas_size;
+    let du2 = (b.xy - at.xy) * shadow_params.atlas_size;
+    let dd1 = tile_distance(t, a.z) - d;
+    let dd2 = tile_distance(t, b.z) - d;
     let det = du1.x * du2.y - du1.y * du2.x;
     let limit = 10.0 * texel;
     if abs(det) < 1e-6 {
@@ -173,7 +172,8 @@ fn shadow_visibility(light: ShadowLight, p: vec3<f32>, n: vec3<f32>, l: vec3<f32
     }
     let t = light_tile(light, p);
     let orthographic = t.depth.z > 0.5;
-    let d_receiver = tile_distance(t, tile_project(t, p).z);
+    let receiver = tile_project(t, p);
+    let d_receiver = tile_distance(t, receiver.z);
     // World size of one texel at the receiver.
     let texel = select(t.depth.w * d_receiver, t.depth.w, orthographic);
     let size = light.geometry.w;
@@ -202,7 +202,7 @@ fn shadow_visibility(light: ShadowLight, p: vec3<f32>, n: vec3<f32>, l: vec3<f32
     var slope = vec2<f32>(0.0);
     var kernel = search;
     if search >= 0.5 {
-        slope = plane_gradient(t, p, n, texel);
+        slope = plane_gradient(t, p, receiver, d_receiver, n, texel);
         var sum = 0.0;
         var count = 0.0;
         for (var i = 0u; i < SEARCH_TAPS; i++) {
