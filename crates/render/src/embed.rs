@@ -511,7 +511,11 @@ impl SsdoEffect {
         let (sample_map, frame) =
             shared::frame_group(device, queue, &frame_layout, &env, settings.samples, &[]);
         Ok(SsdoEffect {
-            ssdo: SsdoPasses::new(device, &frame_layout),
+            ssdo: SsdoPasses::new(
+                device,
+                &frame_layout,
+                &crate::shadows::far_bounce::lookup_layout(device),
+            ),
             ssao: SsaoPasses::new(device, &frame_layout),
             vb: VbPasses::new(device, &frame_layout),
             blur: BlurPass::new(device, &frame_layout),
@@ -907,6 +911,7 @@ impl SsdoEffect {
             ssao: &self.ssao,
             vb: &self.vb,
             blur: &self.blur,
+            far_bounce: None,
             far_field: bound
                 .far_field
                 .as_ref()

@@ -16,6 +16,7 @@ use crate::lighting::LightingPass;
 use crate::recorder::{PassTime, Recorder, Timing};
 use crate::scene_gpu::{self, SceneGpu};
 use crate::settings::{Lookup, Method, Resolution, Settings, View, ViewPasses};
+use crate::shadows::far_bounce::{FarBounceMaps, FarBouncePass};
 use crate::shadows::far_field::{FarFieldApplyPass, FarFieldDirection, FarFieldPass};
 use crate::shadows::sun_shadow::SunShadowPass;
 use crate::shadows::{ShadowMaps, ShadowPass, ShadowScene};
@@ -105,6 +106,10 @@ pub struct Renderer {
     composite: CompositePass,
     shadow_pass: ShadowPass,
     shadow_maps: ShadowMaps,
+    /// The far-field bounce's maps (`far_bounce`), drawn with the shadow
+    /// maps.
+    far_bounce_pass: FarBouncePass,
+    far_bounce: FarBounceMaps,
     far_field_pass: FarFieldPass,
     /// The environment sun's shadow at half resolution (`sun = auto`).
     sun_shadow_pass: SunShadowPass,
@@ -186,7 +191,20 @@ impl Renderer {
             &shadow_pass.lookup_layout,
             shadow_maps.variant(settings, env_sun.is_some()),
         );
-        let ssdo = SsdoPasses::new(device, &frame_layout);
+        let far_bounce_pass = FarBouncePass::new(
+            device,
+            &frame_layout,
+            &material_layout,
+            &shadow_pass.lookup_layout,
+        );
+        let far_bounce = FarBounceMaps::new(
+            device,
+            &far_bounce_pass,
+            &shadow_maps,
+            &scene.bounds(),
+            settings,
+        );
+        let ssdo = SsdoPasses::new(device, &frame_layout, &far_bounce_pass.lookup_layout);
         let ssao_passes = SsaoPasses::new(device, &frame_layout);
         let vb = VbPasses::new(device, &frame_layout);
         let blur = BlurPass::new(device, &frame_layout);
@@ -236,6 +254,8 @@ impl Renderer {
             composite,
             shadow_pass,
             shadow_maps,
+            far_bounce_pass,
+            far_bounce,
             far_field_pass,
             sun_shadow_pass,
             far_field,
@@ -295,6 +315,8 @@ impl Renderer {
                 s.env_shadows,
                 s.env_shadow_sets,
                 s.env_shadow_resolution,
+                s.far_bounce,
+                s.far_bounce_resolution,
             )
         };
         // A new `sun`: the environment split again (or not) and uploaded.
@@ -313,6 +335,10 @@ impl Renderer {
         }
         if shadows(settings) != shadows(&self.settings) || resplit.is_some() {
             self.rebuild_shadow_maps(gpu, settings);
+        } else if settings != &self.settings {
+            // The far-field bounce's senders are lit under the settings
+            // (intensities, r of the far-field factor).
+            self.far_bounce.invalidate();
         }
         self.settings = *settings;
         self.select_lighting(gpu);
@@ -350,6 +376,13 @@ impl Renderer {
                 env: &self.far_field,
                 bounds: self.bounds,
             },
+            settings,
+        );
+        self.far_bounce = FarBounceMaps::new(
+            &gpu.device,
+            &self.far_bounce_pass,
+            &self.shadow_maps,
+            &self.bounds,
             settings,
         );
     }
@@ -403,6 +436,8 @@ impl Renderer {
             self.rebuild_shadow_maps(gpu, &settings);
             self.select_lighting(gpu);
         }
+        // The far-field bounce's senders are lit by the environment.
+        self.far_bounce.invalidate();
         self.env = env;
         self.rebuild_frame_bindings(gpu);
         self.history.reset();
@@ -503,6 +538,11 @@ impl Renderer {
             .fits(s.extra_views, d.width, d.height, s.extra_view_scale)
     }
 
+    /// The far-field bounce's maps (`far_bounce`).
+    pub fn far_bounce(&self) -> &FarBounceMaps {
+        &self.far_bounce
+    }
+
     /// The extra views' G-buffers and cameras (`extra_views`).
     pub fn extra_views(&self) -> &ExtraViews {
         &self.extra_views
@@ -570,6 +610,10 @@ impl Renderer {
             ssao: &self.ssao_passes,
             vb: &self.vb,
             blur: &self.blur,
+            far_bounce: self
+                .far_bounce
+                .on()
+                .then_some(&self.far_bounce.lookup_group),
             far_field: self.far_field_on().then_some(FarFieldApply {
                 pass: &self.far_field_pass.apply,
                 bind: &self.binds.far_field_apply,
@@ -676,6 +720,12 @@ impl Renderer {
         self.shadow_maps
             .record_if_stale(rec, &self.shadow_pass, &self.scene);
         let shadow_lookups = &self.shadow_maps.lookup_group;
+        // 1d far-bounce-maps, drawn again only with the shadow maps (and
+        // when the settings or the environment their senders' light
+        // reads change): meshes, lights, shadow maps → each cell's depth
+        // and radiance
+        self.far_bounce
+            .record_if_stale(rec, &self.far_bounce_pass, f, shadow_lookups, &self.scene);
         // 1c geometry-views: meshes, lights → each extra view's depth,
         // normal and radiance (every frame: the views follow the camera)
         self.geometry_views
@@ -753,6 +803,7 @@ impl Renderer {
     /// lights or the geometry change (for timing a re-render).
     pub fn invalidate_shadow_maps(&self) {
         self.shadow_maps.invalidate();
+        self.far_bounce.invalidate();
     }
 
     /// GPU memory of the frame's render targets and the temporal history,
@@ -949,6 +1000,9 @@ pub(crate) struct EstimatorRows<'a> {
     pub ssao: &'a SsaoPasses,
     pub vb: &'a VbPasses,
     pub blur: &'a BlurPass,
+    /// The far-field bounce's maps SSDO's bounce reads, when `far_bounce`
+    /// is on (the embedded effect has none).
+    pub far_bounce: Option<&'a wgpu::BindGroup>,
     /// `direct` × the far-field factor after `direct`'s blur, when
     /// `env_shadows` is on (the embedded effect has none).
     pub far_field: Option<FarFieldApply<'a>>,
@@ -1025,6 +1079,7 @@ impl EstimatorRows<'_> {
                     bounce_views,
                     s.bounce_reach,
                     s.hidden_senders,
+                    self.far_bounce,
                     out.indirect_raw,
                     texels,
                 );

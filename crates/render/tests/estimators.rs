@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use common::*;
 use glam::{Mat4, Vec2, Vec3};
-use ssdo_render::ssdo::cpu;
+use ssdo_render::ssdo::cpu::{self, CpuGBuffer};
 use ssdo_render::uniforms::FrameUniforms;
 use ssdo_render::{Method, Resolution, Settings, View, samples};
 use ssdo_scene::environment::equirect_to_dir;
@@ -547,14 +547,18 @@ fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
     // estimate of the senders the camera does not see, a pipeline of its
     // own. And with the far-field maps on, where `direct`'s search takes
     // `env_shadow_thickness` (here 0.3 r) and the bounce's keeps `thickness`.
+    // And with the far-field bounce's maps read back, from r on and from
+    // beyond the search past r.
     let gpu = gpu();
     let s = ssdo_scene::builtin::default_scene();
-    for (resolution, (w, h), hidden_senders, env_shadows) in [
-        (Resolution::Full, (128, 80), true, 0),
-        (Resolution::Half, (128, 80), true, 0),
-        (Resolution::Half, (97, 61), true, 0),
-        (Resolution::Full, (128, 80), false, 0),
-        (Resolution::Full, (128, 80), true, 16),
+    for (resolution, (w, h), hidden_senders, env_shadows, far_bounce, bounce_reach) in [
+        (Resolution::Full, (128, 80), true, 0, 0, 4.0),
+        (Resolution::Half, (128, 80), true, 0, 0, 4.0),
+        (Resolution::Half, (97, 61), true, 0, 0, 4.0),
+        (Resolution::Full, (128, 80), false, 0, 0, 4.0),
+        (Resolution::Full, (128, 80), true, 16, 0, 4.0),
+        (Resolution::Half, (128, 80), true, 16, 2, 1.0),
+        (Resolution::Full, (128, 80), true, 0, 3, 4.0),
     ] {
         let st = Settings {
             lookup: ssdo_render::Lookup::Map,
@@ -562,6 +566,8 @@ fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
             hidden_senders,
             env_shadows,
             env_shadow_thickness: 0.3,
+            far_bounce,
+            bounce_reach,
             ..settings(Method::Ssdo, 16)
         };
         let f = render(&gpu, &s, &st, w, h, View::Final);
@@ -598,7 +604,7 @@ fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
         let gpu_indirect = sampled_area(&f.indirect_raw, w, h, stride);
         let (share, mean_rel) = relative_agreement(&gpu_indirect, &indirect);
         eprintln!(
-            "gpu vs cpu indirect at {resolution} resolution, hidden_senders {hidden_senders}, env_shadows {env_shadows}: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
+            "gpu vs cpu indirect at {resolution} resolution, hidden_senders {hidden_senders}, env_shadows {env_shadows}, far_bounce {far_bounce}: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
         );
         assert!(
             share > 0.995 && mean_rel < 1e-3,
@@ -608,6 +614,25 @@ fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
             indirect.iter().any(|c| c.max_element() > 1e-3),
             "the scene has a bounce"
         );
+        if far_bounce > 0 {
+            // Without the maps the port is clearly another.
+            let without = CpuGBuffer {
+                far_bounce: None,
+                ..g.clone()
+            };
+            let other = sampled_area(
+                &cpu::indirect_raw(&without, &f.uniforms, &sets),
+                w,
+                h,
+                stride,
+            );
+            let (share, _) = relative_agreement(&gpu_indirect, &other);
+            eprintln!("gpu vs cpu indirect without the far-field bounce: {share} within 1e-3");
+            assert!(
+                share < 0.8,
+                "{share} of pixels agree without the far bounce"
+            );
+        }
     }
 }
 

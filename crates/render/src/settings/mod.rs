@@ -509,6 +509,26 @@ declare_settings! {
             range: closed(16.0, 4096.0),
             slider: log("environment shadow map resolution", 16.0, 4096.0),
         },
+        /// The far-field bounce (docs/design.md section 9.1): the sphere's
+        /// directions split into g × g cells on each face of a cube, each
+        /// cell's direction with a small map of the depth and radiance of
+        /// the surfaces that face back along it, drawn with the shadow
+        /// maps; SSDO's bounce reads the map of each direction its search
+        /// left open, for the light of what lies beyond (a floor below the
+        /// frame, a wall past `bounce_reach`). 0 turns it off.
+        pub far_bounce: u32 = 0 => {
+            meaning: "far-field bounce: the sphere's directions in g x g cells per cube face, each cell with a small map of the depth and radiance of the surfaces facing back along it; SSDO's bounce takes the light of what lies beyond the end of its search along each open direction from it (0: off; 6 g² maps)",
+            unit: "cells per face side",
+            range: closed(0.0, 4.0),
+            slider: linear("far bounce cells per face side", 0.0, 4.0),
+        },
+        /// Texels along each side of a far-bounce map.
+        pub far_bounce_resolution: u32 = 128 => {
+            meaning: "texels along each side of a far-field bounce map",
+            unit: "texels",
+            range: closed(16.0, 1024.0),
+            slider: log("far bounce map resolution", 16.0, 1024.0),
+        },
         /// Points tested along each sample direction (docs/design.md
         /// section 9.5): the nearest occluded one decides, and is the
         /// bounce's sender. With 1 the single point at the sample's own

@@ -9,6 +9,7 @@
 //! pass). The far-field environment shadows ([`far_field`]) add one small
 //! orthographic tile per environment direction to the same atlas.
 
+pub mod far_bounce;
 pub mod far_field;
 pub mod sun_shadow;
 
@@ -592,6 +593,7 @@ pub struct ShadowMaps {
     pub lookup_group: wgpu::BindGroup,
     /// Group 2 of the `env-shadows` pass.
     pub far_field_group: wgpu::BindGroup,
+    far_field_buffer: wgpu::Buffer,
     stale: Cell<bool>,
 }
 
@@ -726,6 +728,7 @@ impl ShadowMaps {
             render_group,
             lookup_group,
             far_field_group,
+            far_field_buffer,
             // A fresh atlas holds nothing; one without tiles is never read
             // but is cleared once so that it holds defined values.
             stale: Cell::new(true),
@@ -767,6 +770,16 @@ impl ShadowMaps {
     /// How many far-field environment directions have tiles.
     pub fn env_count(&self) -> u32 {
         self.layout.env_count()
+    }
+
+    /// The atlas, as the passes that read it by hand bind it.
+    pub fn atlas_view(&self) -> &wgpu::TextureView {
+        &self.atlas_view
+    }
+
+    /// The far-field directions' uniforms ([`FarFieldGpu`]).
+    pub fn far_field_buffer(&self) -> &wgpu::Buffer {
+        &self.far_field_buffer
     }
 
     /// Whether the atlas is drawn again before the next frame reads it.

@@ -12,6 +12,7 @@ use std::sync::Arc;
 use glam::{IVec2, Mat3, Vec2, Vec3, Vec4};
 
 use crate::env::irradiance::IrradianceMap;
+use crate::shadows::far_bounce::{self, CpuFarBounce};
 use crate::uniforms::FrameUniforms;
 use crate::views::DisplayRect;
 use crate::views::extra::ExtraViewGpu;
@@ -41,6 +42,8 @@ pub struct CpuGBuffer {
     pub views: Vec<CpuView>,
     /// The environment's irradiance map (E(n) of the unoccluded light).
     pub irradiance_map: Arc<IrradianceMap>,
+    /// The far-field bounce's maps (`far_bounce`), when on.
+    pub far_bounce: Option<CpuFarBounce>,
 }
 
 /// One extra view read back (views/extra.rs): its uniforms and its layer of
@@ -749,6 +752,23 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
             let far = u.bounce_reach;
             let mut sum_beyond = Vec3::ZERO;
             let (mut occluded_beyond, mut brightest_beyond) = (0.0, Vec3::ZERO);
+            // The far-field bounce's light, the beyond directions' share
+            // included (indirect.wgsl adds that to `sum_beyond`), looked up
+            // in world space as its maps are.
+            let mut sum_far = Vec3::ZERO;
+            let world_from_view = glam::Mat4::from_cols_array_2d(&u.world_from_view);
+            let world_pos = world_from_view.transform_point3(r.pos);
+            let world_n = world_from_view.transform_vector3(r.n);
+            let far_light = |dir: Vec3, start: f32| match &g.far_bounce {
+                Some(m) => far_bounce::far_bounce_light(
+                    m,
+                    world_pos,
+                    world_n,
+                    world_from_view.transform_vector3(dir),
+                    start,
+                ),
+                None => Vec3::ZERO,
+            };
             for (i, (dir, reach)) in f.sample_rays(&r).enumerate() {
                 let occluder = f.search(&r, dir, reach);
                 let near_weight = occluder.weight;
@@ -784,6 +804,15 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
                         occluded_beyond += share;
                         brightest_beyond = brightest_beyond.max(l_s);
                     }
+                    // What the way left open beyond `far` takes the
+                    // far-field bounce's light, by the same weight.
+                    let open = 2.0 * (1.0 - near_weight) * (1.0 - beyond.weight);
+                    if open > 0.0 {
+                        sum_far += open * far_light(dir, far);
+                    }
+                }
+                if far <= u.radius && near_weight < 1.0 {
+                    sum_far += (1.0 - near_weight) * far_light(dir, u.radius);
                 }
             }
             let cap_scale = if gather {
@@ -794,7 +823,7 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
             let sum = sum.min(brightest * (occluded * cap_scale));
             let n = f.n() as f32;
             BounceReads {
-                bounce: sum * u.bounce_area + sum_beyond * (u.bounce_strength / n),
+                bounce: sum * u.bounce_area + (sum_beyond + sum_far) * (u.bounce_strength / n),
                 brightest: brightest.max(brightest_beyond),
                 occluded: (occluded + occluded_beyond) / n,
             }

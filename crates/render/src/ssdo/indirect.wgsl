@@ -33,6 +33,13 @@
 // `bounce_refine` halvings of the stretch the search found it in
 // (occlusion.wgsl refine_sender).
 //
+// With `far_bounce` (shadows/far_bounce_lookup.wgsl) what the search
+// leaves open along a direction, from where it ended (r, or `bounce_reach`
+// · r for the directions that search beyond r), takes the light of the
+// surface the far-field bounce's map of the direction's cell holds beyond
+// that point, by the same weight as the search's senders (ρ/N, or 2ρ/N for
+// the directions beyond r).
+//
 // With `hidden_senders`, a direction whose surface faces away from P, or
 // whose way does not visibly enter that surface's face (entry_seen), hit a
 // surface the camera does not see, and sends hidden_sender's estimate of
@@ -195,6 +202,12 @@ fn hidden_sender(r: Receiver, s: vec3<f32>) -> Sender {
     return Sender(w, albedo * irradiance(w) * (above * frame.environment_intensity / PI), s);
 }
 
+// A sample ray's direction in world space (the far-field bounce's maps are
+// world-space).
+fn world_dir(ray: SampleRay) -> vec3<f32> {
+    return (frame.world_from_view * vec4<f32>(ray.dir, 0.0)).xyz;
+}
+
 fn sender_of(r: Receiver, occluder: Occluder) -> Sender {
     let qi = occluder.pixel;
     var n_s: vec3<f32>;
@@ -272,6 +285,11 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     // senders within r only).
     var sum = vec3<f32>(0.0);
     var sum_beyond = vec3<f32>(0.0);
+    // The far-field bounce's light of the ways open within r (without the
+    // search beyond r), in gather's units.
+    var sum_far = vec3<f32>(0.0);
+    let world_pos = (frame.world_from_view * vec4<f32>(r.pos, 1.0)).xyz;
+    let world_n = (frame.world_from_view * vec4<f32>(r.n, 0.0)).xyz;
     for (var i = 0u; i < n_samples; i++) {
         let ray = receiver_sample(r, i);
         let occluder = search(r, ray);
@@ -300,6 +318,17 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
                 let facing = dot(s.n, r.pos - s.q) > 0.0;
                 sum_beyond += s.l * select(0.0, share, facing);
             }
+            // What the way left open beyond `far` takes the far-field
+            // bounce's light, by the same weight.
+            let open = (1.0 - occluder.weight) * (1.0 - far_occluder.weight);
+            if FAR_BOUNCE && open > 0.0 {
+                sum_beyond += open * far_bounce_light(world_pos, world_n, world_dir(ray), far);
+            }
+        }
+        // Without the search beyond r every direction left open within r
+        // takes the far-field bounce's light from r on.
+        if FAR_BOUNCE && !BEYOND && occluder.weight < 1.0 {
+            sum_far += (1.0 - occluder.weight) * far_bounce_light(world_pos, world_n, world_dir(ray), r.radius);
         }
     }
     // The cap, in the units of the sum (patch: A_s / π = r² bounce / N is
@@ -309,6 +338,6 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     sum = min(sum, cap);
     // patch: ρ/π · A_s with A_s = π r² bounce / N, the π cancels; gather:
     // bounce / N; beyond r, bounce / (N / 2). ρ comes in the blur.
-    let l_ind = sum * frame.bounce_area + sum_beyond * (2.0 * frame.bounce_strength / f32(n_samples));
+    let l_ind = sum * frame.bounce_area + (2.0 * sum_beyond + sum_far) * (frame.bounce_strength / f32(n_samples));
     return vec4<f32>(l_ind, 1.0);
 }

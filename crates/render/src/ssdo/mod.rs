@@ -9,6 +9,8 @@
 
 pub mod cpu;
 
+use std::cell::OnceCell;
+
 use crate::recorder::Recorder;
 use crate::settings::Lookup;
 use crate::util::{self, HDR_FORMAT};
@@ -97,6 +99,9 @@ pub(crate) fn views_variant(views: bool) -> usize {
 pub struct SsdoPasses {
     direct_layout: wgpu::BindGroupLayout,
     indirect_layout: wgpu::BindGroupLayout,
+    /// What the variants with the far-field bounce are made from, once
+    /// one is first drawn.
+    far: FarBounceVariants,
     /// Pass 3 for each layer count ([`layer_variant`]), without and with
     /// the extra views ([`views_variant`]) and for each resolved lookup
     /// ([`Lookup::shader_index`]): the pipeline constants `LAYERS`, `VIEWS`
@@ -109,6 +114,72 @@ pub struct SsdoPasses {
     indirect: [[[[wgpu::RenderPipeline; 2]; 2]; 2]; 2],
 }
 
+/// Pass 5 reading the far-field bounce's maps (group 3,
+/// [`crate::shadows::far_bounce`]): the same variants as without, each
+/// compiled the first time it is drawn (most frames never read the maps).
+struct FarBounceVariants {
+    device: wgpu::Device,
+    layouts: [wgpu::BindGroupLayout; 4],
+    module: OnceCell<wgpu::ShaderModule>,
+    pipelines: [[[[OnceCell<wgpu::RenderPipeline>; 2]; 2]; 2]; 2],
+}
+
+impl FarBounceVariants {
+    fn pipeline(
+        &self,
+        layers: usize,
+        views: usize,
+        beyond: usize,
+        hidden: usize,
+    ) -> &wgpu::RenderPipeline {
+        self.pipelines[layers][views][beyond][hidden].get_or_init(|| {
+            let module = self.module.get_or_init(|| {
+                util::shader_from(
+                    &self.device,
+                    "ssdo indirect, far bounce",
+                    &[
+                        util::OCCLUSION_WGSL,
+                        crate::shadows::far_bounce::LOOKUP_WGSL,
+                        include_str!("indirect.wgsl"),
+                    ],
+                )
+            });
+            indirect_variant(
+                &self.device,
+                module,
+                &self.layouts.each_ref(),
+                [layers, views, beyond, hidden],
+            )
+        })
+    }
+}
+
+/// Pass 5's pipeline for the variant indices [layers, views, beyond,
+/// hidden] over the bind group layouts `layouts`.
+fn indirect_variant(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layouts: &[&wgpu::BindGroupLayout],
+    [layers, views, beyond, hidden]: [usize; 4],
+) -> wgpu::RenderPipeline {
+    util::fullscreen_variant_groups(
+        device,
+        "ssdo indirect",
+        module,
+        &util::Variant {
+            entry_point: "main",
+            constants: &[
+                ("LAYERS", (layers + 1) as f64),
+                ("VIEWS", views as f64),
+                ("BEYOND", beyond as f64),
+                ("HIDDEN", hidden as f64),
+            ],
+        },
+        layouts,
+        &[HDR_FORMAT],
+    )
+}
+
 pub struct SsdoBindings {
     direct: wgpu::BindGroup,
     indirect: wgpu::BindGroup,
@@ -116,7 +187,13 @@ pub struct SsdoBindings {
 }
 
 impl SsdoPasses {
-    pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout) -> Self {
+    /// `far_bounce_layout`: group 3 of the bounce that reads the far-field
+    /// bounce's maps ([`crate::shadows::far_bounce::FarBouncePass`]).
+    pub fn new(
+        device: &wgpu::Device,
+        frame_layout: &wgpu::BindGroupLayout,
+        far_bounce_layout: &wgpu::BindGroupLayout,
+    ) -> Self {
         let direct_layout = util::depth_and_float_textures_layout(device, "ssdo direct", 2);
         let indirect_layout = inputs_layout(device, "ssdo indirect");
         let views_layout = crate::views::extra::search_layout(device);
@@ -128,7 +205,11 @@ impl SsdoPasses {
         let indirect_module = util::shader_from(
             device,
             "ssdo indirect",
-            &[util::OCCLUSION_WGSL, include_str!("indirect.wgsl")],
+            &[
+                util::OCCLUSION_WGSL,
+                crate::shadows::far_bounce::OFF_WGSL,
+                include_str!("indirect.wgsl"),
+            ],
         );
         let layers = |variant: usize| (variant + 1) as f64;
         let direct = std::array::from_fn(|variant| {
@@ -154,35 +235,37 @@ impl SsdoPasses {
                     .collect()
             })
         });
-        let indirect = std::array::from_fn(|variant| {
+        let indirect = std::array::from_fn(|layers| {
             std::array::from_fn(|views| {
                 std::array::from_fn(|beyond| {
                     std::array::from_fn(|hidden| {
-                        util::fullscreen_variant_groups(
+                        indirect_variant(
                             device,
-                            "ssdo indirect",
                             &indirect_module,
-                            &util::Variant {
-                                entry_point: "main",
-                                constants: &[
-                                    ("LAYERS", layers(variant)),
-                                    ("VIEWS", views as f64),
-                                    ("BEYOND", beyond as f64),
-                                    ("HIDDEN", hidden as f64),
-                                ],
-                            },
                             &[frame_layout, &indirect_layout, &views_layout],
-                            &[HDR_FORMAT],
+                            [layers, views, beyond, hidden],
                         )
                     })
                 })
             })
         });
+        let far = FarBounceVariants {
+            device: device.clone(),
+            layouts: [
+                frame_layout.clone(),
+                indirect_layout.clone(),
+                views_layout.clone(),
+                far_bounce_layout.clone(),
+            ],
+            module: OnceCell::new(),
+            pipelines: Default::default(),
+        };
         SsdoPasses {
             direct,
             indirect,
             direct_layout,
             indirect_layout,
+            far,
         }
     }
 
@@ -227,7 +310,9 @@ impl SsdoPasses {
     /// Pass 5: G-buffer, light + direct → `indirect_raw`, over the texels
     /// `area` (the displayed pixels, or at half resolution the texels that
     /// stand for them, [`DisplayRect::half`]); `views`: the search consults
-    /// the extra views; `bounce_reach` and `hidden_senders` the settings.
+    /// the extra views; `bounce_reach` and `hidden_senders` the settings;
+    /// `far_bounce`: the far-field bounce's maps (their lookup group), when
+    /// on.
     #[allow(clippy::too_many_arguments)]
     pub fn record_indirect(
         &self,
@@ -238,17 +323,33 @@ impl SsdoPasses {
         views: bool,
         bounce_reach: f32,
         hidden_senders: bool,
+        far_bounce: Option<&wgpu::BindGroup>,
         indirect_raw: &wgpu::TextureView,
         area: DisplayRect,
     ) {
-        util::draw_fullscreen_groups(
-            rec,
-            "ssdo-indirect",
-            &[indirect_raw],
-            &self.indirect[layer_variant(layers)][views_variant(views)]
-                [beyond_variant(bounce_reach)][hidden_variant(hidden_senders)],
-            &[frame, &b.indirect, &b.views],
-            Some(area),
+        let (l, v, bey, h) = (
+            layer_variant(layers),
+            views_variant(views),
+            beyond_variant(bounce_reach),
+            hidden_variant(hidden_senders),
         );
+        match far_bounce {
+            None => util::draw_fullscreen_groups(
+                rec,
+                "ssdo-indirect",
+                &[indirect_raw],
+                &self.indirect[l][v][bey][h],
+                &[frame, &b.indirect, &b.views],
+                Some(area),
+            ),
+            Some(maps) => util::draw_fullscreen_groups(
+                rec,
+                "ssdo-indirect",
+                &[indirect_raw],
+                self.far.pipeline(l, v, bey, h),
+                &[frame, &b.indirect, &b.views, maps],
+                Some(area),
+            ),
+        }
     }
 }

@@ -212,6 +212,7 @@ pub fn render(
         }),
         views: read_extra_views(gpu, &h.renderer, &scene.camera),
         irradiance_map: h.renderer.environment().irradiance_map.clone(),
+        far_bounce: read_far_bounce(gpu, &h.renderer),
     };
     let crop_f32 = |v: &[f32]| shown.crop(v, rw);
     let crop_v3 = |v: &[Vec3]| shown.crop(v, rw);
@@ -249,6 +250,29 @@ pub fn render(
         }),
         gbuffer,
     }
+}
+
+/// The far-field bounce's maps, read back for the CPU port (none when
+/// off).
+pub fn read_far_bounce(
+    gpu: &Gpu,
+    renderer: &ssdo_render::Renderer,
+) -> Option<ssdo_render::shadows::far_bounce::CpuFarBounce> {
+    let maps = renderer.far_bounce();
+    if !maps.on() {
+        return None;
+    }
+    let (uniforms, depth, radiance) = maps.parts();
+    Some(ssdo_render::shadows::far_bounce::CpuFarBounce {
+        uniforms: Box::new(*uniforms),
+        width: depth.width(),
+        height: depth.height(),
+        depth: readback::read_depth_layer(gpu, depth, 0),
+        radiance: readback::read_rgba16f_layer(gpu, radiance, 0, 0)
+            .iter()
+            .map(|p| Vec3::new(p[0], p[1], p[2]))
+            .collect(),
+    })
 }
 
 /// The extra views of the last frame seen by `camera`, read back for the
