@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use common::*;
 use glam::{Mat4, Vec2, Vec3};
+use ssdo_render::settings::FarBounce;
 use ssdo_render::ssdo::cpu::{self, CpuGBuffer};
 use ssdo_render::uniforms::FrameUniforms;
 use ssdo_render::{Method, Resolution, Settings, View, samples};
@@ -552,13 +553,27 @@ fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
     let gpu = gpu();
     let s = ssdo_scene::builtin::default_scene();
     for (resolution, (w, h), hidden_senders, env_shadows, far_bounce, bounce_reach) in [
-        (Resolution::Full, (128, 80), true, 0, 0, 4.0),
-        (Resolution::Half, (128, 80), true, 0, 0, 4.0),
-        (Resolution::Half, (97, 61), true, 0, 0, 4.0),
-        (Resolution::Full, (128, 80), false, 0, 0, 4.0),
-        (Resolution::Full, (128, 80), true, 16, 0, 4.0),
-        (Resolution::Half, (128, 80), true, 16, 2, 1.0),
-        (Resolution::Full, (128, 80), true, 0, 3, 4.0),
+        (Resolution::Full, (128, 80), true, 0, FarBounce::Off, 4.0),
+        (Resolution::Half, (128, 80), true, 0, FarBounce::Off, 4.0),
+        (Resolution::Half, (97, 61), true, 0, FarBounce::Off, 4.0),
+        (Resolution::Full, (128, 80), false, 0, FarBounce::Off, 4.0),
+        (Resolution::Full, (128, 80), true, 16, FarBounce::Off, 4.0),
+        (
+            Resolution::Half,
+            (128, 80),
+            true,
+            16,
+            FarBounce::TwentyFour,
+            1.0,
+        ),
+        (
+            Resolution::Full,
+            (128, 80),
+            true,
+            0,
+            FarBounce::NinetySix,
+            4.0,
+        ),
     ] {
         let st = Settings {
             lookup: ssdo_render::Lookup::Map,
@@ -614,7 +629,7 @@ fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
             indirect.iter().any(|c| c.max_element() > 1e-3),
             "the scene has a bounce"
         );
-        if far_bounce > 0 {
+        if far_bounce != FarBounce::Off {
             // Without the maps the port is clearly another.
             let without = CpuGBuffer {
                 far_bounce: None,

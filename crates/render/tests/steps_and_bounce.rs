@@ -9,7 +9,7 @@ mod common;
 use common::*;
 use glam::Vec3;
 use ssdo_reference::{PixelEstimate, ReferenceSettings, Tracer, Visibility};
-use ssdo_render::settings::SunMode;
+use ssdo_render::settings::{FarBounce, SunMode};
 use ssdo_render::ssdo::cpu;
 use ssdo_render::{BounceEstimator, Lookup, Method, Resolution, Settings, View, samples};
 use ssdo_scene::{Environment, Scene};
@@ -471,32 +471,53 @@ fn no_bounce_exceeds_its_brightest_sender_times_its_occluded_fraction() {
         ssdo_scene::builtin::default_scene(),
         bounce_wall_scene(Vec3::new(0.9, 0.5, 0.2)),
     ];
+    // The far-field bounce's senders count in both: with its maps on, at
+    // every reach.
+    let far = [
+        (BounceEstimator::Gather, 3, 1.0),
+        (BounceEstimator::Gather, 3, 3.0),
+    ]
+    .map(|v| (v, FarBounce::TwentyFour));
+    let cases: Vec<_> = variants()
+        .into_iter()
+        .map(|v| (v, FarBounce::Off))
+        .chain(far)
+        .collect();
     for s in &scenes {
-        for (estimator, steps, reach) in variants() {
+        for ((estimator, steps, reach), far_bounce) in cases.iter().copied() {
             let st = Settings {
                 samples: 16,
                 radius: 0.5,
                 steps,
                 bounce_estimator: estimator,
                 bounce_reach: reach,
+                far_bounce,
                 indirect_resolution: Resolution::Full,
                 lookup: Lookup::Map,
                 ..Settings::default()
             };
             let f = render(&gpu, s, &st, 128, 96, View::Final);
             let reads = cpu::bounce_reads(&f.cpu_gbuffer(), &f.uniforms, &samples::sample_sets(16));
-            let (mut bounced, mut worst) = (0, 0.0f32);
+            let (mut bounced, mut worst, mut gpu_above) = (0, 0.0f32, 0);
             for (i, b) in reads.iter().enumerate() {
                 let bound = b.brightest * b.occluded;
-                for (value, what) in [(f.indirect_raw[i], "gpu"), (b.bounce, "cpu")] {
-                    assert!(
-                        value.cmple(bound * 1.001 + 1e-5).all(),
-                        "{} {estimator} steps = {steps} reach {reach}, {what}: bounce {value} above {bound} \
-                         (brightest sender {}, occluded {})",
-                        s.name,
-                        b.brightest,
-                        b.occluded
-                    );
+                let within = |v: Vec3| v.cmple(bound * 1.001 + 1e-5).all();
+                assert!(
+                    within(b.bounce),
+                    "{} {estimator} steps = {steps} reach {reach} far bounce {far_bounce}: bounce {} above {bound} \
+                     (brightest sender {}, occluded {})",
+                    s.name,
+                    b.bounce,
+                    b.brightest,
+                    b.occluded
+                );
+                // The bound is the port's: the GPU's bounce is held to it
+                // where the two agree on which directions meet a sender.
+                // A far-field bounce map's texel or depth comparison can
+                // come out the other way at a boundary in the GPU's float
+                // arithmetic, a whole direction more or less.
+                if !within(f.indirect_raw[i]) {
+                    gpu_above += 1;
                 }
                 if b.bounce.max_element() > 1e-3 {
                     bounced += 1;
@@ -504,11 +525,21 @@ fn no_bounce_exceeds_its_brightest_sender_times_its_occluded_fraction() {
                 }
             }
             eprintln!(
-                "{} {estimator} steps = {steps} reach {reach}: {bounced} texels bounce, the largest at {worst:.3} \
-                 of its bound",
+                "{} {estimator} steps = {steps} reach {reach} far bounce {far_bounce}: {bounced} texels bounce, the largest at {worst:.3} \
+                 of its bound; the GPU's above the port's bound at {gpu_above}",
                 s.name
             );
             assert!(bounced > 100, "the scene has a bounce");
+            let allowed = if far_bounce == FarBounce::Off {
+                0
+            } else {
+                reads.len() / 1000
+            };
+            assert!(
+                gpu_above <= allowed,
+                "{} {estimator} steps = {steps} reach {reach} far bounce {far_bounce}: the GPU's bounce above the bound at {gpu_above} texels",
+                s.name
+            );
         }
     }
 }

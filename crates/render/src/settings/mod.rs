@@ -229,6 +229,33 @@ named_enum! {
     }
 }
 
+named_enum! {
+    /// How many maps the far-field bounce has (docs/design.md section
+    /// 9.1): the sphere's directions split into the g × g cells of each
+    /// face of a cube, g = 2 or 4. g is even so that no cell looks along a
+    /// world axis: a floor or a wall parallel to a cell's direction would
+    /// show no area in its map.
+    pub enum FarBounce ("far bounce maps") {
+        /// No far-field bounce.
+        Off = "0",
+        /// 2 x 2 cells per face.
+        TwentyFour = "24",
+        /// 4 x 4 cells per face.
+        NinetySix = "96",
+    }
+}
+
+impl FarBounce {
+    /// Cells per cube-face side (0 when off).
+    pub fn cells(self) -> u32 {
+        match self {
+            FarBounce::Off => 0,
+            FarBounce::TwentyFour => 2,
+            FarBounce::NinetySix => 4,
+        }
+    }
+}
+
 impl FarFieldSets {
     /// The number of sets.
     pub fn count(self) -> u32 {
@@ -510,17 +537,15 @@ declare_settings! {
             slider: log("environment shadow map resolution", 16.0, 4096.0),
         },
         /// The far-field bounce (docs/design.md section 9.1): the sphere's
-        /// directions split into g × g cells on each face of a cube, each
-        /// cell's direction with a small map of the depth and radiance of
-        /// the surfaces that face back along it, drawn with the shadow
-        /// maps; SSDO's bounce reads the map of each direction its search
-        /// left open, for the light of what lies beyond (a floor below the
-        /// frame, a wall past `bounce_reach`). 0 turns it off.
-        pub far_bounce: u32 = 0 => {
-            meaning: "far-field bounce: the sphere's directions in g x g cells per cube face, each cell with a small map of the depth and radiance of the surfaces facing back along it; SSDO's bounce takes the light of what lies beyond the end of its search along each open direction from it (0: off; 6 g² maps)",
-            unit: "cells per face side",
-            range: closed(0.0, 4.0),
-            slider: linear("far bounce cells per face side", 0.0, 4.0),
+        /// directions split into cells, each cell's direction with a small
+        /// map of the depth and radiance of the surfaces that face back
+        /// along it, drawn with the shadow maps; SSDO's bounce follows
+        /// each direction its search left open through its cell's map,
+        /// for the light of what lies beyond (a floor below the frame, a
+        /// wall past `bounce_reach`). `0` turns it off.
+        pub far_bounce: FarBounce = FarBounce::Off => {
+            meaning: "far-field bounce: the sphere's directions in 24 or 96 cells, each with a small map of the depth and radiance of the surfaces facing back along it; SSDO's bounce follows each direction its search left open through its cell's map and takes the light of the surface it meets there (0: off)",
+            unit: "maps",
         },
         /// Texels along each side of a far-bounce map.
         pub far_bounce_resolution: u32 = 128 => {

@@ -1,8 +1,9 @@
-//! The far-field bounce (docs/design.md section 9.1, `far_bounce = g`):
+//! The far-field bounce (docs/design.md section 9.1, `far_bounce`):
 //! SSDO's bounce finds its senders on screen and within its search, so a
 //! wall lit by a floor below the frame, or by floor farther than the
 //! search reaches, gets none of that light. The directions of the sphere
-//! are split into the cells of a cube's faces, g × g per face, and each
+//! are split into the cells of a cube's faces, g × g per face (g = 2 or
+//! 4: `far_bounce` = 24 or 96 maps), and each
 //! cell's centre direction c has a small orthographic map fitted to the
 //! scene's bounds, seen from far along c: its depth and the radiance of the
 //! surfaces there that face back along c (the faces a receiver looking
@@ -34,7 +35,7 @@ use crate::settings::Settings;
 use crate::targets::DEPTH_FORMAT;
 use crate::util::HDR_FORMAT;
 
-/// Most cells per cube-face side (`far_bounce`).
+/// Most cells per cube-face side (`far_bounce = 96`).
 pub const MAX_CELLS: u32 = 4;
 /// Most maps: 6 g² at g = [`MAX_CELLS`].
 pub const MAX_MAPS: usize = (6 * MAX_CELLS * MAX_CELLS) as usize;
@@ -65,6 +66,29 @@ pub fn cell_direction(k: u32, g: u32) -> Vec3 {
     d[b] = centre(i);
     d[c] = centre(j);
     d.normalize()
+}
+
+/// The angle from cell `k`'s centre direction to its farthest corner.
+pub fn cell_radius(k: u32, g: u32) -> f32 {
+    let c = cell_direction(k, g);
+    let per_face = g * g;
+    let face = k / per_face;
+    let (i, j) = (k % per_face % g, k % per_face / g);
+    let (axis, sign) = (
+        (face / 2) as usize,
+        if face.is_multiple_of(2) { 1.0 } else { -1.0 },
+    );
+    let (b, cc) = other_axes(axis);
+    let edge = |e: u32| -1.0 + 2.0 * e as f32 / g as f32;
+    let mut widest = 0.0f32;
+    for (di, dj) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+        let mut d = Vec3::ZERO;
+        d[axis] = sign;
+        d[b] = edge(i + di);
+        d[cc] = edge(j + dj);
+        widest = widest.max(c.angle_between(d));
+    }
+    widest
 }
 
 fn other_axes(axis: usize) -> (usize, usize) {
@@ -108,30 +132,48 @@ pub struct CpuFarBounce {
     pub radiance: Vec<Vec3>,
 }
 
+/// Lookups per way (`FAR_BOUNCE_STEPS` of far_bounce_lookup.wgsl).
+pub const STEPS: u32 = 4;
+
 /// `far_bounce_light` of far_bounce_lookup.wgsl, the same arithmetic: the
 /// light sent back towards world point `p` (unit normal `n`) by the surface
 /// that the way along world direction `w` meets beyond `start`, as the map
-/// of `w`'s cell holds it.
-pub fn far_bounce_light(m: &CpuFarBounce, p: Vec3, n: Vec3, w: Vec3, start: f32) -> Vec3 {
+/// of `w`'s cell holds it, followed through the map as a height field;
+/// `None` where the way meets nothing (the shader sends 0 there).
+pub fn far_bounce_light(m: &CpuFarBounce, p: Vec3, n: Vec3, w: Vec3, start: f32) -> Option<Vec3> {
     let k = cell_of(w, m.uniforms.cells) as usize;
     let map = &m.uniforms.maps[k];
     let toward = Vec4::from_array(map.toward);
     if n.dot(toward.truncate()) <= 0.0 {
-        return Vec3::ZERO;
+        return None;
     }
-    let x = (p + w * start + n * toward.w).extend(1.0);
-    let row = |i: usize| Vec4::from_array(map.texel_from_world[i]).dot(x);
-    let (tx, ty) = (row(0), row(1));
+    let row = |i: usize| Vec4::from_array(map.texel_from_world[i]);
+    let rate = row(2).truncate().dot(w);
+    let near_enough = 4.0 / 3.0 * toward.w * row(2).truncate().length();
+    let mut x = p + w * start + n * toward.w;
+    let mut texel = 0;
+    let mut last = 0.0;
     let tile = map.tile;
-    if tx < tile[0] || ty < tile[1] || tx >= tile[2] || ty >= tile[3] {
-        return Vec3::ZERO;
+    for i in 0..STEPS {
+        let xh = x.extend(1.0);
+        let (tx, ty) = (row(0).dot(xh), row(1).dot(xh));
+        if tx < tile[0] || ty < tile[1] || tx >= tile[2] || ty >= tile[3] {
+            return None;
+        }
+        texel = ty as usize * m.width as usize + tx as usize;
+        let stored = m.depth[texel];
+        let depth = row(2).dot(xh);
+        let ahead = stored - depth;
+        if ahead < near_enough {
+            if i > 0 && stored >= last - near_enough {
+                break;
+            }
+            return None;
+        }
+        last = depth;
+        x += w * (ahead / rate.max(1e-6));
     }
-    let i = ty as usize * m.width as usize + tx as usize;
-    if m.depth[i] > row(2) {
-        m.radiance[i]
-    } else {
-        Vec3::ZERO
-    }
+    Some(m.radiance[texel])
 }
 
 /// `FarBounceMap` of far_bounce_lookup.wgsl: one cell's map as the bounce
@@ -169,7 +211,8 @@ pub struct FarBounceGpu {
 pub struct FarBounceTargetGpu {
     /// World to the map's clip space, depth reversed (1 nearest).
     pub clip_from_world: [[f32; 4]; 4],
-    /// The cell's unit centre direction c.
+    /// The cell's unit centre direction c; w the sine of its angular
+    /// radius ([`cell_radius`]).
     pub toward: [f32; 4],
     pub _pad: [[f32; 4]; 11],
 }
@@ -327,9 +370,8 @@ pub struct FarBounceMaps {
 }
 
 impl FarBounceMaps {
-    /// The maps of `settings.far_bounce` cells per face side (at most
-    /// [`MAX_CELLS`]) over `bounds`, lit through `shadows` (whose far-field
-    /// maps dim the senders' environment light).
+    /// The maps of `settings.far_bounce` over `bounds`, lit through
+    /// `shadows` (whose far-field maps dim the senders' environment light).
     pub fn new(
         device: &wgpu::Device,
         pass: &FarBouncePass,
@@ -341,7 +383,7 @@ impl FarBounceMaps {
         let cells = if bounds.is_empty() {
             0
         } else {
-            settings.far_bounce.min(MAX_CELLS)
+            settings.far_bounce.cells()
         };
         let count = 6 * cells * cells;
         // Square tiles in rows, shrunk until the atlas fits the adapter.
@@ -389,7 +431,7 @@ impl FarBounceMaps {
             lookup.maps[k] = map;
             targets.push(FarBounceTargetGpu {
                 clip_from_world: clip.to_cols_array_2d(),
-                toward: c.extend(0.0).to_array(),
+                toward: c.extend(cell_radius(k as u32, cells).sin()).to_array(),
                 _pad: [[0.0; 4]; 11],
             });
         }

@@ -1,8 +1,9 @@
 // `far-bounce-maps` (shadows/far_bounce.rs): one cell's map, the scene seen
 // from far along the cell's centre direction c, orthographic and fitted to
-// the scene's bounds. Only the faces that look back along c are drawn:
-// those a receiver looking along c sees (a floor seen from a wall above
-// it, the inside of a room's far wall); the rest would hide them. Each
+// the scene's bounds. Only the faces that look back along some direction
+// of the cell are drawn, n · c < sin β with β the cell's angular radius:
+// those a receiver looking along the cell sees (a floor seen from a wall
+// above it, the inside of a room's far wall); the rest would hide them. Each
 // texel holds the radiance its face sends, shaded as the extra views shade
 // their senders: albedo times, over π, the environment's irradiance around
 // its normal, dimmed by the far-field shadows' factor there (1 without
@@ -14,7 +15,7 @@
 struct FarBounceTarget {
     // world to the map's clip space, depth reversed (1 nearest its eye)
     clip_from_world: mat4x4<f32>,
-    // the cell's unit centre direction c
+    // the cell's unit centre direction c, w sin β of its angular radius β
     toward: vec4<f32>,
     _pad: array<vec4<f32>, 11>,
 };
@@ -41,7 +42,7 @@ fn far_bounce_vs(v: VertexIn) -> MapVertexOut {
 @fragment
 fn far_bounce_fs(in: MapVertexOut) -> @location(0) vec4<f32> {
     let nw = normalize(in.normal_world);
-    if dot(nw, this_map.toward.xyz) >= 0.0 {
+    if dot(nw, this_map.toward.xyz) >= this_map.toward.w {
         discard;
     }
     let n = normalize((frame.view_from_world * vec4<f32>(nw, 0.0)).xyz);

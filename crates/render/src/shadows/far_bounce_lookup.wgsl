@@ -49,27 +49,54 @@ fn far_bounce_cell(d: vec3<f32>) -> u32 {
     return (face * g + cell.y) * g + cell.x;
 }
 
+// Lookups per way (the iterations of far_bounce_light).
+const FAR_BOUNCE_STEPS: u32 = 4u;
+
 // The light sent back towards world point p (unit normal n) by the surface
 // that the way along world direction w meets beyond `start`, as the map of
-// w's cell holds it: the point X = p + start·w (lifted 1.5 texels along n)
-// looks along the cell's direction c through X's texel, and a face stored
-// there nearer the map's eye than X lies beyond X and sends its radiance;
-// none, or one behind X, sends nothing. A cell whose c lies below the
-// receiver's tangent plane would see the receiver's own surface: nothing.
+// w's cell holds it. The map sees along the cell's direction c, not along
+// w, so the way is followed through it as a height field seen from its
+// eye: from X = p + start·w (lifted 1.5 texels along n), the surface stored
+// at X's texel lies a depth Δ nearer the eye, and X moves on along w by the
+// distance that covers Δ (FAR_BOUNCE_STEPS lookups). The way meets a
+// surface where X comes level with or in front of the one stored at its
+// texel and that surface lies within the last step's depth (it crossed
+// it), or where one is still ahead after the last step; it sends that
+// texel's radiance. Nothing ahead of the first X, a surface behind the last
+// step (the way passed a silhouette: the top of a wall it clears), or X
+// leaving the map: nothing. A cell whose c lies below the receiver's
+// tangent plane would see the receiver's own surface: nothing.
 fn far_bounce_light(p: vec3<f32>, n: vec3<f32>, w: vec3<f32>, start: f32) -> vec3<f32> {
     let k = far_bounce_cell(w);
     let m = far_bounce.maps[k];
     if dot(n, m.toward.xyz) <= 0.0 {
         return vec3<f32>(0.0);
     }
-    let x = vec4<f32>(p + w * start + n * m.toward.w, 1.0);
-    let xy = vec2<f32>(dot(m.texel_from_world[0], x), dot(m.texel_from_world[1], x));
-    if any(xy < m.tile.xy) || any(xy >= m.tile.zw) {
-        return vec3<f32>(0.0);
-    }
-    let texel = vec2<i32>(xy);
-    if !(textureLoad(far_bounce_depth, texel, 0) > dot(m.texel_from_world[2], x)) {
-        return vec3<f32>(0.0);
+    let rows = m.texel_from_world;
+    // Depth per unit along w (w lies within the cell, so towards the eye).
+    let rate = dot(rows[2].xyz, w);
+    let near_enough = 4.0 / 3.0 * m.toward.w * length(rows[2].xyz);
+    var x = p + w * start + n * m.toward.w;
+    var texel = vec2<i32>(0);
+    var last = 0.0;
+    for (var i = 0u; i < FAR_BOUNCE_STEPS; i++) {
+        let xh = vec4<f32>(x, 1.0);
+        let xy = vec2<f32>(dot(rows[0], xh), dot(rows[1], xh));
+        if any(xy < m.tile.xy) || any(xy >= m.tile.zw) {
+            return vec3<f32>(0.0);
+        }
+        texel = vec2<i32>(xy);
+        let stored = textureLoad(far_bounce_depth, texel, 0);
+        let depth = dot(rows[2], xh);
+        let ahead = stored - depth;
+        if ahead < near_enough {
+            if i > 0u && stored >= last - near_enough {
+                break;
+            }
+            return vec3<f32>(0.0);
+        }
+        last = depth;
+        x += w * (ahead / max(rate, 1e-6));
     }
     return textureLoad(far_bounce_radiance, texel, 0).rgb;
 }

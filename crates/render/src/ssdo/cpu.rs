@@ -722,9 +722,10 @@ pub struct BounceReads {
     /// The `indirect-raw` value (before albedo).
     pub bounce: Vec3,
     /// The largest sender radiance L_s read (per channel; 0 where no
-    /// direction was occluded).
+    /// direction was occluded), the far-field bounce's included.
     pub brightest: Vec3,
-    /// The occluded fraction Σ_i (1 − V_i) / N of the directions.
+    /// The occluded fraction Σ_i (1 − V_i) / N of the directions, with the
+    /// share of each open one whose way meets a far-field bounce sender.
     pub occluded: f32,
 }
 
@@ -759,15 +760,11 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
             let world_from_view = glam::Mat4::from_cols_array_2d(&u.world_from_view);
             let world_pos = world_from_view.transform_point3(r.pos);
             let world_n = world_from_view.transform_vector3(r.n);
-            let far_light = |dir: Vec3, start: f32| match &g.far_bounce {
-                Some(m) => far_bounce::far_bounce_light(
-                    m,
-                    world_pos,
-                    world_n,
-                    world_from_view.transform_vector3(dir),
-                    start,
-                ),
-                None => Vec3::ZERO,
+            let (mut occluded_far, mut brightest_far) = (0.0, Vec3::ZERO);
+            let far_light = |dir: Vec3, start: f32| {
+                let m = g.far_bounce.as_ref()?;
+                let w = world_from_view.transform_vector3(dir);
+                far_bounce::far_bounce_light(m, world_pos, world_n, w, start)
             };
             for (i, (dir, reach)) in f.sample_rays(&r).enumerate() {
                 let occluder = f.search(&r, dir, reach);
@@ -807,12 +804,20 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
                     // What the way left open beyond `far` takes the
                     // far-field bounce's light, by the same weight.
                     let open = 2.0 * (1.0 - near_weight) * (1.0 - beyond.weight);
-                    if open > 0.0 {
-                        sum_far += open * far_light(dir, far);
+                    if let Some(l) = far_light(dir, far).filter(|_| open > 0.0) {
+                        sum_far += open * l;
+                        occluded_far += open;
+                        brightest_far = brightest_far.max(l);
                     }
                 }
-                if far <= u.radius && near_weight < 1.0 {
-                    sum_far += (1.0 - near_weight) * far_light(dir, u.radius);
+                let open = 1.0 - near_weight;
+                if far <= u.radius
+                    && open > 0.0
+                    && let Some(l) = far_light(dir, u.radius)
+                {
+                    sum_far += open * l;
+                    occluded_far += open;
+                    brightest_far = brightest_far.max(l);
                 }
             }
             let cap_scale = if gather {
@@ -824,8 +829,8 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
             let n = f.n() as f32;
             BounceReads {
                 bounce: sum * u.bounce_area + (sum_beyond + sum_far) * (u.bounce_strength / n),
-                brightest: brightest.max(brightest_beyond),
-                occluded: (occluded + occluded_beyond) / n,
+                brightest: brightest.max(brightest_beyond).max(brightest_far),
+                occluded: (occluded + occluded_beyond + occluded_far) / n,
             }
         })
         .collect()
