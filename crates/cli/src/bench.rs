@@ -47,7 +47,8 @@ pub struct BenchArgs {
     #[arg(long, default_value = "auto")]
     pub timing: String,
     /// Draw the shadow maps again before every frame, as when the lights
-    /// or the geometry move (the pass `shadow-maps`); by default they are
+    /// or the geometry move (the passes `shadow-maps` and, with
+    /// `far_bounce` on, `far-bounce-maps`); by default they are
     /// drawn once and every frame reads them.
     #[arg(long)]
     pub redraw_shadow_maps: bool,

@@ -2,23 +2,24 @@
 //! SSDO's bounce finds its senders on screen and within its search, so a
 //! wall lit by a floor below the frame, or by floor farther than the
 //! search reaches, gets none of that light. The directions of the sphere
-//! are split into the cells of a cube's faces, g × g per face (g = 2 or
-//! 4: `far_bounce` = 24 or 96 maps), and each
-//! cell's centre direction c has a small orthographic map fitted to the
-//! scene's bounds, seen from far along c: its depth and the radiance of the
-//! surfaces there that face back along c (the faces a receiver looking
-//! along c sees), shaded as the extra views shade their senders, with the
-//! far-field shadows' factor on their environment light. The bounce reads
-//! the map of each direction's cell where its own search ended open: what
-//! the map holds between there and the scene's edge sends its light.
+//! are split into the cells of a cube's faces, g × g per face (g = 2 or 4:
+//! `far_bounce` = 24 or 96 maps), and each cell's centre direction c has a
+//! small orthographic map fitted to the scene's bounds, seen from far along
+//! c: the depth and the radiance of the faces that look back along the
+//! cell (those a receiver looking along it sees), shaded as the extra views
+//! shade their senders, with the far-field shadows' factor on their
+//! environment light.
 //!
-//! - Drawn only when the lights, the geometry or the shadow settings
-//!   change (with the shadow maps, which the senders' light reads), in one
-//!   pass, as the square tiles of an atlas of depth and one of radiance.
-//! - Read by `far_bounce_light` (far_bounce_lookup.wgsl) in SSDO's bounce:
-//!   the texel of the point where the search ended, compared with the
-//!   map's depth along c; the search covers the way up to there, the map
-//!   everything beyond, so no surface sends twice along one way.
+//! - Drawn only when the lights, the geometry, the settings or the
+//!   environment change (after the shadow maps, which the senders' light
+//!   reads), in one pass, as the square tiles of an atlas of depth and one
+//!   of radiance.
+//! - Read by `far_bounce_light` (far_bounce_lookup.wgsl) in SSDO's bounce,
+//!   from where the search along a direction ended open: the way is
+//!   followed through its cell's map as a height field, and the surface it
+//!   meets sends its light. The search covers the way up to there and the
+//!   map what lies beyond, so no surface sends twice along one way.
+//! - [`far_bounce_light`] here is the CPU port of the lookup.
 
 use std::cell::Cell;
 
