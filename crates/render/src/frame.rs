@@ -319,6 +319,10 @@ impl Renderer {
                 s.far_bounce_resolution,
             )
         };
+        // What the far-field bounce's senders are lit with besides the
+        // shadow maps: the intensities, and r, from which their far-field
+        // factor looks.
+        let sender_light = |s: &Settings| (s.environment_intensity, s.light_intensity, s.radius);
         // A new `sun`: the environment split again (or not) and uploaded.
         let resplit = match &self.environment {
             Some(env) if settings.sun != self.settings.sun => {
@@ -335,9 +339,7 @@ impl Renderer {
         }
         if shadows(settings) != shadows(&self.settings) || resplit.is_some() {
             self.rebuild_shadow_maps(gpu, settings);
-        } else if settings != &self.settings {
-            // The far-field bounce's senders are lit under the settings
-            // (intensities, r of the far-field factor).
+        } else if sender_light(settings) != sender_light(&self.settings) {
             self.far_bounce.invalidate();
         }
         self.settings = *settings;
@@ -721,9 +723,9 @@ impl Renderer {
             .record_if_stale(rec, &self.shadow_pass, &self.scene);
         let shadow_lookups = &self.shadow_maps.lookup_group;
         // 1d far-bounce-maps, drawn again only with the shadow maps (and
-        // when the settings or the environment their senders' light
-        // reads change): meshes, lights, shadow maps → each cell's depth
-        // and radiance
+        // when what their senders' light reads changes: the environment,
+        // the intensities, r): meshes, lights, shadow maps → each cell's
+        // depth and radiance
         self.far_bounce
             .record_if_stale(rec, &self.far_bounce_pass, f, shadow_lookups, &self.scene);
         // 1c geometry-views: meshes, lights → each extra view's depth,

@@ -84,3 +84,62 @@ fn the_maps_are_redrawn_only_when_a_light_changes() {
     let mut fresh = Headless::new(&gpu, &with_more, &settings, SIZE.0, SIZE.1).unwrap();
     assert_eq!(grown, light(&gpu, &mut fresh, &with_more));
 }
+
+#[test]
+fn the_far_bounce_maps_follow_the_lights_and_nothing_else() {
+    // Drawn with a new renderer, kept across frames and across a setting
+    // their senders' light does not read (the exposure), drawn again when
+    // a light turns: the bounce is then the one of a renderer made with
+    // the turned light, which it would not be with the old maps.
+    let gpu = gpu();
+    let settings = Settings {
+        env_shadows: 8,
+        far_bounce: ssdo_render::settings::FarBounce::TwentyFour,
+        bounce_reach: 1.0,
+        ..Settings::default()
+    };
+    let bounce = |h: &mut Headless, s: &Scene| {
+        h.render(&gpu, &s.camera, View::Indirect, Timing::Off);
+        h.read_hdr(&gpu)
+    };
+    let before = lit_scene(Vec3::new(1.0, -2.0, 0.5));
+    let mut h = Headless::new(&gpu, &before, &settings, SIZE.0, SIZE.1).unwrap();
+    assert!(
+        h.renderer.far_bounce().is_stale(),
+        "a new renderer draws them"
+    );
+    let first = bounce(&mut h, &before);
+    assert!(!h.renderer.far_bounce().is_stale());
+    let brighter = Settings {
+        exposure: settings.exposure + 1.0,
+        ..settings
+    };
+    h.renderer.set_settings(&gpu, &brighter);
+    assert!(
+        !h.renderer.far_bounce().is_stale(),
+        "the exposure leaves them"
+    );
+    h.renderer.set_settings(&gpu, &settings);
+    assert_eq!(bounce(&mut h, &before), first);
+    let after = lit_scene(Vec3::new(-1.0, -1.5, -0.5));
+    h.renderer
+        .set_lights(&gpu, &after.lights, &after.directional_lights);
+    assert!(
+        h.renderer.far_bounce().is_stale(),
+        "a turned light redraws them"
+    );
+    let edited = bounce(&mut h, &after);
+    let mut fresh = Headless::new(&gpu, &after, &settings, SIZE.0, SIZE.1).unwrap();
+    assert_eq!(edited, bounce(&mut fresh, &after));
+    assert_ne!(edited, first, "the bounce follows the light");
+    let without = Settings {
+        far_bounce: ssdo_render::settings::FarBounce::Off,
+        ..settings
+    };
+    let mut near_only = Headless::new(&gpu, &after, &without, SIZE.0, SIZE.1).unwrap();
+    assert_ne!(
+        edited,
+        bounce(&mut near_only, &after),
+        "the maps send light here"
+    );
+}

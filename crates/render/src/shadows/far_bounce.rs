@@ -10,10 +10,10 @@
 //! shade their senders, with the far-field shadows' factor on their
 //! environment light.
 //!
-//! - Drawn only when the lights, the geometry, the settings or the
-//!   environment change (after the shadow maps, which the senders' light
-//!   reads), in one pass, as the square tiles of an atlas of depth and one
-//!   of radiance.
+//! - Drawn only when the lights, the geometry, the shadow settings, the
+//!   environment, the intensities or r change (after the shadow maps,
+//!   which the senders' light reads), in one pass, as the square tiles of
+//!   an atlas of depth and one of radiance.
 //! - Read by `far_bounce_light` (far_bounce_lookup.wgsl) in SSDO's bounce,
 //!   from where the search along a direction ended open: the way is
 //!   followed through its cell's map as a height field, and the surface it
@@ -511,6 +511,11 @@ impl FarBounceMaps {
     /// geometry).
     pub fn on(&self) -> bool {
         self.cells > 0
+    }
+
+    /// Whether the maps are drawn again before the next frame reads them.
+    pub fn is_stale(&self) -> bool {
+        self.stale.get()
     }
 
     /// Marks the maps to be drawn again before the next frame.
