@@ -48,48 +48,38 @@ pub const LOOKUP_WGSL: &str = include_str!("far_bounce_lookup.wgsl");
 /// maps (no bindings, nothing sent).
 pub const OFF_WGSL: &str = include_str!("far_bounce_off.wgsl");
 
-/// The unit centre direction of cell `k` of `g` × `g` per cube face. Faces
+/// The direction through the point (u, v) of cell `k`'s face, u and v in
+/// the cell's own units: (0, 0) its lower corner, (½, ½) its centre. Faces
 /// +X, −X, +Y, −Y, +Z, −Z; on the face of axis a the cell (i, j) spans
-/// u ∈ [−1 + 2i/g, −1 + 2(i + 1)/g] along the first other axis and v the
-/// same along the second (x: y, z; y: x, z; z: x, y).
-pub fn cell_direction(k: u32, g: u32) -> Vec3 {
+/// [−1 + 2i/g, −1 + 2(i + 1)/g] along the first other axis and the same in
+/// j along the second (x: y, z; y: x, z; z: x, y). Not normalised.
+fn cell_point(k: u32, g: u32, u: f32, v: f32) -> Vec3 {
     let per_face = g * g;
     let face = k / per_face;
     let (i, j) = (k % per_face % g, k % per_face / g);
-    let centre = |c: u32| -1.0 + (2 * c + 1) as f32 / g as f32;
-    let (axis, sign) = (
-        (face / 2) as usize,
-        if face.is_multiple_of(2) { 1.0 } else { -1.0 },
-    );
+    let at = |c: u32, t: f32| -1.0 + 2.0 * (c as f32 + t) / g as f32;
+    let axis = (face / 2) as usize;
     let (b, c) = other_axes(axis);
     let mut d = Vec3::ZERO;
-    d[axis] = sign;
-    d[b] = centre(i);
-    d[c] = centre(j);
-    d.normalize()
+    d[axis] = if face.is_multiple_of(2) { 1.0 } else { -1.0 };
+    d[b] = at(i, u);
+    d[c] = at(j, v);
+    d
+}
+
+/// The unit centre direction of cell `k` of `g` × `g` per cube face
+/// ([`cell_point`] says which cell is where).
+pub fn cell_direction(k: u32, g: u32) -> Vec3 {
+    cell_point(k, g, 0.5, 0.5).normalize()
 }
 
 /// The angle from cell `k`'s centre direction to its farthest corner.
 pub fn cell_radius(k: u32, g: u32) -> f32 {
     let c = cell_direction(k, g);
-    let per_face = g * g;
-    let face = k / per_face;
-    let (i, j) = (k % per_face % g, k % per_face / g);
-    let (axis, sign) = (
-        (face / 2) as usize,
-        if face.is_multiple_of(2) { 1.0 } else { -1.0 },
-    );
-    let (b, cc) = other_axes(axis);
-    let edge = |e: u32| -1.0 + 2.0 * e as f32 / g as f32;
-    let mut widest = 0.0f32;
-    for (di, dj) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-        let mut d = Vec3::ZERO;
-        d[axis] = sign;
-        d[b] = edge(i + di);
-        d[cc] = edge(j + dj);
-        widest = widest.max(c.angle_between(d));
-    }
-    widest
+    [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
+        .iter()
+        .map(|&(u, v)| c.angle_between(cell_point(k, g, u, v)))
+        .fold(0.0, f32::max)
 }
 
 fn other_axes(axis: usize) -> (usize, usize) {
@@ -619,6 +609,37 @@ mod tests {
                 }
             }
             assert!(hits.iter().all(|h| *h > 0), "g {g}: {hits:?}");
+        }
+    }
+
+    #[test]
+    fn a_cells_radius_holds_every_direction_of_the_cell() {
+        // One cell a face: the centre (0, 0, 1) to the corner (1, 1, 1).
+        let whole_face = (1.0f32 / 3.0f32.sqrt()).acos();
+        for k in 0..6 {
+            assert!((cell_radius(k, 1) - whole_face).abs() < 1e-5);
+        }
+        // Directions on a fine grid lie within their cell's radius of its
+        // centre, and some come within 0.02 (the grid's spacing) of it.
+        let g = 2;
+        let mut widest = [0.0f32; 24];
+        for y in 0..200 {
+            for x in 0..400 {
+                let theta = (y as f32 + 0.5) / 200.0 * std::f32::consts::PI;
+                let phi = (x as f32 + 0.5) / 400.0 * std::f32::consts::TAU;
+                let d = Vec3::new(
+                    theta.sin() * phi.cos(),
+                    theta.cos(),
+                    theta.sin() * phi.sin(),
+                );
+                let k = cell_of(d, g);
+                let a = cell_direction(k, g).angle_between(d);
+                assert!(a <= cell_radius(k, g) + 1e-5, "cell {k}: {a}");
+                widest[k as usize] = widest[k as usize].max(a);
+            }
+        }
+        for k in 0..24 {
+            assert!(widest[k as usize] > cell_radius(k, g) - 0.02, "cell {k}");
         }
     }
 
