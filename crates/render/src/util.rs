@@ -449,7 +449,7 @@ mod tests {
     #[test]
     fn every_pass_shader_validates() {
         use wgpu::naga;
-        let passes: [(&str, &[&str]); 14] = [
+        let passes: [(&str, &[&str]); 16] = [
             ("geometry", &[include_str!("gbuffer/gbuffer.wgsl")]),
             (
                 "layers",
@@ -472,7 +472,29 @@ mod tests {
             ),
             (
                 "ssdo indirect",
-                &[OCCLUSION_WGSL, include_str!("ssdo/indirect.wgsl")],
+                &[
+                    OCCLUSION_WGSL,
+                    crate::shadows::far_bounce::OFF_WGSL,
+                    include_str!("ssdo/indirect.wgsl"),
+                ],
+            ),
+            (
+                "ssdo indirect, far bounce",
+                &[
+                    OCCLUSION_WGSL,
+                    crate::shadows::far_bounce::LOOKUP_WGSL,
+                    include_str!("ssdo/indirect.wgsl"),
+                ],
+            ),
+            (
+                "far-bounce maps",
+                &[
+                    crate::gbuffer::GBUFFER_WGSL,
+                    crate::shadows::LOOKUP_WGSL,
+                    crate::lighting::SENDER_LIGHT_WGSL,
+                    crate::shadows::far_field::FAR_FIELD_MAPS_WGSL,
+                    include_str!("shadows/far_bounce.wgsl"),
+                ],
             ),
             ("ssao", &[OCCLUSION_WGSL, include_str!("ssao/ssao.wgsl")]),
             ("vb", &[OCCLUSION_WGSL, include_str!("vb/vb.wgsl")]),

@@ -92,7 +92,9 @@ fn the_far_bounce_maps_follow_the_lights_and_nothing_else() {
     // a light turns: the bounce is then the one of a renderer made with
     // the turned light, which it would not be with the old maps.
     let gpu = gpu();
+    // Without temporal accumulation: each frame is its own.
     let settings = Settings {
+        temporal: false,
         env_shadows: 8,
         far_bounce: ssdo_render::settings::FarBounce::TwentyFour,
         bounce_reach: 1.0,
@@ -102,6 +104,7 @@ fn the_far_bounce_maps_follow_the_lights_and_nothing_else() {
         h.render(&gpu, &s.camera, View::Indirect, Timing::Off);
         h.read_hdr(&gpu)
     };
+    let total = |v: &[[f32; 4]]| v.iter().map(|p| p[0] + p[1] + p[2]).sum::<f32>();
     let before = lit_scene(Vec3::new(1.0, -2.0, 0.5));
     let mut h = Headless::new(&gpu, &before, &settings, SIZE.0, SIZE.1).unwrap();
     assert!(
@@ -130,16 +133,25 @@ fn the_far_bounce_maps_follow_the_lights_and_nothing_else() {
     );
     let edited = bounce(&mut h, &after);
     let mut fresh = Headless::new(&gpu, &after, &settings, SIZE.0, SIZE.1).unwrap();
-    assert_eq!(edited, bounce(&mut fresh, &after));
-    assert_ne!(edited, first, "the bounce follows the light");
+    let fresh_bounce = bounce(&mut fresh, &after);
+    eprintln!(
+        "bounce in all: before {}, edited {}, fresh {}",
+        total(&first),
+        total(&edited),
+        total(&fresh_bounce)
+    );
+    assert!(
+        edited == fresh_bounce,
+        "the edited frame is not the fresh one's"
+    );
+    assert!(edited != first, "the bounce follows the light");
     let without = Settings {
         far_bounce: ssdo_render::settings::FarBounce::Off,
         ..settings
     };
     let mut near_only = Headless::new(&gpu, &after, &without, SIZE.0, SIZE.1).unwrap();
-    assert_ne!(
-        edited,
-        bounce(&mut near_only, &after),
+    assert!(
+        edited != bounce(&mut near_only, &after),
         "the maps send light here"
     );
 }

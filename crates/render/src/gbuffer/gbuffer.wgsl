@@ -51,6 +51,26 @@ fn transform(v: VertexIn, object: u32) -> VertexOut {
     return out;
 }
 
+// A vertex of a render that shades in world space (the extra views and
+// the far-field bounce's maps, each with its own camera).
+struct WorldVertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) normal_world: vec3<f32>,
+    @location(1) uv: vec2<f32>,
+    @location(2) world: vec3<f32>,
+};
+
+// Vertex `v` seen through `clip_from_world`, its world point and normal
+// passed on.
+fn world_vertex(v: VertexIn, clip_from_world: mat4x4<f32>) -> WorldVertexOut {
+    var out: WorldVertexOut;
+    out.clip = clip_from_world * vec4<f32>(v.position, 1.0);
+    out.normal_world = v.normal;
+    out.uv = v.uv;
+    out.world = v.position;
+    return out;
+}
+
 struct GBufferOut {
     // view-space normal, facing the camera; w: shininess
     @location(0) normal: vec4<f32>,

@@ -586,6 +586,22 @@ mod tests {
         assert_eq!(TARGET_STRIDE, 256);
     }
 
+    /// Unit directions at the centres of a 400 x 200 latitude-longitude
+    /// grid (0.9° apart).
+    fn grid_directions() -> impl Iterator<Item = Vec3> {
+        (0..200).flat_map(|y| {
+            (0..400).map(move |x| {
+                let theta = (y as f32 + 0.5) / 200.0 * std::f32::consts::PI;
+                let phi = (x as f32 + 0.5) / 400.0 * std::f32::consts::TAU;
+                Vec3::new(
+                    theta.sin() * phi.cos(),
+                    theta.cos(),
+                    theta.sin() * phi.sin(),
+                )
+            })
+        })
+    }
+
     #[test]
     fn every_cell_centre_lies_in_its_own_cell_and_the_cells_tile_the_sphere() {
         for g in 1..=MAX_CELLS {
@@ -596,17 +612,8 @@ mod tests {
             // Directions on a fine latitude-longitude grid land in every
             // cell: no cell is left without directions.
             let mut hits = vec![0u32; n as usize];
-            for y in 0..200 {
-                for x in 0..400 {
-                    let theta = (y as f32 + 0.5) / 200.0 * std::f32::consts::PI;
-                    let phi = (x as f32 + 0.5) / 400.0 * std::f32::consts::TAU;
-                    let d = Vec3::new(
-                        theta.sin() * phi.cos(),
-                        theta.cos(),
-                        theta.sin() * phi.sin(),
-                    );
-                    hits[cell_of(d, g) as usize] += 1;
-                }
+            for d in grid_directions() {
+                hits[cell_of(d, g) as usize] += 1;
             }
             assert!(hits.iter().all(|h| *h > 0), "g {g}: {hits:?}");
         }
@@ -623,20 +630,11 @@ mod tests {
         // centre, and some come within 0.02 (the grid's spacing) of it.
         let g = 2;
         let mut widest = [0.0f32; 24];
-        for y in 0..200 {
-            for x in 0..400 {
-                let theta = (y as f32 + 0.5) / 200.0 * std::f32::consts::PI;
-                let phi = (x as f32 + 0.5) / 400.0 * std::f32::consts::TAU;
-                let d = Vec3::new(
-                    theta.sin() * phi.cos(),
-                    theta.cos(),
-                    theta.sin() * phi.sin(),
-                );
-                let k = cell_of(d, g);
-                let a = cell_direction(k, g).angle_between(d);
-                assert!(a <= cell_radius(k, g) + 1e-5, "cell {k}: {a}");
-                widest[k as usize] = widest[k as usize].max(a);
-            }
+        for d in grid_directions() {
+            let k = cell_of(d, g);
+            let a = cell_direction(k, g).angle_between(d);
+            assert!(a <= cell_radius(k, g) + 1e-5, "cell {k}: {a}");
+            widest[k as usize] = widest[k as usize].max(a);
         }
         for k in 0..24 {
             assert!(widest[k as usize] > cell_radius(k, g) - 0.02, "cell {k}");

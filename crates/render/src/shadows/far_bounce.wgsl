@@ -22,25 +22,13 @@ struct FarBounceTarget {
 
 @group(3) @binding(2) var<uniform> this_map: FarBounceTarget;
 
-struct MapVertexOut {
-    @builtin(position) clip: vec4<f32>,
-    @location(0) normal_world: vec3<f32>,
-    @location(1) uv: vec2<f32>,
-    @location(2) world: vec3<f32>,
-};
-
 @vertex
-fn far_bounce_vs(v: VertexIn) -> MapVertexOut {
-    var out: MapVertexOut;
-    out.clip = this_map.clip_from_world * vec4<f32>(v.position, 1.0);
-    out.normal_world = v.normal;
-    out.uv = v.uv;
-    out.world = v.position;
-    return out;
+fn far_bounce_vs(v: VertexIn) -> WorldVertexOut {
+    return world_vertex(v, this_map.clip_from_world);
 }
 
 @fragment
-fn far_bounce_fs(in: MapVertexOut) -> @location(0) vec4<f32> {
+fn far_bounce_fs(in: WorldVertexOut) -> @location(0) vec4<f32> {
     let nw = normalize(in.normal_world);
     if dot(nw, this_map.toward.xyz) >= this_map.toward.w {
         discard;

@@ -11,21 +11,9 @@
 // The view being rendered (views/extra.rs, its entry of the views' uniforms).
 @group(3) @binding(0) var<uniform> this_view: ExtraView;
 
-struct ViewVertexOut {
-    @builtin(position) clip: vec4<f32>,
-    @location(0) normal_world: vec3<f32>,
-    @location(1) uv: vec2<f32>,
-    @location(2) world: vec3<f32>,
-};
-
 @vertex
-fn views_vs(v: VertexIn) -> ViewVertexOut {
-    var out: ViewVertexOut;
-    out.clip = this_view.clip_from_world * vec4<f32>(v.position, 1.0);
-    out.normal_world = v.normal;
-    out.uv = v.uv;
-    out.world = v.position;
-    return out;
+fn views_vs(v: VertexIn) -> WorldVertexOut {
+    return world_vertex(v, this_view.clip_from_world);
 }
 
 struct ViewOut {
@@ -36,7 +24,7 @@ struct ViewOut {
 };
 
 @fragment
-fn views_fs(in: ViewVertexOut, @builtin(front_facing) front: bool) -> ViewOut {
+fn views_fs(in: WorldVertexOut, @builtin(front_facing) front: bool) -> ViewOut {
     let nw = normalize(in.normal_world);
     let n = normalize((frame.view_from_world * vec4<f32>(select(-nw, nw, front), 0.0)).xyz);
     let pos = (frame.view_from_world * vec4<f32>(in.world, 1.0)).xyz;
