@@ -33,7 +33,7 @@ use crate::gbuffer::{GBUFFER_WGSL, cleared, cleared_depth, draw_objects, mesh_pi
 use crate::recorder::Recorder;
 use crate::scene_gpu::SceneGpu;
 use crate::settings::Settings;
-use crate::targets::DEPTH_FORMAT;
+use crate::targets::{DEPTH_FORMAT, Target};
 use crate::util::HDR_FORMAT;
 
 /// Most cells per cube-face side (`far_bounce = 96`).
@@ -225,10 +225,7 @@ pub fn cell_map(c: Vec3, bounds: &Aabb, size: u32, corner: [u32; 2]) -> (Mat4, F
     let clip = reverse * clip;
     let s = size as f32;
     let (x0, y0) = (corner[0] as f32, corner[1] as f32);
-    // texel = corner + (ndc.x / 2 + 1/2, 1/2 − ndc.y / 2) · size; clip w
-    // is 1.
-    let x = clip.row(0) * (0.5 * s) + Vec4::W * (x0 + 0.5 * s);
-    let y = clip.row(1) * (-0.5 * s) + Vec4::W * (y0 + 0.5 * s);
+    let [x, y] = super::texel_rows(clip, glam::Vec2::new(x0, y0), glam::Vec2::splat(s));
     let map = FarBounceMapGpu {
         texel_from_world: [x.to_array(), y.to_array(), clip.row(2).to_array()],
         tile: [x0, y0, x0 + s, y0 + s],
@@ -349,10 +346,8 @@ pub struct FarBounceMaps {
     pub cells: u32,
     /// Each tile's corner and side in atlas texels.
     tiles: Vec<[u32; 3]>,
-    depth: wgpu::Texture,
-    depth_view: wgpu::TextureView,
-    radiance: wgpu::Texture,
-    radiance_view: wgpu::TextureView,
+    depth: Target,
+    radiance: Target,
     /// Group 3 of SSDO's bounce with maps.
     pub lookup_group: wgpu::BindGroup,
     lookup: Box<FarBounceGpu>,
@@ -391,28 +386,26 @@ impl FarBounceMaps {
         let tiles: Vec<[u32; 3]> = (0..count)
             .map(|k| [k % columns * size, k / columns * size, size])
             .collect();
-        let texture = |label, format| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size: wgpu::Extent3d {
-                    width: columns * size,
-                    height: rows * size,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                    | wgpu::TextureUsages::TEXTURE_BINDING
-                    | wgpu::TextureUsages::COPY_SRC,
-                view_formats: &[],
-            })
-        };
-        let depth = texture("far-bounce depth", DEPTH_FORMAT);
-        let radiance = texture("far-bounce radiance", HDR_FORMAT);
-        let depth_view = depth.create_view(&Default::default());
-        let radiance_view = radiance.create_view(&Default::default());
+        let (width, height) = (columns * size, rows * size);
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC;
+        let depth = Target::new(
+            device,
+            "far-bounce depth",
+            width,
+            height,
+            DEPTH_FORMAT,
+            usage,
+        );
+        let radiance = Target::new(
+            device,
+            "far-bounce radiance",
+            width,
+            height,
+            HDR_FORMAT,
+            usage,
+        );
         let mut lookup = FarBounceGpu::zeroed();
         lookup.cells = cells;
         let mut targets = Vec::new();
@@ -445,11 +438,11 @@ impl FarBounceMaps {
             entries: &[
                 wgpu::BindGroupEntry {
                     binding: 0,
-                    resource: wgpu::BindingResource::TextureView(&depth_view),
+                    resource: wgpu::BindingResource::TextureView(&depth.view),
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&radiance_view),
+                    resource: wgpu::BindingResource::TextureView(&radiance.view),
                 },
                 wgpu::BindGroupEntry {
                     binding: 2,
@@ -487,9 +480,7 @@ impl FarBounceMaps {
             cells,
             tiles,
             depth,
-            depth_view,
             radiance,
-            radiance_view,
             lookup_group,
             lookup: Box::new(lookup),
             target_groups,
@@ -528,8 +519,8 @@ impl FarBounceMaps {
         }
         rec.render(
             "far-bounce-maps",
-            &[cleared(&self.radiance_view, wgpu::Color::TRANSPARENT)],
-            cleared_depth(&self.depth_view),
+            &[cleared(&self.radiance.view, wgpu::Color::TRANSPARENT)],
+            cleared_depth(&self.depth.view),
             |rp| {
                 rp.set_pipeline(&pass.pipeline);
                 rp.set_bind_group(0, frame, &[]);
@@ -547,13 +538,12 @@ impl FarBounceMaps {
     /// The lookup's uniforms and the depth and radiance atlases (for
     /// reading them back).
     pub fn parts(&self) -> (&FarBounceGpu, &wgpu::Texture, &wgpu::Texture) {
-        (&self.lookup, &self.depth, &self.radiance)
+        (&self.lookup, &self.depth.texture, &self.radiance.texture)
     }
 
     /// GPU memory of the maps, bytes.
     pub fn bytes(&self) -> u64 {
-        let texels = |t: &wgpu::Texture| t.width() as u64 * t.height() as u64;
-        texels(&self.depth) * 4 + texels(&self.radiance) * 8
+        self.depth.bytes() + self.radiance.bytes()
     }
 }
 

@@ -91,12 +91,17 @@ impl FarFieldMapGpu {
         atlas: (u32, u32),
     ) -> FarFieldMapGpu {
         let (w, h) = (atlas.0 as f32, atlas.1 as f32);
-        let row = |i: usize| clip_from_world.row(i);
-        // uv = rect.xy + (ndc.x / 2 + 1/2, 1/2 - ndc.y / 2) · rect.zw, in texels.
-        let x = row(0) * (0.5 * rect[2] * w) + glam::Vec4::W * ((rect[0] + 0.5 * rect[2]) * w);
-        let y = row(1) * (-0.5 * rect[3] * h) + glam::Vec4::W * ((rect[1] + 0.5 * rect[3]) * h);
+        let [x, y] = super::texel_rows(
+            clip_from_world,
+            Vec2::new(rect[0] * w, rect[1] * h),
+            Vec2::new(rect[2] * w, rect[3] * h),
+        );
         FarFieldMapGpu {
-            texel_from_world: [x.to_array(), y.to_array(), row(2).to_array()],
+            texel_from_world: [
+                x.to_array(),
+                y.to_array(),
+                clip_from_world.row(2).to_array(),
+            ],
             texel_range: [
                 rect[0] * w + 0.5,
                 rect[1] * h + 0.5,

@@ -411,6 +411,22 @@ fn perspective(fov: f32, aspect: f32, near: f32, far: f32) -> Mat4 {
     )
 }
 
+/// The affine rows that give the atlas texel (x, y) of a world point seen
+/// through the orthographic `clip_from_world` (clip w is 1) drawn into the
+/// tile at texel `corner` of `size` texels: texel = corner + (ndc.x / 2 +
+/// 1/2, 1/2 − ndc.y / 2) · size.
+pub(crate) fn texel_rows(
+    clip_from_world: Mat4,
+    corner: glam::Vec2,
+    size: glam::Vec2,
+) -> [glam::Vec4; 2] {
+    let w = glam::Vec4::W;
+    [
+        clip_from_world.row(0) * (0.5 * size.x) + w * (corner.x + 0.5 * size.x),
+        clip_from_world.row(1) * (-0.5 * size.y) + w * (corner.y + 0.5 * size.y),
+    ]
+}
+
 /// A right-handed orthographic box to wgpu's [0, 1] depth.
 fn orthographic(left: f32, right: f32, bottom: f32, top: f32, near: f32, far: f32) -> Mat4 {
     let (w, h, d) = (right - left, top - bottom, near - far);

@@ -769,6 +769,9 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
             for (i, (dir, reach)) in f.sample_rays(&r).enumerate() {
                 let occluder = f.search(&r, dir, reach);
                 let near_weight = occluder.weight;
+                // The share of the way the far-field bounce takes, and where
+                // its lookup starts.
+                let mut open_far = (0.0, 0.0);
                 if occluder.weight > 0.0 {
                     let hit = f.refine_sender(&r, dir, occluder, false);
                     let (n_s, l_s, q) = f.sender(&r, &hit);
@@ -803,17 +806,15 @@ pub fn bounce_reads(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<
                     }
                     // What the way left open beyond `far` takes the
                     // far-field bounce's light, by the same weight.
-                    let open = 2.0 * (1.0 - near_weight) * (1.0 - beyond.weight);
-                    if let Some(l) = far_light(dir, far).filter(|_| open > 0.0) {
-                        sum_far += open * l;
-                        occluded_far += open;
-                        brightest_far = brightest_far.max(l);
-                    }
+                    open_far = (2.0 * (1.0 - near_weight) * (1.0 - beyond.weight), far);
                 }
-                let open = 1.0 - near_weight;
-                if far <= u.radius
-                    && open > 0.0
-                    && let Some(l) = far_light(dir, u.radius)
+                // Without the search beyond r, from r on.
+                if far <= u.radius {
+                    open_far = (1.0 - near_weight, u.radius);
+                }
+                let (open, start) = open_far;
+                if open > 0.0
+                    && let Some(l) = far_light(dir, start)
                 {
                     sum_far += open * l;
                     occluded_far += open;
