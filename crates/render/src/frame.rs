@@ -4,7 +4,7 @@
 use glam::Vec3;
 use ssdo_scene::{Camera, Environment, Scene};
 
-use crate::blur::{BlurBindings, BlurGeometry, BlurPass, HalfBindings};
+use crate::blur::{BlurBindings, BlurGeometry, BlurPass, HalfBindings, Signal};
 use crate::composite::CompositePass;
 use crate::device::Gpu;
 use crate::env::EnvironmentGpu;
@@ -1061,8 +1061,7 @@ impl EstimatorRows<'_> {
                     out.area,
                 );
                 // 4 blur direct: direct-raw, G-buffer → direct
-                self.blur
-                    .record(rec, "blur-direct", f, &b.blur_direct, s.blur, out.area);
+                self.blur_direct(rec, "blur-direct", f, b, s.blur, out.area);
                 // 4b direct × F, so the senders' `direct` is far-field
                 // shadowed as the receivers' is
                 self.apply_far_field(rec, f, out.area);
@@ -1097,8 +1096,7 @@ impl EstimatorRows<'_> {
                 self.vb
                     .record_direct(rec, f, &b.vb, lookup, layers, out.direct_raw, out.area);
                 // 4 blur direct: direct-raw, G-buffer → direct
-                self.blur
-                    .record(rec, "blur-vb", f, &b.blur_direct, s.blur, out.area);
+                self.blur_direct(rec, "blur-vb", f, b, s.blur, out.area);
                 self.apply_far_field(rec, f, out.area);
                 if !s.indirect {
                     return false;
@@ -1112,7 +1110,8 @@ impl EstimatorRows<'_> {
                 true
             }
             Method::Ssao => {
-                // 3-6 replaced: SSAO × irradiance → direct-raw, blurred → direct
+                // 3-6 replaced: the light SSAO's occlusion takes → direct-raw,
+                // blurred and taken from E(n)/π → direct
                 self.ssao.record_ssao(
                     rec,
                     f,
@@ -1122,17 +1121,15 @@ impl EstimatorRows<'_> {
                     out.direct_raw,
                     out.area,
                 );
-                self.blur
-                    .record(rec, "blur-ssao", f, &b.blur_direct, s.blur, out.area);
+                self.blur_direct(rec, "blur-ssao", f, b, s.blur, out.area);
                 self.apply_far_field(rec, f, out.area);
                 false
             }
             Method::None => {
-                // 3-6 replaced: unoccluded irradiance → direct-raw → direct
+                // 3-6 replaced: nothing occluded → direct-raw, E(n)/π → direct
                 self.ssao
                     .record_unoccluded(rec, f, &b.ssao, out.direct_raw, out.area);
-                self.blur
-                    .record(rec, "modulate", f, &b.blur_direct, false, out.area);
+                self.blur_direct(rec, "modulate", f, b, false, out.area);
                 self.apply_far_field(rec, f, out.area);
                 false
             }
@@ -1141,6 +1138,22 @@ impl EstimatorRows<'_> {
 }
 
 impl EstimatorRows<'_> {
+    /// Row 4 (or its replacement) as the pass named `name`: `direct-raw`,
+    /// the light the occluders take, blurred (with `blur` on) and taken
+    /// from each pixel's unoccluded light → `direct`.
+    fn blur_direct(
+        &self,
+        rec: &mut Recorder,
+        name: &'static str,
+        f: &wgpu::BindGroup,
+        b: &EstimatorBindings,
+        blur: bool,
+        area: DisplayRect,
+    ) {
+        self.blur
+            .record(rec, name, f, &b.blur_direct, Signal::Occluded, blur, area);
+    }
+
     /// `direct` × F over `area` when the far-field shadows are on.
     fn apply_far_field(&self, rec: &mut Recorder, f: &wgpu::BindGroup, area: DisplayRect) {
         if let Some(a) = &self.far_field {
@@ -1181,7 +1194,7 @@ impl EstimatorRows<'_> {
             )
         } else {
             self.blur
-                .record(rec, name, f, &b.blur_indirect, s.blur, area)
+                .record(rec, name, f, &b.blur_indirect, Signal::Light, s.blur, area)
         }
     }
 }

@@ -430,6 +430,93 @@ fn directional_occlusion_sees_which_side_the_light_comes_from_and_ssao_does_not(
     );
 }
 
+/// A convex ball of flat facets, `stacks` x `slices` of a latitude-longitude
+/// grid (quads, whose corners are coplanar, and triangles at the poles),
+/// each facet with its own vertices and outward normal.
+fn faceted_ball(radius: f32, stacks: u32, slices: u32) -> ssdo_scene::Mesh {
+    let corner = |i: u32, j: u32| {
+        let (theta, phi) = (
+            std::f32::consts::PI * i as f32 / stacks as f32,
+            std::f32::consts::TAU * j as f32 / slices as f32,
+        );
+        radius
+            * Vec3::new(
+                theta.sin() * phi.cos(),
+                theta.cos(),
+                theta.sin() * phi.sin(),
+            )
+    };
+    let mut mesh = ssdo_scene::Mesh::default();
+    let mut triangle = |a: Vec3, b: Vec3, c: Vec3| {
+        let mut n = (b - a).cross(c - a).normalize();
+        let (b, c) = if n.dot(a + b + c) < 0.0 {
+            n = -n;
+            (c, b)
+        } else {
+            (b, c)
+        };
+        let first = mesh.positions.len() as u32;
+        mesh.positions.extend([a, b, c]);
+        mesh.normals.extend([n; 3]);
+        mesh.indices.extend([first, first + 1, first + 2]);
+    };
+    for i in 0..stacks {
+        for j in 0..slices {
+            let (a, b) = (corner(i, j), corner(i, j + 1));
+            let (c, d) = (corner(i + 1, j + 1), corner(i + 1, j));
+            if i > 0 {
+                triangle(a, b, c);
+            }
+            if i + 1 < stacks {
+                triangle(a, c, d);
+            }
+        }
+    }
+    mesh
+}
+
+#[test]
+fn the_blur_keeps_every_facets_own_unoccluded_light() {
+    // A convex object occludes none of its own samples (each facet's
+    // hemisphere and the camera lie on the same side of its plane, and the
+    // whole object behind it), so `direct` is ρ E(n)/π at every pixel.
+    // Under L(ω) = 1 + ω_y the irradiance is π (1 + 2/3 n_y) in closed form
+    // (∫ ω (ω·n) dω over n's hemisphere is 2π/3 n), and neighbouring facets
+    // differ by up to 20 %: a blur of the light itself would mix them along
+    // every edge.
+    let gpu = gpu();
+    let ball = object(faceted_ball(0.8, 8, 12), Mat4::IDENTITY, Vec3::splat(RHO));
+    let s = scene(
+        vec![ball],
+        panorama("1 + y", |d| 1.0 + d.y),
+        camera(Vec3::new(0.4, 1.0, 3.0), Vec3::ZERO),
+        vec![],
+    );
+    for method in [Method::Ssdo, Method::Ssao, Method::Vb, Method::None] {
+        let f = render(&gpu, &s, &settings(method, 16), 128, 96, View::Direct);
+        let px = f.pixels_where(|_, _| true);
+        assert!(px.len() > 2000, "{} pixels of the ball", px.len());
+        let errors: Vec<f32> = px
+            .iter()
+            .map(|&i| {
+                let truth = RHO * (1.0 + 2.0 / 3.0 * f.world_normal(i).y);
+                (f.direct[i].x / truth - 1.0).abs()
+            })
+            .collect();
+        let off = errors.iter().filter(|&&e| e > 0.02).count() as f32 / px.len() as f32;
+        let worst = errors.iter().fold(0.0f32, |a, &e| a.max(e));
+        eprintln!(
+            "{method:?}: {:.2} % of pixels off by more than 2 %, worst {worst:.4}",
+            100.0 * off
+        );
+        assert!(
+            off <= 0.01,
+            "{method:?}: {:.2} % of pixels off by more than 2 %",
+            100.0 * off
+        );
+    }
+}
+
 /// Strength of the interleaving pattern: the RMS second difference along x
 /// and y (a pixel against the mean of its two neighbours), relative to the
 /// mean. Smooth shading, gradients included, scores near 0; the raw buffer,
@@ -591,8 +678,9 @@ fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
         let u = f.uniforms;
         let size = ssdo_render::env::sample_map::MAP_SIZE;
         let map = &f.sample_map;
-        let direct = cpu::direct_raw(&g, &u, &sets, |d| cpu::sample_map_radiance(map, size, d));
-        let (share, mean_rel) = relative_agreement(&f.direct_raw, &direct);
+        let direct =
+            cpu::direct_occluded(&g, &u, &sets, |d| cpu::sample_map_radiance(map, size, d));
+        let (share, mean_rel) = relative_agreement(&f.direct_occluded, &direct);
         eprintln!(
             "gpu vs cpu direct: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
         );
@@ -609,8 +697,8 @@ fn the_shaders_agree_with_the_cpu_port_of_the_estimators() {
                 ..u
             };
             let other =
-                cpu::direct_raw(&g, &deep, &sets, |d| cpu::sample_map_radiance(map, size, d));
-            let (share, _) = relative_agreement(&f.direct_raw, &other);
+                cpu::direct_occluded(&g, &deep, &sets, |d| cpu::sample_map_radiance(map, size, d));
+            let (share, _) = relative_agreement(&f.direct_occluded, &other);
             eprintln!("gpu vs cpu direct with the slab of `thickness`: {share} within 1e-3");
             assert!(share < 0.95, "{share} of pixels agree with the deeper slab");
         }
@@ -720,10 +808,10 @@ fn sh_lookups_agree_with_the_cpu_port_per_sample() {
     };
     let f = render(&gpu, &s, &st, 128, 80, View::Final);
     let u = f.uniforms;
-    let direct = cpu::direct_raw(&f.cpu_gbuffer(), &u, &samples::sample_sets(16), |d| {
+    let direct = cpu::direct_occluded(&f.cpu_gbuffer(), &u, &samples::sample_sets(16), |d| {
         cpu::sh_radiance(&u, d)
     });
-    let (share, mean_rel) = relative_agreement(&f.direct_raw, &direct);
+    let (share, mean_rel) = relative_agreement(&f.direct_occluded, &direct);
     eprintln!(
         "gpu vs cpu direct, sh lookups: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
     );
@@ -755,13 +843,13 @@ fn cube_lookups_agree_with_the_cpu_port_under_a_uniform_environment() {
         ..settings(Method::Ssdo, 16)
     };
     let f = render(&gpu, &s, &st, 128, 80, View::Final);
-    let direct = cpu::direct_raw(
+    let direct = cpu::direct_occluded(
         &f.cpu_gbuffer(),
         &f.uniforms,
         &samples::sample_sets(16),
         |_| Vec3::splat(L),
     );
-    let (share, mean_rel) = relative_agreement(&f.direct_raw, &direct);
+    let (share, mean_rel) = relative_agreement(&f.direct_occluded, &direct);
     eprintln!(
         "gpu vs cpu direct, cube lookups: {share} of pixels within 1e-3, mean relative error {mean_rel:.2e}"
     );

@@ -247,10 +247,10 @@ fn the_search_over_the_views_agrees_with_the_cpu_port() {
             let sets = samples::sample_sets(st.samples);
             let size = ssdo_render::env::sample_map::MAP_SIZE;
             let g = f.cpu_gbuffer();
-            let with_views = cpu::direct_raw(&g, &f.uniforms, &sets, |d| {
+            let with_views = cpu::direct_occluded(&g, &f.uniforms, &sets, |d| {
                 cpu::sample_map_radiance(&f.sample_map, size, d)
             });
-            let alone = cpu::direct_raw(
+            let alone = cpu::direct_occluded(
                 &cpu::CpuGBuffer {
                     views: Vec::new(),
                     ..g.clone()
@@ -266,7 +266,7 @@ fn the_search_over_the_views_agrees_with_the_cpu_port() {
                 ViewPasses::All => (&with_views, &alone),
                 ViewPasses::Bounce => (&alone, &with_views),
             };
-            let (share, mean_rel) = relative_agreement(&f.direct_raw, direct);
+            let (share, mean_rel) = relative_agreement(&f.direct_occluded, direct);
             eprintln!(
                 "{name}, views ({passes}), gpu vs cpu direct: {share} within 1e-3, mean rel {mean_rel:.2e}"
             );
@@ -274,7 +274,7 @@ fn the_search_over_the_views_agrees_with_the_cpu_port() {
                 share > 0.995 && mean_rel < 1e-3,
                 "direct: {share}, {mean_rel}"
             );
-            let (share_other, _) = relative_agreement(&f.direct_raw, other);
+            let (share_other, _) = relative_agreement(&f.direct_occluded, other);
             assert!(
                 share_other < 0.99,
                 "{passes}: the other port agrees too: {share_other}"

@@ -205,10 +205,10 @@ fn the_search_over_the_band_agrees_with_the_cpu_port() {
         let sets = samples::sample_sets(st.samples);
         let size = ssdo_render::env::sample_map::MAP_SIZE;
         let g = f.cpu_gbuffer();
-        let direct = cpu::direct_raw(&g, &f.uniforms, &sets, |d| {
+        let direct = cpu::direct_occluded(&g, &f.uniforms, &sets, |d| {
             cpu::sample_map_radiance(&f.sample_map, size, d)
         });
-        let (share, mean_rel) = relative_agreement(&f.direct_raw, &direct);
+        let (share, mean_rel) = relative_agreement(&f.direct_occluded, &direct);
         eprintln!("band, gpu vs cpu direct: {share} within 1e-3, mean rel {mean_rel:.2e}");
         assert!(
             share > 0.995 && mean_rel < 1e-3,
@@ -226,7 +226,7 @@ fn the_search_over_the_band_agrees_with_the_cpu_port() {
             H,
             View::Final,
         );
-        let (share_no_band, _) = relative_agreement(&f.direct_raw, &no_band.direct_raw);
+        let (share_no_band, _) = relative_agreement(&f.direct_occluded, &no_band.direct_raw);
         assert!(
             share_no_band < 0.99,
             "the band changed nothing: {share_no_band}"

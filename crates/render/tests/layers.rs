@@ -505,17 +505,17 @@ fn the_two_layer_shaders_agree_with_the_cpu_port() {
         let g = f.cpu_gbuffer();
         let size = ssdo_render::env::sample_map::MAP_SIZE;
         let map = &f.sample_map;
-        let direct = cpu::direct_raw(&g, &f.uniforms, &sets, |d| {
+        let direct = cpu::direct_occluded(&g, &f.uniforms, &sets, |d| {
             cpu::sample_map_radiance(map, size, d)
         });
-        let (share, mean_rel) = relative_agreement(&f.direct_raw, &direct);
+        let (share, mean_rel) = relative_agreement(&f.direct_occluded, &direct);
         eprintln!("two layers, gpu vs cpu direct: {share} within 1e-3, mean rel {mean_rel:.2e}");
         assert!(
             share > 0.995 && mean_rel < 1e-3,
             "direct: {share}, {mean_rel}"
         );
         // The port with one layer differs: the layers change the answer.
-        let one_layer = cpu::direct_raw(
+        let one_layer = cpu::direct_occluded(
             &ssdo_render::ssdo::cpu::CpuGBuffer {
                 layers: None,
                 ..f.cpu_gbuffer()
@@ -524,7 +524,7 @@ fn the_two_layer_shaders_agree_with_the_cpu_port() {
             &sets,
             |d| cpu::sample_map_radiance(map, size, d),
         );
-        let (share_one, _) = relative_agreement(&f.direct_raw, &one_layer);
+        let (share_one, _) = relative_agreement(&f.direct_occluded, &one_layer);
         assert!(share_one < 0.98, "one layer agrees as well: {share_one}");
         let stride = resolution.stride();
         let indirect = sampled_area(&cpu::indirect_raw(&g, &f.uniforms, &sets), w, h, stride);
@@ -554,10 +554,10 @@ fn the_plane_crossing_test_agrees_with_the_cpu_port() {
     let f = render(&gpu, &s, &st, 320, 240, View::Direct);
     let sets = samples::sample_sets(st.samples);
     let size = ssdo_render::env::sample_map::MAP_SIZE;
-    let direct = cpu::direct_raw(&f.cpu_gbuffer(), &f.uniforms, &sets, |d| {
-        cpu::sample_map_radiance(&f.sample_map, size, d)
-    });
-    let (share, mean_rel) = relative_agreement(&f.direct_raw, &direct);
+    let lookup = |d| cpu::sample_map_radiance(&f.sample_map, size, d);
+    let occluded = cpu::direct_occluded(&f.cpu_gbuffer(), &f.uniforms, &sets, lookup);
+    let direct = cpu::direct_raw(&f.cpu_gbuffer(), &f.uniforms, &sets, lookup);
+    let (share, mean_rel) = relative_agreement(&f.direct_occluded, &occluded);
     let under = f.pixels_where(|_, p| {
         p.y.abs() < 1e-3 && p.x.abs() < 1.0 && (p.z - 0.75 * R).abs() < 0.05 * R
     });
@@ -572,8 +572,11 @@ fn the_plane_crossing_test_agrees_with_the_cpu_port() {
         RHO * mean(under.iter().map(|&i| direct[i].x)),
     );
     let (share_under, _) = relative_agreement(
-        &under.iter().map(|&i| f.direct_raw[i]).collect::<Vec<_>>(),
-        &under.iter().map(|&i| direct[i]).collect::<Vec<_>>(),
+        &under
+            .iter()
+            .map(|&i| f.direct_occluded[i])
+            .collect::<Vec<_>>(),
+        &under.iter().map(|&i| occluded[i]).collect::<Vec<_>>(),
     );
     eprintln!(
         "plank, gpu vs cpu direct: {share} within 1e-3, mean rel {mean_rel:.2e}; under the \
@@ -608,9 +611,9 @@ fn one_layer_frames_do_not_change() {
     let sets = samples::sample_sets(st.samples);
     let map = &f.sample_map;
     let size = ssdo_render::env::sample_map::MAP_SIZE;
-    let direct = cpu::direct_raw(&f.cpu_gbuffer(), &f.uniforms, &sets, |d| {
+    let direct = cpu::direct_occluded(&f.cpu_gbuffer(), &f.uniforms, &sets, |d| {
         cpu::sample_map_radiance(map, size, d)
     });
-    let (share, _) = relative_agreement(&f.direct_raw, &direct);
+    let (share, _) = relative_agreement(&f.direct_occluded, &direct);
     assert!(share > 0.995, "{share}");
 }

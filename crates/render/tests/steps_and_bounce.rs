@@ -566,10 +566,10 @@ fn steps_and_both_estimators_agree_with_the_cpu_port() {
             let g = f.cpu_gbuffer();
             let size = ssdo_render::env::sample_map::MAP_SIZE;
             let map = &f.sample_map;
-            let direct = cpu::direct_raw(&g, &f.uniforms, &sets, |d| {
+            let direct = cpu::direct_occluded(&g, &f.uniforms, &sets, |d| {
                 cpu::sample_map_radiance(map, size, d)
             });
-            let (share, rel) = relative_agreement(&f.direct_raw, &direct);
+            let (share, rel) = relative_agreement(&f.direct_occluded, &direct);
             eprintln!(
                 "{estimator} steps = {steps} reach {reach} {resolution}: direct {share} within 1e-3, {rel:.2e}"
             );

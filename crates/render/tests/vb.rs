@@ -209,17 +209,13 @@ fn direct_agrees_with_the_cpu_port() {
             };
             let f = render(&gpu, s, &st, 128, 80, View::Final);
             let u = f.uniforms;
-            let want =
-                cpu::direct_raw(
-                    &f.cpu_gbuffer(),
-                    &u,
-                    &samples::sample_sets(16),
-                    |d| match lookup {
-                        Lookup::Sh => ssdo_cpu::sh_radiance(&u, d),
-                        _ => Vec3::splat(L),
-                    },
-                );
-            let (share, mean_rel) = relative_agreement(&f.direct_raw, &want);
+            let want = cpu::direct_occluded(&f.cpu_gbuffer(), &u, &samples::sample_sets(16), |d| {
+                match lookup {
+                    Lookup::Sh => ssdo_cpu::sh_radiance(&u, d),
+                    _ => Vec3::splat(L),
+                }
+            });
+            let (share, mean_rel) = relative_agreement(&f.direct_occluded, &want);
             eprintln!(
                 "vb gpu vs cpu direct, {lookup} lookups, {layers} layer(s): {share} within 1e-3, mean relative error {mean_rel:.2e}"
             );

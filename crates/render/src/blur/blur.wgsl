@@ -4,9 +4,16 @@
 // flat regions, horizontally then vertically. Each tap's weight drops to
 // zero when its surface leaves the centre's tangent plane (depth) or turns
 // away from its normal, so nothing bleeds across edges. The vertical pass
-// multiplies by the albedo the estimators left out, and clamps at 0 first:
-// a pixel's raw `direct` may be negative (ssdo/direct.wgsl), the average of
-// the interleaved sets is not meant to be.
+// multiplies by the albedo the estimators left out.
+//
+// `direct` is blurred as the light its occluders take, O (every estimator
+// writes that), never as the light itself: the vertical pass (BLUR_OCCLUDED)
+// gives ρ · max(E(n)/π · intensity − O, 0), the unoccluded light of the
+// pixel's own normal less the filtered occlusion. The unoccluded part is
+// exact and noiseless, so filtering it would only smear the normals'
+// detail (a scanned mesh's scales) across the kernel. The clamp comes after
+// the filter: one set's occluded direction towards a bright region may take
+// more than E(n)/π, the average of the interleaved sets does not.
 //
 // A half-resolution bounce is blurred the same way over its own texels
 // (texel t weighed by the G-buffer at pixel 2t), then brought back to every
@@ -78,6 +85,22 @@ override BLUR_VERTICAL: bool = false;
 override BLUR_STRIDE: i32 = 1;
 // Multiply the albedo in (the last pass over a full-resolution signal).
 override BLUR_MODULATE: bool = false;
+// The signal is the light occluders take from `direct` (see the top).
+override BLUR_OCCLUDED: bool = false;
+
+// ρ times the light that a blurred signal `v` stands for at pixel p: with
+// BLUR_OCCLUDED, p's unoccluded light less v, clamped at 0.
+fn modulated(p: vec2<i32>, v: vec4<f32>) -> vec4<f32> {
+    let albedo = textureLoad(albedo_tex, p, 0).rgb;
+    if !BLUR_OCCLUDED {
+        return vec4<f32>(max(v.rgb, vec3<f32>(0.0)) * albedo, v.a);
+    }
+    if !has_geometry(load_screen(), textureLoad(depth_tex, p, 0)) {
+        return vec4<f32>(0.0);
+    }
+    let unoccluded = unoccluded_light(textureLoad(normal_tex, p, 0).xyz);
+    return vec4<f32>(max(unoccluded - v.rgb, vec3<f32>(0.0)) * albedo, v.a);
+}
 
 @fragment
 fn blur(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
@@ -85,18 +108,17 @@ fn blur(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let axis = select(vec2<i32>(1, 0), vec2<i32>(0, 1), BLUR_VERTICAL);
     let v = blur_along(t, axis, BLUR_STRIDE);
     if BLUR_MODULATE {
-        return vec4<f32>(max(v.rgb, vec3<f32>(0.0)) * textureLoad(albedo_tex, t, 0).rgb, v.a);
+        return modulated(t, v);
     }
     return v;
 }
 
-// With the blur off: only the albedo is multiplied in.
+// With the blur off: only the albedo is multiplied in (and, for `direct`,
+// the occluded light taken from the unoccluded).
 @fragment
 fn modulate(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(frag.xy);
-    let albedo = textureLoad(albedo_tex, p, 0).rgb;
-    let v = textureLoad(input_tex, p, 0);
-    return vec4<f32>(max(v.rgb, vec3<f32>(0.0)) * albedo, v.a);
+    return modulated(p, textureLoad(input_tex, p, 0));
 }
 
 // Half resolution back to every pixel, times the albedo. Pixel p lies at
@@ -143,6 +165,5 @@ fn upsample_modulate(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f3
     if weight > 1e-4 {
         v = sum / weight;
     }
-    let albedo = textureLoad(albedo_tex, p, 0).rgb;
-    return vec4<f32>(v.rgb * albedo, v.a);
+    return modulated(p, v);
 }

@@ -1,6 +1,8 @@
 //! Passes 4 and 6: the geometry-aware separable blur, which also multiplies
 //! in the albedo that the estimators leave out (and, without it, the
-//! far-field factor's sets in pass 2b).
+//! far-field factor's sets in pass 2b). `direct` is blurred as the light
+//! its occluders take, which the last pass subtracts from each pixel's
+//! unoccluded light ([`Signal::Occluded`], blur.wgsl).
 
 use crate::recorder::Recorder;
 use crate::util::{self, HDR_FORMAT};
@@ -12,16 +14,32 @@ pub struct BlurPass {
     horizontal: wgpu::RenderPipeline,
     /// Full resolution, along y, times the albedo.
     vertical_modulate: wgpu::RenderPipeline,
+    /// Full resolution, along y, taken from the unoccluded light, times the
+    /// albedo.
+    vertical_occluded: wgpu::RenderPipeline,
     /// Full resolution, along y, as it is (a factor, not a radiance).
     vertical: wgpu::RenderPipeline,
     /// Only the albedo (blur off).
     modulate: wgpu::RenderPipeline,
+    /// Only the subtraction from the unoccluded light and the albedo (blur
+    /// off).
+    modulate_occluded: wgpu::RenderPipeline,
     /// Half resolution, along x.
     horizontal_half: wgpu::RenderPipeline,
     /// Half resolution, along y, into the half-size target.
     vertical_half: wgpu::RenderPipeline,
     /// Half resolution to every pixel, times the albedo.
     upsample_modulate: wgpu::RenderPipeline,
+}
+
+/// What a blurred signal holds, which decides what its last pass writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Signal {
+    /// A radiance before its albedo (the bounce): times the albedo.
+    Light,
+    /// The light `direct`'s occluders take: the pixel's unoccluded light
+    /// E(n)/π less it, clamped at 0, times the albedo.
+    Occluded,
 }
 
 /// Bind groups and targets of one blurred signal: input → scratch →
@@ -67,23 +85,28 @@ impl BlurPass {
             )
         };
         // The separable blur's variants (blur.wgsl's pipeline constants).
-        let blur = |vertical: bool, stride: i32, modulate: bool| {
+        let occluded = |signal: Signal| (signal == Signal::Occluded) as u32 as f64;
+        let blur = |vertical: bool, stride: i32, modulate: Option<Signal>| {
             pipeline(
                 "blur",
                 &[
                     ("BLUR_VERTICAL", vertical as u32 as f64),
                     ("BLUR_STRIDE", stride as f64),
-                    ("BLUR_MODULATE", modulate as u32 as f64),
+                    ("BLUR_MODULATE", modulate.is_some() as u32 as f64),
+                    ("BLUR_OCCLUDED", modulate.map_or(0.0, occluded)),
                 ],
             )
         };
+        let modulate = |signal| pipeline("modulate", &[("BLUR_OCCLUDED", occluded(signal))]);
         BlurPass {
-            horizontal: blur(false, 1, false),
-            vertical_modulate: blur(true, 1, true),
-            vertical: blur(true, 1, false),
-            modulate: pipeline("modulate", &[]),
-            horizontal_half: blur(false, 2, false),
-            vertical_half: blur(true, 2, false),
+            horizontal: blur(false, 1, None),
+            vertical_modulate: blur(true, 1, Some(Signal::Light)),
+            vertical_occluded: blur(true, 1, Some(Signal::Occluded)),
+            vertical: blur(true, 1, None),
+            modulate: modulate(Signal::Light),
+            modulate_occluded: modulate(Signal::Occluded),
+            horizontal_half: blur(false, 2, None),
+            vertical_half: blur(true, 2, None),
             upsample_modulate: pipeline("upsample_modulate", &[]),
             layout,
         }
@@ -225,7 +248,7 @@ impl BlurPass {
     }
 
     /// Blurs (or, with `blur` off, only modulates) the displayed pixels
-    /// `area` as the pass named `name`.
+    /// `area` of `signal` as the pass named `name`.
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
@@ -233,27 +256,24 @@ impl BlurPass {
         name: &'static str,
         frame: &wgpu::BindGroup,
         b: &BlurBindings,
+        signal: Signal,
         blur: bool,
         area: DisplayRect,
     ) {
         let area = Some(area);
+        let (vertical, modulate) = match signal {
+            Signal::Light => (&self.vertical_modulate, &self.modulate),
+            Signal::Occluded => (&self.vertical_occluded, &self.modulate_occluded),
+        };
         if blur {
             self.record_horizontal(rec, name, frame, b, area);
-            util::draw_fullscreen_in(
-                rec,
-                name,
-                &[&b.output],
-                &self.vertical_modulate,
-                frame,
-                &b.vertical,
-                area,
-            );
+            util::draw_fullscreen_in(rec, name, &[&b.output], vertical, frame, &b.vertical, area);
         } else {
             util::draw_fullscreen_in(
                 rec,
                 name,
                 &[&b.output],
-                &self.modulate,
+                modulate,
                 frame,
                 &b.horizontal,
                 area,

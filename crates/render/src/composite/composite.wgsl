@@ -61,7 +61,12 @@ fn view_value(p: vec2<i32>) -> vec3<f32> {
         case VIEW_DEPTH: { return vec3<f32>(-view_z_from_depth(sc, depth)); }
         case VIEW_LIGHT: { return light; }
         case VIEW_DIRECT: { return direct; }
-        case VIEW_DIRECT_RAW: { return textureLoad(direct_raw_tex, p, 0).rgb * albedo; }
+        case VIEW_DIRECT_RAW: {
+            // Before the blur: the unoccluded light less what this pixel's
+            // own set found occluded (blur.wgsl), unclamped.
+            let occluded = textureLoad(direct_raw_tex, p, 0).rgb;
+            return (unoccluded_light(textureLoad(normal_tex, p, 0).xyz) - occluded) * albedo;
+        }
         case VIEW_INDIRECT: { return indirect; }
         case VIEW_INDIRECT_RAW: {
             if indirect_enabled() {

@@ -385,3 +385,10 @@ fn irradiance(n_view: vec3<f32>) -> vec3<f32> {
         textureLoad(env_irradiance, vec2<i32>(xb, ya + 1), 0).xyz, f.x);
     return max(mix(top, bottom, f.y), vec3<f32>(0.0));
 }
+
+// The environment light a surface of view-space normal n receives with
+// nothing in the way, before its albedo: E(n)/π · intensity. `direct` is
+// this less what the occluders take (blur.wgsl).
+fn unoccluded_light(n_view: vec3<f32>) -> vec3<f32> {
+    return irradiance(n_view) * (frame.environment_intensity / PI);
+}

@@ -4,7 +4,9 @@
 //
 //   A = 1 − (Σ occlusion_i) / N,   ambient = A · ρ · E(n) / π
 //
-// Written without ρ (the blur multiplies it in).
+// Written as what the occluders take, (1 − A) E(n)/π, without ρ: the blur
+// filters it and subtracts it from the pixel's own E(n)/π, and multiplies
+// ρ in (blur.wgsl). A is in alpha.
 
 // Group 1: bindings 0 to 2, the depth, normals and layer depths, are
 // occlusion.wgsl's.
@@ -22,17 +24,12 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         occluded += search(r, receiver_sample(r, i)).weight;
     }
     let a = 1.0 - occluded / f32(n_samples);
-    let ambient = a * irradiance(r.n) * (frame.environment_intensity / PI);
-    return vec4<f32>(ambient, a);
+    return vec4<f32>((1.0 - a) * unoccluded_light(r.n), a);
 }
 
-// --method none: unoccluded environment light, E(n) / π (ρ in the blur).
+// --method none: nothing occluded, so the blur's modulation leaves the
+// unoccluded environment light, E(n) / π (ρ in the blur).
 @fragment
 fn unoccluded(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    let p = vec2<i32>(frag.xy);
-    var ambient = vec3<f32>(0.0);
-    if has_geometry(load_screen(), textureLoad(depth_tex, p, 0)) {
-        ambient = irradiance(textureLoad(normal_tex, p, 0).xyz) * (frame.environment_intensity / PI);
-    }
-    return vec4<f32>(ambient, 1.0);
+    return vec4<f32>(0.0, 0.0, 0.0, 1.0);
 }

@@ -622,6 +622,12 @@ pub fn irradiance(u: &FrameUniforms, map: &IrradianceMap, n_view: Vec3) -> Vec3 
     map.lookup(w).max(Vec3::ZERO)
 }
 
+/// The light an open surface of view-space normal `n` receives before its
+/// albedo, E(n)/π · intensity, as `unoccluded_light` in common.wgsl.
+pub fn unoccluded_light(u: &FrameUniforms, map: &IrradianceMap, n_view: Vec3) -> Vec3 {
+    irradiance(u, map, n_view) * (u.environment_intensity / std::f32::consts::PI)
+}
+
 /// The nearest-texel lookup of `sample_radiance` in common.wgsl (sample-map
 /// mode), in a read-back `size` x `size` map, towards view-space `d`.
 pub fn sample_map_radiance(map: &[[f32; 4]], size: u32, d: Vec3) -> Vec3 {
@@ -666,18 +672,52 @@ pub fn sh_radiance(u: &FrameUniforms, d: Vec3) -> Vec3 {
         })
 }
 
-/// `direct-raw` (before albedo): (E(n)/π − max((1/N) Σ L_in(ω_i) (1 − V_i), 0))
-/// · intensity, below 0 where occluded directions take more than E(n)/π (the
-/// blur clamps after filtering), where `environment` gives the unscaled radiance towards a
-/// view-space direction; over the displayed pixels, row-major (the search
-/// reads the guard band too). Its slab is `direct_thickness`
+/// What the `direct` pass writes (before albedo): the light the occluders
+/// take, max((1/N) Σ L_in(ω_i) (1 − V_i), 0) · intensity, where
+/// `environment` gives the unscaled radiance towards a view-space direction;
+/// over the displayed pixels, row-major (the search reads the guard band
+/// too), 0 where no surface is. Its slab is `direct_thickness`
 /// (`load_ambient_receiver`).
+pub fn direct_occluded(
+    g: &CpuGBuffer,
+    u: &FrameUniforms,
+    samples: &[Vec4],
+    environment: impl Fn(Vec3) -> Vec3,
+) -> Vec<Vec3> {
+    direct_pixels(g, u, samples, environment)
+        .into_iter()
+        .map(|p| p.map_or(Vec3::ZERO, |(_, occluded)| occluded))
+        .collect()
+}
+
+/// `direct` before the blur (before albedo): [`unoccluded_light`] less
+/// [`direct_occluded`], the light the pixel's own set estimates; below 0
+/// where occluded directions take more than E(n)/π (the blur clamps after
+/// filtering).
 pub fn direct_raw(
     g: &CpuGBuffer,
     u: &FrameUniforms,
     samples: &[Vec4],
     environment: impl Fn(Vec3) -> Vec3,
 ) -> Vec<Vec3> {
+    direct_pixels(g, u, samples, environment)
+        .into_iter()
+        .map(|p| {
+            p.map_or(Vec3::ZERO, |(n, occluded)| {
+                unoccluded_light(u, &g.irradiance_map, n) - occluded
+            })
+        })
+        .collect()
+}
+
+/// Each displayed pixel's normal and occluded light, `None` where no
+/// surface is.
+fn direct_pixels(
+    g: &CpuGBuffer,
+    u: &FrameUniforms,
+    samples: &[Vec4],
+    environment: impl Fn(Vec3) -> Vec3,
+) -> Vec<Option<(Vec3, Vec3)>> {
     let u = &FrameUniforms {
         thickness: u.direct_thickness,
         ..*u
@@ -685,9 +725,7 @@ pub fn direct_raw(
     let f = Frame { u, g, samples };
     pixels(g.display)
         .map(|p| {
-            let Some(r) = f.receiver(p, p) else {
-                return Vec3::ZERO;
-            };
+            let r = f.receiver(p, p)?;
             let mut taken = Vec3::ZERO;
             for (dir, reach) in f.sample_rays(&r) {
                 let occluder = f.search(&r, dir, reach);
@@ -695,9 +733,10 @@ pub fn direct_raw(
                     taken += environment(dir) * occluder.weight;
                 }
             }
-            let taken = taken.max(Vec3::ZERO);
-            (irradiance(u, &g.irradiance_map, r.n) / std::f32::consts::PI - taken / f.n() as f32)
-                * u.environment_intensity
+            Some((
+                r.n,
+                taken.max(Vec3::ZERO) * (u.environment_intensity / f.n() as f32),
+            ))
         })
         .collect()
 }

@@ -9,7 +9,7 @@
 // interleaved sets the blur combines (sample_radiance).
 //
 // The sum is evaluated as the unoccluded light minus what the occluders
-// take away, with the unoccluded part exact (the SH irradiance E(n)/π, the
+// take away, with the unoccluded part exact (the irradiance E(n)/π, the
 // expectation of (1/N) Σ L_in(ω_i) for cosine-distributed ω_i):
 //
 //   L_dir(P) = ρ · (E(n)/π − (1/N) Σ_i L_in(ω_i) (1 − V_i))
@@ -20,13 +20,15 @@
 // `lookup = sh` not even that: L_in is the SH radiance, quadratic in ω, so
 // the loop only adds up occlusion-weighted moments of ω_i and the sum is
 // evaluated once (sh_radiance_sum). The occluded sum is clamped at 0, which
-// SH ringing could undercut, so L_dir never exceeds E(n)/π. It is not
-// clamped below here: one occluded direction towards a bright region (a
-// sun's glow) can take more than a pixel's E(n)/π, and only the blur's
-// average over the 16 interleaved sets is the estimate, so the blur clamps
-// at 0 after filtering (blur.wgsl). Written without the receiver's albedo
-// ρ: the blur multiplies it in after filtering, so texture detail is not
-// blurred.
+// SH ringing could undercut, so L_dir never exceeds E(n)/π.
+//
+// The pass writes only what the occluders take, (1/N) Σ_i L_in(ω_i) (1 − V_i)
+// · intensity: the blur filters that and subtracts it from the pixel's own
+// E(n)/π after filtering (blur.wgsl), so the exact part keeps every
+// normal's detail, and the clamp at 0 (one set's occluded direction towards
+// a sun's glow can take more than a pixel's E(n)/π) applies to the average
+// of the 16 interleaved sets. Written without the receiver's albedo ρ: the
+// blur multiplies it in after filtering, so texture detail is not blurred.
 
 // Group 1: bindings 0 to 2, the depth, normals and layer depths, are
 // occlusion.wgsl's.
@@ -58,7 +60,6 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     if LOOKUP == LOOKUP_SH {
         taken = sh_radiance_sum(moments);
     }
-    taken = max(taken, vec3<f32>(0.0));
-    let l_dir = (irradiance(r.n) / PI - taken / f32(n_samples)) * frame.environment_intensity;
-    return vec4<f32>(l_dir, 1.0);
+    let occluded = max(taken, vec3<f32>(0.0)) * (frame.environment_intensity / f32(n_samples));
+    return vec4<f32>(occluded, 1.0);
 }

@@ -8,7 +8,7 @@ use std::f32::consts::PI;
 use glam::{IVec2, Vec2, Vec3, Vec4};
 
 use super::slices_and_steps;
-use crate::ssdo::cpu::{CpuGBuffer, irradiance};
+use crate::ssdo::cpu::CpuGBuffer;
 use crate::uniforms::FrameUniforms;
 use crate::views::DisplayRect;
 
@@ -229,11 +229,11 @@ impl Frame<'_> {
     }
 }
 
-/// `direct-raw` of `vb` (before albedo): (E(n)/π − Σ L_in(ω_k) w_k / Σ W)
-/// · intensity over the occluded sectors (below 0 where they take more than
-/// E(n)/π; the blur clamps after filtering), `environment` giving the
-/// unscaled radiance towards a view-space direction.
-pub fn direct_raw(
+/// What `vb`'s `direct` pass writes (before albedo): the light its occluded
+/// sectors take, max(Σ L_in(ω_k) w_k, 0) / Σ W · intensity, `environment`
+/// giving the unscaled radiance towards a view-space direction; 0 where no
+/// surface is. The blur takes it from E(n)/π, clamping after filtering.
+pub fn direct_occluded(
     g: &CpuGBuffer,
     u: &FrameUniforms,
     samples: &[Vec4],
@@ -259,9 +259,7 @@ pub fn direct_raw(
                     mask = 0;
                 }
             });
-            let taken = taken.max(Vec3::ZERO);
-            (irradiance(u, &g.irradiance_map, r.n) / PI - taken / total.max(1e-20))
-                * u.environment_intensity
+            taken.max(Vec3::ZERO) * (u.environment_intensity / total.max(1e-20))
         })
         .collect()
 }

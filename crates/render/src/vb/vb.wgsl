@@ -32,7 +32,8 @@
 // under a uniform sky gets exactly E(n)/π (white furnace). L_in is read as
 // SSDO reads it (`lookup`): with `sh` the occluded sectors' directions only
 // add up moments (common.wgsl), with the others one read per occluded
-// sector. Like SSDO's it may fall below 0 at a pixel; the blur clamps after
+// sector. Like SSDO's pass it writes only the occluded part, which the blur
+// filters and subtracts from the pixel's own E(n)/π, clamping after
 // filtering (ssdo/direct.wgsl says why).
 //
 // indirect (entry point `bounce`): a step's sender lights only the sectors
@@ -257,9 +258,8 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     if LOOKUP == LOOKUP_SH {
         taken = sh_radiance_sum(moments);
     }
-    taken = max(taken, vec3<f32>(0.0));
-    let l_dir = (irradiance(vr.r.n) / PI - taken / max(total, 1e-20)) * frame.environment_intensity;
-    return vec4<f32>(l_dir, 1.0);
+    let occluded = max(taken, vec3<f32>(0.0)) * (frame.environment_intensity / max(total, 1e-20));
+    return vec4<f32>(occluded, 1.0);
 }
 
 // The sender of a step's newly hidden sectors: its radiance where it faces

@@ -84,6 +84,10 @@ pub struct Frame {
     pub light: Vec<Vec3>,
     /// The environment sun's shadowed diffuse light (env/sun.rs).
     pub env_sun: Vec<Vec3>,
+    /// What the `direct` pass wrote: the light the pixel's occluders take
+    /// (blur.wgsl).
+    pub direct_occluded: Vec<Vec3>,
+    /// The light before the blur: the pixel's unoccluded light less that.
     pub direct_raw: Vec<Vec3>,
     pub direct: Vec<Vec3>,
     pub indirect_raw: Vec<Vec3>,
@@ -216,17 +220,26 @@ pub fn render(
     };
     let crop_f32 = |v: &[f32]| shown.crop(v, rw);
     let crop_v3 = |v: &[Vec3]| shown.crop(v, rw);
+    let uniforms = h.renderer.frame_uniforms(&scene.camera, view);
+    let direct_occluded = rgb(&t.direct_raw.texture);
     Frame {
         width,
         height,
-        uniforms: h.renderer.frame_uniforms(&scene.camera, view),
+        uniforms,
         depth: crop_f32(&full_depth),
         normal: crop_v3(&full_normal),
         albedo: shown.crop(&albedo, rw),
         light_diffuse: crop_v3(&full_light_diffuse),
         light: rgb(&t.light.texture),
         env_sun: rgb(&t.env_sun.texture),
-        direct_raw: rgb(&t.direct_raw.texture),
+        direct_raw: direct_before_blur(
+            &uniforms,
+            &gbuffer,
+            &crop_f32(&full_depth),
+            &crop_v3(&full_normal),
+            &direct_occluded,
+        ),
+        direct_occluded,
         direct: crop_v3(&full_direct),
         indirect_raw: raw_texels.crop(&full_rgb(&t.indirect_raw.texture), rw),
         indirect: rgb(&t.indirect.texture),
@@ -254,6 +267,26 @@ pub fn render(
 
 /// The far-field bounce's maps, read back for the CPU port (none when
 /// off).
+/// `direct` before its blur from the raw target, which holds what the
+/// occluders take: each displayed pixel's unoccluded light less that (0 where
+/// no surface is).
+fn direct_before_blur(
+    u: &FrameUniforms,
+    g: &CpuGBuffer,
+    depth: &[f32],
+    normal: &[Vec3],
+    occluded: &[Vec3],
+) -> Vec<Vec3> {
+    (0..depth.len())
+        .map(|i| {
+            if depth[i] == u.clear_depth {
+                return Vec3::ZERO;
+            }
+            ssdo_render::ssdo::cpu::unoccluded_light(u, &g.irradiance_map, normal[i]) - occluded[i]
+        })
+        .collect()
+}
+
 pub fn read_far_bounce(
     gpu: &Gpu,
     renderer: &ssdo_render::Renderer,
