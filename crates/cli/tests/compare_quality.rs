@@ -8,7 +8,10 @@
 //! seconds on lavapipe; lavapipe and the seeded reference are deterministic,
 //! so the numbers are the same on every run.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::TestDir;
+use std::path::Path;
 use std::process::Command;
 
 use glam::Vec3;
@@ -20,11 +23,8 @@ use ssdo_scene::Scene;
 const W: u32 = 64;
 const H: u32 = 48;
 
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ssdo-compare-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn temp_dir(name: &str) -> TestDir {
+    TestDir::new("compare", name)
 }
 
 /// Runs `ssdo compare SCENE` at W x H and returns its JSON.

@@ -5,8 +5,11 @@
 //! panic, a few seconds at most, bounded memory, and no output file (nor
 //! temporary file), an earlier `out.png` left as it was.
 
+mod common;
+
+use common::TestDir;
 use std::io::Read;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
@@ -80,11 +83,8 @@ fn ssdo(args: &[&str], dir: &Path) -> Outcome {
     }
 }
 
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ssdo-hostile-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn temp_dir(name: &str) -> TestDir {
+    TestDir::new("hostile", name)
 }
 
 fn names(dir: &Path) -> Vec<String> {

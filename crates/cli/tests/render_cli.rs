@@ -1,7 +1,10 @@
 //! `ssdo render` as a user runs it: files written, and bad input refused
 //! with one line, a non-zero exit and no output file.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::TestDir;
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn ssdo(args: &[&str], dir: &Path) -> Output {
@@ -13,11 +16,8 @@ fn ssdo(args: &[&str], dir: &Path) -> Output {
     cmd.args(args).current_dir(dir).output().expect("run ssdo")
 }
 
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ssdo-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn temp_dir(name: &str) -> TestDir {
+    TestDir::new("cli", name)
 }
 
 #[test]

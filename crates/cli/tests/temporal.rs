@@ -3,7 +3,10 @@
 //! floor forgets the object that hid it, a settings change is not blended;
 //! `bench` times the pass with the camera still and moving.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::TestDir;
+use std::path::Path;
 use std::process::Command;
 
 use ssdo_scene::Camera;
@@ -29,11 +32,8 @@ fn ssdo(args: &[&str], dir: &Path) {
     );
 }
 
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ssdo-temporal-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn temp_dir(name: &str) -> TestDir {
+    TestDir::new("temporal", name)
 }
 
 /// Renders `view` with `args` into an EXR and reads it back as linear RGB.

@@ -4,9 +4,12 @@
 
 #![allow(dead_code)]
 
+mod common;
+
 #[path = "../src/view/save.rs"]
 mod save;
 
+use common::TestDir;
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
@@ -16,11 +19,8 @@ use ssdo_render::settings::table::{Kind, Value};
 use ssdo_render::{Method, Settings};
 use ssdo_scene::{Camera, DirectionalLight, PointLight, Scene, SkyParams};
 
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ssdo-save-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    std::fs::canonicalize(&d).unwrap()
+fn temp_dir(name: &str) -> TestDir {
+    TestDir::new("save", name)
 }
 
 const ORIGINAL: &str = r#"

@@ -7,7 +7,10 @@
 //! xvfb-run's default 1280x1024x24 screen is): `xvfb-run -a cargo test -p ssdo
 //! --release --test view_window`, with WGPU_BACKEND=vulkan for lavapipe.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::TestDir;
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn has_display() -> bool {
@@ -27,11 +30,8 @@ fn ssdo(args: &[&str], dir: &Path) -> Output {
     cmd.args(args).current_dir(dir).output().expect("run ssdo")
 }
 
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ssdo-view-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn temp_dir(name: &str) -> TestDir {
+    TestDir::new("view", name)
 }
 
 fn succeed(out: &Output, what: &str) -> String {
