@@ -9,7 +9,7 @@ use crate::composite::CompositePass;
 use crate::device::Gpu;
 use crate::env::EnvironmentGpu;
 use crate::env::sample_map::SampleMap;
-use crate::env::sun as env_sun;
+use crate::env::sun::{self as env_sun, TakenSun};
 use crate::gbuffer::GeometryPass;
 use crate::layers::{Layer2Light, LayerBinds, LayerPasses};
 use crate::lighting::LightingPass;
@@ -134,8 +134,11 @@ pub struct Renderer {
     /// The environment as given (`env` may hold its residual); `None` after
     /// [`Renderer::set_environment_gpu`], which uploads one as it is.
     environment: Option<Environment>,
-    /// The sun taken out of `environment` (`sun = auto`, env/sun.rs).
+    /// The sun taken out of `environment` as a shadowed light (`sun =
+    /// auto`, env/sun.rs).
     env_sun: Option<ssdo_scene::DirectionalLight>,
+    /// The sun taken out but kept as environment light (`sun = screen`).
+    screen_sun: Option<ssdo_scene::DirectionalLight>,
     /// The sun the shadow maps were last made with.
     maps_env_sun: Option<ssdo_scene::DirectionalLight>,
     /// The adapter is a CPU rasteriser (resolves `Lookup::Auto`).
@@ -157,7 +160,8 @@ impl Renderer {
         let extent = frame_extent(device, width, height, settings)?;
         let frame_layout = shared::frame_layout(device);
         let material_layout = scene_gpu::material_layout(device);
-        let (uploaded, env_sun) = env_sun::split(&scene.environment, settings.sun);
+        let (uploaded, taken_sun) = env_sun::split(&scene.environment, settings.sun);
+        let env_sun = taken_sun.mapped;
         let env = EnvironmentGpu::new(device, &gpu.queue, &uploaded);
         drop(uploaded);
         let (sample_map, frame) = shared::frame_group(
@@ -274,6 +278,7 @@ impl Renderer {
             bounds: scene.bounds(),
             environment: Some(scene.environment.clone()),
             env_sun,
+            screen_sun: taken_sun.screen,
             maps_env_sun: env_sun,
             cpu_adapter: gpu.is_cpu(),
             frame_layout,
@@ -327,7 +332,8 @@ impl Renderer {
         let resplit = match &self.environment {
             Some(env) if settings.sun != self.settings.sun => {
                 let (uploaded, sun) = env_sun::split(env, settings.sun);
-                self.env_sun = sun;
+                self.env_sun = sun.mapped;
+                self.screen_sun = sun.screen;
                 Some(EnvironmentGpu::new(&gpu.device, &gpu.queue, &uploaded))
             }
             _ => None,
@@ -415,7 +421,7 @@ impl Renderer {
         let gpu_env = EnvironmentGpu::new(&gpu.device, &gpu.queue, &uploaded);
         drop(uploaded);
         self.environment = Some(env.clone());
-        self.env_sun = sun;
+        self.take_sun(sun);
         self.replace_environment_gpu(gpu, gpu_env);
     }
 
@@ -424,8 +430,14 @@ impl Renderer {
     /// as it is: no sun is taken out of it.
     pub fn set_environment_gpu(&mut self, gpu: &Gpu, env: EnvironmentGpu) {
         self.environment = None;
-        self.env_sun = None;
+        self.take_sun(TakenSun::default());
         self.replace_environment_gpu(gpu, env);
+    }
+
+    /// Keeps the sun `split` took out of the environment, in its part.
+    fn take_sun(&mut self, sun: TakenSun) {
+        self.env_sun = sun.mapped;
+        self.screen_sun = sun.screen;
     }
 
     /// Uploads `env` and redraws the shadow maps when the sun or the
@@ -463,7 +475,7 @@ impl Renderer {
         self.lights = scene.lights.clone();
         self.directional_lights = scene.directional_lights.clone();
         self.bounds = scene.bounds();
-        self.env_sun = env_sun::split(&scene.environment, self.settings.sun).1;
+        self.take_sun(env_sun::split(&scene.environment, self.settings.sun).1);
         let settings = self.settings;
         self.rebuild_shadow_maps(gpu, &settings);
         self.select_lighting(gpu);
@@ -659,7 +671,13 @@ impl Renderer {
             max_depth,
             manual_srgb: !self.composite.display_format.is_srgb(),
         });
-        env_sun::write_uniforms(&mut u, self.env_sun.as_ref());
+        env_sun::write_uniforms(
+            &mut u,
+            TakenSun {
+                mapped: self.env_sun,
+                screen: self.screen_sun,
+            },
+        );
         u.set_far_field(self.far_field_on(), &self.settings);
         u.sender2_stride = self.sender2_stride();
         u

@@ -90,9 +90,11 @@ pub struct FrameUniforms {
     /// direction towards it, w the cosine of its angular radius.
     pub env_sun_direction: [f32; 4],
     /// Its disc's radiance (rgb, before `environment_intensity`); w is 1
-    /// when the sun is out of the environment (the lighting pass writes its
-    /// light, composite adds it to `direct`, the sky pass draws its disc),
-    /// else 0.
+    /// when the sun is out of the environment as a shadowed light (the
+    /// lighting pass writes its light, composite adds it to `direct`, the
+    /// sky pass draws its disc), 2 when it is out as environment light
+    /// (`sun = screen`: the irradiance lookup adds it, the ambient search
+    /// shadows it, the sky pass draws its disc), else 0.
     pub env_sun_radiance: [f32; 4],
     /// x: 1 when the `env-shadows` pass ran, so that `direct` and the
     /// guard band's stand-in for it are multiplied by its far-field factor

@@ -176,6 +176,46 @@ fn sun_off_changes_nothing_and_auto_leaves_light_and_the_sky_alone() {
 }
 
 #[test]
+fn sun_screen_keeps_the_sun_out_of_the_lighting_and_in_direct() {
+    // With `sun = screen` the sun is out of the environment as with auto
+    // (the same sky, disc drawn over the residual), but no pass lights with
+    // it: `light` and the lighting pass's sun target are off's, and the open
+    // floor's `direct` holds the sun's light, as auto's `direct` and sun
+    // target together do.
+    let scene = floor_scene(vec![]);
+    let (auto, screen, off) = (
+        settings(SunMode::Auto),
+        settings(SunMode::Screen),
+        settings(SunMode::Off),
+    );
+    assert_eq!(
+        view(&scene, &screen, View::Sky),
+        view(&scene, &auto, View::Sky)
+    );
+    assert_eq!(
+        view(&scene, &screen, View::Light),
+        view(&scene, &off, View::Light)
+    );
+    let gpu = gpu();
+    let f = |s: &Settings| render(&gpu, &scene, s, SIZE.0, SIZE.1, View::Direct);
+    let (a, s) = (f(&auto), f(&screen));
+    assert!(
+        s.env_sun.iter().all(|c| *c == Vec3::ZERO),
+        "the lighting pass lit with the sun"
+    );
+    let open = s.pixels_where(|_, p| p.y.abs() < 1e-3);
+    assert!(open.len() > 1000, "{} floor pixels", open.len());
+    let mean = |v: &[Vec3]| open.iter().map(|&i| v[i].x).sum::<f32>() / open.len() as f32;
+    let auto_direct = mean(&a.direct) + mean(&a.env_sun);
+    let screen_direct = mean(&s.direct);
+    eprintln!("open floor: auto direct + sun {auto_direct:.4}, screen direct {screen_direct:.4}");
+    assert!(
+        (screen_direct / auto_direct - 1.0).abs() < 0.01,
+        "open floor: screen {screen_direct}, auto {auto_direct}"
+    );
+}
+
+#[test]
 fn a_sun_lit_red_wall_tints_the_floor_as_much_with_the_sun_out_of_the_sky() {
     // The sun due +z (azimuth 180°), 25° up; a red wall facing it, the
     // floor in front of it within the bounce's reach. The bounce's senders

@@ -236,6 +236,112 @@ fn a_wall_hiding_a_glow_takes_its_light_at_the_default_samples() {
     }
 }
 
+#[test]
+fn with_sun_screen_the_search_shadows_a_panoramas_sun_within_r() {
+    // The wall above under a sky of 0.2 with a sun: a disc of 3 degrees'
+    // radius and radiance 290 (irradiance 2.5 facing it), 25 degrees up
+    // towards +X. From the floor 0.2 r from the wall's -X face the disc's
+    // way meets the wall 0.09 r up: the near reference has the floor in the
+    // sun's shadow. `sun = off` leaves the disc in the environment, where
+    // 16 directions a pixel find it about once a tile; `sun = screen` takes
+    // it out and tests its own direction.
+    let gpu = gpu();
+    let rho = 0.6;
+    let s_dir = Vec3::new(25f32.to_radians().cos(), 25f32.to_radians().sin(), 0.0);
+    let cos_disc = 3f32.to_radians().cos();
+    let sky = panorama("a sun 25 degrees up towards +X", move |d| {
+        if d.dot(s_dir) > cos_disc { 290.2 } else { 0.2 }
+    });
+    let s = scene(
+        vec![
+            floor(Vec3::splat(rho)),
+            cuboid(
+                Vec3::new(R, 2.0 * R, 40.0),
+                Vec3::new(0.0, R, 0.0),
+                Vec3::splat(rho),
+            ),
+        ],
+        sky,
+        camera(
+            Vec3::new(-2.5 * R, 2.0 * R, 1.5 * R),
+            Vec3::new(-0.8 * R, 0.0, 0.0),
+        ),
+        vec![],
+    );
+    let strip = |f: &Frame, x: f32| {
+        f.pixels_where(|_, p| p.y.abs() < 1e-3 && p.z.abs() < 0.3 * R && (p.x - x).abs() < 0.02 * R)
+    };
+    let (hidden, open) = (-0.7 * R, -1.9 * R);
+    let first = render(&gpu, &s, &Settings::default(), 192, 144, View::Direct);
+    let (hidden_px, open_px) = (strip(&first, hidden), strip(&first, open));
+    assert!(
+        hidden_px.len() > 10 && open_px.len() > 10,
+        "{} and {} floor pixels",
+        hidden_px.len(),
+        open_px.len()
+    );
+    let reference = |px: &[usize]| near_reference(&s, &first, px, 4096, 8).direct.x;
+    let (hidden_ref, open_ref) = (reference(&hidden_px), reference(&open_px));
+    let settings = |sun, frame| Settings {
+        radius: R,
+        indirect: false,
+        lookup: Lookup::Map,
+        frame,
+        sun,
+        ..Settings::default()
+    };
+    // Over six frames (6 x 256 directions a tile), as the glow test does.
+    let at = |sun, x: f32| {
+        mean((0..6).map(|frame| {
+            let f = render(&gpu, &s, &settings(sun, frame), 192, 144, View::Direct);
+            mean(strip(&f, x).iter().map(|&i| f.direct[i].x))
+        }))
+    };
+    let (off, screen) = (at(SunMode::Off, hidden), at(SunMode::Screen, hidden));
+    let open_screen = at(SunMode::Screen, open);
+    eprintln!(
+        "hidden floor: off {off:.4}, screen {screen:.4}, near reference {hidden_ref:.4}; \
+         open floor: screen {open_screen:.4}, reference {open_ref:.4}"
+    );
+    assert!(
+        (screen / hidden_ref - 1.0).abs() < 0.1,
+        "screen: hidden floor {screen} against {hidden_ref}"
+    );
+    assert!(
+        (screen - hidden_ref).abs() < 0.5 * (off - hidden_ref).abs(),
+        "screen {screen}, off {off}, reference {hidden_ref}"
+    );
+    assert!(
+        (open_screen / open_ref - 1.0).abs() < 0.03,
+        "screen: open floor {open_screen} against {open_ref}"
+    );
+
+    // The shaders against the CPU port, SSDO's and vb's.
+    for method in [Method::Ssdo, Method::Vb] {
+        let st = Settings {
+            method,
+            ..settings(SunMode::Screen, 0)
+        };
+        let f = render(&gpu, &s, &st, 192, 144, View::Direct);
+        assert_eq!(
+            f.uniforms.env_sun_radiance[3], 2.0,
+            "the sun is out as environment light"
+        );
+        let sets = samples::sample_sets(st.samples);
+        let size = ssdo_render::env::sample_map::MAP_SIZE;
+        let lookup = |d| cpu::sample_map_radiance(&f.sample_map, size, d);
+        let want = match method {
+            Method::Vb => {
+                ssdo_render::vb::cpu::direct_occluded(&f.cpu_gbuffer(), &f.uniforms, &sets, lookup)
+            }
+            _ => cpu::direct_occluded(&f.cpu_gbuffer(), &f.uniforms, &sets, lookup),
+        };
+        let (share, rel) = relative_agreement(&f.direct_occluded, &want);
+        eprintln!("{method:?}, sun = screen: gpu vs cpu direct {share} within 1e-3, {rel:.2e}");
+        assert!(share > 0.995 && rel < 1e-3, "{method:?}: {share} {rel}");
+    }
+}
+
 /// A floor (albedo 0.8) beside a long wall (albedo ρ_w, 2 r high and r
 /// thick, its face at z = 0 towards +Z) under a uniform sky, seen from the
 /// side, in front of the wall.

@@ -165,10 +165,10 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
     // which an `[ssdo] sun` or the command line overrides.
     let environment_sun = match file.environment.as_ref().and_then(|e| e.sun.as_deref()) {
         None => None,
-        Some(v @ ("auto" | "off")) => Some(v.to_string()),
+        Some(v @ ("auto" | "screen" | "off")) => Some(v.to_string()),
         Some(v) => {
             return Err(bad(format!(
-                "[environment] sun = \"{v}\": expected \"auto\" or \"off\""
+                "[environment] sun = \"{v}\": expected \"auto\", \"screen\" or \"off\""
             )));
         }
     };
@@ -834,7 +834,7 @@ radius = 0.5
             ),
             (
                 "[environment]\nsun = \"on\"\n[[objects]]\nshape = \"box\"\n",
-                "sun = \"on\": expected \"auto\" or \"off\"",
+                "sun = \"on\": expected \"auto\", \"screen\" or \"off\"",
             ),
         ];
         for (text, needle) in cases {

@@ -47,7 +47,7 @@ fn view_value(p: vec2<i32>) -> vec3<f32> {
     // Already × the far-field factor with `env_shadows` (frame.rs, after
     // `direct`'s blur); the sun has its own shadow map.
     var direct = textureLoad(direct_tex, p, 0).rgb;
-    if frame.env_sun_radiance.w > 0.5 {
+    if env_sun_mapped() {
         // Added after the blur, so its shadow edges stay sharp.
         direct += textureLoad(env_sun_tex, p, 0).rgb;
     }

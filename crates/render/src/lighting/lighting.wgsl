@@ -115,7 +115,7 @@ fn main(@builtin(position) frag: vec4<f32>) -> LightOut {
             specular += spec_norm * pow(max(dot(n, h), 0.0), shininess) * irradiance;
         }
         // The environment's sun (env/sun.rs) is the last directional light.
-        let has_env_sun = frame.env_sun_radiance.w > 0.5;
+        let has_env_sun = env_sun_mapped();
         let suns = shadow_params.directional_count - u32(has_env_sun);
         for (var j = 0u; DIRECTIONAL_LIGHTS && j < suns; j++) {
             let sl = shadow_lights[shadow_params.point_count + j];

@@ -21,7 +21,7 @@ fn sender_light(pos: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
         let seen = shadow_visibility(sl, world_pos, world_n, normalize(sl.geometry.xyz - world_pos));
         e += lights[i].intensity.rgb * frame.light_intensity * (seen * n_dot_l / d2);
     }
-    let has_env_sun = frame.env_sun_radiance.w > 0.5;
+    let has_env_sun = env_sun_mapped();
     let suns = shadow_params.directional_count - u32(has_env_sun);
     for (var j = 0u; j < suns; j++) {
         let sl = shadow_lights[shadow_params.point_count + j];

@@ -184,6 +184,10 @@ named_enum! {
         /// The procedural sky's disc, or a panorama's compact bright region
         /// carrying a sizeable share of the light (docs/design.md 9.1).
         Auto = "auto",
+        /// The same sun taken out, but kept as environment light: no shadow
+        /// map; SSDO and `vb` test its own direction with the ambient
+        /// search (near visibility, like the rest of the environment).
+        Screen = "screen",
         /// The environment as it is.
         Off = "off",
     }
@@ -492,7 +496,7 @@ declare_settings! {
         /// with a sun and leaves the others bit for bit (docs/quality.md,
         /// "Should `sun = auto` be the default?").
         pub sun: SunMode = SunMode::Auto => {
-            meaning: "the environment's sun (the sky's disc, a panorama's compact bright region) as a shadowed directional light in `direct` (`auto`), or left in the environment (`off`); overrides `[environment] sun`",
+            meaning: "the environment's sun (the sky's disc, a panorama's compact bright region) as a shadowed directional light in `direct` (`auto`), taken out but kept as environment light whose own direction SSDO's and `vb`'s search tests within r (`screen`), or left in the environment (`off`); overrides `[environment] sun`",
             unit: "",
         },
         /// Far-field environment shadows: K directions drawn from the

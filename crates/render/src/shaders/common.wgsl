@@ -72,7 +72,8 @@ struct Frame {
     // towards it, w the cosine of its angular radius
     env_sun_direction: vec4<f32>,
     // its disc's radiance (before environment_intensity); w = 1 when the sun
-    // is out of the environment, else 0
+    // is out of the environment as a shadowed light, 2 when it is out as
+    // environment light (`sun = screen`), else 0
     env_sun_radiance: vec4<f32>,
     // x = 1 when composite multiplies `direct` by the far-field factor of
     // the `env-shadows` pass (shadows/far_field.rs)
@@ -361,11 +362,40 @@ fn sh_radiance_sum(m: DirectionMoments) -> vec3<f32> {
         + c[7].xyz * m.products.x + c[8].xyz * m.products.y + c[9].xyz * m.products.z;
 }
 
+// The environment's sun is out of it as a light the shadow maps shadow and
+// the lighting pass adds (`sun = auto`).
+fn env_sun_mapped() -> bool {
+    return frame.env_sun_radiance.w == 1.0;
+}
+
+// The environment's sun is out of it as environment light (`sun = screen`):
+// `irradiance` adds it, and SSDO's and `vb`'s search tests its direction.
+fn env_sun_screen() -> bool {
+    return frame.env_sun_radiance.w == 2.0;
+}
+
+// The irradiance (unscaled) of the sun's disc on a plane facing it.
+fn env_sun_irradiance() -> vec3<f32> {
+    return frame.env_sun_radiance.rgb * (2.0 * PI * (1.0 - frame.env_sun_direction.w));
+}
+
+// With `sun = screen`, the sun's share of `unoccluded_light` before the
+// intensity, E_sun max(n·l, 0)/π, at view-space normal n (0 otherwise).
+fn screen_sun_light(n_view: vec3<f32>) -> vec3<f32> {
+    if !env_sun_screen() {
+        return vec3<f32>(0.0);
+    }
+    let l = (frame.view_from_world * vec4<f32>(frame.env_sun_direction.xyz, 0.0)).xyz;
+    return env_sun_irradiance() * (max(dot(n_view, normalize(l)), 0.0) / PI);
+}
+
 // Irradiance E(n) (unscaled) around view-space normal `n`: the irradiance
 // map's bilinear weights around the world normal, wrapping in longitude;
 // its first and last rows are the poles (IrradianceMap::lookup, the same
 // arithmetic). Normalised first: a normal a few 1e-4 short of unit length
-// reads as tilted by degrees near a pole.
+// reads as tilted by degrees near a pole. With `sun = screen` the map is
+// the residual's, and the sun, a directional light of the disc's power, is
+// added.
 fn irradiance(n_view: vec3<f32>) -> vec3<f32> {
     let m = (frame.world_from_view * vec4<f32>(n_view, 0.0)).xyz;
     let n = m * inverseSqrt(max(dot(m, m), 1e-20));
@@ -383,7 +413,11 @@ fn irradiance(n_view: vec3<f32>) -> vec3<f32> {
         textureLoad(env_irradiance, vec2<i32>(xb, ya), 0).xyz, f.x);
     let bottom = mix(textureLoad(env_irradiance, vec2<i32>(xa, ya + 1), 0).xyz,
         textureLoad(env_irradiance, vec2<i32>(xb, ya + 1), 0).xyz, f.x);
-    return max(mix(top, bottom, f.y), vec3<f32>(0.0));
+    var e = max(mix(top, bottom, f.y), vec3<f32>(0.0));
+    if env_sun_screen() {
+        e += env_sun_irradiance() * max(dot(n, frame.env_sun_direction.xyz), 0.0);
+    }
+    return e;
 }
 
 // The environment light a surface of view-space normal n receives with

@@ -414,6 +414,44 @@ fn search(r: Receiver, ray: SampleRay) -> Occluder {
     return found;
 }
 
+// Sets of the interleaving pattern (4 x 4), over which `screen_sun_ray`
+// spreads its directions.
+const SUN_SETS: u32 = 16u;
+
+// With `sun = screen`, the direction towards the sun that receiver `r`'s
+// set tests: set k of the 16 takes point k of a Vogel spiral over the disc
+// (radius sqrt((k + ½) / 16), angle k times the golden angle), so the blur's
+// average over a tile is the disc's visibility; its points lie at the
+// set's first λ, as a sample direction's would.
+fn screen_sun_ray(r: Receiver) -> SampleRay {
+    let l = normalize((frame.view_from_world * vec4<f32>(frame.env_sun_direction.xyz, 0.0)).xyz);
+    let k = f32(r.first / frame.samples);
+    let cos_radius = frame.env_sun_direction.w;
+    let spread = sqrt((k + 0.5) / f32(SUN_SETS)) * sqrt(max(1.0 - cos_radius * cos_radius, 0.0));
+    let angle = k * 2.3999632;
+    let around = tangent_frame(l);
+    let dir = normalize(l + spread * (cos(angle) * around[0] + sin(angle) * around[1]));
+    return SampleRay(dir, sample_sets[r.first].w * r.radius);
+}
+
+// With `sun = screen`, the light (unscaled) that occluders within r take
+// from the sun at receiver `r`: its irradiance there, E_sun max(n·l, 0)/π,
+// times the search's occlusion along the set's direction of the disc
+// (`screen_sun_ray`). Sampled apart from the cosine directions, which read
+// the residual environment: 16 directions a pixel find a disc half a
+// degree across about once a tile.
+fn screen_sun_occluded(r: Receiver) -> vec3<f32> {
+    if !env_sun_screen() {
+        return vec3<f32>(0.0);
+    }
+    let light = screen_sun_light(r.n);
+    let ray = screen_sun_ray(r);
+    if all(light == vec3<f32>(0.0)) || dot(r.n, ray.dir) <= 0.0 {
+        return vec3<f32>(0.0);
+    }
+    return light * search(r, ray).weight;
+}
+
 // The occlusion rule for a point `step` along the way from the previous
 // one, beyond r: the thickness plus the view depth the way spans over that
 // step (search_beyond says why).

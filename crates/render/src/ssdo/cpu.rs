@@ -465,6 +465,30 @@ impl Frame<'_> {
             .iter()
             .map(|smp| (r.basis * smp.truncate(), smp.w * self.u.radius))
     }
+    /// `screen_sun_occluded` of occlusion.wgsl: with `sun = screen`, the
+    /// sun's light that occluders take, along the set's direction of the
+    /// disc (`screen_sun_ray`, a Vogel spiral over the 16 sets).
+    fn screen_sun_occluded(&self, r: &Receiver) -> Vec3 {
+        let light = screen_sun_light(self.u, r.n);
+        if light == Vec3::ZERO {
+            return Vec3::ZERO;
+        }
+        let l = sun_direction_view(self.u);
+        let k = (r.first / self.n()) as f32;
+        let cos_radius = self.u.env_sun_direction[3];
+        let spread = ((k + 0.5) / 16.0).sqrt() * (1.0 - cos_radius * cos_radius).max(0.0).sqrt();
+        let angle = k * 2.399_963_2;
+        let around = tangent_frame(l);
+        let dir =
+            (l + spread * (angle.cos() * around.x_axis + angle.sin() * around.y_axis)).normalize();
+        if r.n.dot(dir) <= 0.0 {
+            return Vec3::ZERO;
+        }
+        light
+            * self
+                .search(r, dir, self.samples[r.first].w * self.u.radius)
+                .weight
+    }
     /// `search` of occlusion.wgsl: the nearest occluding one of `steps`
     /// points along the direction: λ_i alone with one step; with k > 1,
     /// point j < k − 1 at (λ_i + j r) / k and the last at r.
@@ -616,10 +640,43 @@ pub fn tangent_frame(n: Vec3) -> Mat3 {
 }
 
 /// Irradiance E(n) (unscaled) around view-space normal `n` from the
-/// environment's irradiance map, as `irradiance` in common.wgsl.
+/// environment's irradiance map, with the sun added under `sun = screen`,
+/// as `irradiance` in common.wgsl.
 pub fn irradiance(u: &FrameUniforms, map: &IrradianceMap, n_view: Vec3) -> Vec3 {
     let w = glam::Mat4::from_cols_array_2d(&u.world_from_view).transform_vector3(n_view);
-    map.lookup(w).max(Vec3::ZERO)
+    let w = w.normalize_or_zero();
+    let mut e = map.lookup(w).max(Vec3::ZERO);
+    if screen_sun(u) {
+        e += sun_irradiance(u) * w.dot(Vec3::from_slice(&u.env_sun_direction[..3])).max(0.0);
+    }
+    e
+}
+
+/// `env_sun_screen` of common.wgsl: the sun is out as environment light.
+fn screen_sun(u: &FrameUniforms) -> bool {
+    u.env_sun_radiance[3] == crate::env::sun::SUN_SCREEN
+}
+
+/// `env_sun_irradiance` of common.wgsl: the disc's irradiance facing it.
+fn sun_irradiance(u: &FrameUniforms) -> Vec3 {
+    Vec3::from_slice(&u.env_sun_radiance[..3])
+        * (2.0 * std::f32::consts::PI * (1.0 - u.env_sun_direction[3]))
+}
+
+/// The view-space direction towards the environment's sun.
+fn sun_direction_view(u: &FrameUniforms) -> Vec3 {
+    glam::Mat4::from_cols_array_2d(&u.view_from_world)
+        .transform_vector3(Vec3::from_slice(&u.env_sun_direction[..3]))
+        .normalize()
+}
+
+/// `screen_sun_light` of common.wgsl: with `sun = screen`, the sun's share
+/// of the unoccluded light before the intensity, E_sun max(n·l, 0)/π.
+pub fn screen_sun_light(u: &FrameUniforms, n_view: Vec3) -> Vec3 {
+    if !screen_sun(u) {
+        return Vec3::ZERO;
+    }
+    sun_irradiance(u) * (n_view.dot(sun_direction_view(u)).max(0.0) / std::f32::consts::PI)
 }
 
 /// The light an open surface of view-space normal `n` receives before its
@@ -733,10 +790,8 @@ fn direct_pixels(
                     taken += environment(dir) * occluder.weight;
                 }
             }
-            Some((
-                r.n,
-                taken.max(Vec3::ZERO) * (u.environment_intensity / f.n() as f32),
-            ))
+            let occluded = taken.max(Vec3::ZERO) / f.n() as f32 + f.screen_sun_occluded(&r);
+            Some((r.n, occluded * u.environment_intensity))
         })
         .collect()
 }

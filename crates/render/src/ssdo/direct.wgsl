@@ -29,6 +29,9 @@
 // a sun's glow can take more than a pixel's E(n)/π) applies to the average
 // of the 16 interleaved sets. Written without the receiver's albedo ρ: the
 // blur multiplies it in after filtering, so texture detail is not blurred.
+// With `sun = screen` the sun is out of the environment the directions
+// read and in E(n), and the pass adds what occluders take from it along
+// its own direction (screen_sun_occluded in occlusion.wgsl).
 
 // Group 1: bindings 0 to 2, the depth, normals and layer depths, are
 // occlusion.wgsl's.
@@ -60,6 +63,6 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     if LOOKUP == LOOKUP_SH {
         taken = sh_radiance_sum(moments);
     }
-    let occluded = max(taken, vec3<f32>(0.0)) * (frame.environment_intensity / f32(n_samples));
-    return vec4<f32>(occluded, 1.0);
+    let occluded = max(taken, vec3<f32>(0.0)) / f32(n_samples) + screen_sun_occluded(r);
+    return vec4<f32>(occluded * frame.environment_intensity, 1.0);
 }

@@ -8,7 +8,7 @@ use std::f32::consts::PI;
 use glam::{IVec2, Vec2, Vec3, Vec4};
 
 use super::slices_and_steps;
-use crate::ssdo::cpu::CpuGBuffer;
+use crate::ssdo::cpu::{CpuGBuffer, screen_sun_light};
 use crate::uniforms::FrameUniforms;
 use crate::views::DisplayRect;
 
@@ -246,6 +246,7 @@ pub fn direct_occluded(
                 return Vec3::ZERO;
             };
             let mut total = 0.0;
+            let mut occluded_weight = 0.0;
             let mut taken = Vec3::ZERO;
             let mut mask = 0u32;
             f.march(&r, |s, step| match step {
@@ -254,12 +255,14 @@ pub fn direct_occluded(
                     total += s.hemisphere_weight();
                     for k in set_bits(mask) {
                         let (w, dir) = s.sector(k);
+                        occluded_weight += w;
                         taken += environment(dir) * w;
                     }
                     mask = 0;
                 }
             });
-            taken.max(Vec3::ZERO) * (u.environment_intensity / total.max(1e-20))
+            let sun = screen_sun_light(u, r.n) * occluded_weight;
+            (taken.max(Vec3::ZERO) + sun) * (u.environment_intensity / total.max(1e-20))
         })
         .collect()
 }

@@ -32,7 +32,9 @@
 // under a uniform sky gets exactly E(n)/π (white furnace). L_in is read as
 // SSDO reads it (`lookup`): with `sh` the occluded sectors' directions only
 // add up moments (common.wgsl), with the others one read per occluded
-// sector. Like SSDO's pass it writes only the occluded part, which the blur
+// sector. With `sun = screen` the slices do not hold the sun's direction:
+// the sun loses the occluded sectors' share of its light, as SSAO's does.
+// Like SSDO's pass it writes only the occluded part, which the blur
 // filters and subtracts from the pixel's own E(n)/π, clamping after
 // filtering (ssdo/direct.wgsl says why).
 //
@@ -232,6 +234,7 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let slices = vb_slice_count(frame.samples);
     let steps = vb_steps_per_side(frame.samples, slices);
     var total = 0.0;
+    var occluded_weight = 0.0;
     var taken = vec3<f32>(0.0);
     var moments = DirectionMoments(vec4<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
     for (var j = 0u; j < slices; j++) {
@@ -248,6 +251,7 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         while mask != 0u {
             let sector = vb_sector(s, firstTrailingBit(mask));
             mask &= mask - 1u;
+            occluded_weight += sector.weight;
             if LOOKUP == LOOKUP_SH {
                 add_moments(&moments, sector.dir, sector.weight);
             } else {
@@ -258,8 +262,8 @@ fn main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     if LOOKUP == LOOKUP_SH {
         taken = sh_radiance_sum(moments);
     }
-    let occluded = max(taken, vec3<f32>(0.0)) * (frame.environment_intensity / max(total, 1e-20));
-    return vec4<f32>(occluded, 1.0);
+    let occluded = (max(taken, vec3<f32>(0.0)) + screen_sun_light(vr.r.n) * occluded_weight) / max(total, 1e-20);
+    return vec4<f32>(occluded * frame.environment_intensity, 1.0);
 }
 
 // The sender of a step's newly hidden sectors: its radiance where it faces
