@@ -150,6 +150,29 @@ fn more_steps_halve_the_error_beside_a_thin_wall() {
     assert!(ssao4[0] < ssao1[0] - 0.01 && ssao4[1] < ssao1[1] - 0.01);
 }
 
+/// A floor and a wall 2 r high and r thick along Z, its -X face at
+/// x = -0.5 r, both of albedo `rho`, under `sky`, seen from the wall's -X
+/// side: the wall hides, within r, the sky towards +X from the floor beside
+/// that face.
+fn wall_hiding_the_sky(sky: Environment, rho: f32) -> Scene {
+    scene(
+        vec![
+            floor(Vec3::splat(rho)),
+            cuboid(
+                Vec3::new(R, 2.0 * R, 40.0),
+                Vec3::new(0.0, R, 0.0),
+                Vec3::splat(rho),
+            ),
+        ],
+        sky,
+        camera(
+            Vec3::new(-2.5 * R, 2.0 * R, 1.5 * R),
+            Vec3::new(-0.8 * R, 0.0, 0.0),
+        ),
+        vec![],
+    )
+}
+
 #[test]
 fn a_wall_hiding_a_glow_takes_its_light_at_the_default_samples() {
     // A wall 2 r high and r thick hides, within r, everything towards +X
@@ -189,22 +212,7 @@ fn a_wall_hiding_a_glow_takes_its_light_at_the_default_samples() {
         ("glow", glow, 0.3),
         ("half-bright sky", half_bright(1.0, 0.1), 0.15),
     ] {
-        let s = scene(
-            vec![
-                floor(Vec3::splat(rho)),
-                cuboid(
-                    Vec3::new(R, 2.0 * R, 40.0),
-                    Vec3::new(0.0, R, 0.0),
-                    Vec3::splat(rho),
-                ),
-            ],
-            sky,
-            camera(
-                Vec3::new(-2.5 * R, 2.0 * R, 1.5 * R),
-                Vec3::new(-0.8 * R, 0.0, 0.0),
-            ),
-            vec![],
-        );
+        let s = wall_hiding_the_sky(sky, rho);
         let first = render(&gpu, &s, &Settings::default(), 192, 144, View::Direct);
         let px = hidden(&first);
         assert!(px.len() > 10, "{} floor pixels", px.len());
@@ -252,22 +260,7 @@ fn with_sun_screen_the_search_shadows_a_panoramas_sun_within_r() {
     let sky = panorama("a sun 25 degrees up towards +X", move |d| {
         if d.dot(s_dir) > cos_disc { 290.2 } else { 0.2 }
     });
-    let s = scene(
-        vec![
-            floor(Vec3::splat(rho)),
-            cuboid(
-                Vec3::new(R, 2.0 * R, 40.0),
-                Vec3::new(0.0, R, 0.0),
-                Vec3::splat(rho),
-            ),
-        ],
-        sky,
-        camera(
-            Vec3::new(-2.5 * R, 2.0 * R, 1.5 * R),
-            Vec3::new(-0.8 * R, 0.0, 0.0),
-        ),
-        vec![],
-    );
+    let s = wall_hiding_the_sky(sky, rho);
     let strip = |f: &Frame, x: f32| {
         f.pixels_where(|_, p| p.y.abs() < 1e-3 && p.z.abs() < 0.3 * R && (p.x - x).abs() < 0.02 * R)
     };
