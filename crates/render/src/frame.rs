@@ -134,11 +134,9 @@ pub struct Renderer {
     /// The environment as given (`env` may hold its residual); `None` after
     /// [`Renderer::set_environment_gpu`], which uploads one as it is.
     environment: Option<Environment>,
-    /// The sun taken out of `environment` as a shadowed light (`sun =
-    /// auto`, env/sun.rs).
-    env_sun: Option<ssdo_scene::DirectionalLight>,
-    /// The sun taken out but kept as environment light (`sun = screen`).
-    screen_sun: Option<ssdo_scene::DirectionalLight>,
+    /// The sun taken out of `environment`, as a shadowed light (`sun =
+    /// auto`) or as environment light (`sun = screen`; env/sun.rs).
+    sun: TakenSun,
     /// The sun the shadow maps were last made with.
     maps_env_sun: Option<ssdo_scene::DirectionalLight>,
     /// The adapter is a CPU rasteriser (resolves `Lookup::Auto`).
@@ -277,8 +275,7 @@ impl Renderer {
             directional_lights: scene.directional_lights.clone(),
             bounds: scene.bounds(),
             environment: Some(scene.environment.clone()),
-            env_sun,
-            screen_sun: taken_sun.screen,
+            sun: taken_sun,
             maps_env_sun: env_sun,
             cpu_adapter: gpu.is_cpu(),
             frame_layout,
@@ -332,8 +329,7 @@ impl Renderer {
         let resplit = match &self.environment {
             Some(env) if settings.sun != self.settings.sun => {
                 let (uploaded, sun) = env_sun::split(env, settings.sun);
-                self.env_sun = sun.mapped;
-                self.screen_sun = sun.screen;
+                self.sun = sun;
                 Some(EnvironmentGpu::new(&gpu.device, &gpu.queue, &uploaded))
             }
             _ => None,
@@ -373,8 +369,8 @@ impl Renderer {
 
     /// New shadow maps for the current lights (the environment's sun last).
     fn rebuild_shadow_maps(&mut self, gpu: &Gpu, settings: &Settings) {
-        self.maps_env_sun = self.env_sun;
-        let suns = with_env_sun(&self.directional_lights, self.env_sun);
+        self.maps_env_sun = self.sun.mapped;
+        let suns = with_env_sun(&self.directional_lights, self.sun.mapped);
         self.shadow_maps = ShadowMaps::new(
             &gpu.device,
             &self.shadow_pass,
@@ -421,7 +417,7 @@ impl Renderer {
         let gpu_env = EnvironmentGpu::new(&gpu.device, &gpu.queue, &uploaded);
         drop(uploaded);
         self.environment = Some(env.clone());
-        self.take_sun(sun);
+        self.sun = sun;
         self.replace_environment_gpu(gpu, gpu_env);
     }
 
@@ -430,21 +426,15 @@ impl Renderer {
     /// as it is: no sun is taken out of it.
     pub fn set_environment_gpu(&mut self, gpu: &Gpu, env: EnvironmentGpu) {
         self.environment = None;
-        self.take_sun(TakenSun::default());
+        self.sun = TakenSun::default();
         self.replace_environment_gpu(gpu, env);
-    }
-
-    /// Keeps the sun `split` took out of the environment, in its part.
-    fn take_sun(&mut self, sun: TakenSun) {
-        self.env_sun = sun.mapped;
-        self.screen_sun = sun.screen;
     }
 
     /// Uploads `env` and redraws the shadow maps when the sun or the
     /// far-field directions it brings differ from the current ones.
     fn replace_environment_gpu(&mut self, gpu: &Gpu, env: EnvironmentGpu) {
         let far_field = env.far_field.directions(self.settings.far_field_maps());
-        if far_field != self.far_field || self.env_sun != self.maps_env_sun {
+        if far_field != self.far_field || self.sun.mapped != self.maps_env_sun {
             self.far_field = far_field;
             let settings = self.settings;
             self.rebuild_shadow_maps(gpu, &settings);
@@ -475,7 +465,7 @@ impl Renderer {
         self.lights = scene.lights.clone();
         self.directional_lights = scene.directional_lights.clone();
         self.bounds = scene.bounds();
-        self.take_sun(env_sun::split(&scene.environment, self.settings.sun).1);
+        self.sun = env_sun::split(&scene.environment, self.settings.sun).1;
         let settings = self.settings;
         self.rebuild_shadow_maps(gpu, &settings);
         self.select_lighting(gpu);
@@ -671,13 +661,7 @@ impl Renderer {
             max_depth,
             manual_srgb: !self.composite.display_format.is_srgb(),
         });
-        env_sun::write_uniforms(
-            &mut u,
-            TakenSun {
-                mapped: self.env_sun,
-                screen: self.screen_sun,
-            },
-        );
+        env_sun::write_uniforms(&mut u, self.sun);
         u.set_far_field(self.far_field_on(), &self.settings);
         u.sender2_stride = self.sender2_stride();
         u
@@ -688,7 +672,7 @@ impl Renderer {
     fn select_lighting(&mut self, gpu: &Gpu) {
         let variant = self
             .shadow_maps
-            .variant(&self.settings, self.env_sun.is_some());
+            .variant(&self.settings, self.sun.mapped.is_some());
         self.lighting.select(&gpu.device, variant);
     }
 
@@ -712,7 +696,7 @@ impl Renderer {
 
     /// The sun taken out of the environment, if any (`sun = auto`).
     pub fn environment_sun(&self) -> Option<&ssdo_scene::DirectionalLight> {
-        self.env_sun.as_ref()
+        self.sun.mapped.as_ref()
     }
 
     /// The pass table of docs/design.md section 1, in order.
@@ -785,7 +769,7 @@ impl Renderer {
         }
         // 2a sun-shadow with the environment's sun: G-buffer, its shadow
         // map → its visibility at half resolution
-        if self.env_sun.is_some() {
+        if self.sun.mapped.is_some() {
             self.sun_shadow_pass
                 .record(rec, f, &b.sun_shadow, shadow_lookups, &t.sun_shadow.view);
         }
