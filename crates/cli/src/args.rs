@@ -73,7 +73,17 @@ pub fn load_scene(a: &SceneArgs) -> Result<Scene> {
 
 /// The scene's settings, then the command line's, in that order.
 pub fn resolve_settings(scene: &Scene, p: &ParamArgs) -> Result<Settings> {
-    let mut s = Settings::for_scene(scene).map_err(anyhow::Error::msg)?;
+    resolve_settings_then(scene, p, |s| s)
+}
+
+/// The scene's settings, then `then` of them, then the command line's: what
+/// the command line sets wins over both.
+pub fn resolve_settings_then(
+    scene: &Scene,
+    p: &ParamArgs,
+    then: impl FnOnce(Settings) -> Settings,
+) -> Result<Settings> {
+    let mut s = then(Settings::for_scene(scene).map_err(anyhow::Error::msg)?);
     if let Some(m) = &p.method {
         s.method = m.parse::<Method>().map_err(anyhow::Error::msg)?;
     }

@@ -153,6 +153,39 @@ pub struct Comparison {
     pub images: Vec<(Method, Vec<TermImage>)>,
 }
 
+/// The settings compared with the near-visibility reference, which has no
+/// occluder or sender beyond r: the scene's with the parts that see beyond r
+/// off (`Settings::screen_space_only`), so the comparison measures the
+/// screen-space part alone, unless the command line sets them. Says which it
+/// turned off, and which the command line keeps on.
+fn near_settings(scene: &Scene, params: &ParamArgs) -> Result<Settings> {
+    let scenes = args::resolve_settings(scene, params)?;
+    let settings = args::resolve_settings_then(scene, params, Settings::screen_space_only)?;
+    let mut turned_off = Vec::new();
+    let mut kept = Vec::new();
+    for (key, off) in ssdo_render::settings::BEYOND_R_OFF {
+        let now = settings.get(key).expect("a key of the table");
+        if now != off {
+            kept.push(format!("{key} = {now}"));
+        } else if scenes.get(key).as_deref() != Some(off) {
+            turned_off.push(format!("{key} = {off}"));
+        }
+    }
+    if !turned_off.is_empty() {
+        eprintln!(
+            "near visibility: comparing the screen-space part alone, with {} (--set one to keep it)",
+            turned_off.join(", ")
+        );
+    }
+    if !kept.is_empty() {
+        eprintln!(
+            "note: the near reference has no occluder or sender beyond r, which {} still adds",
+            kept.join(", ")
+        );
+    }
+    Ok(settings)
+}
+
 pub fn run(a: CompareArgs) -> Result<()> {
     let start = Instant::now();
     let visibility = reference::parse_visibility(&a.visibility)?;
@@ -167,14 +200,10 @@ pub fn run(a: CompareArgs) -> Result<()> {
     scene
         .require_objects("compare")
         .map_err(anyhow::Error::msg)?;
-    let settings = args::resolve_settings(&scene, &a.params)?;
-    if visibility == Visibility::Near && settings.bounce_reach > 1.0 {
-        eprintln!(
-            "note: the near reference has no senders beyond r, while bounce_reach = {} searches \
-             to {} r; --set bounce_reach=1 compares the screen-space bounce alone",
-            settings.bounce_reach, settings.bounce_reach
-        );
-    }
+    let settings = match visibility {
+        Visibility::Near => near_settings(&scene, &a.params)?,
+        Visibility::Full => args::resolve_settings(&scene, &a.params)?,
+    };
     let out_dir = a
         .out_dir
         .clone()

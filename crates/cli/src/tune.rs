@@ -326,8 +326,9 @@ struct Case {
     frame: Headless,
     gpu_geometry: Vec<bool>,
     reference: Option<ReferenceImage>,
-    /// The reference has near visibility: no sender lies beyond r, so the
-    /// bounce stops at r (`bounce_reach = 1`), whatever is tuned.
+    /// The reference has near visibility: no occluder or sender lies beyond
+    /// r, so the parts that see beyond r are off
+    /// (`Settings::screen_space_only`), whatever is tuned.
     near: bool,
     mask: Vec<bool>,
     ambient: Vec<[f32; 3]>,
@@ -358,7 +359,7 @@ impl Case {
     fn score(&mut self, gpu: &Gpu, p: &Params) -> Result<SceneScore> {
         let mut s = p.apply(&self.base)?;
         if self.near {
-            s.bounce_reach = 1.0;
+            s = s.screen_space_only();
         }
         self.frame.renderer.set_settings(gpu, &s);
         let cam = self.scene.camera;

@@ -29,6 +29,12 @@ fn temp_dir(name: &str) -> TestDir {
 
 /// Runs `ssdo compare SCENE` at W x H and returns its JSON.
 fn compare(scene: &str, spp: u32, dir: &Path) -> Value {
+    compare_with(scene, spp, dir, &[]).0
+}
+
+/// `ssdo compare SCENE` at W x H with more arguments: its JSON and what it
+/// wrote to stderr.
+fn compare_with(scene: &str, spp: u32, dir: &Path, extra: &[&str]) -> (Value, String) {
     let json = dir.join("compare.json");
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_ssdo"));
     if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
@@ -47,6 +53,7 @@ fn compare(scene: &str, spp: u32, dir: &Path) -> Value {
         .arg(&json)
         .arg("--cache-dir")
         .arg(dir.join("cache"))
+        .args(extra)
         .current_dir(dir)
         .output()
         .expect("run ssdo");
@@ -56,7 +63,89 @@ fn compare(scene: &str, spp: u32, dir: &Path) -> Value {
         String::from_utf8_lossy(&out.stderr)
     );
     let text = std::fs::read_to_string(&json).expect("compare wrote its JSON");
-    serde_json::from_str(&text).expect("the JSON parses")
+    (
+        serde_json::from_str(&text).expect("the JSON parses"),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Every row's (method, term, FLIP, rel MAE).
+fn rows(report: &Value) -> Vec<(String, String, f64, f64)> {
+    let results = report["results"].as_array().expect("results is an array");
+    results
+        .iter()
+        .map(|r| {
+            (
+                r["method"].to_string(),
+                r["term"].to_string(),
+                r["flip_mean"].as_f64().unwrap(),
+                r["rel_mae"].as_f64().unwrap(),
+            )
+        })
+        .collect()
+}
+
+/// The settings that turn off every part that sees beyond r, on the
+/// command line.
+const SCREEN_SPACE_ONLY: [&str; 8] = [
+    "--set",
+    "sun=off",
+    "--set",
+    "env_shadows=0",
+    "--set",
+    "far_bounce=0",
+    "--set",
+    "bounce_reach=1",
+];
+
+#[test]
+fn a_near_comparison_measures_the_screen_space_part_alone() {
+    let dir = temp_dir("near-screen-space");
+    // The default scene has a sun and, by default, the far field on.
+    let (plain, said) = compare_with("default", 16, &dir, &[]);
+    assert!(
+        said.contains("screen-space part alone")
+            && ["sun = off", "env_shadows = 0", "far_bounce = 0"]
+                .iter()
+                .all(|k| said.contains(k)),
+        "{said}"
+    );
+    let (explicit, _) = compare_with("default", 16, &dir, &SCREEN_SPACE_ONLY);
+    assert_eq!(rows(&plain), rows(&explicit));
+    // The command line keeps a part on, and is told what the reference
+    // lacks.
+    let (kept, said) = compare_with("default", 16, &dir, &["--set", "env_shadows=16"]);
+    assert!(said.contains("env_shadows = 16 still adds"), "{said}");
+    assert_ne!(rows(&plain), rows(&kept));
+}
+
+#[test]
+fn the_far_field_lowers_finals_error_against_the_full_reference() {
+    // The defaults' far-field shadows and bounce against the frame without
+    // them (its bounce searching to 4 r, its best without the maps).
+    let without = [
+        "--set",
+        "env_shadows=0",
+        "--set",
+        "far_bounce=0",
+        "--set",
+        "bounce_reach=4",
+    ];
+    for scene in ["default", "cornell"] {
+        let dir = temp_dir(&format!("far-field-{scene}"));
+        let full = ["--visibility", "full"];
+        let (on, _) = compare_with(scene, 64, &dir, &full);
+        let (off, _) = compare_with(scene, 64, &dir, &[&full[..], &without[..]].concat());
+        let (on_flip, on_mae) = error(&on, "ssdo", "final");
+        let (off_flip, off_mae) = error(&off, "ssdo", "final");
+        eprintln!(
+            "{scene}: ssdo final FLIP {off_flip:.4} -> {on_flip:.4}, rel MAE {off_mae:.4} -> {on_mae:.4}"
+        );
+        assert!(
+            on_flip < 0.9 * off_flip && on_mae < 0.9 * off_mae,
+            "{scene}: with the far field FLIP {on_flip:.4} rel MAE {on_mae:.4}, without {off_flip:.4} {off_mae:.4}"
+        );
+    }
 }
 
 /// The (flip_mean, rel_mae) of one method and term.

@@ -13,7 +13,7 @@ fn two_layers() -> Settings {
     Settings {
         layers: 2,
         samples: 8,
-        ..Settings::default()
+        ..common::without_far_field()
     }
 }
 
@@ -105,7 +105,7 @@ fn the_other_views_still_show_their_targets() {
     let gpu = gpu();
     let s = ssdo_scene::builtin::default_scene();
     let (w, h) = (96, 64);
-    for settings in [Settings::default(), two_layers()] {
+    for settings in [common::without_far_field(), two_layers()] {
         let f = render(&gpu, &s, &settings, w, h, View::Depth);
         assert_view(&f, "depth", |i| Vec3::splat(distance(&f, f.depth[i])));
         let f = render(&gpu, &s, &settings, w, h, View::Normal);

@@ -37,7 +37,7 @@ fn looking(d: Vec3, fov: f32) -> Camera {
 /// The sky pass of an empty scene seen by `camera`, with each pixel's ray.
 fn sky(gpu: &Gpu, env: &Environment, camera: Camera, size: u32) -> Vec<(Vec3, Vec3)> {
     let s = scene(vec![], env.clone(), camera, vec![]);
-    let f = render(gpu, &s, &Settings::default(), size, size, View::Sky);
+    let f = render(gpu, &s, &common::without_far_field(), size, size, View::Sky);
     (0..size * size)
         .map(|i| {
             let (_, d) = camera.primary_ray(i % size, i / size, size, size);
@@ -181,7 +181,7 @@ fn the_sh_lights_a_sphere_from_the_coded_directions() {
             method,
             samples: 64,
             indirect: false,
-            ..Settings::default()
+            ..common::without_far_field()
         };
         let worst = worst_sphere_error(&gpu, &env, &settings, View::Direct);
         report.push(format!("{method:?} {worst:.4}"));
@@ -231,7 +231,7 @@ fn the_occluded_lookups_read_the_coded_directions() {
                 samples: 256,
                 radius: 1.0,
                 indirect: false,
-                ..Settings::default()
+                ..common::without_far_field()
             };
             render(&gpu, &s, &settings, 64, 48, View::Direct).view
         };
@@ -277,7 +277,7 @@ fn the_sample_map_holds_the_coded_directions() {
     let settings = Settings {
         lookup: Lookup::Map,
         samples: 256,
-        ..Settings::default()
+        ..common::without_far_field()
     };
     let mut worst = 0.0f32;
     for eye in [Vec3::new(0.0, 0.4, 4.0), Vec3::new(3.0, -2.0, -2.0)] {
@@ -345,7 +345,7 @@ fn a_cube_and_the_panorama_of_the_same_sky_light_a_scene_alike() {
                 method,
                 lookup,
                 samples: 64,
-                ..Settings::default()
+                ..common::without_far_field()
             };
             let frame = |env: &Environment| {
                 let s = scene(objects.clone(), env.clone(), camera(eye, look), vec![]);

@@ -143,7 +143,7 @@ fn relative_mean_difference(reference: &[Vec3], other: &[Vec3]) -> f32 {
 fn effect_on_the_renderers_gbuffer_gives_the_renderers_direct_and_indirect() {
     let gpu = gpu();
     let scene = ssdo_scene::builtin::default_scene();
-    let base = Settings::for_scene(&scene).unwrap();
+    let base = common::without_far_field_for(&scene);
     let mut h = Headless::new(&gpu, &scene, &base, W, H).unwrap();
     let mut effect = effect_for(&gpu, &h, &scene.environment, &base);
 
@@ -223,7 +223,7 @@ fn with_the_renderers_far_field_factor_the_effect_gives_its_shadowed_direct_and_
     let scene = ssdo_scene::builtin::default_scene();
     let settings = Settings {
         env_shadows: 16,
-        ..Settings::for_scene(&scene).unwrap()
+        ..common::without_far_field_for(&scene)
     };
     let mut h = Headless::new(&gpu, &scene, &settings, W, H).unwrap();
     h.render(&gpu, &scene.camera, View::Final, Timing::Off);
@@ -260,7 +260,7 @@ fn the_comparison_sees_a_changed_parameter() {
     // estimator shows up beyond the tolerance.
     let gpu = gpu();
     let scene = ssdo_scene::builtin::default_scene();
-    let settings = Settings::for_scene(&scene).unwrap();
+    let settings = common::without_far_field_for(&scene);
     let h = {
         let mut h = Headless::new(&gpu, &scene, &settings, W, H).unwrap();
         h.render(&gpu, &scene.camera, View::Final, Timing::Off);
@@ -292,7 +292,7 @@ fn without_point_lights_the_bounce_sends_direct_light_only() {
     let settings = Settings {
         guard_band: 0.0,
         sun: SunMode::Off,
-        ..Settings::for_scene(&scene).unwrap()
+        ..common::without_far_field_for(&scene)
     };
     let mut h = Headless::new(&gpu, &scene, &settings, W, H).unwrap();
     h.render(&gpu, &scene.camera, View::Final, Timing::Off);
@@ -337,7 +337,7 @@ fn host_frame(
 fn host_settings() -> Settings {
     Settings {
         radius: 1.0,
-        ..Settings::default()
+        ..common::without_far_field()
     }
 }
 
@@ -574,7 +574,7 @@ fn bad_sizes_inputs_and_matrices_are_one_line_errors() {
     let gpu = gpu();
     let (d, q) = (&gpu.device, &gpu.queue);
     let env = ssdo_scene::Environment::uniform(Vec3::ONE);
-    let s = Settings::default();
+    let s = common::without_far_field();
     let one_line = |e: EffectError, needle: &str| {
         let m = e.to_string();
         assert!(!m.contains('\n') && m.contains(needle), "{m}");

@@ -28,7 +28,7 @@ fn settings(env_shadows: u32) -> Settings {
         indirect: false,
         temporal: false,
         env_shadows,
-        ..Settings::default()
+        ..common::without_far_field()
     }
 }
 

@@ -17,7 +17,7 @@ fn settings(sun: SunMode) -> Settings {
         samples: 16,
         indirect: false,
         sun,
-        ..Settings::default()
+        ..common::without_far_field()
     }
 }
 

@@ -22,7 +22,7 @@ fn settings(method: Method, samples: u32) -> Settings {
         method,
         samples,
         radius: 0.5,
-        ..Settings::default()
+        ..common::without_far_field()
     }
 }
 
@@ -108,7 +108,7 @@ fn wall_foot_gets_half_the_open_value_rising_to_it_beyond_r() {
     let settings = Settings {
         samples: 16,
         radius: r,
-        ..Settings::default()
+        ..common::without_far_field()
     };
     // Fine enough that the foot row of floor pixels lies about r / 100 from
     // the wall and the blur's footprint there spans a few hundredths of r.
@@ -351,7 +351,7 @@ fn a_box_top_does_not_light_the_wall_through_the_gap_behind_the_box() {
         radius: r,
         bounce_reach: 1.0,
         indirect_resolution: Resolution::Full,
-        ..Settings::default()
+        ..common::without_far_field()
     };
     let f = render(&gpu, &s, &st, 256, 256, View::Indirect);
     let band =

@@ -23,7 +23,7 @@ fn settings(guard_band: f32, extra_views: u32, samples: u32) -> Settings {
         extra_view_passes: ViewPasses::All,
         // One still frame: the history plays no part.
         temporal: false,
-        ..Settings::default()
+        ..common::without_far_field()
     }
 }
 

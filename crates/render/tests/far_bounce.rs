@@ -56,7 +56,7 @@ fn the_far_bounce_brings_a_tall_walls_light_to_the_floor_far_from_it() {
             bounce_reach: 1.0,
             env_shadows: 16,
             far_bounce,
-            ..Settings::default()
+            ..common::without_far_field()
         };
         render(&gpu, &s, &st, 192, 192, View::Indirect)
     };
@@ -141,7 +141,7 @@ fn an_occluder_within_r_sends_the_same_with_the_far_bounce_on() {
             radius: R,
             bounce_reach: 1.0,
             far_bounce,
-            ..Settings::default()
+            ..common::without_far_field()
         };
         render(&gpu, &s, &st, 160, 160, View::Indirect)
     };

@@ -36,7 +36,7 @@ fn facing_wall_scene(distance: f32) -> ssdo_scene::Scene {
 fn gbuffer_holds_the_normal_and_depth_of_a_plane_facing_the_camera() {
     let gpu = gpu();
     let s = facing_wall_scene(3.0);
-    let f = render(&gpu, &s, &Settings::default(), 64, 48, View::Final);
+    let f = render(&gpu, &s, &common::without_far_field(), 64, 48, View::Final);
     for i in 0..f.depth.len() {
         assert!(f.has_geometry(i));
         // View space: the wall faces the camera, +Z.
@@ -66,7 +66,7 @@ fn lighting_matches_analytic_blinn_phong() {
     s.objects[0].material.specular = 0.5;
     s.objects[0].material.shininess = 20.0;
     let (w, h) = (64, 48);
-    let f = render(&gpu, &s, &Settings::default(), w, h, View::Light);
+    let f = render(&gpu, &s, &common::without_far_field(), w, h, View::Light);
     let light = s.lights[0];
     let mut checked = 0;
     for (x, y) in [(10, 10), (32, 24), (50, 40), (5, 44)] {
@@ -177,8 +177,8 @@ fn cube_faces_keep_their_layer_and_mips_average_them() {
 fn two_renders_are_bit_identical() {
     let gpu = gpu();
     let s = ssdo_scene::builtin::default_scene();
-    let a = render(&gpu, &s, &Settings::default(), 96, 64, View::Final);
-    let b = render(&gpu, &s, &Settings::default(), 96, 64, View::Final);
+    let a = render(&gpu, &s, &common::without_far_field(), 96, 64, View::Final);
+    let b = render(&gpu, &s, &common::without_far_field(), 96, 64, View::Final);
     assert_eq!(a.display, b.display);
     assert!(
         a.view
@@ -198,7 +198,7 @@ fn the_cpu_display_transform_is_the_composite_pass() {
     for exposure in [-1.5, 0.0, 1.0] {
         let settings = Settings {
             exposure,
-            ..Settings::default()
+            ..common::without_far_field()
         };
         let f = render(&gpu, &s, &settings, 96, 64, View::Final);
         let mut worst = 0;
@@ -222,7 +222,7 @@ fn sky_pixels_show_the_environment_and_geometry_pixels_do_not() {
     let gpu = gpu();
     let mut s = ssdo_scene::builtin::default_scene();
     s.environment = Environment::uniform(Vec3::new(0.25, 0.5, 1.0));
-    let f = render(&gpu, &s, &Settings::default(), 96, 64, View::Final);
+    let f = render(&gpu, &s, &common::without_far_field(), 96, 64, View::Final);
     let mut sky_pixels = 0;
     for i in 0..f.depth.len() {
         if f.has_geometry(i) {

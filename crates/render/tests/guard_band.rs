@@ -23,7 +23,7 @@ fn settings(guard_band: f32, samples: u32) -> Settings {
         guard_band,
         // One still frame: the history plays no part.
         temporal: false,
-        ..Settings::default()
+        ..common::without_far_field()
     }
 }
 
@@ -152,7 +152,7 @@ fn the_open_floor_stays_at_rho_l_with_the_band() {
 fn the_displayed_image_keeps_its_size_and_framing() {
     let gpu = gpu();
     let s = ssdo_scene::builtin::default_scene();
-    let plain = Settings::for_scene(&s).unwrap();
+    let plain = common::without_far_field_for(&s);
     let banded = Settings {
         guard_band: 0.25,
         ..plain

@@ -21,7 +21,7 @@ fn settings(layers: u32) -> Settings {
         radius: R,
         layers,
         indirect: false,
-        ..Settings::default()
+        ..common::without_far_field()
     }
 }
 
@@ -484,7 +484,7 @@ fn the_two_layer_shaders_agree_with_the_cpu_port() {
             radius: 0.5,
             layers: 2,
             indirect_resolution: resolution,
-            ..Settings::default()
+            ..common::without_far_field()
         };
         let f = render(&gpu, &s, &st, w, h, View::Final);
         let l = f.layers.as_ref().unwrap();
@@ -604,7 +604,7 @@ fn one_layer_frames_do_not_change() {
     let st = Settings {
         lookup: Lookup::Map,
         radius: 0.5,
-        ..Settings::default()
+        ..common::without_far_field()
     };
     assert_eq!(st.layers, 1);
     let f = render(&gpu, &s, &st, 96, 64, View::Final);

@@ -40,7 +40,7 @@ fn the_maps_are_redrawn_only_when_a_light_changes() {
     let gpu = gpu();
     let settings = Settings {
         indirect: false,
-        ..Settings::default()
+        ..common::without_far_field()
     };
     let before = lit_scene(Vec3::new(1.0, -2.0, 0.5));
     let mut h = Headless::new(&gpu, &before, &settings, SIZE.0, SIZE.1).unwrap();
@@ -98,7 +98,7 @@ fn the_far_bounce_maps_follow_the_lights_and_nothing_else() {
         env_shadows: 8,
         far_bounce: ssdo_render::settings::FarBounce::TwentyFour,
         bounce_reach: 1.0,
-        ..Settings::default()
+        ..common::without_far_field()
     };
     let bounce = |h: &mut Headless, s: &Scene| {
         h.render(&gpu, &s.camera, View::Indirect, Timing::Off);

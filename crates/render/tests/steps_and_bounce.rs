@@ -90,7 +90,14 @@ fn more_steps_halve_the_error_beside_a_thin_wall() {
         .iter()
         .zip(&scenes)
         .map(|(&sign, s)| {
-            let f = render(&gpu, s, &Settings::default(), 192, 144, View::Direct);
+            let f = render(
+                &gpu,
+                s,
+                &common::without_far_field(),
+                192,
+                144,
+                View::Direct,
+            );
             let px = strip(&f, sign);
             near_reference(s, &f, &px, 4096, 8).direct.x
         })
@@ -105,7 +112,7 @@ fn more_steps_halve_the_error_beside_a_thin_wall() {
             // The cube level's radiance per direction: the SH lookup's
             // 90-degree lobes would blur the sky's edge into the error.
             lookup: Lookup::Cube,
-            ..Settings::default()
+            ..common::without_far_field()
         };
         sides
             .iter()
@@ -213,7 +220,14 @@ fn a_wall_hiding_a_glow_takes_its_light_at_the_default_samples() {
         ("half-bright sky", half_bright(1.0, 0.1), 0.15),
     ] {
         let s = wall_hiding_the_sky(sky, rho);
-        let first = render(&gpu, &s, &Settings::default(), 192, 144, View::Direct);
+        let first = render(
+            &gpu,
+            &s,
+            &common::without_far_field(),
+            192,
+            144,
+            View::Direct,
+        );
         let px = hidden(&first);
         assert!(px.len() > 10, "{} floor pixels", px.len());
         let reference = near_reference(&s, &first, &px, 4096, 8).direct.x;
@@ -226,7 +240,7 @@ fn a_wall_hiding_a_glow_takes_its_light_at_the_default_samples() {
                     frame,
                     // The glow would be taken out as a sun, shadowed by a map.
                     sun: SunMode::Off,
-                    ..Settings::default()
+                    ..common::without_far_field()
                 };
                 let f = render(&gpu, &s, &st, 192, 144, View::Direct);
                 mean(hidden(&f).iter().map(|&i| f.direct[i].x))
@@ -265,7 +279,14 @@ fn with_sun_screen_the_search_shadows_a_panoramas_sun_within_r() {
         f.pixels_where(|_, p| p.y.abs() < 1e-3 && p.z.abs() < 0.3 * R && (p.x - x).abs() < 0.02 * R)
     };
     let (hidden, open) = (-0.7 * R, -1.9 * R);
-    let first = render(&gpu, &s, &Settings::default(), 192, 144, View::Direct);
+    let first = render(
+        &gpu,
+        &s,
+        &common::without_far_field(),
+        192,
+        144,
+        View::Direct,
+    );
     let (hidden_px, open_px) = (strip(&first, hidden), strip(&first, open));
     assert!(
         hidden_px.len() > 10 && open_px.len() > 10,
@@ -281,7 +302,7 @@ fn with_sun_screen_the_search_shadows_a_panoramas_sun_within_r() {
         lookup: Lookup::Map,
         frame,
         sun,
-        ..Settings::default()
+        ..common::without_far_field()
     };
     // Over six frames (6 x 256 directions a tile), as the glow test does.
     let at = |sun, x: f32| {
@@ -366,7 +387,7 @@ fn the_default_bounce_beside_a_wall_is_within_ten_percent_of_the_near_reference(
         samples: 64,
         radius: R,
         bounce_reach: 1.0,
-        ..Settings::default()
+        ..common::without_far_field()
     };
     let f = render(&gpu, &s, &st, 256, 256, View::Indirect);
     for d in [0.1, 0.3, 0.6] {
@@ -425,11 +446,14 @@ fn the_bounce_sends_from_where_the_way_enters_the_wall() {
             radius: R,
             bounce_reach: 1.0,
             bounce_refine,
-            ..Settings::default()
+            ..common::without_far_field()
         };
         render(&gpu, &s, &st, 256, 256, View::Indirect)
     };
-    let (unrefined, refined) = (estimate(0), estimate(Settings::default().bounce_refine));
+    let (unrefined, refined) = (
+        estimate(0),
+        estimate(common::without_far_field().bounce_refine),
+    );
     for d in [0.1, 0.3, 0.6] {
         let px = refined.pixels_where(|_, p| {
             p.y.abs() < 1e-3 && p.x.abs() < 0.5 && (p.z - d * R).abs() < 0.02 * R
@@ -500,7 +524,7 @@ fn the_bounce_beyond_r_matches_the_near_reference_of_its_reach() {
             radius: R,
             steps,
             bounce_reach,
-            ..Settings::default()
+            ..common::without_far_field()
         };
         render(&gpu, &s, &st, 256, 256, View::Indirect)
     };
@@ -593,7 +617,7 @@ fn no_bounce_exceeds_its_brightest_sender_times_its_occluded_fraction() {
                 far_bounce,
                 indirect_resolution: Resolution::Full,
                 lookup: Lookup::Map,
-                ..Settings::default()
+                ..common::without_far_field()
             };
             let f = render(&gpu, s, &st, 128, 96, View::Final);
             let reads = cpu::bounce_reads(&f.cpu_gbuffer(), &f.uniforms, &samples::sample_sets(16));
@@ -657,7 +681,7 @@ fn steps_and_both_estimators_agree_with_the_cpu_port() {
                 bounce_reach: reach,
                 indirect_resolution: resolution,
                 lookup: Lookup::Map,
-                ..Settings::default()
+                ..common::without_far_field()
             };
             let (w, h) = (128, 80);
             let f = render(&gpu, &s, &st, w, h, View::Final);
@@ -729,7 +753,7 @@ fn measure_the_bounce_beside_a_wall_factor_by_factor() {
         steps: 1,
         bounce_estimator: BounceEstimator::Patch,
         bounce_reach: 1.0,
-        ..Settings::default()
+        ..common::without_far_field()
     };
     let distances = [0.1f32, 0.3, 0.6];
     let strip = |f: &Frame, d: f32| {

@@ -19,7 +19,7 @@ fn settings(samples: u32) -> Settings {
         method: Method::Vb,
         samples,
         radius: 0.5,
-        ..Settings::default()
+        ..common::without_far_field()
     }
 }
 

@@ -274,6 +274,20 @@ impl FarFieldSets {
 /// Largest supported sample count.
 pub const MAX_SAMPLES: u32 = 256;
 
+/// The parameters whose parts see beyond r, each with the value that turns
+/// it off: the environment sun's shadow map (`off` leaves the sun in the
+/// environment, for the search's directions to find), the far-field
+/// shadows and bounce, and the bounce's search beyond r. A comparison with
+/// the near-visibility reference, which has no occluder or sender beyond r,
+/// measures the screen-space part alone with these off (docs/design.md
+/// section 9).
+pub const BEYOND_R_OFF: [(&str, &str); 4] = [
+    ("sun", "off"),
+    ("env_shadows", "0"),
+    ("far_bounce", "0"),
+    ("bounce_reach", "1"),
+];
+
 declare_settings! {
     /// All parameters of a frame. Lengths marked "× radius" scale with the
     /// sampling radius, so one set of defaults fits scenes of any unit.
@@ -503,8 +517,12 @@ declare_settings! {
         /// residual environment by power, each with an orthographic shadow
         /// map looked up from P + r·ω, give `direct` the visibility beyond
         /// r that screen space cannot see (docs/design.md section 9.1).
-        /// 0 turns them off.
-        pub env_shadows: u32 = 0 => {
+        /// 0 turns them off. 16 by measurement, with `far_bounce`: together
+        /// they lower `final`'s error against the full-visibility reference
+        /// on every scene measured (docs/quality.md, "The far field by
+        /// default"); the maps are drawn once, when the scene,
+        /// its lights or a shadow setting change.
+        pub env_shadows: u32 = 16 => {
             meaning: "far-field environment shadows: K directions drawn from the residual environment by power, each with a small shadow map looked up from P + r·ω, scale `direct` by the visibility beyond r (0: off)",
             unit: "directions",
             range: closed(0.0, 64.0),
@@ -546,8 +564,11 @@ declare_settings! {
         /// along it, drawn with the shadow maps; SSDO's bounce follows
         /// each direction its search left open through its cell's map,
         /// for the light of what lies beyond (a floor below the frame, a
-        /// wall past `bounce_reach`). `0` turns it off.
-        pub far_bounce: FarBounce = FarBounce::Off => {
+        /// wall past `bounce_reach`). `0` turns it off. 96 by measurement,
+        /// with `env_shadows`, which dims the maps' senders: without the
+        /// far-field shadows they send their unoccluded light
+        /// (docs/quality.md, "The far-field bounce").
+        pub far_bounce: FarBounce = FarBounce::NinetySix => {
             meaning: "far-field bounce: the sphere's directions in 24 or 96 cells, each with a small map of the depth and radiance of the surfaces facing back along it; SSDO's bounce follows each direction its search left open through its cell's map and takes the light of the surface it meets there (0: off)",
             unit: "maps",
         },
@@ -584,11 +605,13 @@ declare_settings! {
         /// r, and the nearest occluding one sends its light by the gather
         /// weight ρ/N (whatever `bounce_estimator`). 1 stops at r. `direct`
         /// never reads these points: the environment light they block is
-        /// removed by `env_shadows` (section 9.1). 4 by measurement against
-        /// the full-visibility reference (docs/quality.md, "The bounce
-        /// beyond r"); comparisons with near visibility, whose reference has
-        /// no senders beyond r, set 1.
-        pub bounce_reach: f32 = 4.0 => {
+        /// removed by `env_shadows` (section 9.1). 1 by measurement against
+        /// the full-visibility reference with `far_bounce` on, whose maps
+        /// find the senders beyond r better than this search
+        /// (docs/quality.md, "The far-field bounce"); with `far_bounce = 0`
+        /// set 4 ("The bounce beyond r"). Comparisons with near visibility,
+        /// whose reference has no senders beyond r, take 1.
+        pub bounce_reach: f32 = 1.0 => {
             meaning: "how far SSDO's bounce searches along each direction: a direction open within r goes on to this distance with `steps` more points, and the first surface found there sends its light (gather weight); 1 stops at r",
             unit: "× r",
             range: closed(1.0, 16.0),
@@ -762,6 +785,17 @@ impl Settings {
             .split_once('=')
             .ok_or_else(|| format!("'{pair}': expected key=value"))?;
         self.set(k.trim(), v)
+    }
+
+    /// These settings with the parts that see beyond r off
+    /// ([`BEYOND_R_OFF`]): what screen space alone estimates, and all that
+    /// a reference with near visibility (hits within r) can show.
+    pub fn screen_space_only(mut self) -> Settings {
+        for (key, off) in BEYOND_R_OFF {
+            self.set(key, off)
+                .expect("the table accepts its own off values");
+        }
+        self
     }
 
     /// The defaults, then the scene's environment intensity, then the scene

@@ -6,11 +6,39 @@ pub mod frame_edge;
 
 use glam::{Mat4, Vec3, Vec4};
 use ssdo_render::readback;
+use ssdo_render::settings::FarBounce;
 use ssdo_render::ssdo::cpu::{CpuGBuffer, CpuLayers};
 use ssdo_render::uniforms::FrameUniforms;
 use ssdo_render::{Gpu, Headless, Settings, Timing, View};
 use ssdo_scene::mesh::{Material, Object};
 use ssdo_scene::{Camera, Environment, Mesh, PointLight, Scene, primitives};
+
+/// The settings most tests measure: the defaults without the far-field
+/// shadows and bounce, and with the bounce's search to 4 r, its best
+/// without them. A test's scene is small and its reference sees what
+/// screen space can, so the far field's maps would cost time and change
+/// nothing it asserts; the far field's own tests turn it on.
+pub fn without_far_field() -> Settings {
+    Settings {
+        env_shadows: 0,
+        far_bounce: FarBounce::Off,
+        bounce_reach: 4.0,
+        ..Settings::default()
+    }
+}
+
+/// [`without_far_field`] with the scene's environment intensity
+/// and `[ssdo]` table, as [`Settings::for_scene`] takes them.
+pub fn without_far_field_for(scene: &Scene) -> Settings {
+    let mut s = Settings {
+        environment_intensity: scene.environment.intensity,
+        ..without_far_field()
+    };
+    for (k, v) in &scene.parameters {
+        s.set(k, v).unwrap_or_else(|e| panic!("[ssdo] {e}"));
+    }
+    s
+}
 
 pub fn gpu() -> Gpu {
     Gpu::headless().unwrap_or_else(|e| panic!("{e}"))
