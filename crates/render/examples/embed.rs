@@ -59,10 +59,12 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
 
     // The effect owns the environment and settings: every parameter in one
     // plain struct, here a wider radius than the default for boxes a metre
-    // across.
+    // across, and the bounce's search to 4 r, as there is no far-field
+    // bounce here to find the senders beyond r.
     let environment = Environment::sky(SkyParams::default());
     let settings = Settings {
         radius: 1.0,
+        bounce_reach: 4.0,
         ..Settings::default()
     };
     let mut effect = SsdoEffect::new(&device, &queue, &environment, &settings, WIDTH, HEIGHT)?;

@@ -438,6 +438,14 @@ impl BoundInputs {
 /// SSDO (passes 3 to 6 of the frame) on an application's G-buffer, recorded
 /// into the application's command encoder.
 ///
+/// The effect has no scene geometry, so the settings that draw maps of it
+/// (`env_shadows`, `far_bounce`, the lights' shadows) are the renderer's:
+/// the application supplies the far-field factor itself
+/// ([`EffectInputs::far_field`]), and the bounce finds no senders beyond r
+/// but by its own search. Without a far-field bounce, `bounce_reach = 4`
+/// (the renderer's best without it, docs/quality.md "The bounce beyond r")
+/// finds more of them than the default 1, which leaves them to the maps.
+///
 /// ```no_run
 /// # fn demo(device: &wgpu::Device, queue: &wgpu::Queue, view: glam::Mat4, proj: glam::Mat4,
 /// #         depth: &wgpu::Texture, normal: &wgpu::Texture, albedo: &wgpu::Texture)
