@@ -518,14 +518,12 @@ impl SsdoEffect {
         let env = EnvironmentGpu::new(device, queue, environment);
         let (sample_map, frame) =
             shared::frame_group(device, queue, &frame_layout, &env, settings.samples, &[]);
+        // The bounces' far-bounce variants are never drawn here (no maps).
+        let far_bounce_layout = crate::shadows::far_bounce::lookup_layout(device);
         Ok(SsdoEffect {
-            ssdo: SsdoPasses::new(
-                device,
-                &frame_layout,
-                &crate::shadows::far_bounce::lookup_layout(device),
-            ),
+            ssdo: SsdoPasses::new(device, &frame_layout, &far_bounce_layout),
             ssao: SsaoPasses::new(device, &frame_layout),
-            vb: VbPasses::new(device, &frame_layout),
+            vb: VbPasses::new(device, &frame_layout, &far_bounce_layout),
             blur: BlurPass::new(device, &frame_layout),
             temporal: TemporalPass::new(device, &frame_layout),
             far_field: FarFieldApplyPass::new(device, &frame_layout),

@@ -208,7 +208,7 @@ impl Renderer {
         );
         let ssdo = SsdoPasses::new(device, &frame_layout, &far_bounce_pass.lookup_layout);
         let ssao_passes = SsaoPasses::new(device, &frame_layout);
-        let vb = VbPasses::new(device, &frame_layout);
+        let vb = VbPasses::new(device, &frame_layout, &far_bounce_pass.lookup_layout);
         let blur = BlurPass::new(device, &frame_layout);
         let sky = SkyPass::new(device, &frame_layout);
         let composite = CompositePass::new(device, &frame_layout, display_format);
@@ -1004,8 +1004,8 @@ pub(crate) struct EstimatorRows<'a> {
     pub ssao: &'a SsaoPasses,
     pub vb: &'a VbPasses,
     pub blur: &'a BlurPass,
-    /// The far-field bounce's maps SSDO's bounce reads, when `far_bounce`
-    /// is on (the embedded effect has none).
+    /// The far-field bounce's maps SSDO's and `vb`'s bounces read, when
+    /// `far_bounce` is on (the embedded effect has none).
     pub far_bounce: Option<&'a wgpu::BindGroup>,
     /// `direct` × the far-field factor after `direct`'s blur, when
     /// `env_shadows` is on (the embedded effect has none).
@@ -1105,8 +1105,15 @@ impl EstimatorRows<'_> {
                 }
                 // 5 vb bounce: G-buffer, light + direct → indirect-raw
                 let texels = self.bounce_texels(s, out);
-                self.vb
-                    .record_bounce(rec, f, &b.vb, layers, out.indirect_raw, texels);
+                self.vb.record_bounce(
+                    rec,
+                    f,
+                    &b.vb,
+                    layers,
+                    self.far_bounce,
+                    out.indirect_raw,
+                    texels,
+                );
                 // 6 blur indirect: indirect-raw, G-buffer → indirect
                 self.blur_bounce(rec, "blur-vb-indirect", f, b, s, out.area);
                 true

@@ -10,7 +10,7 @@ use common::*;
 use glam::Vec3;
 use ssdo_reference::{ReferenceSettings, Tracer, Visibility};
 use ssdo_render::settings::FarBounce;
-use ssdo_render::{Settings, View};
+use ssdo_render::{Method, Settings, View};
 use ssdo_scene::{Environment, Scene};
 
 /// The sampling radius of these scenes: every length below is in r.
@@ -47,10 +47,13 @@ fn the_far_bounce_brings_a_tall_walls_light_to_the_floor_far_from_it() {
     // distance (docs/quality.md). This wall is finite, and so is the
     // floor, so the full-visibility reference at the same pixels is the
     // truth. The senders' light takes the far-field shadows' factor.
+    // `vb`'s bounce reads the same maps for the sectors its march leaves
+    // open.
     let gpu = gpu();
     let s = tall_wall_scene(Vec3::new(0.9, 0.5, 0.2));
-    let estimate = |far_bounce: FarBounce| {
+    let estimate = |method: Method, far_bounce: FarBounce| {
         let st = Settings {
+            method,
             samples: 32,
             radius: R,
             bounce_reach: 1.0,
@@ -60,10 +63,24 @@ fn the_far_bounce_brings_a_tall_walls_light_to_the_floor_far_from_it() {
         };
         render(&gpu, &s, &st, 192, 192, View::Indirect)
     };
-    let without = estimate(FarBounce::Off);
+    let without = estimate(Method::Ssdo, FarBounce::Off);
+    let vb_without = estimate(Method::Vb, FarBounce::Off);
     let with = [
-        (FarBounce::TwentyFour, estimate(FarBounce::TwentyFour), 0.2),
-        (FarBounce::NinetySix, estimate(FarBounce::NinetySix), 0.1),
+        (
+            "ssdo, 24 maps",
+            estimate(Method::Ssdo, FarBounce::TwentyFour),
+            0.2,
+        ),
+        (
+            "ssdo, 96 maps",
+            estimate(Method::Ssdo, FarBounce::NinetySix),
+            0.1,
+        ),
+        (
+            "vb, 96 maps",
+            estimate(Method::Vb, FarBounce::NinetySix),
+            0.1,
+        ),
     ];
     let tracer = Tracer::new(&s);
     let rs = ReferenceSettings {
@@ -89,9 +106,10 @@ fn the_far_bounce_brings_a_tall_walls_light_to_the_floor_far_from_it() {
             0.8 * 0.9 / 4.0
         );
         assert!(reference > 0.1, "the reference has a bounce: {reference}");
+        let vb_dark = at(&vb_without);
         assert!(
-            dark < 0.05 * reference,
-            "without the maps: {dark} against {reference}"
+            dark < 0.05 * reference && vb_dark < 0.05 * reference,
+            "without the maps: ssdo {dark}, vb {vb_dark} against {reference}"
         );
         for (maps, f, tolerance) in &with {
             let got = at(f);

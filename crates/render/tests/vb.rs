@@ -6,7 +6,9 @@ mod common;
 
 use common::*;
 use glam::{Mat4, Vec2, Vec3};
+use ssdo_render::settings::FarBounce;
 use ssdo_render::ssdo::cpu as ssdo_cpu;
+use ssdo_render::ssdo::cpu::CpuGBuffer;
 use ssdo_render::vb::cpu;
 use ssdo_render::{Lookup, Method, Resolution, Settings, View, samples};
 use ssdo_scene::{Environment, PointLight, primitives};
@@ -240,19 +242,24 @@ fn direct_agrees_with_the_cpu_port() {
 #[test]
 fn bounce_agrees_with_the_cpu_port_and_stays_within_its_energy_bound() {
     // A white wall lit by a point light beside a floor, and the default
-    // scene; full and half resolution, one and two layers.
+    // scene; full and half resolution, one and two layers, and with the
+    // far-field shadows and bounce (their maps read back for the port).
     let gpu = gpu();
     let wall = bounce_scene(Vec3::splat(0.8));
     let default = ssdo_scene::builtin::default_scene();
     for (name, s) in [("wall", &wall), ("default", &default)] {
-        for (resolution, layers) in [
-            (Resolution::Full, 1),
-            (Resolution::Half, 1),
-            (Resolution::Full, 2),
+        for (resolution, layers, far_bounce) in [
+            (Resolution::Full, 1, FarBounce::Off),
+            (Resolution::Half, 1, FarBounce::Off),
+            (Resolution::Full, 2, FarBounce::Off),
+            (Resolution::Half, 1, FarBounce::NinetySix),
         ] {
+            let far = far_bounce != FarBounce::Off;
             let st = Settings {
                 indirect_resolution: resolution,
                 layers,
+                far_bounce,
+                env_shadows: if far { 16 } else { 0 },
                 ..settings(16)
             };
             let f = render(&gpu, s, &st, 128, 96, View::Final);
@@ -262,9 +269,23 @@ fn bounce_agrees_with_the_cpu_port_and_stays_within_its_energy_bound() {
             let want: Vec<Vec3> = texels.iter().map(|t| t.radiance).collect();
             let (share, mean_rel) = relative_agreement(&area(&f.indirect_raw), &area(&want));
             eprintln!(
-                "vb gpu vs cpu bounce, {name}, {resolution}, {layers} layer(s): {share} within 1e-3, mean relative error {mean_rel:.2e}"
+                "vb gpu vs cpu bounce, {name}, {resolution}, {layers} layer(s), far_bounce {far_bounce}: {share} within 1e-3, mean relative error {mean_rel:.2e}"
             );
             assert!(share > 0.99 && mean_rel < 2e-3, "{share} {mean_rel}");
+            if far {
+                // Without the maps the port is clearly another.
+                let g = CpuGBuffer {
+                    far_bounce: None,
+                    ..f.cpu_gbuffer()
+                };
+                let other: Vec<Vec3> = cpu::bounce_raw(&g, &f.uniforms, &samples::sample_sets(16))
+                    .iter()
+                    .map(|t| t.radiance)
+                    .collect();
+                let (share, _) = relative_agreement(&area(&f.indirect_raw), &area(&other));
+                eprintln!("vb gpu vs cpu bounce without the far-field bounce: {share} within 1e-3");
+                assert!(share < 0.95, "{share} of texels agree without the maps");
+            }
             // Energy: no texel sends more than its brightest sender over its
             // occluded share of the cosine-weighted hemisphere (ρ comes in
             // the blur), and the bound is reached closely somewhere.

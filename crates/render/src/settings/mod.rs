@@ -564,12 +564,13 @@ declare_settings! {
         /// along it, drawn with the shadow maps; SSDO's bounce follows
         /// each direction its search left open through its cell's map,
         /// for the light of what lies beyond (a floor below the frame, a
-        /// wall past `bounce_reach`). `0` turns it off. 96 by measurement,
+        /// wall past `bounce_reach`), and `vb`'s the sectors its march
+        /// left open. `0` turns it off. 96 by measurement,
         /// with `env_shadows`, which dims the maps' senders: without the
         /// far-field shadows they send their unoccluded light
         /// (docs/quality.md, "The far-field bounce").
         pub far_bounce: FarBounce = FarBounce::NinetySix => {
-            meaning: "far-field bounce: the sphere's directions in 24 or 96 cells, each with a small map of the depth and radiance of the surfaces facing back along it; SSDO's bounce follows each direction its search left open through its cell's map and takes the light of the surface it meets there (0: off)",
+            meaning: "far-field bounce: the sphere's directions in 24 or 96 cells, each with a small map of the depth and radiance of the surfaces facing back along it; SSDO's bounce (and `vb`'s) follows each direction its search left open through its cell's map and takes the light of the surface it meets there (0: off)",
             unit: "maps",
         },
         /// Texels along each side of a far-bounce map.

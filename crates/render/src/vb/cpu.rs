@@ -8,21 +8,27 @@ use std::f32::consts::PI;
 use glam::{IVec2, Vec2, Vec3, Vec4};
 
 use super::slices_and_steps;
+use crate::shadows::far_bounce;
 use crate::ssdo::cpu::{CpuGBuffer, screen_sun_light};
 use crate::uniforms::FrameUniforms;
 use crate::views::DisplayRect;
 
 const SECTORS: f32 = 32.0;
 const SECTOR_ANGLE: f32 = PI / 32.0;
+/// `VB_FAR_GROUPS` of vb.wgsl.
+const FAR_GROUPS: u32 = 4;
 
 /// One texel of the bounce, with what bounds it.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct BounceTexel {
     /// `indirect-raw` (before albedo).
     pub radiance: Vec3,
-    /// The cosine-weighted share of the hemisphere the march found occluded.
+    /// The cosine-weighted share of the hemisphere the march found
+    /// occluded, and with the far-field bounce the share of the open
+    /// sectors whose map sent light.
     pub occluded: f32,
-    /// The largest channel of any sender radiance the march read.
+    /// The largest channel of any sender radiance the march or the maps
+    /// gave.
     pub brightest_sender: f32,
 }
 
@@ -299,10 +305,49 @@ pub fn bounce_raw(g: &CpuGBuffer, u: &FrameUniforms, samples: &[Vec4]) -> Vec<Bo
                     Vec3::ZERO
                 }
             };
+            let mut slice = 0u32;
+            let world_from_view = glam::Mat4::from_cols_array_2d(&u.world_from_view);
+            let world_pos = world_from_view.transform_point3(r.pos);
+            let world_n = world_from_view.transform_vector3(r.n);
             f.march(&r, |s, step| {
                 let Some(st) = step else {
                     total += s.hemisphere_weight();
                     occluded += s.bits_weight(mask);
+                    // The open sectors take the far-field bounce's light,
+                    // a lookup per group of them along a drawn sector
+                    // (vb_far_light).
+                    if let Some(m) = &g.far_bounce {
+                        let width = 32 / FAR_GROUPS;
+                        for group in 0..FAR_GROUPS {
+                            let bits = !mask & range_bits(group * width, (group + 1) * width);
+                            if bits == 0 {
+                                continue;
+                            }
+                            let weight = s.bits_weight(bits);
+                            let draw = (slice * FAR_GROUPS + group) % u.samples;
+                            let lambda = f.samples[r.first + draw as usize].w;
+                            let drawn = lambda * lambda * lambda * weight;
+                            let mut below = 0.0;
+                            let mut k = bits.trailing_zeros();
+                            for bit in set_bits(bits) {
+                                k = bit;
+                                below += s.sector(bit).0;
+                                if below > drawn {
+                                    break;
+                                }
+                            }
+                            let w = world_from_view.transform_vector3(s.sector(k).1);
+                            let far =
+                                far_bounce::far_bounce_light(m, world_pos, world_n, w, u.radius)
+                                    .unwrap_or(Vec3::ZERO);
+                            sum += far * weight;
+                            if far.max_element() > 0.0 {
+                                occluded += weight;
+                                brightest = brightest.max(far.max_element());
+                            }
+                        }
+                    }
+                    slice += 1;
                     mask = 0;
                     return;
                 };

@@ -7,6 +7,8 @@
 
 pub mod cpu;
 
+use std::cell::OnceCell;
+
 use crate::recorder::Recorder;
 use crate::settings::Lookup;
 use crate::ssdo::{self, SsdoInputs, layer_variant};
@@ -28,15 +30,68 @@ pub struct VbPasses {
     direct: [Vec<wgpu::RenderPipeline>; 2],
     /// The bounce for each layer count.
     bounce: [wgpu::RenderPipeline; 2],
+    /// The bounce reading the far-field bounce's maps.
+    far: FarBounceVariants,
+}
+
+/// The bounce reading the far-field bounce's maps (group 3,
+/// [`crate::shadows::far_bounce`]; group 2, SSDO's extra views, stays
+/// empty), for each layer count, compiled the first time it is drawn.
+struct FarBounceVariants {
+    device: wgpu::Device,
+    /// The frame's, vb's inputs, the empty group and the maps' lookup.
+    layouts: [wgpu::BindGroupLayout; 4],
+    no_views: wgpu::BindGroup,
+    module: OnceCell<wgpu::ShaderModule>,
+    pipelines: [OnceCell<wgpu::RenderPipeline>; 2],
+}
+
+impl FarBounceVariants {
+    fn pipeline(&self, layers: usize) -> &wgpu::RenderPipeline {
+        self.pipelines[layers].get_or_init(|| {
+            let module = self.module.get_or_init(|| {
+                util::shader_from(
+                    &self.device,
+                    "vb, far bounce",
+                    &[
+                        util::OCCLUSION_WGSL,
+                        crate::shadows::far_bounce::LOOKUP_WGSL,
+                        include_str!("vb.wgsl"),
+                    ],
+                )
+            });
+            util::fullscreen_variant_groups(
+                &self.device,
+                "vb",
+                module,
+                &util::Variant {
+                    entry_point: "bounce",
+                    constants: &[("LAYERS", (layers + 1) as f64)],
+                },
+                &self.layouts.each_ref(),
+                &[HDR_FORMAT],
+            )
+        })
+    }
 }
 
 impl VbPasses {
-    pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout) -> Self {
+    /// `far_bounce_layout`: group 3 of the bounce that reads the far-field
+    /// bounce's maps ([`crate::shadows::far_bounce::FarBouncePass`]).
+    pub fn new(
+        device: &wgpu::Device,
+        frame_layout: &wgpu::BindGroupLayout,
+        far_bounce_layout: &wgpu::BindGroupLayout,
+    ) -> Self {
         let layout = ssdo::inputs_layout(device, "vb");
         let module = util::shader_from(
             device,
             "vb",
-            &[util::OCCLUSION_WGSL, include_str!("vb.wgsl")],
+            &[
+                util::OCCLUSION_WGSL,
+                crate::shadows::far_bounce::OFF_WGSL,
+                include_str!("vb.wgsl"),
+            ],
         );
         let pipeline = |entry_point, constants: &[(&str, f64)]| {
             util::fullscreen_variant(
@@ -65,10 +120,32 @@ impl VbPasses {
         });
         let bounce =
             std::array::from_fn(|variant| pipeline("bounce", &[("LAYERS", layers(variant))]));
+        let empty = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("vb, no views"),
+            entries: &[],
+        });
+        let no_views = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("vb, no views"),
+            layout: &empty,
+            entries: &[],
+        });
+        let far = FarBounceVariants {
+            device: device.clone(),
+            layouts: [
+                frame_layout.clone(),
+                layout.clone(),
+                empty,
+                far_bounce_layout.clone(),
+            ],
+            no_views,
+            module: OnceCell::new(),
+            pipelines: Default::default(),
+        };
         VbPasses {
             layout,
             direct,
             bounce,
+            far,
         }
     }
 
@@ -104,25 +181,39 @@ impl VbPasses {
 
     /// G-buffer, light + direct → `indirect_raw`, over the texels `area`
     /// (the displayed pixels, or at half resolution the texels that stand
-    /// for them, as SSDO's bounce).
+    /// for them, as SSDO's bounce); `far_bounce`: the far-field bounce's
+    /// maps (their lookup group), when on.
+    #[allow(clippy::too_many_arguments)]
     pub fn record_bounce(
         &self,
         rec: &mut Recorder,
         frame: &wgpu::BindGroup,
         bind: &wgpu::BindGroup,
         layers: u32,
+        far_bounce: Option<&wgpu::BindGroup>,
         indirect_raw: &wgpu::TextureView,
         area: DisplayRect,
     ) {
-        util::draw_fullscreen_in(
-            rec,
-            "vb-indirect",
-            &[indirect_raw],
-            &self.bounce[layer_variant(layers)],
-            frame,
-            bind,
-            Some(area),
-        );
+        let l = layer_variant(layers);
+        match far_bounce {
+            None => util::draw_fullscreen_in(
+                rec,
+                "vb-indirect",
+                &[indirect_raw],
+                &self.bounce[l],
+                frame,
+                bind,
+                Some(area),
+            ),
+            Some(maps) => util::draw_fullscreen_groups(
+                rec,
+                "vb-indirect",
+                &[indirect_raw],
+                self.far.pipeline(l),
+                &[frame, bind, &self.far.no_views, maps],
+                Some(area),
+            ),
+        }
     }
 }
 

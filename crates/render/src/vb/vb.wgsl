@@ -45,6 +45,17 @@
 //
 //   L_ind = bounce · Σ_slices Σ_steps L_s Σ_{new bits} w_k / Σ_slices W.
 //
+// With `far_bounce` (shadows/far_bounce_lookup.wgsl) the sectors a slice
+// leaves open within r take the light of the surface the far-field
+// bounce's map holds beyond r, in VB_FAR_GROUPS groups of adjacent sectors
+// a slice: each group's open sectors by their summed weight W_g, along
+// the direction of one of them drawn with probability w_k / W_g (by a
+// sample's λ³, uniform in [0, 1)), so each group's estimate is unbiased
+// and the interleaved sets and the blur average the draws. S ·
+// VB_FAR_GROUPS lookups a pixel are SSDO's N at N = 16; the direction of
+// the group's middle sector instead, the same lookups, gave 0.82 to 1.22
+// of the reference beside a tall wall.
+//
 // Both written without the receiver's albedo ρ (the blur multiplies it in).
 // The bounce follows SSDO's half resolution (indirect.wgsl).
 
@@ -56,6 +67,8 @@
 @group(1) @binding(5) var sender2_tex: texture_2d<f32>;
 
 const VB_SECTORS: f32 = 32.0;
+// Groups of sectors per slice that look up the far-field bounce.
+const VB_FAR_GROUPS: u32 = 4u;
 const VB_SECTOR_ANGLE: f32 = 0.0981747704246810; // π / 32
 
 // Slices S for N depth reads: 2^⌊log2(N) / 2⌋, about √N.
@@ -272,6 +285,40 @@ fn vb_sender(vr: VbReceiver, n_s: vec3<f32>, l_s: vec3<f32>, q: vec3<f32>) -> ve
     return select(vec3<f32>(0.0), l_s, dot(n_s, vr.r.pos - q) > 0.0);
 }
 
+// The far-field bounce's light over the `open` sectors of slice j, each
+// group's by its weight along a drawn sector (see the top of the file).
+fn vb_far_light(vr: VbReceiver, s: VbSlice, j: u32, open: u32) -> vec3<f32> {
+    let world_from_view = frame.world_from_view;
+    let p = (world_from_view * vec4<f32>(vr.r.pos, 1.0)).xyz;
+    let n = (world_from_view * vec4<f32>(vr.r.n, 0.0)).xyz;
+    let width = 32u / VB_FAR_GROUPS;
+    var sum = vec3<f32>(0.0);
+    for (var g = 0u; g < VB_FAR_GROUPS; g++) {
+        let bits = open & vb_range_bits(g * width, (g + 1u) * width);
+        if bits == 0u {
+            continue;
+        }
+        let group_weight = vb_bits_weight(s, bits);
+        let lambda = sample_sets[vr.r.first + (j * VB_FAR_GROUPS + g) % frame.samples].w;
+        let drawn = lambda * lambda * lambda * group_weight;
+        // The sector whose share of the group's weight holds the draw.
+        var m = bits;
+        var k = firstTrailingBit(m);
+        var below = 0.0;
+        while m != 0u {
+            k = firstTrailingBit(m);
+            m &= m - 1u;
+            below += vb_sector(s, k).weight;
+            if below > drawn {
+                break;
+            }
+        }
+        let w = (world_from_view * vec4<f32>(vb_sector(s, k).dir, 0.0)).xyz;
+        sum += far_bounce_light(p, n, w, vr.r.radius) * group_weight;
+    }
+    return sum;
+}
+
 @fragment
 fn bounce(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let t = vec2<i32>(frag.xy);
@@ -302,6 +349,9 @@ fn bounce(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
                     sum += vb_sender(vr, decode_normal(sender2.x), sender2.yzw, st.q2) * vb_bits_weight(s, new2);
                 }
             }
+        }
+        if FAR_BOUNCE {
+            sum += vb_far_light(vr, s, j, ~mask);
         }
         total += vb_hemisphere_weight(s);
     }
