@@ -449,7 +449,7 @@ mod tests {
     #[test]
     fn every_pass_shader_validates() {
         use wgpu::naga;
-        let passes: [(&str, &[&str]); 16] = [
+        let passes: [(&str, &[&str]); 17] = [
             ("geometry", &[include_str!("gbuffer/gbuffer.wgsl")]),
             (
                 "layers",
@@ -497,7 +497,22 @@ mod tests {
                 ],
             ),
             ("ssao", &[OCCLUSION_WGSL, include_str!("ssao/ssao.wgsl")]),
-            ("vb", &[OCCLUSION_WGSL, include_str!("vb/vb.wgsl")]),
+            (
+                "vb",
+                &[
+                    OCCLUSION_WGSL,
+                    crate::shadows::far_bounce::OFF_WGSL,
+                    include_str!("vb/vb.wgsl"),
+                ],
+            ),
+            (
+                "vb, far bounce",
+                &[
+                    OCCLUSION_WGSL,
+                    crate::shadows::far_bounce::LOOKUP_WGSL,
+                    include_str!("vb/vb.wgsl"),
+                ],
+            ),
             ("blur", &[include_str!("blur/blur.wgsl")]),
             ("temporal", &[include_str!("temporal/temporal.wgsl")]),
             ("sky", &[include_str!("sky/sky.wgsl")]),
