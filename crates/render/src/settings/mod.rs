@@ -520,8 +520,8 @@ declare_settings! {
         /// 0 turns them off. 16 by measurement, with `far_bounce`: together
         /// they lower `final`'s error against the full-visibility reference
         /// on every scene measured (docs/quality.md, "The far field by
-        /// default"); the maps are drawn once, when the scene,
-        /// its lights or a shadow setting change.
+        /// default"); the maps are drawn once, when the scene, its lights
+        /// or a shadow setting change.
         pub env_shadows: u32 = 16 => {
             meaning: "far-field environment shadows: K directions drawn from the residual environment by power, each with a small shadow map looked up from P + r·ω, scale `direct` by the visibility beyond r (0: off)",
             unit: "directions",
@@ -565,8 +565,8 @@ declare_settings! {
         /// each direction its search left open through its cell's map,
         /// for the light of what lies beyond (a floor below the frame, a
         /// wall past `bounce_reach`), and `vb`'s the sectors its march
-        /// left open. `0` turns it off. 96 by measurement,
-        /// with `env_shadows`, which dims the maps' senders: without the
+        /// left open. `0` turns it off. 96 by measurement, with
+        /// `env_shadows`, which dims the maps' senders: without the
         /// far-field shadows they send their unoccluded light
         /// (docs/quality.md, "The far-field bounce").
         pub far_bounce: FarBounce = FarBounce::NinetySix => {
