@@ -286,11 +286,10 @@ fn vb_sender(vr: VbReceiver, n_s: vec3<f32>, l_s: vec3<f32>, q: vec3<f32>) -> ve
 }
 
 // The far-field bounce's light over the `open` sectors of slice j, each
-// group's by its weight along a drawn sector (see the top of the file).
-fn vb_far_light(vr: VbReceiver, s: VbSlice, j: u32, open: u32) -> vec3<f32> {
-    let world_from_view = frame.world_from_view;
-    let p = (world_from_view * vec4<f32>(vr.r.pos, 1.0)).xyz;
-    let n = (world_from_view * vec4<f32>(vr.r.n, 0.0)).xyz;
+// group's by its weight along a drawn sector (see the top of the file);
+// `world` is the receiver's world position and normal, as the maps take
+// them.
+fn vb_far_light(vr: VbReceiver, world: array<vec3<f32>, 2>, s: VbSlice, j: u32, open: u32) -> vec3<f32> {
     let width = 32u / VB_FAR_GROUPS;
     var sum = vec3<f32>(0.0);
     for (var g = 0u; g < VB_FAR_GROUPS; g++) {
@@ -313,8 +312,8 @@ fn vb_far_light(vr: VbReceiver, s: VbSlice, j: u32, open: u32) -> vec3<f32> {
                 break;
             }
         }
-        let w = (world_from_view * vec4<f32>(vb_sector(s, k).dir, 0.0)).xyz;
-        sum += far_bounce_light(p, n, w, vr.r.radius) * group_weight;
+        let w = (frame.world_from_view * vec4<f32>(vb_sector(s, k).dir, 0.0)).xyz;
+        sum += far_bounce_light(world[0], world[1], w, vr.r.radius) * group_weight;
     }
     return sum;
 }
@@ -330,6 +329,11 @@ fn bounce(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let steps = vb_steps_per_side(frame.samples, slices);
     var total = 0.0;
     var sum = vec3<f32>(0.0);
+    // Once a pixel, for the far-field bounce's lookups of every slice.
+    let world = array<vec3<f32>, 2>(
+        (frame.world_from_view * vec4<f32>(vr.r.pos, 1.0)).xyz,
+        (frame.world_from_view * vec4<f32>(vr.r.n, 0.0)).xyz,
+    );
     for (var j = 0u; j < slices; j++) {
         let s = vb_slice(vr, vb_slice_angle(vr, j, slices));
         var mask = 0u;
@@ -351,7 +355,7 @@ fn bounce(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
             }
         }
         if FAR_BOUNCE {
-            sum += vb_far_light(vr, s, j, ~mask);
+            sum += vb_far_light(vr, world, s, j, ~mask);
         }
         total += vb_hemisphere_weight(s);
     }

@@ -19,25 +19,22 @@ use ssdo_scene::{Camera, Environment, Mesh, PointLight, Scene, primitives};
 /// screen space can, so the far field's maps would cost time and change
 /// nothing it asserts; the far field's own tests turn it on.
 pub fn without_far_field() -> Settings {
+    far_field_off(Settings::default())
+}
+
+/// [`Settings::for_scene`] with the far field off as in
+/// [`without_far_field`].
+pub fn without_far_field_for(scene: &Scene) -> Settings {
+    far_field_off(Settings::for_scene(scene).unwrap_or_else(|e| panic!("{e}")))
+}
+
+fn far_field_off(s: Settings) -> Settings {
     Settings {
         env_shadows: 0,
         far_bounce: FarBounce::Off,
         bounce_reach: 4.0,
-        ..Settings::default()
+        ..s
     }
-}
-
-/// [`without_far_field`] with the scene's environment intensity
-/// and `[ssdo]` table, as [`Settings::for_scene`] takes them.
-pub fn without_far_field_for(scene: &Scene) -> Settings {
-    let mut s = Settings {
-        environment_intensity: scene.environment.intensity,
-        ..without_far_field()
-    };
-    for (k, v) in &scene.parameters {
-        s.set(k, v).unwrap_or_else(|e| panic!("[ssdo] {e}"));
-    }
-    s
 }
 
 pub fn gpu() -> Gpu {
